@@ -1,0 +1,5 @@
+//! The user's questions, answered by combining the model with the numerics: modal analysis and
+//! Campbell diagrams.
+
+pub mod campbell;
+pub mod modes;

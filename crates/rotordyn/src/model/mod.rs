@@ -1,0 +1,17 @@
+//! The physics of the rotor on its bearings. Knows nothing of solvers.
+//!
+//! Sign conventions are written down once, in the module that owns them:
+//! - coordinates and inertia: [`rotor`];
+//! - one bearing's local frame, contact geometry and force law: [`bearing`];
+//! - how the shaft's coordinates load bearings A and B (back-to-back, mirrored frame): [`pair`];
+//! - excitation signs: [`excitation`].
+
+pub mod bearing;
+pub mod error;
+pub mod excitation;
+pub mod hertz;
+pub mod pair;
+pub mod rotor;
+pub mod system;
+
+pub use error::ModelError;

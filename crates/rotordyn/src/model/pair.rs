@@ -1,0 +1,467 @@
+//! The back-to-back preloaded pair of identical ball bearings, and the isotropic linear support
+//! used to compare with linear codes.
+//!
+//! # Conventions
+//! Bearing A sits at ζ = 0, bearing B at ζ = l. Both local frames share the global x, y and the
+//! ball azimuth φ (from +x towards +y); B's frame is mirrored in z. With the shaft coordinates
+//! `q = [x1, y1, x2, y2, z]` and tilts `θx = (y1 − y2)/l`, `θy = (x2 − x1)/l`:
+//!
+//! - bearing A: `u_A = (x1, y1, z0 + z, θx, θy)`;
+//! - bearing B: `u_B = (x2, y2, z0 − z, −θx, −θy)`;
+//!
+//! so that +z closes A and opens B, and each load line meets the shaft axis outside the span
+//! (back-to-back, "O" arrangement). `z0` is the axial approach of each bearing under the preload,
+//! from the touching position. With `tilt = false` ("point bearings") the rings do not tilt:
+//! `θ` is dropped from both.
+//!
+//! The restoring force on the shaft is `K(q) = ∂(U_A + U_B)/∂q − K(0)`: the preload is internal
+//! (a spacer or nut holds it), and subtracting the balance at `q = 0` (zero to round-off for a
+//! full ball set) makes `q = 0` the preloaded equilibrium without gravity.
+//!
+//! Rotating cage: ball azimuths `φ_j(t) = φ0 + ω_c t + 2πj/N_B` with
+//! `ω_c = Ω (1 − dB cos α0 / dm) / 2` (inner ring rotating, outer fixed, pure rolling).
+
+use super::bearing::{BallBearing, BallBearingSpec};
+use super::error::{finite, positive, ModelError};
+use crate::numerics::small::{Mat5, Vec5, ZERO5};
+
+/// How the preload is given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Preload {
+    /// Axial force of each bearing `Fa0` (N).
+    ForceN(f64),
+    /// Axial approach of each bearing from the touching position `z0` (m).
+    AxialApproachM(f64),
+    /// Contact angle under the preload `α0` (deg).
+    ContactAngleDeg(f64),
+}
+
+/// Ball positions in time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cage {
+    /// Balls at fixed azimuths (the seed paper's model: `K` depends on `q` only).
+    Fixed,
+    /// Cage turning at `ω_c`: adds the varying-compliance excitation at `N_B ω_c`.
+    Rotating,
+}
+
+/// Data of the preloaded pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairSpec {
+    /// The bearing (both are identical).
+    pub bearing: BallBearingSpec,
+    /// The preload.
+    pub preload: Preload,
+    /// Whether the inner rings tilt with the shaft (moment stiffness); `false` = point bearings.
+    pub tilt: bool,
+    /// Fixed or rotating cage.
+    pub cage: Cage,
+    /// Azimuth of ball 0 at t = 0 (deg).
+    pub cage_phase_deg: f64,
+}
+
+impl PairSpec {
+    /// The seed paper's pair: its bearing, 15° contact angle under preload, tilting rings,
+    /// fixed cage.
+    pub fn paper() -> Self {
+        PairSpec {
+            bearing: BallBearingSpec::paper(),
+            preload: Preload::ContactAngleDeg(15.0),
+            tilt: true,
+            cage: Cage::Fixed,
+            cage_phase_deg: 0.0,
+        }
+    }
+}
+
+/// The preloaded state of each bearing of the pair (pure thrust, rings centred).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreloadState {
+    /// Axial force `Fa0` (N).
+    pub force_n: f64,
+    /// Axial approach `z0` from the touching position (m).
+    pub axial_approach_m: f64,
+    /// Contact angle `α0` (rad).
+    pub contact_angle_rad: f64,
+    /// Load of each ball `Q0` (N).
+    pub ball_load_n: f64,
+    /// Elastic deformation of each ball `δ0` (m).
+    pub deformation_m: f64,
+}
+
+/// The preloaded back-to-back pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreloadedPair {
+    bearing: BallBearing,
+    preload: PreloadState,
+    span_m: f64,
+    tilt: bool,
+    cage: Cage,
+    cage_phase_rad: f64,
+    cage_speed_ratio: f64,
+    balance: Vec5,
+}
+
+impl PreloadedPair {
+    /// Builds the pair for a shaft of span `span_m` (m): validates, resolves the preload (the
+    /// Hertz constant is evaluated at the loaded contact angle α0) and balances `K(0) = 0`.
+    pub fn new(spec: &PairSpec, span_m: f64) -> Result<Self, ModelError> {
+        let mut bearing = BallBearing::new(spec.bearing.clone())?;
+        let phase = finite("bearing.cage_phase_deg", spec.cage_phase_deg)?.to_radians();
+        let preload = resolve_preload(&mut bearing, spec.preload)?;
+        let cage_speed_ratio = 0.5
+            * (1.0
+                - spec.bearing.ball_diameter_m * preload.contact_angle_rad.cos()
+                    / bearing.pitch_diameter_m());
+        let mut pair = PreloadedPair {
+            bearing,
+            preload,
+            span_m,
+            tilt: spec.tilt,
+            cage: spec.cage,
+            cage_phase_rad: phase,
+            cage_speed_ratio,
+            balance: [0.0; 5],
+        };
+        let mut f = [0.0; 5];
+        let mut k = ZERO5;
+        pair.accumulate::<false>(&[0.0; 5], phase, &mut f, &mut k);
+        pair.balance = f;
+        Ok(pair)
+    }
+
+    /// One bearing of the pair.
+    pub fn bearing(&self) -> &BallBearing {
+        &self.bearing
+    }
+    /// The preload state.
+    pub fn preload(&self) -> &PreloadState {
+        &self.preload
+    }
+    /// Whether the rings tilt with the shaft.
+    pub fn tilt(&self) -> bool {
+        self.tilt
+    }
+    /// The cage model.
+    pub fn cage(&self) -> Cage {
+        self.cage
+    }
+    /// Cage speed per unit spin, `ω_c / Ω` (the fundamental train frequency ratio).
+    pub fn cage_speed_ratio(&self) -> f64 {
+        self.cage_speed_ratio
+    }
+
+    /// Azimuth of ball 0 at time `t` (s) for spin `spin` (rad/s).
+    pub fn cage_angle(&self, spin: f64, t: f64) -> f64 {
+        match self.cage {
+            Cage::Fixed => self.cage_phase_rad,
+            Cage::Rotating => self.cage_phase_rad + self.cage_speed_ratio * spin * t,
+        }
+    }
+
+    /// Restoring force `K(q)` (N) at cage angle `cage_angle` (rad).
+    pub fn force(&self, q: &Vec5, cage_angle: f64) -> Vec5 {
+        let mut f = [0.0; 5];
+        let mut k = ZERO5;
+        self.accumulate::<false>(q, cage_angle, &mut f, &mut k);
+        for (fi, b) in f.iter_mut().zip(&self.balance) {
+            *fi -= b;
+        }
+        f
+    }
+
+    /// Restoring force `K(q)` (N) and tangent stiffness `∂K/∂q` (N/m) in one pass.
+    pub fn force_and_stiffness(&self, q: &Vec5, cage_angle: f64) -> (Vec5, Mat5) {
+        let mut f = [0.0; 5];
+        let mut k = ZERO5;
+        self.accumulate::<true>(q, cage_angle, &mut f, &mut k);
+        for (fi, b) in f.iter_mut().zip(&self.balance) {
+            *fi -= b;
+        }
+        (f, k)
+    }
+
+    /// Elastic potential of both bearings, minus the work of the balance force (J).
+    pub fn potential(&self, q: &Vec5, cage_angle: f64) -> f64 {
+        let (ua, ub) = self.local_displacements(q);
+        self.bearing.potential(&ua, cage_angle) + self.bearing.potential(&ub, cage_angle)
+            - self.balance.iter().zip(q).map(|(b, x)| b * x).sum::<f64>()
+    }
+
+    /// Local displacements `(u_A, u_B)` of the two bearings for shaft coordinates `q`.
+    pub fn local_displacements(&self, q: &Vec5) -> (Vec5, Vec5) {
+        let (tx, ty) = if self.tilt {
+            ((q[1] - q[3]) / self.span_m, (q[2] - q[0]) / self.span_m)
+        } else {
+            (0.0, 0.0)
+        };
+        let z0 = self.preload.axial_approach_m;
+        (
+            [q[0], q[1], z0 + q[4], tx, ty],
+            [q[2], q[3], z0 - q[4], -tx, -ty],
+        )
+    }
+
+    #[inline(always)]
+    fn accumulate<const WITH_K: bool>(&self, q: &Vec5, cage: f64, f: &mut Vec5, k: &mut Mat5) {
+        let z0 = self.preload.axial_approach_m;
+        if self.tilt {
+            let r = self.bearing.inner_groove_centre_radius_m() / self.span_m;
+            self.bearing.sum_contacts::<WITH_K, _>(
+                |c, s| ([c, s, 0.0, 0.0, 0.0], [r * c, r * s, -r * c, -r * s, 1.0]),
+                q,
+                z0,
+                cage,
+                f,
+                k,
+            );
+            self.bearing.sum_contacts::<WITH_K, _>(
+                |c, s| ([0.0, 0.0, c, s, 0.0], [-r * c, -r * s, r * c, r * s, -1.0]),
+                q,
+                z0,
+                cage,
+                f,
+                k,
+            );
+        } else {
+            self.bearing.sum_contacts::<WITH_K, _>(
+                |c, s| ([c, s, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 1.0]),
+                q,
+                z0,
+                cage,
+                f,
+                k,
+            );
+            self.bearing.sum_contacts::<WITH_K, _>(
+                |c, s| ([0.0, 0.0, c, s, 0.0], [0.0, 0.0, 0.0, 0.0, -1.0]),
+                q,
+                z0,
+                cage,
+                f,
+                k,
+            );
+        }
+    }
+}
+
+/// Resolves the preload to the state of each bearing, and sets the Hertz constant at α0.
+fn resolve_preload(
+    bearing: &mut BallBearing,
+    preload: Preload,
+) -> Result<PreloadState, ModelError> {
+    let af = bearing.free_contact_angle_rad();
+    let n = bearing.ball_count() as f64;
+    let alpha = match preload {
+        Preload::ContactAngleDeg(deg) => {
+            finite("preload.contact_angle_deg", deg)?;
+            let a = deg.to_radians();
+            if a <= af || deg >= 90.0 {
+                return Err(ModelError::invalid(
+                    "preload.contact_angle_deg",
+                    format!(
+                        "a preload cannot reach {deg}°: the contact angle under preload must lie \
+                         between the free contact angle {:.4}° and 90°",
+                        af.to_degrees()
+                    ),
+                ));
+            }
+            a
+        }
+        Preload::AxialApproachM(z0) => {
+            positive("preload.axial_approach_m", z0)?;
+            bearing.thrust_contact_angle_rad(z0)
+        }
+        Preload::ForceN(fa) => {
+            positive("preload.force_n", fa)?;
+            // Fa(α) = N Kn(α) δ(α)^{3/2} sin α is increasing on (α_f, π/2); bisect on α.
+            let thrust = |b: &BallBearing, a: f64| {
+                let kn = if b.kn_overridden() {
+                    b.kn()
+                } else {
+                    b.hertz_at(a).combined
+                };
+                n * kn * b.thrust_deformation_m(a).powf(1.5) * a.sin()
+            };
+            let (mut lo, mut hi) = (af, std::f64::consts::FRAC_PI_2 - 1e-9);
+            if thrust(bearing, hi) < fa {
+                return Err(ModelError::invalid(
+                    "preload.force_n",
+                    format!("a preload of {fa} N cannot be reached below a 90° contact angle"),
+                ));
+            }
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if thrust(bearing, mid) < fa {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+                if hi - lo < 1e-15 {
+                    break;
+                }
+            }
+            0.5 * (lo + hi)
+        }
+    };
+    let kn = bearing.hertz_at(alpha).combined;
+    bearing.set_kn(kn);
+    let delta = bearing.thrust_deformation_m(alpha);
+    let q0 = bearing.kn() * delta.powf(1.5);
+    Ok(PreloadState {
+        force_n: n * q0 * alpha.sin(),
+        axial_approach_m: bearing.thrust_approach_m(alpha),
+        contact_angle_rad: alpha,
+        ball_load_n: q0,
+        deformation_m: delta,
+    })
+}
+
+/// Isotropic linear springs at the journals, for comparison with linear codes: radial stiffness
+/// `kr` at each bearing, axial stiffness `ka` of the pair, no moment stiffness.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearSupport {
+    /// Radial stiffness of each bearing (N/m).
+    pub radial_stiffness_n_m: f64,
+    /// Axial stiffness of the pair (N/m).
+    pub axial_stiffness_n_m: f64,
+}
+
+impl LinearSupport {
+    /// Validates the stiffnesses.
+    pub fn new(radial: f64, axial: f64) -> Result<Self, ModelError> {
+        Ok(LinearSupport {
+            radial_stiffness_n_m: positive("bearing.radial_stiffness_n_m", radial)?,
+            axial_stiffness_n_m: positive("bearing.axial_stiffness_n_m", axial)?,
+        })
+    }
+
+    /// The constant stiffness matrix `diag(kr, kr, kr, kr, ka)` (N/m).
+    pub fn stiffness(&self) -> Mat5 {
+        let mut k = ZERO5;
+        for (i, row) in k.iter_mut().enumerate().take(4) {
+            row[i] = self.radial_stiffness_n_m;
+        }
+        k[4][4] = self.axial_stiffness_n_m;
+        k
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::numerics::small::max_abs;
+
+    fn pair(spec: &PairSpec) -> PreloadedPair {
+        PreloadedPair::new(spec, 0.5).unwrap()
+    }
+
+    #[test]
+    fn preload_keys_agree_with_each_other() {
+        let by_angle = pair(&PairSpec::paper());
+        let p = *by_angle.preload();
+        assert!((p.contact_angle_rad.to_degrees() - 15.0).abs() < 1e-12);
+        let mut s = PairSpec::paper();
+        s.preload = Preload::ForceN(p.force_n);
+        let by_force = pair(&s);
+        assert!((by_force.preload().contact_angle_rad - p.contact_angle_rad).abs() < 1e-10);
+        assert!((by_force.preload().axial_approach_m / p.axial_approach_m - 1.0).abs() < 1e-8);
+        s.preload = Preload::AxialApproachM(p.axial_approach_m);
+        let by_z = pair(&s);
+        assert!((by_z.preload().force_n / p.force_n - 1.0).abs() < 1e-10);
+        // the preload force is what each bearing carries at q = 0
+        let (ua, _) = by_angle.local_displacements(&[0.0; 5]);
+        let fa = by_angle.bearing().reaction(&ua, 0.0);
+        assert!((fa[2] / p.force_n - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn zero_is_the_equilibrium_and_axial_is_decoupled() {
+        let pr = pair(&PairSpec::paper());
+        let (f, k) = pr.force_and_stiffness(&[0.0; 5], 0.0);
+        assert!(f.iter().all(|v| v.abs() < 1e-9));
+        for i in 0..4 {
+            assert!(k[i][4].abs() < 1e-9 * k[4][4]);
+        }
+        // symmetric pair, symmetric mapping: K at q = 0 is symmetric in A ↔ B
+        assert!((k[0][0] - k[2][2]).abs() < 1e-9 * k[0][0]);
+    }
+
+    #[test]
+    fn pair_stiffness_matches_finite_differences_with_and_without_tilt() {
+        for tilt in [true, false] {
+            let mut s = PairSpec::paper();
+            s.tilt = tilt;
+            let pr = pair(&s);
+            let z0 = pr.preload().axial_approach_m;
+            for q in [
+                [1e-6, -2e-6, 3e-6, 1e-6, 2e-6],
+                [1.1 * z0, 0.3 * z0, -0.8 * z0, 0.9 * z0, 0.4 * z0],
+            ] {
+                let (_, k) = pr.force_and_stiffness(&q, 0.05);
+                let h = 1e-10;
+                for j in 0..5 {
+                    let (mut up, mut dn) = (q, q);
+                    up[j] += h;
+                    dn[j] -= h;
+                    let (fu, fd) = (pr.force(&up, 0.05), pr.force(&dn, 0.05));
+                    for i in 0..5 {
+                        let fd_k = (fu[i] - fd[i]) / (2.0 * h);
+                        assert!(
+                            (fd_k - k[i][j]).abs() < 1e-6 * max_abs(&k),
+                            "tilt {tilt} K[{i}][{j}] {} vs {fd_k}",
+                            k[i][j]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn tilting_rings_add_moment_stiffness() {
+        let with = pair(&PairSpec::paper());
+        let mut s = PairSpec::paper();
+        s.tilt = false;
+        let without = pair(&s);
+        let conical = [-1.0, 0.0, 1.0, 0.0, 0.0];
+        let quad = |k: &Mat5| -> f64 {
+            (0..5)
+                .map(|i| {
+                    (0..5)
+                        .map(|j| conical[i] * k[i][j] * conical[j])
+                        .sum::<f64>()
+                })
+                .sum()
+        };
+        let (_, kw) = with.force_and_stiffness(&[0.0; 5], 0.0);
+        let (_, ko) = without.force_and_stiffness(&[0.0; 5], 0.0);
+        assert!(quad(&kw) > quad(&ko));
+        // translation is unaffected by ring tilt
+        assert!((kw[0][0] + kw[0][2] - ko[0][0] - ko[0][2]).abs() < 1e-6 * ko[0][0]);
+    }
+
+    #[test]
+    fn unreachable_preloads_are_rejected() {
+        for (p, key) in [
+            (Preload::ContactAngleDeg(10.0), "preload.contact_angle_deg"),
+            (Preload::ContactAngleDeg(90.0), "preload.contact_angle_deg"),
+            (Preload::ForceN(0.0), "preload.force_n"),
+            (Preload::AxialApproachM(-1e-6), "preload.axial_approach_m"),
+        ] {
+            let mut s = PairSpec::paper();
+            s.preload = p;
+            let e = PreloadedPair::new(&s, 0.5).unwrap_err().to_string();
+            assert!(e.starts_with(key), "{e}");
+        }
+    }
+
+    #[test]
+    fn rotating_cage_turns_at_the_train_frequency() {
+        let mut s = PairSpec::paper();
+        s.cage = Cage::Rotating;
+        let pr = pair(&s);
+        let ratio = pr.cage_speed_ratio();
+        assert!(ratio > 0.3 && ratio < 0.5);
+        assert!((pr.cage_angle(100.0, 0.01) - ratio).abs() < 1e-12);
+    }
+}

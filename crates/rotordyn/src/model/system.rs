@@ -1,0 +1,455 @@
+//! The assembled rotor–bearing system `M q̈ + (Ω G₁ + C I) q̇ + K(q, t) = Q(t)`.
+//!
+//! [`RotorBearingSystem::new`] validates a [`SystemSpec`], builds the rotor and its support,
+//! finds the static equilibrium (Newton with a backtracking line search; `q = 0` without
+//! gravity), linearises there, and takes the reference frequency `ω₁` — the lowest undamped
+//! natural frequency at Ω = 0, from the symmetric pencil `(K, M)` — to resolve a spin given as
+//! `Ω̄ = Ω/ω₁`. It implements [`SecondOrderSystem`] for the solvers.
+
+use super::bearing::BallBearing;
+use super::error::{finite, non_negative, ModelError};
+use super::excitation::Excitation;
+use super::pair::{LinearSupport, PairSpec, PreloadState, PreloadedPair};
+use super::rotor::{Rotor, RotorGeometry};
+use crate::numerics::small::{
+    generalized_symmetric_eigenvalues, mat_vec, solve5, Mat5, Vec5, ZERO5,
+};
+use crate::numerics::SecondOrderSystem;
+
+/// How the bearings are modelled.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BearingSpec {
+    /// The preloaded pair of ball bearings (the physics of this crate).
+    Ball(PairSpec),
+    /// Isotropic linear springs: radial stiffness of each bearing and axial stiffness of the
+    /// pair (N/m), no moment stiffness.
+    Linear {
+        /// Radial stiffness of each bearing (N/m).
+        radial_stiffness_n_m: f64,
+        /// Axial stiffness of the pair (N/m).
+        axial_stiffness_n_m: f64,
+    },
+}
+
+/// The spin of the rotor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Spin {
+    /// Ω̄ = Ω/ω₁ (dimensionless).
+    Bar(f64),
+    /// Ω (rad/s).
+    RadPerS(f64),
+}
+
+/// Gravity: magnitude and direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gravity {
+    /// Magnitude `g` (m/s²).
+    pub acceleration_m_s2: f64,
+    /// Direction in the frame (x, y, z); normalised on use.
+    pub direction: [f64; 3],
+}
+
+/// Everything that defines the system (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SystemSpec {
+    /// Shaft and disk.
+    pub rotor: RotorGeometry,
+    /// Bearing model.
+    pub bearing: BearingSpec,
+    /// Viscous damping coefficient `C` of every coordinate (N·s/m).
+    pub damping_n_s_m: f64,
+    /// Disk unbalance eccentricity `a` (m).
+    pub unbalance_eccentricity_m: f64,
+    /// Support acceleration amplitudes `A_Π` in q order (m/s²).
+    pub support_acceleration_m_s2: Vec5,
+    /// Spin Ω.
+    pub spin: Spin,
+    /// Optional gravity.
+    pub gravity: Option<Gravity>,
+}
+
+impl SystemSpec {
+    /// The seed paper's case with the defaults for what it leaves out (DESIGN.md §2): contact
+    /// angle 15° under preload, C = 500 N·s/m, a = 5 µm, `A_Π = [0, 10, 0, 10, 5]` m/s²,
+    /// Ω̄ = 0.5, no gravity.
+    pub fn paper_default() -> Self {
+        SystemSpec {
+            rotor: RotorGeometry::paper(),
+            bearing: BearingSpec::Ball(PairSpec::paper()),
+            damping_n_s_m: 500.0,
+            unbalance_eccentricity_m: 5e-6,
+            support_acceleration_m_s2: [0.0, 10.0, 0.0, 10.0, 5.0],
+            spin: Spin::Bar(0.5),
+            gravity: None,
+        }
+    }
+}
+
+/// The support of the shaft.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Support {
+    /// The preloaded ball-bearing pair.
+    Ball(PreloadedPair),
+    /// Isotropic linear springs.
+    Linear(LinearSupport),
+}
+
+/// The static equilibrium of the system under gravity (or `q = 0` without).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticState {
+    /// Equilibrium displacement `q_s` (m).
+    pub displacement_m: Vec5,
+    /// Tangent stiffness there (N/m).
+    pub stiffness_n_m: Mat5,
+    /// Newton iterations used.
+    pub iterations: usize,
+}
+
+/// The assembled system.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotorBearingSystem {
+    spec: SystemSpec,
+    rotor: Rotor,
+    support: Support,
+    excitation: Excitation,
+    damping: f64,
+    spin: f64,
+    support_frequency: f64,
+    statics: StaticState,
+    omega1: f64,
+}
+
+impl RotorBearingSystem {
+    /// Validates and assembles the system (see the module docs).
+    pub fn new(spec: &SystemSpec) -> Result<Self, ModelError> {
+        let rotor = Rotor::new(spec.rotor.clone())?;
+        let l = rotor.geometry().shaft_length_m;
+        let support = match &spec.bearing {
+            BearingSpec::Ball(pair) => Support::Ball(PreloadedPair::new(pair, l)?),
+            BearingSpec::Linear {
+                radial_stiffness_n_m,
+                axial_stiffness_n_m,
+            } => Support::Linear(LinearSupport::new(
+                *radial_stiffness_n_m,
+                *axial_stiffness_n_m,
+            )?),
+        };
+        let damping = non_negative("damping.coefficient_n_s_m", spec.damping_n_s_m)?;
+        let ecc = non_negative(
+            "excitation.unbalance_eccentricity_m",
+            spec.unbalance_eccentricity_m,
+        )?;
+        for a in spec.support_acceleration_m_s2 {
+            finite("excitation.support_acceleration_m_s2", a)?;
+        }
+        let gravity = match spec.gravity {
+            None => None,
+            Some(g) => {
+                let mag = non_negative("gravity.acceleration_m_s2", g.acceleration_m_s2)?;
+                let d = g.direction;
+                let norm = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                if !norm.is_finite() || norm == 0.0 {
+                    return Err(ModelError::invalid(
+                        "gravity.direction",
+                        format!("must be a non-zero finite vector, got {d:?}"),
+                    ));
+                }
+                Some((mag, [d[0] / norm, d[1] / norm, d[2] / norm]))
+            }
+        };
+        let g = rotor.geometry();
+        let excitation = Excitation::new(
+            rotor.mass_matrix(),
+            g.disk_mass_kg,
+            ecc,
+            g.disk_position_m / g.shaft_length_m,
+            &spec.support_acceleration_m_s2,
+            gravity,
+        );
+        let mut system = RotorBearingSystem {
+            spec: spec.clone(),
+            rotor,
+            support,
+            excitation,
+            damping,
+            spin: 0.0,
+            support_frequency: 0.0,
+            statics: StaticState {
+                displacement_m: [0.0; 5],
+                stiffness_n_m: ZERO5,
+                iterations: 0,
+            },
+            omega1: 0.0,
+        };
+        system.statics = system.solve_static_equilibrium()?;
+        let w2 = generalized_symmetric_eigenvalues(
+            &system.statics.stiffness_n_m,
+            system.rotor.mass_matrix(),
+        )
+        .ok_or_else(|| ModelError::invalid("rotor", "the mass matrix is not positive definite"))?;
+        if w2[0] <= 0.0 || !w2[0].is_finite() {
+            return Err(ModelError::invalid(
+                "bearing",
+                format!(
+                    "the linearised system has no positive lowest stiffness eigenvalue \
+                     (ω₁² = {:.4e}): the rotor is not held",
+                    w2[0]
+                ),
+            ));
+        }
+        system.omega1 = w2[0].sqrt();
+        system.spin = match spec.spin {
+            Spin::Bar(b) => finite("excitation.spin_bar", b)? * system.omega1,
+            Spin::RadPerS(w) => finite("excitation.spin_rad_s", w)?,
+        };
+        Ok(system)
+    }
+
+    /// The specification this system was built from.
+    pub fn spec(&self) -> &SystemSpec {
+        &self.spec
+    }
+    /// The rotor.
+    pub fn rotor(&self) -> &Rotor {
+        &self.rotor
+    }
+    /// The support.
+    pub fn support(&self) -> &Support {
+        &self.support
+    }
+    /// The ball bearing (one of the pair), if the support is the ball model.
+    pub fn ball_bearing(&self) -> Option<&BallBearing> {
+        match &self.support {
+            Support::Ball(p) => Some(p.bearing()),
+            Support::Linear(_) => None,
+        }
+    }
+    /// The preload state, if the support is the ball model.
+    pub fn preload(&self) -> Option<&PreloadState> {
+        match &self.support {
+            Support::Ball(p) => Some(p.preload()),
+            Support::Linear(_) => None,
+        }
+    }
+    /// The excitation amplitudes.
+    pub fn excitation(&self) -> &Excitation {
+        &self.excitation
+    }
+    /// Viscous damping coefficient `C` (N·s/m).
+    pub fn damping(&self) -> f64 {
+        self.damping
+    }
+    /// Spin Ω (rad/s).
+    pub fn spin(&self) -> f64 {
+        self.spin
+    }
+    /// Sets the spin Ω (rad/s).
+    pub fn set_spin(&mut self, spin: f64) {
+        self.spin = spin;
+    }
+    /// Support-vibration frequency ω (rad/s).
+    pub fn support_frequency(&self) -> f64 {
+        self.support_frequency
+    }
+    /// Sets the support-vibration frequency ω (rad/s).
+    pub fn set_support_frequency(&mut self, omega: f64) {
+        self.support_frequency = omega;
+    }
+    /// Reference frequency ω₁ (rad/s): the lowest undamped natural frequency at Ω = 0.
+    pub fn omega1(&self) -> f64 {
+        self.omega1
+    }
+    /// The static equilibrium.
+    pub fn statics(&self) -> &StaticState {
+        &self.statics
+    }
+    /// The length that normalises displacements in the seed paper's plots: the preload
+    /// approach `z0` for ball bearings, 1 µm for linear springs (m).
+    pub fn reference_length_m(&self) -> f64 {
+        self.preload().map_or(1e-6, |p| p.axial_approach_m)
+    }
+    /// Mass matrix `M` (kg).
+    pub fn mass_matrix(&self) -> &Mat5 {
+        self.rotor.mass_matrix()
+    }
+    /// Gyroscopic matrix per unit spin `G₁` (kg).
+    pub fn gyroscopic_matrix(&self) -> &Mat5 {
+        self.rotor.gyroscopic_matrix()
+    }
+    /// The velocity matrix `D = Ω G₁ + C I` (N·s/m) at spin `spin`.
+    pub fn velocity_matrix_at(&self, spin: f64) -> Mat5 {
+        let mut d = *self.rotor.gyroscopic_matrix();
+        for (i, row) in d.iter_mut().enumerate() {
+            for v in row.iter_mut() {
+                *v *= spin;
+            }
+            row[i] += self.damping;
+        }
+        d
+    }
+
+    /// Azimuth of ball 0 at time `t` (rad); 0 for linear supports.
+    #[inline]
+    pub fn cage_angle(&self, t: f64) -> f64 {
+        match &self.support {
+            Support::Ball(p) => p.cage_angle(self.spin, t),
+            Support::Linear(_) => 0.0,
+        }
+    }
+
+    /// Restoring force `K(q, t)` (N).
+    #[inline]
+    pub fn force5(&self, t: f64, q: &Vec5) -> Vec5 {
+        match &self.support {
+            Support::Ball(p) => p.force(q, self.cage_angle(t)),
+            Support::Linear(s) => mat_vec(&s.stiffness(), q),
+        }
+    }
+
+    /// Restoring force and tangent stiffness (N, N/m).
+    #[inline]
+    pub fn force_and_stiffness5(&self, t: f64, q: &Vec5) -> (Vec5, Mat5) {
+        match &self.support {
+            Support::Ball(p) => p.force_and_stiffness(q, self.cage_angle(t)),
+            Support::Linear(s) => {
+                let k = s.stiffness();
+                (mat_vec(&k, q), k)
+            }
+        }
+    }
+
+    /// External force `Q(t)` (N) at the current Ω and ω.
+    #[inline]
+    pub fn excitation5(&self, t: f64) -> Vec5 {
+        self.excitation.force(self.spin, self.support_frequency, t)
+    }
+
+    /// Newton on `K(q) = Q_g` with a backtracking line search on `|K(q) − Q_g|`.
+    fn solve_static_equilibrium(&self) -> Result<StaticState, ModelError> {
+        let target = self.excitation.gravity_force_n;
+        let mut q = [0.0; 5];
+        let residual = |q: &Vec5| -> (Vec5, f64) {
+            let f = self.force5(0.0, q);
+            let r: Vec5 = std::array::from_fn(|i| f[i] - target[i]);
+            (r, r.iter().map(|v| v * v).sum::<f64>().sqrt())
+        };
+        let scale = target.iter().map(|v| v.abs()).fold(0.0, f64::max).max(1e-3);
+        let (mut r, mut norm) = residual(&q);
+        let mut iterations = 0;
+        while norm > 1e-10 * scale {
+            if iterations == 100 {
+                return Err(ModelError::NoConvergence {
+                    what: "static equilibrium",
+                    iterations,
+                    residual: norm,
+                });
+            }
+            iterations += 1;
+            let (_, k) = self.force_and_stiffness5(0.0, &q);
+            let dq = solve5(&k, &r).ok_or(ModelError::NoConvergence {
+                what: "static equilibrium (singular stiffness)",
+                iterations,
+                residual: norm,
+            })?;
+            let mut step = 1.0;
+            loop {
+                let trial: Vec5 = std::array::from_fn(|i| q[i] - step * dq[i]);
+                let (rt, nt) = residual(&trial);
+                if nt < norm || step < 1e-6 {
+                    q = trial;
+                    r = rt;
+                    norm = nt;
+                    break;
+                }
+                step *= 0.5;
+            }
+        }
+        let (_, stiffness) = self.force_and_stiffness5(0.0, &q);
+        Ok(StaticState {
+            displacement_m: q,
+            stiffness_n_m: stiffness,
+            iterations,
+        })
+    }
+}
+
+impl SecondOrderSystem for RotorBearingSystem {
+    fn dim(&self) -> usize {
+        5
+    }
+    fn mass(&self, out: &mut [f64]) {
+        crate::numerics::small::flatten_into(self.rotor.mass_matrix(), out);
+    }
+    fn velocity_matrix(&self, out: &mut [f64]) {
+        crate::numerics::small::flatten_into(&self.velocity_matrix_at(self.spin), out);
+    }
+    fn restoring_force(&self, t: f64, q: &[f64], f: &mut [f64]) {
+        let q5: Vec5 = q.try_into().expect("rotor system has 5 coordinates");
+        f.copy_from_slice(&self.force5(t, &q5));
+    }
+    fn restoring_force_and_stiffness(&self, t: f64, q: &[f64], f: &mut [f64], k: &mut [f64]) {
+        let q5: Vec5 = q.try_into().expect("rotor system has 5 coordinates");
+        let (f5, k5) = self.force_and_stiffness5(t, &q5);
+        f.copy_from_slice(&f5);
+        crate::numerics::small::flatten_into(&k5, k);
+    }
+    fn excitation(&self, t: f64, p: &mut [f64]) {
+        p.copy_from_slice(&self.excitation5(t));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_case_assembles_with_axial_reference_frequency() {
+        let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+        let k = &s.statics().stiffness_n_m;
+        // ω₁ is the axial mode: sqrt(Kzz / m_total)
+        let axial = (k[4][4] / s.rotor().total_mass_kg()).sqrt();
+        assert!(
+            (s.omega1() - axial).abs() < 1e-9 * axial,
+            "{} vs {axial}",
+            s.omega1()
+        );
+        assert!((s.spin() - 0.5 * s.omega1()).abs() < 1e-12);
+        assert_eq!(s.statics().displacement_m, [0.0; 5]);
+    }
+
+    #[test]
+    fn gravity_sags_the_rotor_and_balances_its_weight() {
+        let mut spec = SystemSpec::paper_default();
+        spec.gravity = Some(Gravity {
+            acceleration_m_s2: 9.81,
+            direction: [0.0, -1.0, 0.0],
+        });
+        let s = RotorBearingSystem::new(&spec).unwrap();
+        let q = s.statics().displacement_m;
+        assert!(q[1] < 0.0 && q[3] < 0.0, "{q:?}");
+        // the bearings carry the weight: vertical reactions add up to m g
+        let f = s.force5(0.0, &q);
+        let w = s.rotor().total_mass_kg() * 9.81;
+        assert!(
+            ((f[1] + f[3]) + w).abs() < 1e-8 * w,
+            "{} vs {}",
+            f[1] + f[3],
+            -w
+        );
+        // the disk is nearer to A, which carries more
+        assert!(f[1] < f[3]);
+    }
+
+    #[test]
+    fn linear_support_assembles() {
+        let mut spec = SystemSpec::paper_default();
+        spec.bearing = BearingSpec::Linear {
+            radial_stiffness_n_m: 1e8,
+            axial_stiffness_n_m: 1e7,
+        };
+        let s = RotorBearingSystem::new(&spec).unwrap();
+        assert!(s.preload().is_none());
+        let w1 = (1e7 / s.rotor().total_mass_kg()).sqrt();
+        assert!((s.omega1() - w1).abs() < 1e-9 * w1);
+    }
+}

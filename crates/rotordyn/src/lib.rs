@@ -30,6 +30,8 @@
 //! assert!(modes.modes.iter().any(|m| m.shape == rotordyn::analysis::modes::ModeShape::Axial));
 //! ```
 #![warn(missing_docs)]
+// Index loops mirror the equations (sums over i, j of small matrices) and read better here.
+#![allow(clippy::needless_range_loop)]
 
 pub mod analysis;
 pub mod model;

@@ -726,7 +726,8 @@ mod tests {
 
     #[test]
     fn invalid_data_is_rejected_with_the_key() {
-        let cases: Vec<(fn(&mut BallBearingSpec), &str)> = vec![
+        type Case = (fn(&mut BallBearingSpec), &'static str);
+        let cases: Vec<Case> = vec![
             (|s| s.ball_count = 2, "bearing.ball_count"),
             (|s| s.groove_radius_m = 5.0e-3, "bearing.groove_radius_m"),
             (

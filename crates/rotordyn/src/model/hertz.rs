@@ -118,7 +118,7 @@ fn solve_ellipticity(ratio: f64) -> f64 {
         let h = 1e-6 * t.max(1e-3);
         let slope = (f(t + h) - f(t - h)) / (2.0 * h);
         let mut next = t - ft / slope;
-        if !(next > lo && next < hi) || !next.is_finite() {
+        if !(next > lo && next < hi && next.is_finite()) {
             next = 0.5 * (lo + hi);
         }
         if (next - t).abs() < 1e-15 * t.max(1.0) {

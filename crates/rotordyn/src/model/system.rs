@@ -86,6 +86,8 @@ impl SystemSpec {
 }
 
 /// The support of the shaft.
+// The ball variant is large but is read in the hot loop: no box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Support {
     /// The preloaded ball-bearing pair.

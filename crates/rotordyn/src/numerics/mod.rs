@@ -2,6 +2,7 @@
 //! linear algebra, elliptic integrals.
 
 pub mod elliptic;
+pub mod integrate;
 pub mod small;
 pub mod system;
 

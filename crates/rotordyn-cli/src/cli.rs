@@ -1,0 +1,67 @@
+//! Command-line definition.
+
+use crate::output::Format;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+/// rotordyn — nonlinear dynamics of a rigid rotor on preloaded angular-contact ball bearings.
+///
+/// Without a command, prints the modes of the configured case (by default the seed paper's).
+#[derive(Debug, Parser)]
+#[command(name = "rotordyn", version, about, long_about = None)]
+pub struct Cli {
+    /// Configuration file (TOML), laid over the embedded default.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Override one configuration value: `key.path=value` (TOML value syntax). Repeatable.
+    #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Output folder for files (CSV, plots).
+    #[arg(
+        long,
+        global = true,
+        value_name = "DIR",
+        default_value = "rotordyn-out"
+    )]
+    pub out: PathBuf,
+    /// Format of what is printed on standard output.
+    #[arg(long, global = true, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// No progress display or notes on standard error.
+    #[arg(long, global = true)]
+    pub quiet: bool,
+    /// Worker threads for parallel work (default: all cores).
+    #[arg(long, global = true, value_name = "N")]
+    pub threads: Option<usize>,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Write the commented default configuration (the seed paper's case) to FILE.
+    Init {
+        /// Destination (default: rotordyn.toml); an existing file is kept unless --force.
+        #[arg(default_value = "rotordyn.toml")]
+        file: PathBuf,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Derived geometry, Hertz constants, preload state, M, G₁ and the linearised stiffness.
+    Check,
+    /// Natural frequencies, damping ratios, mode shapes and whirl at the configured spin.
+    Modes,
+    /// Natural frequencies against spin (modes tracked by shape): CSV, SVG and PNG.
+    Campbell {
+        /// First spin Ω̄ = Ω/ω₁ (default: campbell.spin_bar_from).
+        #[arg(long)]
+        spin_bar_from: Option<f64>,
+        /// Last spin Ω̄ (default: campbell.spin_bar_to).
+        #[arg(long)]
+        spin_bar_to: Option<f64>,
+        /// Number of spins (default: campbell.points).
+        #[arg(long)]
+        points: Option<i64>,
+    },
+}

@@ -1,0 +1,190 @@
+//! `rotordyn campbell`: frequencies against spin, CSV plus SVG and PNG.
+
+use super::setup;
+use crate::cli::Cli;
+use crate::config::ConfigError;
+use crate::output::{csv_string, num, write_atomic, Format};
+use crate::plot::{Chart, LineStyle, Marker, Series};
+use anyhow::Result;
+use rotordyn::analysis::campbell::campbell;
+use serde_json::json;
+
+pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -> Result<()> {
+    let ctx = setup(cli)?;
+    let cfg = &ctx.loaded.config.campbell;
+    let from = from.unwrap_or(cfg.spin_bar_from);
+    let to = to.unwrap_or(cfg.spin_bar_to);
+    let points = points.unwrap_or(cfg.points);
+    let key = |k: &str| {
+        if cli.command.is_some() {
+            format!("--{k} / campbell.{}", k.replace('-', "_"))
+        } else {
+            k.to_string()
+        }
+    };
+    if !from.is_finite() || !to.is_finite() || from < 0.0 || to <= from {
+        return Err(ConfigError(format!(
+            "{}: the spin range must satisfy 0 ≤ from < to, got from = {from}, to = {to}",
+            key("spin-bar-from")
+        ))
+        .into());
+    }
+    if !(2..=100_000).contains(&points) {
+        return Err(ConfigError(format!(
+            "{}: must be between 2 and 100000, got {points}",
+            key("points")
+        ))
+        .into());
+    }
+    let s = &ctx.system;
+    let w1 = s.omega1();
+    let n = points as usize;
+    let spins: Vec<f64> = (0..n)
+        .map(|i| (from + (to - from) * i as f64 / (n - 1) as f64) * w1)
+        .collect();
+    let diagram = campbell(s, &spins)?;
+
+    let header = [
+        "spin_bar",
+        "spin_rad_s",
+        "mode",
+        "shape",
+        "whirl",
+        "omega_rad_s",
+        "freq_hz",
+        "omega_bar",
+        "damping_ratio",
+    ];
+    let mut rows = Vec::new();
+    for (i, spin) in spins.iter().enumerate() {
+        for t in &diagram.tracks {
+            let m = &t.modes[i];
+            rows.push(vec![
+                num(spin / w1),
+                num(*spin),
+                t.id.to_string(),
+                t.shape.as_str().into(),
+                t.whirl.as_str().into(),
+                num(m.omega_rad_s),
+                num(m.freq_hz),
+                num(m.omega_bar),
+                num(m.damping_ratio),
+            ]);
+        }
+    }
+    let csv = csv_string(&header, &rows)?;
+    let out = &cli.out;
+    write_atomic(&out.join("campbell.csv"), csv.as_bytes())?;
+
+    let mut chart = Chart {
+        title: "Campbell diagram".into(),
+        x_label: "spin Ω/ω₁".into(),
+        y_label: "natural frequency ω/ω₁".into(),
+        ..Default::default()
+    };
+    for (k, t) in diagram.tracks.iter().enumerate() {
+        chart.series.push(Series {
+            label: format!("{}: {} {}", t.id, t.shape.as_str(), t.whirl.as_str()),
+            points: spins
+                .iter()
+                .zip(&t.modes)
+                .map(|(sp, m)| (sp / w1, m.omega_bar))
+                .collect(),
+            style: LineStyle::Solid,
+            color: k,
+        });
+    }
+    chart.series.push(Series {
+        label: "ω = Ω (unbalance)".into(),
+        points: vec![(from, from), (to, to)],
+        style: LineStyle::Dashed,
+        color: 7,
+    });
+    if !diagram.critical_speeds.is_empty() {
+        chart.series.push(Series {
+            label: "critical speeds".into(),
+            points: diagram
+                .critical_speeds
+                .iter()
+                .map(|c| (c.spin_bar, c.spin_bar))
+                .collect(),
+            style: LineStyle::Points,
+            color: 1,
+        });
+    }
+    let configured = s.spin() / w1;
+    if configured >= from && configured <= to {
+        chart.markers.push(Marker {
+            x: configured,
+            label: format!("Ω/ω₁ = {configured:.3}"),
+            major: true,
+        });
+    }
+    chart.save(&out.join("campbell"), (1000, 640))?;
+
+    match cli.format {
+        Format::Csv => print!("{csv}"),
+        Format::Json => {
+            let v = json!({
+                "omega1_rad_s": w1,
+                "spin_bar": spins.iter().map(|x| x / w1).collect::<Vec<_>>(),
+                "tracks": diagram.tracks.iter().map(|t| json!({
+                    "mode": t.id,
+                    "shape": t.shape.as_str(),
+                    "whirl": t.whirl.as_str(),
+                    "omega_bar": t.modes.iter().map(|m| m.omega_bar).collect::<Vec<_>>(),
+                    "damping_ratio": t.modes.iter().map(|m| m.damping_ratio).collect::<Vec<_>>(),
+                })).collect::<Vec<_>>(),
+                "critical_speeds": diagram.critical_speeds.iter().map(|c| json!({
+                    "mode": c.track,
+                    "spin_bar": c.spin_bar,
+                    "spin_rad_s": c.spin_rad_s,
+                    "rpm": c.spin_rad_s * 60.0 / (2.0 * std::f64::consts::PI),
+                })).collect::<Vec<_>>(),
+                "files": ["campbell.csv", "campbell.svg", "campbell.png"],
+            });
+            println!("{}", serde_json::to_string_pretty(&v)?);
+        }
+        Format::Table => {
+            println!("Campbell diagram, Ω̄ from {from} to {to} ({n} spins), ω₁ = {w1:.3} rad/s");
+            println!(
+                "{:>4}  {:<12} {:<9} {:>12} {:>12}",
+                "mode", "shape", "whirl", "ω̄ at first", "ω̄ at last"
+            );
+            for t in &diagram.tracks {
+                println!(
+                    "{:>4}  {:<12} {:<9} {:>12.4} {:>12.4}",
+                    t.id,
+                    t.shape.as_str(),
+                    t.whirl.as_str(),
+                    t.modes[0].omega_bar,
+                    t.modes.last().map_or(f64::NAN, |m| m.omega_bar)
+                );
+            }
+            if diagram.critical_speeds.is_empty() {
+                println!("No synchronous critical speed (ω = Ω) in this range.");
+            } else {
+                println!("Synchronous critical speeds (ω = Ω):");
+                for c in &diagram.critical_speeds {
+                    let t = &diagram.tracks[c.track - 1];
+                    println!(
+                        "  mode {} ({} {}): Ω̄ = {:.4}, Ω = {:.2} rad/s = {:.0} rpm",
+                        c.track,
+                        t.shape.as_str(),
+                        t.whirl.as_str(),
+                        c.spin_bar,
+                        c.spin_rad_s,
+                        c.spin_rad_s * 60.0 / (2.0 * std::f64::consts::PI)
+                    );
+                }
+            }
+            if !cli.quiet {
+                eprintln!(
+                    "wrote {}/campbell.csv, campbell.svg, campbell.png",
+                    out.display()
+                );
+            }
+        }
+    }
+    Ok(())
+}

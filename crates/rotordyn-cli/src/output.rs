@@ -1,0 +1,91 @@
+//! Output plumbing: formats, atomic files, CSV writers.
+
+use anyhow::{Context, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// `--format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Human-readable tables.
+    Table,
+    /// One JSON object.
+    Json,
+    /// CSV with a header row.
+    Csv,
+}
+
+/// Writes `bytes` to `path` atomically (a temporary file in the same folder, then a rename), so
+/// that a reader never sees half a file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    let tmp = temp_path(path);
+    {
+        let mut f = std::fs::File::create(&tmp)
+            .with_context(|| format!("cannot write {}", tmp.display()))?;
+        f.write_all(bytes)
+            .with_context(|| format!("cannot write {}", tmp.display()))?;
+        f.sync_all().ok();
+    }
+    std::fs::rename(&tmp, path)
+        .with_context(|| format!("cannot move {} into place", path.display()))?;
+    Ok(())
+}
+
+/// The temporary sibling of `path` used by atomic writes.
+pub fn temp_path(path: &Path) -> PathBuf {
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
+    name.push(".partial");
+    path.with_file_name(name)
+}
+
+/// Renders rows to CSV text.
+pub fn csv_string(header: &[&str], rows: &[Vec<String>]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header)?;
+    for r in rows {
+        w.write_record(r)?;
+    }
+    Ok(String::from_utf8(
+        w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?,
+    )?)
+}
+
+/// A number for CSV: full precision, round-trippable.
+pub fn num(x: f64) -> String {
+    format!("{x:e}")
+}
+
+/// A 5×5 matrix as nested JSON arrays.
+pub fn matrix_json(m: &[[f64; 5]; 5]) -> serde_json::Value {
+    serde_json::Value::Array(m.iter().map(|r| serde_json::json!(r.to_vec())).collect())
+}
+
+/// A 5×5 matrix as an aligned text table with the coordinate names.
+pub fn matrix_table(m: &[[f64; 5]; 5]) -> String {
+    let names = ["x1", "y1", "x2", "y2", "z"];
+    let mut s = format!("{:>6}", "");
+    for n in names {
+        s.push_str(&format!("{n:>13}"));
+    }
+    s.push('\n');
+    // entries below 1e-12 of the largest are round-off of exact zeros: print them as 0
+    let big = m.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+    for (i, row) in m.iter().enumerate() {
+        s.push_str(&format!("{:>6}", names[i]));
+        for v in row {
+            let v = if v.abs() <= 1e-12 * big { 0.0 } else { *v };
+            s.push_str(&format!("{v:>13.4e}"));
+        }
+        s.push('\n');
+    }
+    s
+}

@@ -1,5 +1,6 @@
 //! Command-line definition.
 
+use crate::config::{DirectionCfg, StartCfg};
 use crate::output::Format;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -64,4 +65,32 @@ pub enum Command {
         #[arg(long)]
         points: Option<i64>,
     },
+    /// Frequency response by time integration (the seed paper's method): sweep.csv and plots.
+    Sweep(SweepArgs),
+}
+
+/// Options of `rotordyn sweep`.
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// First ω̄ = ω/ω₁ (default: sweep.omega_bar_from).
+    #[arg(long)]
+    pub from: Option<f64>,
+    /// Last ω̄ (default: sweep.omega_bar_to).
+    #[arg(long)]
+    pub to: Option<f64>,
+    /// Grid points per direction (default: sweep.points).
+    #[arg(long)]
+    pub points: Option<i64>,
+    /// Sweep direction (default: sweep.direction).
+    #[arg(long, value_enum)]
+    pub direction: Option<DirectionCfg>,
+    /// Start of each point: from the previous point's state, or from rest (default: sweep.start).
+    #[arg(long, value_enum)]
+    pub start: Option<StartCfg>,
+    /// Coordinates to plot: comma-separated among xA, yA, xB, yB, zA, or `all`.
+    #[arg(long, default_value = "yB")]
+    pub plot: String,
+    /// Linear instead of logarithmic peak-to-peak axis.
+    #[arg(long)]
+    pub linear_y: bool,
 }

@@ -49,6 +49,87 @@ pub struct Config {
     pub excitation: ExcitationCfg,
     pub gravity: GravityCfg,
     pub campbell: CampbellCfg,
+    pub sweep: SweepCfg,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum DirectionCfg {
+    Up,
+    Down,
+    Both,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum StartCfg {
+    Continue,
+    Rest,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepCfg {
+    pub omega_bar_from: f64,
+    pub omega_bar_to: f64,
+    pub points: i64,
+    pub direction: DirectionCfg,
+    pub start: StartCfg,
+    pub rtol: f64,
+    pub atol: f64,
+    pub window_periods: f64,
+    pub max_window_periods: f64,
+    pub steady_tolerance: f64,
+    pub max_windows: i64,
+    pub displacement_bound_z0: f64,
+}
+
+impl SweepCfg {
+    /// The engine's steady-state options, validated; `z0` is the reference length (m).
+    pub fn steady_options(
+        &self,
+        z0: f64,
+    ) -> Result<rotordyn::analysis::steady::SteadyOptions, ConfigError> {
+        let pos = |key: &str, v: f64| -> Result<f64, ConfigError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(err(format!(
+                    "sweep.{key}: must be a positive finite number, got {v}"
+                )))
+            }
+        };
+        let rtol = pos("rtol", self.rtol)?;
+        let atol = pos("atol", self.atol)?;
+        if rtol < 1e-14 || rtol > 0.1 {
+            return Err(err(format!(
+                "sweep.rtol: must lie in [1e-14, 0.1], got {rtol}"
+            )));
+        }
+        let window_periods = pos("window_periods", self.window_periods)?;
+        let max_window_periods = pos("max_window_periods", self.max_window_periods)?;
+        if max_window_periods < window_periods {
+            return Err(err(format!(
+                "sweep.max_window_periods: must be ≥ sweep.window_periods = {window_periods}, got {max_window_periods}"
+            )));
+        }
+        let tolerance = pos("steady_tolerance", self.steady_tolerance)?;
+        if !(2..=100_000).contains(&self.max_windows) {
+            return Err(err(format!(
+                "sweep.max_windows: must be between 2 and 100000, got {}",
+                self.max_windows
+            )));
+        }
+        Ok(rotordyn::analysis::steady::SteadyOptions {
+            rtol,
+            atol,
+            window_periods,
+            max_window_periods,
+            tolerance,
+            max_windows: self.max_windows as usize,
+            displacement_bound_m: pos("displacement_bound_z0", self.displacement_bound_z0)? * z0,
+        })
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]

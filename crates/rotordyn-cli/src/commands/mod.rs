@@ -3,6 +3,7 @@
 mod campbell;
 mod check;
 mod init;
+mod sweep;
 
 use crate::cli::{Cli, Command};
 use crate::config::{self, ConfigError};
@@ -39,5 +40,6 @@ pub fn run(cli: Cli) -> Result<()> {
             spin_bar_to,
             points,
         }) => campbell::run(&cli, *spin_bar_from, *spin_bar_to, *points),
+        Some(Command::Sweep(args)) => sweep::run(&cli, args),
     }
 }

@@ -3,3 +3,5 @@
 
 pub mod campbell;
 pub mod modes;
+pub mod steady;
+pub mod sweep;

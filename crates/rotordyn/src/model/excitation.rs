@@ -45,16 +45,18 @@ impl Excitation {
         }
     }
 
-    /// `Q(t) = Q_D(Ω, t) + Q_Π(ω, t) + Q_g` (N).
+    /// `Q(t) = Q_D(Ω, t) + Q_Π(ω, t) + Q_g` (N), with the support vibration
+    /// `sin(ωt + ψ)`: the phase `ψ` (rad) lets a frequency sweep change ω without a jump of the
+    /// excitation (ψ = 0 is the seed paper's `sin ωt`).
     #[inline]
-    pub fn force(&self, spin: f64, support_frequency: f64, t: f64) -> Vec5 {
+    pub fn force(&self, spin: f64, support_frequency: f64, support_phase: f64, t: f64) -> Vec5 {
         let (s, c) = (spin * t).sin_cos();
         let w2 = spin * spin;
         let (ua, ub) = (
             self.unbalance_per_spin2[0] * w2,
             self.unbalance_per_spin2[1] * w2,
         );
-        let sw = (support_frequency * t).sin();
+        let sw = (support_frequency * t + support_phase).sin();
         let p = &self.support_force_n;
         let g = &self.gravity_force_n;
         [

@@ -117,6 +117,7 @@ pub struct RotorBearingSystem {
     damping: f64,
     spin: f64,
     support_frequency: f64,
+    support_phase: f64,
     statics: StaticState,
     omega1: f64,
 }
@@ -176,6 +177,7 @@ impl RotorBearingSystem {
             damping,
             spin: 0.0,
             support_frequency: 0.0,
+            support_phase: 0.0,
             statics: StaticState {
                 displacement_m: [0.0; 5],
                 stiffness_n_m: ZERO5,
@@ -257,6 +259,18 @@ impl RotorBearingSystem {
     pub fn set_support_frequency(&mut self, omega: f64) {
         self.support_frequency = omega;
     }
+    /// Phase ψ of the support vibration `sin(ωt + ψ)` (rad).
+    pub fn support_phase(&self) -> f64 {
+        self.support_phase
+    }
+    /// Sets the phase ψ of the support vibration (rad).
+    pub fn set_support_phase(&mut self, phase: f64) {
+        self.support_phase = phase;
+    }
+    /// Whether the unbalance excites the rotor (non-zero eccentricity and spin).
+    pub fn unbalance_active(&self) -> bool {
+        self.spec.unbalance_eccentricity_m > 0.0 && self.spin != 0.0
+    }
     /// Reference frequency ω₁ (rad/s): the lowest undamped natural frequency at Ω = 0.
     pub fn omega1(&self) -> f64 {
         self.omega1
@@ -323,7 +337,8 @@ impl RotorBearingSystem {
     /// External force `Q(t)` (N) at the current Ω and ω.
     #[inline]
     pub fn excitation5(&self, t: f64) -> Vec5 {
-        self.excitation.force(self.spin, self.support_frequency, t)
+        self.excitation
+            .force(self.spin, self.support_frequency, self.support_phase, t)
     }
 
     /// Newton on `K(q) = Q_g` with a backtracking line search on `|K(q) − Q_g|`.

@@ -1,0 +1,340 @@
+//! `rotordyn sweep`: the frequency response by time integration, up and/or down in ω̄, rows
+//! written as they are computed.
+
+use super::setup;
+use crate::cli::{Cli, SweepArgs};
+use crate::config::{ConfigError, DirectionCfg, StartCfg};
+use crate::output::{csv_string, num, write_atomic, Format};
+use crate::plot::{Chart, LineStyle, Marker, Series};
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use rotordyn::analysis::modes::modal_analysis;
+use rotordyn::analysis::steady::Outcome;
+use rotordyn::analysis::sweep::{sweep, Direction, Start, SweepPoint};
+use serde_json::json;
+use std::io::Write;
+use std::sync::Mutex;
+
+/// Coordinate names in q order, as in the seed paper (x_A = x1/z0, …, z_A = z/z0).
+pub const COORDS: [&str; 5] = ["xA", "yA", "xB", "yB", "zA"];
+
+/// The CSV header of a sweep.
+pub const HEADER: [&str; 16] = [
+    "direction",
+    "index",
+    "omega_bar",
+    "omega_rad_s",
+    "p2p_xA",
+    "p2p_yA",
+    "p2p_xB",
+    "p2p_yB",
+    "p2p_zA",
+    "steady",
+    "outcome",
+    "windows",
+    "window_s",
+    "simulated_s",
+    "rhs_evaluations",
+    "message",
+];
+
+fn row(p: &SweepPoint, w1: f64, z0: f64) -> Vec<String> {
+    let r = &p.result;
+    let mut v = vec![
+        p.direction.as_str().to_string(),
+        p.index.to_string(),
+        num(r.omega_rad_s / w1),
+        num(r.omega_rad_s),
+    ];
+    let failed = matches!(r.outcome, Outcome::Failed(_));
+    v.extend(
+        r.p2p_m
+            .iter()
+            .map(|x| if failed { String::new() } else { num(x / z0) }),
+    );
+    v.push((r.outcome == Outcome::Steady).to_string());
+    v.push(r.outcome.as_str().to_string());
+    v.push(r.windows.to_string());
+    v.push(num(r.window_s));
+    v.push(num(r.simulated_s));
+    v.push(r.rhs_evaluations.to_string());
+    v.push(match &r.outcome {
+        Outcome::Failed(m) => m.clone(),
+        _ => String::new(),
+    });
+    v
+}
+
+/// Parses `--plot` names (`yB`, `all`, …) into coordinate indices.
+pub fn plot_coordinates(list: &str) -> Result<Vec<usize>, ConfigError> {
+    if list.trim() == "all" {
+        return Ok((0..5).collect());
+    }
+    list.split(',')
+        .map(|name| {
+            let n = name.trim();
+            COORDS
+                .iter()
+                .position(|c| c.eq_ignore_ascii_case(n))
+                .ok_or_else(|| {
+                    ConfigError(format!(
+                        "--plot: unknown coordinate `{n}`; use {} or all",
+                        COORDS.join(", ")
+                    ))
+                })
+        })
+        .collect()
+}
+
+pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
+    let ctx = setup(cli)?;
+    let cfg = &ctx.loaded.config.sweep;
+    let s = &ctx.system;
+    let z0 = s.reference_length_m();
+    let opts = cfg.steady_options(z0)?;
+    let from = args.from.unwrap_or(cfg.omega_bar_from);
+    let to = args.to.unwrap_or(cfg.omega_bar_to);
+    let points = args.points.unwrap_or(cfg.points);
+    if !(from.is_finite() && to.is_finite() && from > 0.0 && to >= from) {
+        return Err(ConfigError(format!(
+            "--from/--to (sweep.omega_bar_from/to): need 0 < from ≤ to, got {from}, {to}"
+        ))
+        .into());
+    }
+    if !(1..=1_000_000).contains(&points)
+        || (points == 1 && to != from)
+        || (points > 1 && to == from)
+    {
+        return Err(ConfigError(format!(
+            "--points (sweep.points): must be ≥ 2 for a range (1 when from = to), got {points}"
+        ))
+        .into());
+    }
+    let coords = plot_coordinates(&args.plot)?;
+    let direction = args.direction.unwrap_or(cfg.direction);
+    let start = match args.start.unwrap_or(cfg.start) {
+        StartCfg::Continue => Start::Continue,
+        StartCfg::Rest => Start::Rest,
+    };
+    let dirs: Vec<Direction> = match direction {
+        DirectionCfg::Up => vec![Direction::Up],
+        DirectionCfg::Down => vec![Direction::Down],
+        DirectionCfg::Both => vec![Direction::Up, Direction::Down],
+    };
+    let w1 = s.omega1();
+    let n = points as usize;
+    let grid: Vec<f64> = (0..n)
+        .map(|i| if n == 1 { from } else { from + (to - from) * i as f64 / (n - 1) as f64 } * w1)
+        .collect();
+    let threads = cli
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()));
+
+    let out = &cli.out;
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let csv_path = out.join("sweep.csv");
+    let mut file = std::fs::File::create(&csv_path)
+        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    file.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
+    let file = Mutex::new(file);
+
+    let bar = if cli.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new((n * dirs.len()) as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} sweep [{bar:30}] {pos}/{len} points, {elapsed} elapsed, eta {eta} {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    let write_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
+    let on_point = |p: &SweepPoint| {
+        let line = csv_string(&[], &[row(p, w1, z0)]).unwrap_or_default();
+        let mut f = file.lock().expect("csv lock");
+        if let Err(e) = f.write_all(line.as_bytes()).and_then(|_| f.flush()) {
+            write_error.lock().expect("lock").get_or_insert(e);
+        }
+        bar.set_message(format!(
+            "{} ω̄ = {:.4}",
+            p.direction.as_str(),
+            p.result.omega_rad_s / w1
+        ));
+        bar.inc(1);
+    };
+    let t0 = std::time::Instant::now();
+    let result = sweep(s, &grid, &dirs, start, opts, threads >= 2, &on_point);
+    let wall = t0.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    if let Some(e) = write_error.into_inner().expect("lock") {
+        return Err(e).with_context(|| format!("writing {}", csv_path.display()));
+    }
+    // canonical order (up, then down), replacing the streamed file atomically
+    let rows: Vec<Vec<String>> = result.iter().map(|p| row(p, w1, z0)).collect();
+    let csv = csv_string(&HEADER, &rows)?;
+    write_atomic(&csv_path, csv.as_bytes())?;
+
+    let modes = modal_analysis(s, s.spin(), None)?;
+    for &c in &coords {
+        frc_chart(
+            &result,
+            &modes.modes,
+            c,
+            w1,
+            z0,
+            s.preload().is_some(),
+            args.linear_y,
+        )
+        .save(&out.join(format!("sweep_{}", COORDS[c])), (1100, 650))?;
+    }
+    let counts = |o: &str| {
+        result
+            .iter()
+            .filter(|p| p.result.outcome.as_str() == o)
+            .count()
+    };
+    let meta = json!({
+        "omega1_rad_s": w1,
+        "spin_rad_s": s.spin(),
+        "spin_bar": s.spin() / w1,
+        "reference_length_m": z0,
+        "p2p_unit": if s.preload().is_some() { "z0 (preload axial approach)" } else { "1 µm (linear bearings)" },
+        "directions": dirs.iter().map(|d| d.as_str()).collect::<Vec<_>>(),
+        "start": match start { Start::Continue => "continue", Start::Rest => "rest" },
+        "points_per_direction": n,
+        "steady": counts("steady"),
+        "not_steady": counts("not_steady"),
+        "failed": counts("failed"),
+        "wall_s": wall,
+        "threads": threads,
+        "natural_frequencies_omega_bar": modes.modes.iter().map(|m| json!({"mode": m.index, "omega_bar": m.omega_bar, "shape": m.shape.as_str(), "whirl": m.whirl.as_str()})).collect::<Vec<_>>(),
+        "files": std::iter::once("sweep.csv".to_string()).chain(coords.iter().flat_map(|&c| [format!("sweep_{}.svg", COORDS[c]), format!("sweep_{}.png", COORDS[c])])).collect::<Vec<_>>(),
+    });
+    write_atomic(
+        &out.join("sweep.json"),
+        serde_json::to_string_pretty(&meta)?.as_bytes(),
+    )?;
+    match cli.format {
+        Format::Csv => print!("{csv}"),
+        Format::Json => println!("{}", serde_json::to_string_pretty(&meta)?),
+        Format::Table => {
+            println!(
+                "Sweep ω̄ {from}…{to}, {n} points × {} direction(s), Ω̄ = {:.4}: {} steady, {} not steady, {} failed; {:.1} s wall",
+                dirs.len(),
+                s.spin() / w1,
+                counts("steady"),
+                counts("not_steady"),
+                counts("failed"),
+                wall
+            );
+            for d in &dirs {
+                let peak = result
+                    .iter()
+                    .filter(|p| {
+                        p.direction == *d && p.result.outcome != Outcome::Failed(String::new())
+                    })
+                    .max_by(|a, b| a.result.p2p_m[3].total_cmp(&b.result.p2p_m[3]));
+                if let Some(p) = peak {
+                    println!(
+                        "  {}: largest p2p y_B = {:.4} z0 at ω̄ = {:.4}",
+                        d.as_str(),
+                        p.result.p2p_m[3] / z0,
+                        p.result.omega_rad_s / w1
+                    );
+                }
+            }
+            if !cli.quiet {
+                eprintln!("wrote {}/sweep.csv, sweep.json and plots", out.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The frequency-response chart of coordinate `c`: up and down sweeps, natural frequencies and
+/// their fractions 1/2…1/5 marked.
+pub fn frc_chart(
+    points: &[SweepPoint],
+    modes: &[rotordyn::analysis::modes::Mode],
+    c: usize,
+    w1: f64,
+    z0: f64,
+    ball: bool,
+    linear_y: bool,
+) -> Chart {
+    let unit = if ball { "z0" } else { "µm" };
+    let mut chart = Chart {
+        title: format!("Frequency response of {} (time integration)", COORDS[c]),
+        x_label: "support frequency ω/ω₁".into(),
+        y_label: format!("peak-to-peak {} / {unit}", COORDS[c]),
+        log_y: !linear_y,
+        ..Default::default()
+    };
+    for (k, d) in [Direction::Up, Direction::Down].iter().enumerate() {
+        let pts: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.direction == *d)
+            .map(|p| {
+                let y = if matches!(p.result.outcome, Outcome::Failed(_)) {
+                    f64::NAN
+                } else {
+                    p.result.p2p_m[c] / z0
+                };
+                (p.result.omega_rad_s / w1, y)
+            })
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let mut pts = pts;
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart.series.push(Series {
+            label: format!("sweep {}", d.as_str()),
+            points: pts,
+            style: if k == 0 {
+                LineStyle::Solid
+            } else {
+                LineStyle::Dashed
+            },
+            color: k,
+        });
+    }
+    let unsteady: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.result.outcome == Outcome::NotSteady)
+        .map(|p| (p.result.omega_rad_s / w1, p.result.p2p_m[c] / z0))
+        .collect();
+    if !unsteady.is_empty() {
+        chart.series.push(Series {
+            label: "not steady".into(),
+            points: unsteady,
+            style: LineStyle::Points,
+            color: 7,
+        });
+    }
+    let (lo, hi) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            let x = p.result.omega_rad_s / w1;
+            (a.min(x), b.max(x))
+        });
+    for m in modes {
+        for n in 1..=5 {
+            let x = m.omega_bar / n as f64;
+            if x >= lo && x <= hi {
+                chart.markers.push(Marker {
+                    x,
+                    label: if n == 1 {
+                        format!("ω̄{}", m.index)
+                    } else {
+                        format!("{}/{n}", m.index)
+                    },
+                    major: n == 1,
+                });
+            }
+        }
+    }
+    chart
+}

@@ -3,8 +3,10 @@
 
 Benchmark / cross-check only (not part of the Rust tests). For each omega_bar the rotor starts
 at rest at t = 0 and is integrated window after window with scipy's DOP853 until two
-consecutive windows give the same peak-to-peak amplitudes (relative tolerance --tol), or
---max-windows windows have been run.
+consecutive windows give the same mean and RMS of every coordinate (relative tolerance --tol,
+as rotordyn's steady-state test), or --max-windows windows have been run; the peak-to-peak
+values are taken over the last two windows. Windows are whole near-common periods of the two
+excitations (rotordyn's rule).
 
 Example:
     python3 sweep_points.py --omega-bar 0.5 0.9858 2.26 3.0 --json out.json
@@ -32,15 +34,43 @@ NAMES = ["x1", "y1", "x2", "y2", "z"]
 # Window length
 # --------------------------------------------------------------------------------------------
 
+def common_window(omega: float, Omega: float, min_len: float, max_len: float) -> float:
+    """Whole near-common periods L = p*2pi/omega ~ q*2pi/Omega from the continued-fraction
+    convergents p/q of r = omega/Omega, repeated to at least min_len; the first convergent
+    whose window slips by at most 0.02 rad per unit of the Omega multiplicity is used, else the
+    one with the least slip within max_len (same rule as rotordyn's steady::common_window)."""
+    r = omega / Omega
+    h0, h1, k0, k1 = 0.0, 1.0, 1.0, 0.0
+    x = r
+    best = None
+    for _ in range(40):
+        a = math.floor(x)
+        h, k = a * h1 + h0, a * k1 + k0
+        h0, h1, k0, k1 = h1, h, k1, k
+        if h >= 1.0:
+            length = h * 2 * math.pi / omega
+            if length > max_len:
+                break
+            window = length * max(math.ceil(min_len / length), 1.0)
+            if window <= max_len:
+                slip = (window / length) * 2 * math.pi * abs(k * r - h) / r
+                if slip <= 0.02:
+                    return window
+                if best is None or slip < best[0]:
+                    best = (slip, window)
+        frac = x - a
+        if frac < 1e-12:
+            break
+        x = 1.0 / frac
+    return max_len if best is None else best[1]
+
+
 def window_length(omega: float, Omega: float, a: float) -> float:
-    if a > 0 and Omega > 0:
-        P = max(2 * math.pi / omega, 2 * math.pi / Omega)
-    else:
-        P = 2 * math.pi / omega
-    Tw = 4 * P
-    if a > 0 and Omega > 0 and abs(omega - Omega) > 0:
-        Tw = max(Tw, 2 * math.pi / abs(omega - Omega))
-    return min(Tw, 64 * P)
+    tw = 2 * math.pi / omega
+    if not (a > 0 and Omega > 0):
+        return 4 * tw
+    slow = max(tw, 2 * math.pi / Omega)
+    return common_window(omega, Omega, 4 * slow, 64 * slow)
 
 
 # --------------------------------------------------------------------------------------------
@@ -101,9 +131,16 @@ def _extreme(T, f, sign):
     return sign * best
 
 
-def window_p2p(res, n_sub: int) -> np.ndarray:
+def window_stats(res, n_sub: int):
+    """(max, min, mean, rms about the mean) of every coordinate over the window."""
     T, Y = _sample_dense(res, n_sub)
-    return np.array([_extreme(T, Y[:, i], +1) - _extreme(T, Y[:, i], -1) for i in range(5)])
+    hi = np.array([_extreme(T, Y[:, i], +1) for i in range(5)])
+    lo = np.array([_extreme(T, Y[:, i], -1) for i in range(5)])
+    dur = T[-1] - T[0]
+    mean = np.trapezoid(Y, T, axis=0) / dur
+    ms = np.trapezoid(Y * Y, T, axis=0) / dur
+    rms = np.sqrt(np.maximum(ms - mean * mean, 0.0))
+    return hi, lo, mean, rms
 
 
 # --------------------------------------------------------------------------------------------
@@ -111,7 +148,7 @@ def window_p2p(res, n_sub: int) -> np.ndarray:
 # --------------------------------------------------------------------------------------------
 
 def run_point(model: RotorModel, omega_bar: float, rtol: float, atol: float, tol: float,
-              max_windows: int = 200, n_sub: int = 8) -> dict:
+              max_windows: int = 60, n_sub: int = 8) -> dict:
     p = model.p
     omega = omega_bar * p.omega1
     model.omega = omega
@@ -135,14 +172,20 @@ def run_point(model: RotorModel, omega_bar: float, rtol: float, atol: float, tol
             raise RuntimeError(f"solve_ivp failed at omega_bar={omega_bar}: {res.message}")
         nfev += res.nfev
         nsteps += len(res.t) - 1
-        p2p = window_p2p(res, n_sub)
+        hi, lo, mean, rms = window_stats(res, n_sub)
         y = res.y[:, -1].copy()
-        if prev is not None and k >= 2:
-            changes.append(float(np.max(np.abs(p2p - prev)) / np.max(p2p)))
-            if np.max(np.abs(p2p - prev)) <= tol * np.max(p2p):
+        if prev is not None:
+            # p2p over the last two windows together; steady when mean and RMS agree
+            p2p = np.maximum(hi, prev[0]) - np.minimum(lo, prev[1])
+            change = np.max(np.maximum(np.abs(rms - prev[3]), np.abs(mean - prev[2])))
+            changes.append(float(change / np.max(rms)))
+            if change <= tol * np.max(rms):
+                prev = (hi, lo, mean, rms)
                 steady = True
                 break
-        prev = p2p
+        else:
+            p2p = hi - lo
+        prev = (hi, lo, mean, rms)
     wall_total = time.perf_counter() - w0
     return {
         "omega_bar": omega_bar,
@@ -168,7 +211,7 @@ def main(argv=None):
     ap.add_argument("--rtol", type=float, default=1e-8)
     ap.add_argument("--atol", type=float, default=1e-12)
     ap.add_argument("--tol", type=float, default=1e-3, help="steady-state tolerance")
-    ap.add_argument("--max-windows", type=int, default=200)
+    ap.add_argument("--max-windows", type=int, default=60)
     ap.add_argument("--n-sub", type=int, default=8,
                     help="dense-output samples per step for the peak search (default 8)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",

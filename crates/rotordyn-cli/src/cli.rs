@@ -81,6 +81,9 @@ pub struct SweepArgs {
     /// Grid points per direction (default: sweep.points).
     #[arg(long)]
     pub points: Option<i64>,
+    /// An explicit list of ω̄ values (comma-separated) instead of the grid.
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["from", "to", "points"])]
+    pub omega_bars: Option<Vec<f64>>,
     /// Sweep direction (default: sweep.direction).
     #[arg(long, value_enum)]
     pub direction: Option<DirectionCfg>,

@@ -101,7 +101,7 @@ impl SweepCfg {
         };
         let rtol = pos("rtol", self.rtol)?;
         let atol = pos("atol", self.atol)?;
-        if rtol < 1e-14 || rtol > 0.1 {
+        if !(1e-14..=0.1).contains(&rtol) {
             return Err(err(format!(
                 "sweep.rtol: must lie in [1e-14, 0.1], got {rtol}"
             )));

@@ -122,10 +122,27 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         DirectionCfg::Both => vec![Direction::Up, Direction::Down],
     };
     let w1 = s.omega1();
-    let n = points as usize;
-    let grid: Vec<f64> = (0..n)
-        .map(|i| if n == 1 { from } else { from + (to - from) * i as f64 / (n - 1) as f64 } * w1)
-        .collect();
+    let grid: Vec<f64> = match &args.omega_bars {
+        Some(list) => {
+            if list.is_empty() || list.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
+                return Err(ConfigError(format!(
+                    "--omega-bars: need positive finite values, got {list:?}"
+                ))
+                .into());
+            }
+            let mut l: Vec<f64> = list.iter().map(|w| w * w1).collect();
+            l.sort_by(f64::total_cmp);
+            l
+        }
+        None => {
+            let n = points as usize;
+            (0..n)
+                .map(|i| if n == 1 { from } else { from + (to - from) * i as f64 / (n - 1) as f64 } * w1)
+                .collect()
+        }
+    };
+    let n = grid.len();
+    let (from, to) = (grid[0] / w1, grid[n - 1] / w1);
     let threads = cli
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()));
@@ -209,6 +226,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         "failed": counts("failed"),
         "wall_s": wall,
         "threads": threads,
+        "point_wall_s": result.iter().map(|p| json!({"direction": p.direction.as_str(), "omega_bar": p.result.omega_rad_s / w1, "wall_s": p.wall_s})).collect::<Vec<_>>(),
         "natural_frequencies_omega_bar": modes.modes.iter().map(|m| json!({"mode": m.index, "omega_bar": m.omega_bar, "shape": m.shape.as_str(), "whirl": m.whirl.as_str()})).collect::<Vec<_>>(),
         "files": std::iter::once("sweep.csv".to_string()).chain(coords.iter().flat_map(|&c| [format!("sweep_{}.svg", COORDS[c]), format!("sweep_{}.png", COORDS[c])])).collect::<Vec<_>>(),
     });

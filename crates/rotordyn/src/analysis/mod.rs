@@ -3,5 +3,6 @@
 
 pub mod campbell;
 pub mod modes;
+pub mod orbit;
 pub mod steady;
 pub mod sweep;

@@ -28,9 +28,9 @@
 
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::integrate::{
-    Control, DenseStep, Dop853, Dop853Options, FirstOrderForm, IntegrateError,
+    Control, DenseStep, Dop853, Dop853Options, IntegrateError, OdeSystem,
 };
-use crate::numerics::small::Vec5;
+use crate::numerics::small::{Mat5, Vec5};
 use std::f64::consts::PI;
 
 /// Settings of the steady-state computation.
@@ -60,7 +60,7 @@ impl Default for SteadyOptions {
             window_periods: 4.0,
             max_window_periods: 64.0,
             tolerance: 1e-3,
-            max_windows: 200,
+            max_windows: 60,
             displacement_bound_m: 1e-3,
         }
     }
@@ -331,10 +331,75 @@ fn velocity_zero(
     0.5 * (a + b)
 }
 
+/// The rotor in first-order form `y = [q, q̇]`, `ẏ = [q̇, M⁻¹(Q(t) − D q̇ − K(q, t))]`, on
+/// fixed-size arrays (the generic [`crate::numerics::integrate::FirstOrderForm`] does the same
+/// on slices for any [`crate::numerics::SecondOrderSystem`]).
+#[derive(Debug, Clone)]
+struct RotorOde {
+    system: RotorBearingSystem,
+    mass_inverse: Mat5,
+    velocity: Mat5,
+    evaluations: usize,
+}
+
+impl RotorOde {
+    fn new(system: RotorBearingSystem) -> Self {
+        let mut ode = RotorOde {
+            system,
+            mass_inverse: [[0.0; 5]; 5],
+            velocity: [[0.0; 5]; 5],
+            evaluations: 0,
+        };
+        ode.refresh();
+        ode
+    }
+
+    fn refresh(&mut self) {
+        let m = self.system.mass_matrix();
+        for j in 0..5 {
+            let mut e = [0.0; 5];
+            e[j] = 1.0;
+            let col = crate::numerics::small::solve5(m, &e)
+                .expect("the mass matrix is positive definite");
+            for i in 0..5 {
+                self.mass_inverse[i][j] = col[i];
+            }
+        }
+        self.velocity = self.system.velocity_matrix_at(self.system.spin());
+    }
+}
+
+impl OdeSystem for RotorOde {
+    fn dim(&self) -> usize {
+        10
+    }
+
+    #[inline]
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        self.evaluations += 1;
+        let q: &Vec5 = y[..5].try_into().expect("state of 10");
+        let v: &Vec5 = y[5..10].try_into().expect("state of 10");
+        let f = self.system.force5(t, q);
+        let p = self.system.excitation5(t);
+        let mut load = [0.0; 5];
+        for i in 0..5 {
+            let d = &self.velocity[i];
+            load[i] =
+                p[i] - f[i] - (d[0] * v[0] + d[1] * v[1] + d[2] * v[2] + d[3] * v[3] + d[4] * v[4]);
+        }
+        dydt[..5].copy_from_slice(v);
+        for i in 0..5 {
+            let m = &self.mass_inverse[i];
+            dydt[5 + i] =
+                m[0] * load[0] + m[1] * load[1] + m[2] * load[2] + m[3] * load[3] + m[4] * load[4];
+        }
+    }
+}
+
 /// Integrates one rotor at a sequence of frequencies: owns the integrator and the first-order
 /// form, so a sweep allocates once.
 pub struct SteadyStateRunner {
-    form: FirstOrderForm<RotorBearingSystem>,
+    form: RotorOde,
     integrator: Dop853,
     opts: SteadyOptions,
     last_h: Option<f64>,
@@ -352,7 +417,7 @@ impl SteadyStateRunner {
             },
         );
         SteadyStateRunner {
-            form: FirstOrderForm::new(system.clone()),
+            form: RotorOde::new(system.clone()),
             integrator,
             opts,
             last_h: None,
@@ -361,7 +426,7 @@ impl SteadyStateRunner {
 
     /// The system being integrated.
     pub fn system(&self) -> &RotorBearingSystem {
-        self.form.system()
+        &self.form.system
     }
 
     /// Steady response at `omega` (rad/s) from `start`. The support phase is chosen so that
@@ -372,12 +437,12 @@ impl SteadyStateRunner {
         } else {
             start.support_phase
         };
-        let sys = self.form.system_mut();
+        let sys = &mut self.form.system;
         sys.set_support_frequency(omega);
         sys.set_support_phase(phase);
         let unbalance = sys.unbalance_active();
         let tw = window_length(sys.spin(), omega, unbalance, &self.opts);
-        let evals0 = self.form.force_evaluations;
+        let evals0 = self.form.evaluations;
         let mut t = start.t;
         let mut y = start.y;
         let mut previous: Option<Extrema> = None;
@@ -434,7 +499,7 @@ impl SteadyStateRunner {
             windows,
             window_s: tw,
             simulated_s: t_end - start.t,
-            rhs_evaluations: self.form.force_evaluations - evals0,
+            rhs_evaluations: self.form.evaluations - evals0,
             end: RunState {
                 t: t_end,
                 y: y_end,

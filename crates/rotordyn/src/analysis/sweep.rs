@@ -47,6 +47,9 @@ pub struct SweepPoint {
     pub index: usize,
     /// The steady response.
     pub result: SteadyResult,
+    /// Wall-clock time spent on the point (s): run information, not a result (it varies from
+    /// run to run).
+    pub wall_s: f64,
 }
 
 /// Runs one direction over `omegas` (rad/s, in computation order), calling `on_point` as each
@@ -68,7 +71,9 @@ pub fn sweep_one(
             Start::Continue => state,
             Start::Rest => rest,
         };
+        let clock = std::time::Instant::now();
         let result = runner.run(omega, &from);
+        let wall_s = clock.elapsed().as_secs_f64();
         if !matches!(result.outcome, Outcome::Failed(_)) {
             state = result.end;
         }
@@ -76,6 +81,7 @@ pub fn sweep_one(
             direction,
             index,
             result,
+            wall_s,
         };
         on_point(&p);
         points.push(p);

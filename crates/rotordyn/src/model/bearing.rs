@@ -282,6 +282,18 @@ impl BallBearing {
     pub fn kn(&self) -> f64 {
         self.kn
     }
+    /// `A0 cos α_f` (m).
+    pub fn a0c(&self) -> f64 {
+        self.a0c
+    }
+    /// `A0 sin α_f` (m).
+    pub fn a0s(&self) -> f64 {
+        self.a0s
+    }
+    /// Cosines and sines of the ball azimuths `2πj/N_B` at cage angle 0.
+    pub fn azimuth_tables(&self) -> (&[f64], &[f64]) {
+        (&self.cos_phi, &self.sin_phi)
+    }
     /// Whether the Hertz constant comes from the configuration rather than Hertz theory.
     pub fn kn_overridden(&self) -> bool {
         self.spec.kn_override_n_per_m1_5.is_some()

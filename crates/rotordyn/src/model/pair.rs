@@ -123,10 +123,8 @@ impl PreloadedPair {
             cage_speed_ratio,
             balance: [0.0; 5],
         };
-        let mut f = [0.0; 5];
-        let mut k = ZERO5;
-        pair.accumulate::<false>(&[0.0; 5], phase, &mut f, &mut k);
-        pair.balance = f;
+        // the balance is taken with the fast kernel, so that K(0) = 0 exactly on the hot path
+        pair.balance = pair.force(&[0.0; 5], phase);
         Ok(pair)
     }
 
@@ -160,7 +158,72 @@ impl PreloadedPair {
     }
 
     /// Restoring force `K(q)` (N) at cage angle `cage_angle` (rad).
+    ///
+    /// The hot path of time integration: both bearings in one pass over the shared ball
+    /// azimuths, with the sparse structure of the direction vectors written out (see
+    /// [`PreloadedPair::force_generic`] for the plain form it is tested against).
+    #[inline]
     pub fn force(&self, q: &Vec5, cage_angle: f64) -> Vec5 {
+        let b = &self.bearing;
+        let (a0c, a0s, a0, kn) = (b.a0c(), b.a0s(), b.a0_m(), b.kn());
+        let r = if self.tilt {
+            b.inner_groove_centre_radius_m() / self.span_m
+        } else {
+            0.0
+        };
+        let z0 = self.preload.axial_approach_m;
+        let (dx, dy) = (q[0] - q[2], q[1] - q[3]);
+        let (za, zb) = (z0 + q[4], z0 - q[4]);
+        let rotated = cage_angle != 0.0;
+        let (sc, cc) = if rotated {
+            cage_angle.sin_cos()
+        } else {
+            (0.0, 1.0)
+        };
+        // per bearing: Σ P c, Σ P s, Σ Q c, Σ Q s, Σ Q with P = Q_n Ar/A, Q = Q_n Aa/A
+        let mut sa = [0.0; 5];
+        let mut sb = [0.0; 5];
+        let (cos_phi, sin_phi) = b.azimuth_tables();
+        for (&c0, &s0) in cos_phi.iter().zip(sin_phi) {
+            let (c, s) = if rotated {
+                (c0 * cc - s0 * sc, s0 * cc + c0 * sc)
+            } else {
+                (c0, s0)
+            };
+            let tilt = r * (c * dx + s * dy);
+            for (dr, da, acc) in [
+                (c * q[0] + s * q[1], za + tilt, &mut sa),
+                (c * q[2] + s * q[3], zb - tilt, &mut sb),
+            ] {
+                let excess = dr * (2.0 * a0c + dr) + da * (2.0 * a0s + da);
+                if excess <= 0.0 {
+                    continue;
+                }
+                let (ar, aa) = (a0c + dr, a0s + da);
+                let a = (ar * ar + aa * aa).sqrt();
+                let delta = excess / (a + a0);
+                let load_over_a = kn * delta * delta.sqrt() / a;
+                let (p, qa) = (load_over_a * ar, load_over_a * aa);
+                acc[0] += p * c;
+                acc[1] += p * s;
+                acc[2] += qa * c;
+                acc[3] += qa * s;
+                acc[4] += qa;
+            }
+        }
+        let bal = &self.balance;
+        [
+            sa[0] + r * (sa[2] - sb[2]) - bal[0],
+            sa[1] + r * (sa[3] - sb[3]) - bal[1],
+            sb[0] - r * (sa[2] - sb[2]) - bal[2],
+            sb[1] - r * (sa[3] - sb[3]) - bal[3],
+            sa[4] - sb[4] - bal[4],
+        ]
+    }
+
+    /// The restoring force by the general contact kernel (the reference for
+    /// [`PreloadedPair::force`]).
+    pub fn force_generic(&self, q: &Vec5, cage_angle: f64) -> Vec5 {
         let mut f = [0.0; 5];
         let mut k = ZERO5;
         self.accumulate::<false>(q, cage_angle, &mut f, &mut k);
@@ -413,6 +476,35 @@ mod tests {
                         );
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn fast_force_equals_the_general_kernel() {
+        for (tilt, cage) in [(true, 0.0), (true, 0.83), (false, 0.0), (false, 2.1)] {
+            let mut s = PairSpec::paper();
+            s.tilt = tilt;
+            let pr = pair(&s);
+            let z0 = pr.preload().axial_approach_m;
+            for q in [
+                [1e-6, -2e-6, 3e-6, 1e-6, 2e-6],
+                [1.1 * z0, 0.3 * z0, -0.8 * z0, 0.9 * z0, 0.4 * z0],
+                [0.0, 0.0, 0.0, 0.0, -1.5 * z0],
+            ] {
+                let (a, b) = (pr.force(&q, cage), pr.force_generic(&q, cage));
+                let (_, k) = pr.force_and_stiffness(&q, cage);
+                for i in 0..5 {
+                    assert!(
+                        (a[i] - b[i]).abs() <= 1e-9 * pr.preload().force_n,
+                        "{tilt} {cage} {q:?}: {a:?} vs {b:?}"
+                    );
+                    assert!(
+                        (b[i] - pr.force_and_stiffness(&q, cage).0[i]).abs()
+                            <= 1e-9 * pr.preload().force_n
+                    );
+                }
+                assert!(k.iter().flatten().all(|v| v.is_finite()));
             }
         }
     }

@@ -350,10 +350,11 @@ impl RotorBearingSystem {
             let r: Vec5 = std::array::from_fn(|i| f[i] - target[i]);
             (r, r.iter().map(|v| v * v).sum::<f64>().sqrt())
         };
-        let scale = target.iter().map(|v| v.abs()).fold(0.0, f64::max).max(1e-3);
+        // forces of the model are of order newtons (preload, weight): 1e-9 N is round-off
+        let scale = target.iter().map(|v| v.abs()).fold(0.0, f64::max).max(1.0);
         let (mut r, mut norm) = residual(&q);
         let mut iterations = 0;
-        while norm > 1e-10 * scale {
+        while norm > 1e-9 * scale {
             if iterations == 100 {
                 return Err(ModelError::NoConvergence {
                     what: "static equilibrium",

@@ -4,6 +4,7 @@
 pub mod elliptic;
 pub mod integrate;
 pub mod small;
+pub mod spectrum;
 pub mod system;
 
 pub use system::SecondOrderSystem;

@@ -67,6 +67,32 @@ pub enum Command {
     },
     /// Frequency response by time integration (the seed paper's method): sweep.csv and plots.
     Sweep(SweepArgs),
+    /// A steady time history at one ω̄: the journal orbit and the spectra of all coordinates.
+    Orbit(OrbitArgs),
+}
+
+/// Options of `rotordyn orbit`.
+#[derive(Debug, clap::Args)]
+pub struct OrbitArgs {
+    /// Support frequency ω̄ = ω/ω₁.
+    #[arg(long)]
+    pub omega_bar: f64,
+    /// Journal whose orbit is plotted.
+    #[arg(long, default_value = "B")]
+    pub journal: String,
+    /// Approach the point by a short up-sweep from this ω̄ (to pick a branch where the response
+    /// has several); by default the rotor starts from rest.
+    #[arg(long)]
+    pub approach_from: Option<f64>,
+    /// Points of that approach sweep.
+    #[arg(long, default_value_t = 10)]
+    pub approach_steps: usize,
+    /// Samples of the recorded time history (eight steady windows, for the spectra).
+    #[arg(long, default_value_t = 65536)]
+    pub samples: usize,
+    /// Periods 2π/ω of the support vibration shown in the orbit plot.
+    #[arg(long, default_value_t = 4)]
+    pub plot_periods: usize,
 }
 
 /// Options of `rotordyn sweep`.

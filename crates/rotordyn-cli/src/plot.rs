@@ -98,8 +98,14 @@ impl Chart {
     /// Writes `<stem>.svg` and `<stem>.png` (1000×640 px by default).
     pub fn save(&self, stem: &Path, size: (u32, u32)) -> Result<()> {
         register_font();
-        let svg_path = stem.with_extension("svg");
-        let png_path = stem.with_extension("png");
+        // append (not replace) the extension: stems such as `orbit_0.5619` contain dots
+        let with_ext = |ext: &str| {
+            let mut name = stem.as_os_str().to_os_string();
+            name.push(ext);
+            std::path::PathBuf::from(name)
+        };
+        let svg_path = with_ext(".svg");
+        let png_path = with_ext(".png");
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -107,7 +113,7 @@ impl Chart {
             root.present().map_err(|e| anyhow!("SVG plot: {e}"))?;
         }
         crate::output::write_atomic(&svg_path, svg.as_bytes())?;
-        let tmp = crate::output::temp_path(&png_path).with_extension("partial.png");
+        let tmp = with_ext(".partial.png");
         {
             let root = BitMapBackend::new(&tmp, size).into_drawing_area();
             self.draw(&root)?;

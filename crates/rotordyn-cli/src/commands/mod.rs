@@ -3,6 +3,7 @@
 mod campbell;
 mod check;
 mod init;
+mod orbit;
 mod sweep;
 
 use crate::cli::{Cli, Command};
@@ -41,5 +42,6 @@ pub fn run(cli: Cli) -> Result<()> {
             points,
         }) => campbell::run(&cli, *spin_bar_from, *spin_bar_to, *points),
         Some(Command::Sweep(args)) => sweep::run(&cli, args),
+        Some(Command::Orbit(args)) => orbit::run(&cli, args),
     }
 }

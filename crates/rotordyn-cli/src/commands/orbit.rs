@@ -1,0 +1,374 @@
+//! `rotordyn orbit --omega-bar X`: a steady time history, the journal orbit and the spectra
+//! with their lines labelled as combinations `mΩ + nω`.
+
+use super::setup;
+use super::sweep::COORDS;
+use crate::cli::{Cli, OrbitArgs};
+use crate::config::ConfigError;
+use crate::output::{csv_string, num, write_atomic, Format};
+use crate::plot::{Chart, LineStyle, Marker, Series};
+use anyhow::{anyhow, Result};
+use rotordyn::analysis::orbit::{
+    combination_label, labelled_lines, loops, orbit_spectra, record_orbit, Orbit,
+};
+use rotordyn::analysis::steady::{Outcome, RunState, SteadyOptions};
+use rotordyn::analysis::sweep::{sweep_one, Direction, Start};
+use rotordyn::model::system::RotorBearingSystem;
+use serde_json::json;
+use std::path::Path;
+
+/// Everything computed for one orbit, for the command and the report.
+pub struct OrbitData {
+    pub omega_bar: f64,
+    /// Periods 2π/ω shown in the orbit plot, and the samples they span.
+    pub plot_periods: usize,
+    pub plot_samples: usize,
+    pub orbit: Orbit,
+    pub loops: [usize; 2],
+    pub lines: Vec<rotordyn::analysis::orbit::Line>,
+}
+
+/// Computes the orbit at `omega_bar`, approached by a short sweep from `approach` (ω̄) when given.
+pub fn compute(
+    system: &RotorBearingSystem,
+    opts: SteadyOptions,
+    omega_bar: f64,
+    approach: Option<(f64, usize)>,
+    samples: usize,
+    plot_periods: usize,
+) -> Result<OrbitData> {
+    let w1 = system.omega1();
+    let start = match approach {
+        None => RunState::rest(system),
+        Some((from, steps)) => {
+            let grid: Vec<f64> = (0..steps)
+                .map(|i| (from + (omega_bar - from) * i as f64 / steps as f64) * w1)
+                .collect();
+            let pts = sweep_one(system, &grid, Direction::Up, Start::Continue, opts, |_| {});
+            pts.iter()
+                .rev()
+                .find(|p| !matches!(p.result.outcome, Outcome::Failed(_)))
+                .map_or(RunState::rest(system), |p| p.result.end)
+        }
+    };
+    // a long record for a fine spectrum: 8 steady windows (the orbit plot shows the first)
+    let omega = omega_bar * w1;
+    let tw = rotordyn::analysis::steady::window_length(
+        system.spin(),
+        omega,
+        system.unbalance_active(),
+        &opts,
+    );
+    let orbit = record_orbit(system, omega, &start, opts, Some(8.0 * tw), samples)
+        .map_err(|m| anyhow!("orbit at ω̄ = {omega_bar}: {m}"))?;
+    // loops per period of the swept excitation 2π/ω (the seed paper's count: n loops at ω̄ₖ/n)
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let n_period = ((period / orbit.dt).round() as usize).clamp(3, orbit.q.len());
+    let loops_of = |ix: usize, iy: usize| {
+        loops(
+            &orbit.q[..n_period]
+                .iter()
+                .map(|q| (q[ix], q[iy]))
+                .collect::<Vec<_>>(),
+        )
+    };
+    let lines = labelled_lines(&orbit, system.spin(), omega, 1e-3, 6);
+    let plot_samples =
+        ((plot_periods as f64 * period / orbit.dt).round() as usize + 1).clamp(3, orbit.q.len());
+    Ok(OrbitData {
+        omega_bar,
+        plot_periods,
+        plot_samples,
+        loops: [loops_of(0, 1), loops_of(2, 3)],
+        lines,
+        orbit,
+    })
+}
+
+/// Writes `<stem>.csv`, `<stem>.svg/png` (orbit of `journal`), `<stem>_spectrum.csv/svg/png`
+/// and `<stem>_lines.csv` into `out`; returns the file names.
+pub fn write_files(
+    system: &RotorBearingSystem,
+    d: &OrbitData,
+    journal: usize,
+    out: &Path,
+    stem: &str,
+) -> Result<Vec<String>> {
+    let z0 = system.reference_length_m();
+    let w1 = system.omega1();
+    let unit = if system.preload().is_some() {
+        "z0"
+    } else {
+        "µm"
+    };
+    let o = &d.orbit;
+    let rows: Vec<Vec<String>> =
+        o.t.iter()
+            .zip(&o.q)
+            .map(|(t, q)| {
+                let mut r = vec![num(*t), num(t * w1)];
+                r.extend(q.iter().map(|v| num(v / z0)));
+                r
+            })
+            .collect();
+    write_atomic(
+        &out.join(format!("{stem}.csv")),
+        csv_string(&["t_s", "tau", "xA", "yA", "xB", "yB", "zA"], &rows)?.as_bytes(),
+    )?;
+    let (ix, iy) = (2 * journal, 2 * journal + 1);
+    let name = ["A", "B"][journal];
+    let chart = Chart {
+        title: format!(
+            "Journal {name} at ω/ω₁ = {:.4}: {} periods 2π/ω, {} loop(s) per period",
+            d.omega_bar, d.plot_periods, d.loops[journal]
+        ),
+        x_label: format!("x{name} / {unit}"),
+        y_label: format!("y{name} / {unit}"),
+        series: vec![Series {
+            label: String::new(),
+            points: o
+                .q
+                .iter()
+                .take(d.plot_samples)
+                .map(|q| (q[ix] / z0, q[iy] / z0))
+                .collect(),
+            style: LineStyle::Solid,
+            color: 0,
+        }],
+        equal_axes: true,
+        ..Default::default()
+    };
+    chart.save(&out.join(stem), (720, 720))?;
+
+    let (freqs, amps) = orbit_spectra(o);
+    let spec_rows: Vec<Vec<String>> = freqs
+        .iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let mut r = vec![num(f / (2.0 * std::f64::consts::PI)), num(f / w1)];
+            r.extend(amps.iter().map(|a| num(a[k] / z0)));
+            r
+        })
+        .collect();
+    write_atomic(
+        &out.join(format!("{stem}_spectrum.csv")),
+        csv_string(
+            &[
+                "freq_hz",
+                "omega_over_omega1",
+                "amp_xA",
+                "amp_yA",
+                "amp_xB",
+                "amp_yB",
+                "amp_zA",
+            ],
+            &spec_rows,
+        )?
+        .as_bytes(),
+    )?;
+    let top = amps.iter().flatten().copied().fold(0.0, f64::max);
+    let fmax = d
+        .lines
+        .iter()
+        .map(|l| l.omega_rad_s)
+        .fold(0.0, f64::max)
+        .max(system.spin())
+        .max(d.omega_bar * w1)
+        * 1.3;
+    let mut spectrum = Chart {
+        title: format!(
+            "Spectra at ω/ω₁ = {:.4} (Ω/ω₁ = {:.4})",
+            d.omega_bar,
+            system.spin() / w1
+        ),
+        x_label: "frequency / ω₁".into(),
+        y_label: format!("amplitude / {unit}"),
+        log_y: true,
+        x_range: Some((0.0, fmax / w1)),
+        y_range: Some(((top / z0) * 1e-4, (top / z0) * 3.0)),
+        ..Default::default()
+    };
+    for (c, a) in amps.iter().enumerate() {
+        spectrum.series.push(Series {
+            label: COORDS[c].to_string(),
+            points: freqs
+                .iter()
+                .zip(a)
+                .filter(|(f, _)| **f <= fmax)
+                .map(|(f, v)| (f / w1, (v / z0).max(top / z0 * 1e-5)))
+                .collect(),
+            style: LineStyle::Solid,
+            color: c,
+        });
+    }
+    let mut labelled: Vec<(i32, i32)> = Vec::new();
+    let mut strongest = d.lines.clone();
+    strongest.sort_by(|a, b| b.amplitude_m.total_cmp(&a.amplitude_m));
+    for l in &strongest {
+        if let Some(mn) = l.combination {
+            if labelled.len() < 10 && !labelled.contains(&mn) {
+                labelled.push(mn);
+                spectrum.markers.push(Marker {
+                    x: l.omega_rad_s / w1,
+                    label: combination_label(mn.0, mn.1),
+                    major: true,
+                });
+            }
+        }
+    }
+    spectrum.save(&out.join(format!("{stem}_spectrum")), (1000, 600))?;
+    let line_rows: Vec<Vec<String>> = d
+        .lines
+        .iter()
+        .map(|l| {
+            vec![
+                COORDS[l.coordinate].to_string(),
+                num(l.omega_rad_s),
+                num(l.omega_rad_s / w1),
+                num(l.amplitude_m / z0),
+                l.combination.map_or(String::new(), |(m, _)| m.to_string()),
+                l.combination.map_or(String::new(), |(_, n)| n.to_string()),
+                l.combination
+                    .map_or(String::new(), |(m, n)| combination_label(m, n)),
+            ]
+        })
+        .collect();
+    write_atomic(
+        &out.join(format!("{stem}_lines.csv")),
+        csv_string(
+            &[
+                "coordinate",
+                "omega_rad_s",
+                "omega_over_omega1",
+                "amplitude",
+                "m_spin",
+                "n_support",
+                "label",
+            ],
+            &line_rows,
+        )?
+        .as_bytes(),
+    )?;
+    Ok(["csv", "svg", "png"]
+        .iter()
+        .map(|e| format!("{stem}.{e}"))
+        .chain(
+            [
+                "_spectrum.csv",
+                "_spectrum.svg",
+                "_spectrum.png",
+                "_lines.csv",
+            ]
+            .iter()
+            .map(|e| format!("{stem}{e}")),
+        )
+        .collect())
+}
+
+pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
+    let ctx = setup(cli)?;
+    let s = &ctx.system;
+    let opts = ctx
+        .loaded
+        .config
+        .sweep
+        .steady_options(s.reference_length_m())?;
+    if !(args.omega_bar.is_finite() && args.omega_bar > 0.0) {
+        return Err(ConfigError(format!(
+            "--omega-bar: must be a positive number, got {}",
+            args.omega_bar
+        ))
+        .into());
+    }
+    if !(64..=4_000_000).contains(&args.samples) {
+        return Err(ConfigError(format!(
+            "--samples: must be between 64 and 4000000, got {}",
+            args.samples
+        ))
+        .into());
+    }
+    let approach = match args.approach_from {
+        None => None,
+        Some(a) if a.is_finite() && a > 0.0 => Some((a, args.approach_steps.max(1))),
+        Some(a) => {
+            return Err(ConfigError(format!(
+                "--approach-from: must be a positive number, got {a}"
+            ))
+            .into())
+        }
+    };
+    let journal = match args.journal.to_ascii_uppercase().as_str() {
+        "A" => 0,
+        "B" => 1,
+        other => return Err(ConfigError(format!("--journal: must be A or B, got {other}")).into()),
+    };
+    let d = compute(
+        s,
+        opts,
+        args.omega_bar,
+        approach,
+        args.samples,
+        args.plot_periods.max(1),
+    )?;
+    let stem = format!("orbit_{:.4}", args.omega_bar);
+    let files = write_files(s, &d, journal, &cli.out, &stem)?;
+    let z0 = s.reference_length_m();
+    let st = &d.orbit.steady;
+    let info = json!({
+        "omega_bar": args.omega_bar,
+        "spin_bar": s.spin() / s.omega1(),
+        "steady": st.outcome == Outcome::Steady,
+        "outcome": st.outcome.as_str(),
+        "p2p": COORDS.iter().zip(st.p2p_m).map(|(c, v)| (c.to_string(), json!(v / z0))).collect::<serde_json::Map<_, _>>(),
+        "loops": {"A": d.loops[0], "B": d.loops[1]},
+        "lines": d.lines.iter().map(|l| json!({
+            "coordinate": COORDS[l.coordinate], "omega_over_omega1": l.omega_rad_s / s.omega1(), "amplitude": l.amplitude_m / z0,
+            "label": l.combination.map(|(m, n)| combination_label(m, n)),
+        })).collect::<Vec<_>>(),
+        "files": files,
+    });
+    match cli.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&info)?),
+        Format::Csv => print!(
+            "{}",
+            std::fs::read_to_string(cli.out.join(format!("{stem}_lines.csv")))?
+        ),
+        Format::Table => {
+            println!(
+                "Orbit at ω̄ = {} (Ω̄ = {:.4}): {} after {} windows; journal A {} loop(s), B {} loop(s) per period",
+                args.omega_bar,
+                s.spin() / s.omega1(),
+                st.outcome.as_str(),
+                st.windows,
+                d.loops[0],
+                d.loops[1]
+            );
+            println!(
+                "  p2p / z0: {}",
+                COORDS
+                    .iter()
+                    .zip(st.p2p_m)
+                    .map(|(c, v)| format!("{c} {:.4}", v / z0))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            println!("  strongest lines:");
+            let mut lines = d.lines.clone();
+            lines.sort_by(|a, b| b.amplitude_m.total_cmp(&a.amplitude_m));
+            for l in lines.iter().take(10) {
+                println!(
+                    "    {:<3} ω/ω₁ = {:>8.4}  amplitude {:.4e}  {}",
+                    COORDS[l.coordinate],
+                    l.omega_rad_s / s.omega1(),
+                    l.amplitude_m / z0,
+                    l.combination
+                        .map_or("(unlabelled)".to_string(), |(m, n)| combination_label(m, n))
+                );
+            }
+            if !cli.quiet {
+                eprintln!("wrote {} in {}", files.join(", "), cli.out.display());
+            }
+        }
+    }
+    Ok(())
+}

@@ -50,10 +50,21 @@ pub fn temp_path(path: &Path) -> PathBuf {
 /// Renders rows to CSV text.
 pub fn csv_string(header: &[&str], rows: &[Vec<String>]) -> Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header)?;
+    if !header.is_empty() {
+        w.write_record(header)?;
+    }
     for r in rows {
         w.write_record(r)?;
     }
+    Ok(String::from_utf8(
+        w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?,
+    )?)
+}
+
+/// Renders one CSV row (no header), as streamed to a file while a run goes on.
+pub fn csv_row(row: &[String]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(row)?;
     Ok(String::from_utf8(
         w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?,
     )?)

@@ -4,7 +4,7 @@
 use super::setup;
 use crate::cli::{Cli, SweepArgs};
 use crate::config::{ConfigError, DirectionCfg, StartCfg};
-use crate::output::{csv_string, num, write_atomic, Format};
+use crate::output::{csv_row, csv_string, num, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Marker, Series};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -169,9 +169,12 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     );
     let write_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
     let on_point = |p: &SweepPoint| {
-        let line = csv_string(&[], &[row(p, w1, z0)]).unwrap_or_default();
         let mut f = file.lock().expect("csv lock");
-        if let Err(e) = f.write_all(line.as_bytes()).and_then(|_| f.flush()) {
+        let written = csv_row(&row(p, w1, z0))
+            .map_err(std::io::Error::other)
+            .and_then(|line| f.write_all(line.as_bytes()))
+            .and_then(|_| f.flush());
+        if let Err(e) = written {
             write_error.lock().expect("lock").get_or_insert(e);
         }
         bar.set_message(format!(

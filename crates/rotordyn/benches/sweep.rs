@@ -1,0 +1,63 @@
+//! Cost of the time-domain frequency response (issue: whole default up+down sweep under 30 s
+//! wall on the 2-core machine).
+//!
+//! `cargo bench -p rotordyn --bench sweep` — `point_*` groups take seconds; `default_sweep`
+//! runs the embedded default sweep (ω̄ 0.2…7.0, 341 points, up and down in parallel) ten
+//! times, about two to three minutes. Select with `-- point` or `-- default_sweep`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rotordyn::analysis::steady::{RunState, SteadyOptions, SteadyStateRunner};
+use rotordyn::analysis::sweep::{sweep, Direction, Start};
+use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
+use std::time::Duration;
+
+fn points(c: &mut Criterion) {
+    let system = RotorBearingSystem::new(&SystemSpec::paper_default()).expect("paper case");
+    let w1 = system.omega1();
+    let opts = SteadyOptions::default();
+    let mut g = c.benchmark_group("point");
+    g.sample_size(20).measurement_time(Duration::from_secs(8));
+    // a typical continuation step of the default grid (Δω̄ = 0.02) off resonance
+    let mut runner = SteadyStateRunner::new(&system, opts);
+    let settled = runner.run(3.0 * w1, &RunState::rest(&system)).end;
+    g.bench_function("continuation_step_3.00_to_3.02", |b| {
+        b.iter(|| runner.run(3.02 * w1, &settled))
+    });
+    // near the main (soft) resonance of mode 3
+    let settled = runner.run(2.2 * w1, &RunState::rest(&system)).end;
+    g.bench_function("continuation_step_2.20_to_2.22", |b| {
+        b.iter(|| runner.run(2.22 * w1, &settled))
+    });
+    // the scipy comparison's procedure: from rest
+    let rest = RunState::rest(&system);
+    g.bench_function("from_rest_0.5", |b| b.iter(|| runner.run(0.5 * w1, &rest)));
+    g.bench_function("from_rest_3.0", |b| b.iter(|| runner.run(3.0 * w1, &rest)));
+    g.finish();
+}
+
+fn default_sweep(c: &mut Criterion) {
+    let system = RotorBearingSystem::new(&SystemSpec::paper_default()).expect("paper case");
+    let w1 = system.omega1();
+    let grid: Vec<f64> = (0..341)
+        .map(|i| (0.2 + 6.8 * i as f64 / 340.0) * w1)
+        .collect();
+    let mut g = c.benchmark_group("default_sweep");
+    g.sample_size(10).measurement_time(Duration::from_secs(60));
+    g.bench_function("up_and_down_341_points_parallel", |b| {
+        b.iter(|| {
+            sweep(
+                &system,
+                &grid,
+                &[Direction::Up, Direction::Down],
+                Start::Continue,
+                SteadyOptions::default(),
+                true,
+                &|_| {},
+            )
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, points, default_sweep);
+criterion_main!(benches);

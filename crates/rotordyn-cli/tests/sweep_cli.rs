@@ -146,7 +146,7 @@ fn an_interrupted_sweep_leaves_a_valid_csv_of_the_points_done() {
         assert!(fields[2].parse::<f64>().is_ok());
         rows += 1;
     }
-    assert!(rows >= 3 && rows < 400, "{rows} rows");
+    assert!((3..400).contains(&rows), "{rows} rows");
     assert!(text.ends_with('\n'));
 }
 

@@ -148,11 +148,13 @@ impl Chart {
             ys = (ys.0 - d, ys.1 + d);
         }
         let xs = self.x_range.unwrap_or(xs);
+        // headroom above the data for the legend and the marker labels
+        let marked = !self.markers.is_empty();
         let mut ys = self.y_range.unwrap_or(if self.log_y {
-            (ys.0 / 1.5, ys.1 * 1.5)
+            (ys.0 / 1.5, ys.1 * if marked { 10.0 } else { 1.5 })
         } else {
             let pad = 0.05 * (ys.1 - ys.0);
-            (ys.0 - pad, ys.1 + pad)
+            (ys.0 - pad, ys.1 + if marked { 6.0 } else { 1.0 } * pad)
         });
         let mut xs = xs;
         if self.equal_axes {
@@ -221,30 +223,41 @@ impl Chart {
     where
         Y: Ranged<ValueType = f64>,
     {
-        for (i, m) in self.markers.iter().enumerate() {
-            let c = if m.major {
-                RGBColor(90, 90, 90)
-            } else {
-                RGBColor(185, 185, 185)
-            };
+        // labels in up to four rows under the top edge; majors are placed first, and a label
+        // that would overlap the ones already in every row is left out (its line stays)
+        let xr = chart.x_range();
+        let (x0, x1) = (xr.start, xr.end);
+        let char_w = 0.0075 * (x1 - x0);
+        let mut order: Vec<usize> = (0..self.markers.len()).collect();
+        order.sort_by_key(|&i| !self.markers[i].major);
+        let mut rows: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 6];
+        // the legend sits in the top right corner: labels there go to the lower rows
+        let legend_x = x1 - 0.2 * (x1 - x0);
+        for &i in &order {
+            let m = &self.markers[i];
+            let c = if m.major { RGBColor(90, 90, 90) } else { RGBColor(185, 185, 185) };
             let pts = vec![(m.x, y0), (m.x, y1)];
             if m.major {
                 chart.draw_series(LineSeries::new(pts, c.stroke_width(1)))?;
             } else {
                 chart.draw_series(DashedLineSeries::new(pts, 4, 4, c.stroke_width(1)))?;
             }
-            // stagger labels to keep them readable when markers crowd
+            let w = char_w * (m.label.chars().count() as f64 + 1.0);
+            let span = (m.x + 0.2 * char_w, m.x + 0.2 * char_w + w);
+            let first = if span.1 > legend_x { 4 } else { 0 };
+            let Some(row) = (first..rows.len()).find(|&r| rows[r].iter().all(|&(a, b)| span.1 < a || span.0 > b)) else {
+                continue;
+            };
+            rows[row].push(span);
             let yl = if self.log_y {
-                y1 / (1.25f64).powi((i % 3) as i32 + 1)
+                y1 / (y1 / y0).powf(0.035 * (row as f64 + 1.0))
             } else {
-                y1 - (y1 - y0) * 0.035 * ((i % 3) as f64 + 1.0)
+                y1 - (y1 - y0) * 0.035 * (row as f64 + 1.0)
             };
             chart.draw_series(std::iter::once(Text::new(
                 m.label.clone(),
-                (m.x, yl),
-                ("sans-serif", if m.major { 13 } else { 11 })
-                    .into_font()
-                    .color(&c),
+                (span.0, yl),
+                ("sans-serif", if m.major { 13 } else { 11 }).into_font().color(&c),
             )))?;
         }
         Ok(())

@@ -69,6 +69,9 @@ pub enum Command {
     Sweep(SweepArgs),
     /// A steady time history at one ω̄: the journal orbit and the spectra of all coordinates.
     Orbit(OrbitArgs),
+    /// The sweep, then every resonance identified: ω̄ₖ/n or a combination with Ω, soft/hard,
+    /// orbit loops; writes resonances.csv beside the sweep files.
+    Resonances(SweepArgs),
 }
 
 /// Options of `rotordyn orbit`.

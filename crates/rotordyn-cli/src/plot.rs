@@ -235,7 +235,11 @@ impl Chart {
         let legend_x = x1 - 0.2 * (x1 - x0);
         for &i in &order {
             let m = &self.markers[i];
-            let c = if m.major { RGBColor(90, 90, 90) } else { RGBColor(185, 185, 185) };
+            let c = if m.major {
+                RGBColor(90, 90, 90)
+            } else {
+                RGBColor(185, 185, 185)
+            };
             let pts = vec![(m.x, y0), (m.x, y1)];
             if m.major {
                 chart.draw_series(LineSeries::new(pts, c.stroke_width(1)))?;
@@ -245,7 +249,9 @@ impl Chart {
             let w = char_w * (m.label.chars().count() as f64 + 1.0);
             let span = (m.x + 0.2 * char_w, m.x + 0.2 * char_w + w);
             let first = if span.1 > legend_x { 4 } else { 0 };
-            let Some(row) = (first..rows.len()).find(|&r| rows[r].iter().all(|&(a, b)| span.1 < a || span.0 > b)) else {
+            let Some(row) = (first..rows.len())
+                .find(|&r| rows[r].iter().all(|&(a, b)| span.1 < a || span.0 > b))
+            else {
                 continue;
             };
             rows[row].push(span);
@@ -257,7 +263,9 @@ impl Chart {
             chart.draw_series(std::iter::once(Text::new(
                 m.label.clone(),
                 (span.0, yl),
-                ("sans-serif", if m.major { 13 } else { 11 }).into_font().color(&c),
+                ("sans-serif", if m.major { 13 } else { 11 })
+                    .into_font()
+                    .color(&c),
             )))?;
         }
         Ok(())

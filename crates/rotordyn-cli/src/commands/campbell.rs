@@ -42,7 +42,19 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
     let spins: Vec<f64> = (0..n)
         .map(|i| (from + (to - from) * i as f64 / (n - 1) as f64) * w1)
         .collect();
-    let diagram = campbell(s, &spins)?;
+    let (diagram, csv) = write_campbell(s, &spins, &cli.out)?;
+    print_campbell(cli, s, &diagram, &spins, &csv, (from, to, n), &cli.out)
+}
+
+/// Computes the diagram at `spins` (rad/s) and writes `campbell.csv/svg/png` into `out`.
+pub fn write_campbell(
+    s: &rotordyn::model::system::RotorBearingSystem,
+    spins: &[f64],
+    out: &std::path::Path,
+) -> Result<(rotordyn::analysis::campbell::Campbell, String)> {
+    let w1 = s.omega1();
+    let (from, to) = (spins[0] / w1, spins[spins.len() - 1] / w1);
+    let diagram = campbell(s, spins)?;
 
     let header = [
         "spin_bar",
@@ -73,7 +85,6 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
         }
     }
     let csv = csv_string(&header, &rows)?;
-    let out = &cli.out;
     write_atomic(&out.join("campbell.csv"), csv.as_bytes())?;
 
     let mut chart = Chart {
@@ -121,7 +132,19 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
         });
     }
     chart.save(&out.join("campbell"), (1000, 640))?;
+    Ok((diagram, csv))
+}
 
+fn print_campbell(
+    cli: &Cli,
+    s: &rotordyn::model::system::RotorBearingSystem,
+    diagram: &rotordyn::analysis::campbell::Campbell,
+    spins: &[f64],
+    csv: &str,
+    (from, to, n): (f64, f64, usize),
+    out: &std::path::Path,
+) -> Result<()> {
+    let w1 = s.omega1();
     match cli.format {
         Format::Csv => print!("{csv}"),
         Format::Json => {

@@ -4,6 +4,7 @@ mod campbell;
 mod check;
 mod init;
 mod orbit;
+mod resonances;
 mod sweep;
 
 use crate::cli::{Cli, Command};
@@ -43,5 +44,6 @@ pub fn run(cli: Cli) -> Result<()> {
         }) => campbell::run(&cli, *spin_bar_from, *spin_bar_to, *points),
         Some(Command::Sweep(args)) => sweep::run(&cli, args),
         Some(Command::Orbit(args)) => orbit::run(&cli, args),
+        Some(Command::Resonances(args)) => resonances::run(&cli, args),
     }
 }

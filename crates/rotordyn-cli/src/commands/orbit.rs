@@ -51,7 +51,21 @@ pub fn compute(
                 .map_or(RunState::rest(system), |p| p.result.end)
         }
     };
-    // a long record for a fine spectrum: 8 steady windows (the orbit plot shows the first)
+    compute_from(system, opts, omega_bar, &start, samples, plot_periods)
+}
+
+/// Computes the orbit at `omega_bar` starting from `start` (e.g. a sweep point's end state, to
+/// stay on its branch).
+pub fn compute_from(
+    system: &RotorBearingSystem,
+    opts: SteadyOptions,
+    omega_bar: f64,
+    start: &RunState,
+    samples: usize,
+    plot_periods: usize,
+) -> Result<OrbitData> {
+    let w1 = system.omega1();
+    // a long record for a fine spectrum: 8 steady windows (the orbit plot shows a few periods)
     let omega = omega_bar * w1;
     let tw = rotordyn::analysis::steady::window_length(
         system.spin(),
@@ -59,7 +73,7 @@ pub fn compute(
         system.unbalance_active(),
         &opts,
     );
-    let orbit = record_orbit(system, omega, &start, opts, Some(8.0 * tw), samples)
+    let orbit = record_orbit(system, omega, start, opts, Some(8.0 * tw), samples)
         .map_err(|m| anyhow!("orbit at ω̄ = {omega_bar}: {m}"))?;
     // loops per period of the swept excitation 2π/ω (the seed paper's count: n loops at ω̄ₖ/n)
     let period = 2.0 * std::f64::consts::PI / omega;
@@ -83,6 +97,18 @@ pub fn compute(
         lines,
         orbit,
     })
+}
+
+impl OrbitData {
+    /// The journal (0 = A, 1 = B) with the larger radial peak-to-peak motion.
+    pub fn dominant_journal(&self) -> usize {
+        let p = &self.orbit.steady.p2p_m;
+        if p[0].hypot(p[1]) >= p[2].hypot(p[3]) {
+            0
+        } else {
+            1
+        }
+    }
 }
 
 /// Writes `<stem>.csv`, `<stem>.svg/png` (orbit of `journal`), `<stem>_spectrum.csv/svg/png`

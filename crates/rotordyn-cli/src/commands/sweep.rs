@@ -1,7 +1,7 @@
 //! `rotordyn sweep`: the frequency response by time integration, up and/or down in ω̄, rows
 //! written as they are computed.
 
-use super::setup;
+use super::{setup, Context as RunContext};
 use crate::cli::{Cli, SweepArgs};
 use crate::config::{ConfigError, DirectionCfg, StartCfg};
 use crate::output::{csv_row, csv_string, num, write_atomic, Format};
@@ -13,6 +13,7 @@ use rotordyn::analysis::steady::Outcome;
 use rotordyn::analysis::sweep::{sweep, Direction, Start, SweepPoint};
 use serde_json::json;
 use std::io::Write;
+use std::path::Path;
 use std::sync::Mutex;
 
 /// Coordinate names in q order, as in the seed paper (x_A = x1/z0, …, z_A = z/z0).
@@ -86,8 +87,32 @@ pub fn plot_coordinates(list: &str) -> Result<Vec<usize>, ConfigError> {
         .collect()
 }
 
+/// What a sweep computes: grid (rad/s, ascending), directions, start, steady-state options.
+pub struct SweepPlan {
+    pub grid: Vec<f64>,
+    pub dirs: Vec<Direction>,
+    pub start: Start,
+    pub opts: rotordyn::analysis::steady::SteadyOptions,
+}
+
+/// A finished sweep.
+pub struct SweepRun {
+    pub points: Vec<SweepPoint>,
+    pub modes: rotordyn::analysis::modes::ModalResult,
+    pub meta: serde_json::Value,
+    pub wall_s: f64,
+}
+
 pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     let ctx = setup(cli)?;
+    let plan = plan(&ctx, args)?;
+    let coords = plot_coordinates(&args.plot)?;
+    let run = execute(&ctx, cli, &plan, &coords, args.linear_y, &cli.out)?;
+    report_run(cli, &ctx, &plan, &run)
+}
+
+/// The plan from the flags, falling back on the `[sweep]` configuration.
+pub fn plan(ctx: &RunContext, args: &SweepArgs) -> Result<SweepPlan> {
     let cfg = &ctx.loaded.config.sweep;
     let s = &ctx.system;
     let z0 = s.reference_length_m();
@@ -110,7 +135,6 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         ))
         .into());
     }
-    let coords = plot_coordinates(&args.plot)?;
     let direction = args.direction.unwrap_or(cfg.direction);
     let start = match args.start.unwrap_or(cfg.start) {
         StartCfg::Continue => Start::Continue,
@@ -141,13 +165,33 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
                 .collect()
         }
     };
+    Ok(SweepPlan {
+        grid,
+        dirs,
+        start,
+        opts,
+    })
+}
+
+/// Runs the plan, streaming `sweep.csv` into `out` and writing `sweep.json` and the plots of
+/// `coords`; a progress bar shows on a terminal unless `--quiet`.
+pub fn execute(
+    ctx: &RunContext,
+    cli: &Cli,
+    plan: &SweepPlan,
+    coords: &[usize],
+    linear_y: bool,
+    out: &Path,
+) -> Result<SweepRun> {
+    let s = &ctx.system;
+    let z0 = s.reference_length_m();
+    let w1 = s.omega1();
+    let (grid, dirs, start, opts) = (&plan.grid, &plan.dirs, plan.start, plan.opts);
     let n = grid.len();
-    let (from, to) = (grid[0] / w1, grid[n - 1] / w1);
     let threads = cli
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()));
 
-    let out = &cli.out;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let csv_path = out.join("sweep.csv");
     let mut file = std::fs::File::create(&csv_path)
@@ -185,7 +229,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         bar.inc(1);
     };
     let t0 = std::time::Instant::now();
-    let result = sweep(s, &grid, &dirs, start, opts, threads >= 2, &on_point);
+    let result = sweep(s, grid, dirs, start, opts, threads >= 2, &on_point);
     let wall = t0.elapsed().as_secs_f64();
     bar.finish_and_clear();
     if let Some(e) = write_error.into_inner().expect("lock") {
@@ -197,7 +241,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     write_atomic(&csv_path, csv.as_bytes())?;
 
     let modes = modal_analysis(s, s.spin(), None)?;
-    for &c in &coords {
+    for &c in coords {
         frc_chart(
             &result,
             &modes.modes,
@@ -205,7 +249,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
             w1,
             z0,
             s.preload().is_some(),
-            args.linear_y,
+            linear_y,
         )
         .save(&out.join(format!("sweep_{}", COORDS[c])), (1100, 650))?;
     }
@@ -237,9 +281,32 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         &out.join("sweep.json"),
         serde_json::to_string_pretty(&meta)?.as_bytes(),
     )?;
+    Ok(SweepRun {
+        points: result,
+        modes,
+        meta,
+        wall_s: wall,
+    })
+}
+
+fn report_run(cli: &Cli, ctx: &RunContext, plan: &SweepPlan, run: &SweepRun) -> Result<()> {
+    let s = &ctx.system;
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let (result, meta, wall) = (&run.points, &run.meta, run.wall_s);
+    let dirs = &plan.dirs;
+    let n = plan.grid.len();
+    let (from, to) = (plan.grid[0] / w1, plan.grid[n - 1] / w1);
+    let counts = |o: &str| {
+        result
+            .iter()
+            .filter(|p| p.result.outcome.as_str() == o)
+            .count()
+    };
+    let rows: Vec<Vec<String>> = result.iter().map(|p| row(p, w1, z0)).collect();
+    let csv = csv_string(&HEADER, &rows)?;
     match cli.format {
         Format::Csv => print!("{csv}"),
-        Format::Json => println!("{}", serde_json::to_string_pretty(&meta)?),
+        Format::Json => println!("{}", serde_json::to_string_pretty(meta)?),
         Format::Table => {
             println!(
                 "Sweep ω̄ {from}…{to}, {n} points × {} direction(s), Ω̄ = {:.4}: {} steady, {} not steady, {} failed; {:.1} s wall",
@@ -250,7 +317,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
                 counts("failed"),
                 wall
             );
-            for d in &dirs {
+            for d in dirs {
                 let peak = result
                     .iter()
                     .filter(|p| {
@@ -267,7 +334,10 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
                 }
             }
             if !cli.quiet {
-                eprintln!("wrote {}/sweep.csv, sweep.json and plots", out.display());
+                eprintln!(
+                    "wrote {}/sweep.csv, sweep.json and plots",
+                    cli.out.display()
+                );
             }
         }
     }

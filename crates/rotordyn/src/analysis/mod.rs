@@ -4,5 +4,6 @@
 pub mod campbell;
 pub mod modes;
 pub mod orbit;
+pub mod resonance;
 pub mod steady;
 pub mod sweep;

@@ -162,29 +162,33 @@ pub fn labelled_lines(
     lines
 }
 
-/// Number of loops of a journal orbit per period: the winding number of the orbit about its
-/// centre, counted over `samples` of one window (a circle-like orbit has 1; the seed paper's
-/// super-resonance ω̄ₖ/n orbits have n).
+/// Number of loops of a journal orbit over the samples given (one period 2π/ω): the rotation
+/// index of its tangent, i.e. how many full turns the direction of motion makes. A circle-like
+/// orbit has 1; an orbit `A e^{iωt} + B e^{inωt}` has n once `n|B| > |A|` (the loops of the seed
+/// paper's super-resonance orbits at ω̄ₖ/n); a figure eight has 0.
 pub fn loops(xy: &[(f64, f64)]) -> usize {
-    if xy.len() < 3 {
+    if xy.len() < 4 {
         return 0;
     }
-    let n = xy.len() as f64;
-    let (cx, cy) = xy
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
     let mut turn = 0.0;
+    let mut prev: Option<f64> = None;
     for w in xy.windows(2) {
-        let a0 = (w[0].1 - cy).atan2(w[0].0 - cx);
-        let a1 = (w[1].1 - cy).atan2(w[1].0 - cx);
-        let mut d = a1 - a0;
-        while d > std::f64::consts::PI {
-            d -= 2.0 * std::f64::consts::PI;
+        let (dx, dy) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+        if dx == 0.0 && dy == 0.0 {
+            continue;
         }
-        while d < -std::f64::consts::PI {
-            d += 2.0 * std::f64::consts::PI;
+        let a = dy.atan2(dx);
+        if let Some(p) = prev {
+            let mut d = a - p;
+            while d > std::f64::consts::PI {
+                d -= 2.0 * std::f64::consts::PI;
+            }
+            while d < -std::f64::consts::PI {
+                d += 2.0 * std::f64::consts::PI;
+            }
+            turn += d;
         }
-        turn += d;
+        prev = Some(a);
     }
     (turn.abs() / (2.0 * std::f64::consts::PI)).round() as usize
 }

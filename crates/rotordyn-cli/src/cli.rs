@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 /// rotordyn — nonlinear dynamics of a rigid rotor on preloaded angular-contact ball bearings.
 ///
-/// Without a command, prints the modes of the configured case (by default the seed paper's).
+/// Without a command, runs `report` on the configured case (by default the seed paper's).
 #[derive(Debug, Parser)]
 #[command(name = "rotordyn", version, about, long_about = None)]
 pub struct Cli {
@@ -69,6 +69,9 @@ pub enum Command {
     Sweep(SweepArgs),
     /// A steady time history at one ω̄: the journal orbit and the spectra of all coordinates.
     Orbit(OrbitArgs),
+    /// Everything in one folder (--out): modes, Campbell, frequency responses, resonances,
+    /// orbits, spectra, summary.json and a self-contained index.html. The default command.
+    Report,
     /// The sweep, then every resonance identified: ω̄ₖ/n or a combination with Ω, soft/hard,
     /// orbit loops; writes resonances.csv beside the sweep files.
     Resonances(SweepArgs),
@@ -99,7 +102,7 @@ pub struct OrbitArgs {
 }
 
 /// Options of `rotordyn sweep`.
-#[derive(Debug, clap::Args)]
+#[derive(Debug, Default, clap::Args)]
 pub struct SweepArgs {
     /// First ω̄ = ω/ω₁ (default: sweep.omega_bar_from).
     #[arg(long)]

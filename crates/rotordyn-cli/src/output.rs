@@ -75,6 +75,11 @@ pub fn num(x: f64) -> String {
     format!("{x:e}")
 }
 
+/// A number for bulky CSV (time histories, spectra): 7 significant digits.
+pub fn short(x: f64) -> String {
+    format!("{x:.6e}")
+}
+
 /// A 5×5 matrix as nested JSON arrays.
 pub fn matrix_json(m: &[[f64; 5]; 5]) -> serde_json::Value {
     serde_json::Value::Array(m.iter().map(|r| serde_json::json!(r.to_vec())).collect())

@@ -4,6 +4,7 @@ mod campbell;
 mod check;
 mod init;
 mod orbit;
+mod report;
 mod resonances;
 mod sweep;
 
@@ -36,7 +37,8 @@ pub fn run(cli: Cli) -> Result<()> {
     match &cli.command {
         Some(Command::Init { file, force }) => init::run(file, *force, cli.quiet),
         Some(Command::Check) => check::run_check(&cli),
-        Some(Command::Modes) | None => check::run_modes(&cli),
+        Some(Command::Modes) => check::run_modes(&cli),
+        Some(Command::Report) | None => report::run(&cli),
         Some(Command::Campbell {
             spin_bar_from,
             spin_bar_to,

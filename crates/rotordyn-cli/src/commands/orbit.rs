@@ -5,7 +5,7 @@ use super::setup;
 use super::sweep::COORDS;
 use crate::cli::{Cli, OrbitArgs};
 use crate::config::ConfigError;
-use crate::output::{csv_string, num, write_atomic, Format};
+use crate::output::{csv_string, num, short, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Marker, Series};
 use anyhow::{anyhow, Result};
 use rotordyn::analysis::orbit::{
@@ -133,7 +133,7 @@ pub fn write_files(
             .zip(&o.q)
             .map(|(t, q)| {
                 let mut r = vec![num(*t), num(t * w1)];
-                r.extend(q.iter().map(|v| num(v / z0)));
+                r.extend(q.iter().map(|v| short(v / z0)));
                 r
             })
             .collect();
@@ -167,12 +167,20 @@ pub fn write_files(
     chart.save(&out.join(stem), (720, 720))?;
 
     let (freqs, amps) = orbit_spectra(o);
+    // the spectrum is kept up to three times the highest natural frequency (above is noise)
+    let f_keep = 3.0
+        * rotordyn::analysis::modes::modal_analysis(system, system.spin(), None)
+            .ok()
+            .and_then(|m| m.modes.last().map(|m| m.omega_rad_s))
+            .unwrap_or(f64::INFINITY)
+            .max(3.0 * d.omega_bar * w1);
     let spec_rows: Vec<Vec<String>> = freqs
         .iter()
         .enumerate()
+        .take_while(|(_, f)| **f <= f_keep)
         .map(|(k, f)| {
-            let mut r = vec![num(f / (2.0 * std::f64::consts::PI)), num(f / w1)];
-            r.extend(amps.iter().map(|a| num(a[k] / z0)));
+            let mut r = vec![short(f / (2.0 * std::f64::consts::PI)), short(f / w1)];
+            r.extend(amps.iter().map(|a| short(a[k] / z0)));
             r
         })
         .collect();
@@ -215,14 +223,31 @@ pub fn write_files(
         ..Default::default()
     };
     for (c, a) in amps.iter().enumerate() {
+        // at most ~1500 points per line: the largest bin of each group, so that peaks survive
+        let pts: Vec<(f64, f64)> = freqs
+            .iter()
+            .zip(a)
+            .filter(|(f, _)| **f <= fmax)
+            .map(|(f, v)| (f / w1, (v / z0).max(top / z0 * 1e-5)))
+            .collect();
+        let group = pts.len().div_ceil(1500).max(1);
+        let points = pts
+            .chunks(group)
+            .map(|g| {
+                g.iter()
+                    .copied()
+                    .fold((g[0].0, f64::NEG_INFINITY), |acc, p| {
+                        if p.1 > acc.1 {
+                            p
+                        } else {
+                            acc
+                        }
+                    })
+            })
+            .collect();
         spectrum.series.push(Series {
             label: COORDS[c].to_string(),
-            points: freqs
-                .iter()
-                .zip(a)
-                .filter(|(f, _)| **f <= fmax)
-                .map(|(f, v)| (f / w1, (v / z0).max(top / z0 * 1e-5)))
-                .collect(),
+            points,
             style: LineStyle::Solid,
             color: c,
         });

@@ -59,7 +59,7 @@ pub fn find(
         .map(|(i, mut r)| {
             progress(i, total);
             let start = state_near(&run.points, &r, w1).unwrap_or_else(|| RunState::rest(s));
-            let orbit = compute_from(s, opts, r.omega_bar, &start, 32768, 4).ok();
+            let orbit = compute_from(s, opts, r.omega_bar, &start, 16384, 4).ok();
             if let Some(o) = &orbit {
                 let j = o.dominant_journal();
                 let omega = r.omega_bar * w1;

@@ -19,9 +19,12 @@
 //!    tone's motion (axial, or forward / backward whirl); the best-scored candidate passing both
 //!    is taken. Neighbouring resonances that end with the same label are then merged
 //!    ([`merge_same_labels`]).
+//!    A hysteretic peak leans away from its linear frequency, so candidates on the wrong side
+//!    of it (above a hard peak, below a soft one) are penalised by 0.1.
 //! 4. **Character.** With hysteresis (up and down sweeps differing by more than 5 % near the
-//!    peak), *soft* when the down sweep holds the resonance to a lower frequency than the up
-//!    sweep (the curve leans left), *hard* in the opposite case. Without hysteresis, from the
+//!    peak), *soft* when the down sweep carries the larger response where they differ (it
+//!    follows the upper branch of a left-leaning curve down to its fold), *hard* when the up
+//!    sweep does. Without hysteresis, from the
 //!    lean of the peak relative to the linear frequency: more than 2 % below is soft, above is
 //!    hard, otherwise *linear*.
 
@@ -307,6 +310,7 @@ pub fn identify_resonances(
             let su = series(points, Direction::Up, rep.coordinate, omega1);
             let sd = series(points, Direction::Down, rep.coordinate, omega1);
             let mut hysteresis: f64 = 0.0;
+            let mut lean = 0.0; // Σ (down − up) where they differ: > 0 soft, < 0 hard
             for (x, vu) in &su {
                 if (x - rep.omega_bar).abs() > 0.08 * rep.omega_bar {
                     continue;
@@ -315,20 +319,31 @@ pub fn identify_resonances(
                     .iter()
                     .find(|(xd, _)| (xd - x).abs() < 1e-9 * x.abs().max(1.0))
                 {
-                    hysteresis = hysteresis.max((vu - vd).abs() / vu.max(*vd).max(1e-300));
+                    let rel = (vu - vd).abs() / vu.max(*vd).max(1e-300);
+                    hysteresis = hysteresis.max(rel);
+                    if rel > 0.05 {
+                        lean += vd - vu;
+                    }
                 }
             }
-            let cands = candidates(rep.omega_bar, modes, spin_bar, opts);
+            let mut cands = candidates(rep.omega_bar, modes, spin_bar, opts);
+            // a hysteretic peak leans away from its linear frequency: soft peaks lie below it,
+            // hard ones above; candidates on the wrong side are penalised
+            let (lo, hi) = (0.99 * rep.omega_bar, 1.01 * rep.omega_bar);
+            match hysteretic_character(hysteresis, lean) {
+                Some(Character::Soft) => cands
+                    .iter_mut()
+                    .filter(|c| c.omega_bar < hi)
+                    .for_each(|c| c.score += 0.1),
+                Some(Character::Hard) => cands
+                    .iter_mut()
+                    .filter(|c| c.omega_bar > lo)
+                    .for_each(|c| c.score += 0.1),
+                _ => {}
+            }
+            cands.sort_by(|a, b| a.score.total_cmp(&b.score));
             let label = cands.first().copied();
-            let character = character_of(
-                hysteresis,
-                up,
-                down,
-                rep.omega_bar,
-                label.as_ref(),
-                points,
-                omega1,
-            );
+            let character = character_of(hysteresis, lean, rep.omega_bar, label.as_ref());
             Resonance {
                 omega_bar: rep.omega_bar,
                 omega_bar_up: up,
@@ -347,35 +362,24 @@ pub fn identify_resonances(
         .collect()
 }
 
-fn character_of(
-    hysteresis: f64,
-    up: Option<f64>,
-    down: Option<f64>,
-    peak: f64,
-    label: Option<&Label>,
-    points: &[SweepPoint],
-    omega1: f64,
-) -> Character {
-    let step = {
-        let mut xs: Vec<f64> = points
-            .iter()
-            .map(|p| p.result.omega_rad_s / omega1)
-            .collect();
-        xs.sort_by(f64::total_cmp);
-        xs.windows(2)
-            .map(|w| w[1] - w[0])
-            .filter(|d| *d > 1e-12)
-            .fold(f64::INFINITY, f64::min)
-    };
-    if hysteresis > 0.05 {
-        if let (Some(u), Some(d)) = (up, down) {
-            if d < u - 0.5 * step {
-                return Character::Soft;
-            }
-            if d > u + 0.5 * step {
-                return Character::Hard;
-            }
-        }
+/// Soft or hard from the up/down hysteresis alone (`None` without hysteresis): where the two
+/// sweeps differ, the one that stays on the large-amplitude branch tells the lean — the down
+/// sweep for a soft (left-leaning) resonance, the up sweep for a hard one.
+fn hysteretic_character(hysteresis: f64, lean: f64) -> Option<Character> {
+    if hysteresis <= 0.05 {
+        None
+    } else if lean > 0.0 {
+        Some(Character::Soft)
+    } else if lean < 0.0 {
+        Some(Character::Hard)
+    } else {
+        None
+    }
+}
+
+fn character_of(hysteresis: f64, lean: f64, peak: f64, label: Option<&Label>) -> Character {
+    if let Some(c) = hysteretic_character(hysteresis, lean) {
+        return c;
     }
     match label {
         Some(l) if peak < l.omega_bar * 0.98 => Character::Soft,
@@ -516,5 +520,109 @@ mod tests {
         let best = c[0];
         assert_eq!((best.n, best.m), (3, 0));
         assert!(best.mode == 3 || best.mode == 2, "{best:?}");
+    }
+}
+
+#[cfg(test)]
+mod synthetic {
+    use super::*;
+    use crate::analysis::modes::modal_analysis;
+    use crate::analysis::steady::{RunState, SteadyResult};
+    use crate::model::system::{RotorBearingSystem, SystemSpec};
+
+    /// A sweep point with the given peak-to-peak on every coordinate (m).
+    fn point(
+        direction: Direction,
+        index: usize,
+        omega: f64,
+        p2p: f64,
+        rest: RunState,
+    ) -> SweepPoint {
+        SweepPoint {
+            direction,
+            index,
+            wall_s: 0.0,
+            result: SteadyResult {
+                omega_rad_s: omega,
+                p2p_m: [p2p; 5],
+                min_m: [0.0; 5],
+                max_m: [p2p; 5],
+                mean_m: [0.0; 5],
+                rms_m: [p2p / 3.0; 5],
+                outcome: Outcome::Steady,
+                windows: 2,
+                window_s: 0.01,
+                simulated_s: 0.02,
+                rhs_evaluations: 0,
+                end: rest,
+            },
+        }
+    }
+
+    /// Lorentzian peak of height `h` at `x0` with half width `w`.
+    fn peak(x: f64, x0: f64, h: f64, w: f64) -> f64 {
+        h / (1.0 + ((x - x0) / w).powi(2))
+    }
+
+    #[test]
+    fn synthetic_response_is_labelled_with_mode_fraction_and_character() {
+        let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+        let modes = modal_analysis(&s, s.spin(), None).unwrap().modes;
+        let w1 = s.omega1();
+        let (w3, w5) = (modes[2].omega_bar, modes[4].omega_bar);
+        let rest = RunState::rest(&s);
+        let grid: Vec<f64> = (0..700).map(|i| 0.3 + 6.5 * i as f64 / 699.0).collect();
+        let mut pts = Vec::new();
+        for (dir, k) in [(Direction::Up, 0), (Direction::Down, 1)] {
+            for (i, &x) in grid.iter().enumerate() {
+                let tail = |x0: f64, h: f64| peak(x, x0, h, 0.02 * x0);
+                // soft main resonance of mode 3: an upper branch falling from 0.92 ω̄3 to ω̄3;
+                // the down sweep follows it to its left end, the up sweep jumps onto it at
+                // 0.96 ω̄3
+                let r3 = x / w3;
+                let upper3 = 0.8 - 3.0 * (r3 - 0.92);
+                let on3 = if k == 1 {
+                    (0.92..=1.0).contains(&r3)
+                } else {
+                    (0.96..=1.0).contains(&r3)
+                };
+                let soft = if on3 { upper3 } else { tail(w3, 0.08) };
+                // hard main resonance of mode 5: an upper branch rising from ω̄5 to 1.05 ω̄5;
+                // the up sweep follows it to its right end, the down sweep jumps onto it at
+                // 1.01 ω̄5
+                let r5 = x / w5;
+                let upper5 = 0.3 + 3.0 * (r5 - 1.0);
+                let on5 = if k == 0 {
+                    (1.0..=1.05).contains(&r5)
+                } else {
+                    (1.0..=1.01).contains(&r5)
+                };
+                let hard = if on5 { upper5 } else { tail(w5, 0.05) };
+                // a linear super-resonance at ω̄3/2
+                let v = 0.01 + soft + hard + peak(x, w3 / 2.0, 0.05, 0.01);
+                pts.push(point(dir, i, x * w1, v * 1e-6, rest));
+            }
+        }
+        let found = identify_resonances(&pts, &modes, w1, 0.5, &ResonanceOptions::default());
+        let find = |x: f64| {
+            found
+                .iter()
+                .find(|r| (r.omega_bar - x).abs() < 0.06 * x)
+                .unwrap_or_else(|| panic!("no resonance near {x}: {found:?}"))
+        };
+        let main3 = find(0.94 * w3);
+        let l = main3.label.unwrap();
+        assert!(l.mode == 3 || l.mode == 2, "{l:?}");
+        assert_eq!((l.n, l.m), (1, 0));
+        assert_eq!(main3.character, Character::Soft);
+        let sup = find(w3 / 2.0);
+        let l = sup.label.unwrap();
+        assert_eq!((l.n, l.m), (2, 0), "{l:?}");
+        assert_eq!(sup.character, Character::Linear);
+        let main5 = find(1.04 * w5);
+        let l = main5.label.unwrap();
+        assert!(l.mode == 5 || l.mode == 4);
+        assert_eq!(main5.character, Character::Hard);
+        assert_eq!(found.len(), 3, "{found:?}");
     }
 }

@@ -1,0 +1,379 @@
+//! `rotordyn report` (and `rotordyn` without a command): everything the seed paper shows and
+//! more, in one folder — modes, Campbell diagram, the frequency response of every coordinate
+//! from the up/down sweep, the resonances found and named, orbits and spectra at each of them
+//! and at the paper's own ω̄, `summary.json` and a self-contained `index.html`.
+
+use super::campbell::write_campbell;
+use super::orbit::{compute_from, write_files, OrbitData};
+use super::resonances::{find, resonance_json, state_near, table, write_table, Found};
+use super::sweep::{execute, plan, COORDS};
+use super::{setup, Context};
+use crate::cli::{Cli, SweepArgs};
+use crate::output::{csv_string, num, write_atomic, Format};
+use crate::summary::{modes_table, summary_json};
+use anyhow::{Context as _, Result};
+use rotordyn::analysis::modes::modal_analysis;
+use rotordyn::analysis::resonance::Resonance;
+use rotordyn::analysis::steady::RunState;
+use serde_json::json;
+use std::path::Path;
+
+/// The seed paper's orbit figures: Fig. 3 (ω̄ = 0.9858, journal B), Fig. 4 (0.5619, B),
+/// Fig. 5 (0.3746, B), Fig. 6 (0.5098, A).
+pub const PAPER_ORBITS: [(f64, usize, &str); 4] = [
+    (0.9858, 1, "Fig. 3"),
+    (0.5619, 1, "Fig. 4"),
+    (0.3746, 1, "Fig. 5"),
+    (0.5098, 0, "Fig. 6"),
+];
+
+struct Stage {
+    quiet: bool,
+    total: usize,
+    n: usize,
+    clock: std::time::Instant,
+}
+
+impl Stage {
+    fn next(&mut self, what: &str) {
+        self.n += 1;
+        if !self.quiet {
+            eprintln!(
+                "[{}/{}] {what} ({:.1} s)",
+                self.n,
+                self.total,
+                self.clock.elapsed().as_secs_f64()
+            );
+        }
+    }
+}
+
+pub fn run(cli: &Cli) -> Result<()> {
+    let ctx = setup(cli)?;
+    let out = cli.out.clone();
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let s = &ctx.system;
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let mut stage = Stage {
+        quiet: cli.quiet,
+        total: 6,
+        n: 0,
+        clock: std::time::Instant::now(),
+    };
+
+    stage.next("modes");
+    let modes = modal_analysis(s, s.spin(), None)?;
+    let summary = summary_json(s, &modes, &ctx.loaded.source, &ctx.loaded.table);
+    write_atomic(&out.join("modes.txt"), modes_table(s, &modes).as_bytes())?;
+    let mode_rows: Vec<Vec<String>> = modes
+        .modes
+        .iter()
+        .map(|m| {
+            vec![
+                m.index.to_string(),
+                num(m.omega_rad_s),
+                num(m.freq_hz),
+                num(m.omega_bar),
+                num(m.damping_ratio),
+                m.shape.as_str().into(),
+                m.whirl.as_str().into(),
+            ]
+        })
+        .collect();
+    write_atomic(
+        &out.join("modes.csv"),
+        csv_string(
+            &[
+                "index",
+                "omega_rad_s",
+                "freq_hz",
+                "omega_bar",
+                "damping_ratio",
+                "shape",
+                "whirl",
+            ],
+            &mode_rows,
+        )?
+        .as_bytes(),
+    )?;
+
+    stage.next("Campbell diagram");
+    let cc = &ctx.loaded.config.campbell;
+    let np = cc.points.clamp(2, 100_000) as usize;
+    let spins: Vec<f64> = (0..np)
+        .map(|i| {
+            (cc.spin_bar_from + (cc.spin_bar_to - cc.spin_bar_from) * i as f64 / (np - 1) as f64)
+                * w1
+        })
+        .collect();
+    let (campbell, _) = write_campbell(s, &spins, &out)?;
+
+    stage.next("frequency sweep, up and down (time integration)");
+    let args = SweepArgs::default();
+    let plan = plan(&ctx, &args)?;
+    let run = execute(&ctx, cli, &plan, &[0, 1, 2, 3, 4], false, &out)?;
+
+    stage.next("resonances and their orbits");
+    let found = find(&ctx, &run, plan.opts, |_, _| {});
+    write_table(&found, z0, &out)?;
+    let mut orbit_files: Vec<(String, String, String)> = Vec::new(); // (title, orbit svg, spectrum svg)
+    for f in &found {
+        if let Some(o) = &f.orbit {
+            let stem = format!("resonance_{:.4}", f.resonance.omega_bar);
+            write_files(s, o, o.dominant_journal(), &out, &stem)?;
+            orbit_files.push((
+                resonance_title(&f.resonance),
+                format!("{stem}.svg"),
+                format!("{stem}_spectrum.svg"),
+            ));
+        }
+    }
+
+    stage.next("orbits at the paper's ω̄ (Figs. 3–6)");
+    let mut paper = Vec::new();
+    for (wb, journal, fig) in PAPER_ORBITS {
+        let fake = Resonance {
+            omega_bar: wb,
+            omega_bar_up: None,
+            omega_bar_down: None,
+            direction: rotordyn::analysis::sweep::Direction::Up,
+            coordinate: 3,
+            p2p_m: 0.0,
+            prominence: 1.0,
+            label: None,
+            candidates: Vec::new(),
+            character: rotordyn::analysis::resonance::Character::Linear,
+            hysteresis: 0.0,
+            loops: None,
+        };
+        let start = state_near(&run.points, &fake, w1).unwrap_or_else(|| RunState::rest(s));
+        match compute_from(s, plan.opts, wb, &start, 16384, 4) {
+            Ok(o) => {
+                let stem = format!("orbit_{wb:.4}");
+                write_files(s, &o, journal, &out, &stem)?;
+                paper.push((wb, journal, fig, Some(o)));
+            }
+            Err(e) => {
+                if !cli.quiet {
+                    eprintln!("  orbit at ω̄ = {wb}: {e:#}");
+                }
+                paper.push((wb, journal, fig, None));
+            }
+        }
+    }
+
+    stage.next("summary.json and index.html");
+    let resonances: Vec<serde_json::Value> = found.iter().map(|f| resonance_json(f, z0)).collect();
+    let summary_all = json!({
+        "tool": format!("rotordyn {}", env!("CARGO_PKG_VERSION")),
+        "config": ctx.loaded.source,
+        "inputs": summary["inputs"],
+        "derived": summary,
+        "sweep": run.meta,
+        "critical_speeds": campbell.critical_speeds.iter().map(|c| json!({"mode": c.track, "spin_bar": c.spin_bar, "spin_rad_s": c.spin_rad_s})).collect::<Vec<_>>(),
+        "resonances": resonances,
+        "paper_orbits": paper.iter().map(|(wb, j, fig, o)| json!({
+            "omega_bar": wb, "figure": fig, "journal": if *j == 0 { "A" } else { "B" },
+            "loops": o.as_ref().map(|o| o.loops[*j]),
+            "steady": o.as_ref().map(|o| o.orbit.steady.outcome.as_str()),
+            "files": [format!("orbit_{wb:.4}.svg"), format!("orbit_{wb:.4}_spectrum.svg")],
+        })).collect::<Vec<_>>(),
+    });
+    write_atomic(
+        &out.join("summary.json"),
+        serde_json::to_string_pretty(&summary_all)?.as_bytes(),
+    )?;
+    let html = index_html(&ctx, &out, &modes, &found, &orbit_files, &paper)?;
+    write_atomic(&out.join("index.html"), html.as_bytes())?;
+    let wall = stage.clock.elapsed().as_secs_f64();
+    match cli.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&summary_all)?),
+        Format::Csv => print!("{}", std::fs::read_to_string(out.join("resonances.csv"))?),
+        Format::Table => {
+            print!("{}", modes_table(s, &modes));
+            println!();
+            println!(
+                "Resonances of the sweep (ω̄ {}…{}, {} points, up and down):",
+                plan.grid[0] / w1,
+                plan.grid[plan.grid.len() - 1] / w1,
+                plan.grid.len()
+            );
+            print!("{}", table(&found, z0));
+            println!();
+            println!(
+                "Report written to {}/index.html ({wall:.1} s)",
+                out.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+fn resonance_title(r: &Resonance) -> String {
+    match r.label {
+        Some(l) => format!(
+            "{} at ω̄ = {:.4}: {} {} {}, {}",
+            l.text(),
+            r.omega_bar,
+            l.kind(),
+            l.shape.as_str(),
+            l.whirl.as_str(),
+            r.character.as_str()
+        ),
+        None => format!("unlabelled peak at ω̄ = {:.4}", r.omega_bar),
+    }
+}
+
+fn inline_svg(out: &Path, file: &str) -> String {
+    match std::fs::read_to_string(out.join(file)) {
+        Ok(svg) => {
+            let start = svg.find("<svg").unwrap_or(0);
+            format!("<figure><a href=\"{file}\">{}</a></figure>", &svg[start..])
+        }
+        Err(_) => format!("<p class=\"missing\">({file} was not produced)</p>"),
+    }
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+fn index_html(
+    ctx: &Context,
+    out: &Path,
+    modes: &rotordyn::analysis::modes::ModalResult,
+    found: &[Found],
+    orbit_files: &[(String, String, String)],
+    paper: &[(f64, usize, &str, Option<OrbitData>)],
+) -> Result<String> {
+    let s = &ctx.system;
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let mut h = String::new();
+    h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>rotordyn report</title>\n<style>\nbody{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\nh1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}\ntable{border-collapse:collapse;margin:1em 0;font-size:.92em}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:right}th{background:#f3f3f3}td.l,th.l{text-align:left}\nfigure{margin:1em 0}figure svg{max-width:100%;height:auto}\n.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(520px,1fr));gap:1em}.grid figure svg{width:100%}\n.note{color:#555;font-size:.92em}\n</style></head><body>\n");
+    h.push_str("<h1>rotordyn report</h1>\n");
+    h.push_str(&format!(
+        "<p>Rigid rotor with one disk on two axially preloaded angular-contact ball bearings, excited by disk unbalance (spin Ω̄ = Ω/ω₁ = {:.4}) and by vibration of the supports (frequency ω, swept). Configuration: <code>{}</code>. Every figure links to its SVG; the data are in the CSV files beside this page.</p>\n",
+        s.spin() / w1,
+        esc(&ctx.loaded.source)
+    ));
+
+    h.push_str("<h2>Preload and stiffness</h2>\n<table>");
+    let row = |k: &str, v: String| format!("<tr><th class=\"l\">{k}</th><td>{v}</td></tr>");
+    if let (Some(b), Some(p)) = (s.ball_bearing(), s.preload()) {
+        h.push_str(&row(
+            "free contact angle α<sub>f</sub>",
+            format!("{:.4}°", b.free_contact_angle_rad().to_degrees()),
+        ));
+        h.push_str(&row(
+            "contact angle under preload α<sub>0</sub>",
+            format!("{:.4}°", p.contact_angle_rad.to_degrees()),
+        ));
+        h.push_str(&row(
+            "axial force F<sub>a0</sub>",
+            format!("{:.2} N", p.force_n),
+        ));
+        h.push_str(&row(
+            "axial approach z<sub>0</sub> (the unit of all displacements)",
+            format!("{:.4} µm", p.axial_approach_m * 1e6),
+        ));
+        h.push_str(&row(
+            "ball load Q<sub>0</sub>",
+            format!("{:.2} N", p.ball_load_n),
+        ));
+        h.push_str(&row(
+            "Hertz constant K<sub>n</sub>",
+            format!("{:.4e} N/m<sup>1.5</sup>", b.kn()),
+        ));
+        h.push_str(&row(
+            "interpretation of the paper's α = 15°",
+            esc(crate::summary::interpretation_text(s)),
+        ));
+    }
+    let k = &s.statics().stiffness_n_m;
+    h.push_str(&row(
+        "radial stiffness K<sub>x1x1</sub>",
+        format!("{:.4e} N/m", k[0][0]),
+    ));
+    h.push_str(&row(
+        "axial stiffness K<sub>zz</sub>",
+        format!("{:.4e} N/m", k[4][4]),
+    ));
+    h.push_str(&row(
+        "reference frequency ω₁ (lowest, at rest)",
+        format!(
+            "{:.3} rad/s = {:.3} Hz",
+            w1,
+            w1 / (2.0 * std::f64::consts::PI)
+        ),
+    ));
+    h.push_str("</table>\n");
+
+    h.push_str("<h2>Natural frequencies and modes</h2>\n<p>The system linearised about the preloaded equilibrium at the configured spin. Shape: axial motion, or the journals on one side of the bearing axis (cylindrical) or on opposite sides (conical); whirl relative to the spin.</p>\n<table><tr><th>mode</th><th>ω̄ = ω/ω₁</th><th>f (Hz)</th><th>damping ratio</th><th class=\"l\">shape</th><th class=\"l\">whirl</th></tr>");
+    for m in &modes.modes {
+        h.push_str(&format!(
+            "<tr><td>{}</td><td>{:.4}</td><td>{:.2}</td><td>{:.4}</td><td class=\"l\">{}</td><td class=\"l\">{}</td></tr>",
+            m.index, m.omega_bar, m.freq_hz, m.damping_ratio, m.shape.as_str(), m.whirl.as_str()
+        ));
+    }
+    h.push_str("</table>\n");
+    h.push_str("<h3>Campbell diagram</h3>\n<p>Natural frequencies against spin, each branch followed by its mode shape; the dashed line is ω = Ω, where unbalance meets a mode (critical speeds, dots).</p>\n");
+    h.push_str(&inline_svg(out, "campbell.svg"));
+
+    h.push_str("<h2>Frequency response</h2>\n<p>Peak-to-peak displacement against ω̄ = ω/ω₁ by time integration (the paper's method, its Fig. 2): at every ω̄ the steady response is computed from the state the previous point ended in, sweeping up (solid) and down (dashed), so jumps and hysteresis show. Vertical lines mark the linear natural frequencies ω̄ₖ (labelled) and their fractions ω̄ₖ/n, n = 2…5 (labelled k/n), where super-resonances can appear.</p>\n");
+    h.push_str(&inline_svg(out, "sweep_yB.svg"));
+    h.push_str("<div class=\"grid\">");
+    for c in ["xA", "yA", "xB", "zA"] {
+        h.push_str(&inline_svg(out, &format!("sweep_{c}.svg")));
+    }
+    h.push_str("</div>\n");
+
+    h.push_str("<h2>Resonances</h2>\n<p>Every distinct peak of the response, labelled as ω̄ₖ/n (mode k, n = 1 a main resonance, n ≥ 2 a super-resonance) or as a combination with the spin, (ω̄ₖ − mΩ̄)/n, by the nearest low-order candidate whose resonant tone is present in the orbit's spectrum and whose whirl matches. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω.</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th></tr>");
+    for f in found {
+        let r = &f.resonance;
+        let l = r.label;
+        h.push_str(&format!(
+            "<tr><td>{:.4}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td>{:.4}</td></tr>",
+            r.omega_bar,
+            l.map_or("?".into(), |l| l.text()),
+            l.map_or("", |l| l.kind()),
+            l.map_or(String::new(), |l| l.mode.to_string()),
+            l.map_or("", |l| l.shape.as_str()),
+            l.map_or("", |l| l.whirl.as_str()),
+            r.character.as_str(),
+            r.loops.map_or("-".into(), |x| x.to_string()),
+            COORDS[r.coordinate],
+            r.p2p_m / z0
+        ));
+    }
+    h.push_str("</table>\n");
+    if found.is_empty() {
+        h.push_str("<p class=\"note\">No peak passed the prominence threshold.</p>\n");
+    }
+    h.push_str("<h3>Orbits and spectra at the resonances</h3>\n<p>Each orbit is the steady motion of the journal that moves most, over four periods of the support vibration, starting from the sweep's state at that frequency; beside it the spectra of all coordinates with their lines named as combinations mΩ + nω.</p>\n");
+    for (title, orbit, spectrum) in orbit_files {
+        h.push_str(&format!(
+            "<h4>{}</h4><div class=\"grid\">{}{}</div>\n",
+            esc(title),
+            inline_svg(out, orbit),
+            inline_svg(out, spectrum)
+        ));
+    }
+
+    h.push_str("<h2>The paper's orbits (Figs. 3–6)</h2>\n<p>The seed paper shows spindle orbits at ω̄ = 0.9858 (main resonance of its mode 3), 0.5619 and 0.3746 (its super-resonances ω̄₃/2 and ω̄₃/3, with two and three loops), and 0.5098 (a superposition of modes 3 and 5). The paper's own frequency ratios do not follow from its data (see the note below), so at these ω̄ this model is generally not at the same resonances; the orbits are shown to set beside the figures.</p>\n");
+    for (wb, j, fig, o) in paper {
+        let stem = format!("orbit_{wb:.4}");
+        let loops = o
+            .as_ref()
+            .map_or("-".to_string(), |o| o.loops[*j].to_string());
+        h.push_str(&format!(
+            "<h4>ω̄ = {wb} (paper's {fig}, journal {}): {loops} loop(s) per period</h4><div class=\"grid\">{}{}</div>\n",
+            ["A", "B"][*j],
+            inline_svg(out, &format!("{stem}.svg")),
+            inline_svg(out, &format!("{stem}_spectrum.svg"))
+        ));
+    }
+    h.push_str("<h2>Notes</h2>\n<ul class=\"note\"><li>The paper's race data fix the free contact angle at about 11.2°, so its α = 15° is taken as the contact angle under preload (interpretation A); preload, damping, unbalance, support amplitudes and spin are not in the paper and are the documented defaults of the configuration.</li><li>The paper's mode-3 super-resonances at ω̄ = 0.5619 and 0.3746 imply ω̄₃ ≈ 1.12, which its data do not give with any realistic preload: this report reproduces the paper's phenomena (soft main resonances, super-resonances at ω̄ₖ/n with n loops, superposed modes), not its numbers.</li><li>Files: <code>modes.csv</code>, <code>campbell.csv</code>, <code>sweep.csv</code>, <code>resonances.csv</code>, <code>orbit_*.csv</code>, <code>*_spectrum.csv</code>, <code>summary.json</code>.</li></ul>\n</body></html>\n");
+    Ok(h)
+}

@@ -1,0 +1,206 @@
+//! Floquet multipliers from the monodromy matrix, by time integration of the variational
+//! equations over one period with DOP853.
+//!
+//! The state is `y = [q, q̇]` (`2n`) and the fundamental matrix `Φ` (`2n × 2n`, row-major),
+//! integrated together from `t = 0`, `Φ(0) = I`, over one period `T = 2πν/Ω`:
+//!
+//! ```text
+//! ẏ = [q̇, M⁻¹ (p(t) − D q̇ − f(q, t))],
+//! Φ̇ = A(t) Φ,   A = [[0, I], [−M⁻¹ K(q, t), −M⁻¹ D]],   K = ∂f/∂q.
+//! ```
+//!
+//! The multipliers are the eigenvalues of `Φ(T)`. Started from the state of a harmonic
+//! balance solution at `t = 0` ([`HarmonicBalance::initial_state`](crate::numerics::hbm::harmonic_balance::HarmonicBalance::initial_state)),
+//! this is an independent check of Hill's method ([`crate::numerics::stability::hill`]). Exponents and
+//! multipliers convert with [`multipliers_to_exponents`] / [`exponents_to_multipliers`].
+//!
+//! # References
+//!
+//! * R. Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed., Springer 2010,
+//!   ch. 7.1–7.2 (monodromy matrix).
+//! * M. Krack, J. Gross, *Harmonic Balance for Nonlinear Vibration Problems*, Springer 2019,
+//!   ch. 3.5.
+//! * E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*,
+//!   2nd ed., Springer 1993 (DOP853).
+
+use std::f64::consts::PI;
+
+use crate::numerics::integrate::{Control, Dop853, Dop853Options, OdeSystem};
+use faer::{c64, Mat};
+
+use crate::numerics::hbm::forced::PeriodicallyForced;
+use crate::numerics::linalg::DenseLu;
+use crate::numerics::stability::floquet::FloquetSpectrum;
+pub use crate::numerics::stability::floquet::{exponents_to_multipliers, multipliers_to_exponents};
+use crate::numerics::stability::hill::StabilityError;
+
+/// Tolerances of the variational integration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MonodromyOptions {
+    /// Relative tolerance of DOP853.
+    pub rtol: f64,
+    /// Absolute tolerance of DOP853 (units of the state and of `Φ`).
+    pub atol: f64,
+    /// Stability threshold on the exponents, relative to `ω = Ω/ν` (as in
+    /// [`HillOptions::tolerance`](crate::numerics::stability::hill::HillOptions::tolerance)).
+    pub tolerance: f64,
+}
+
+impl Default for MonodromyOptions {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-11,
+            atol: 1e-12,
+            tolerance: 1e-6,
+        }
+    }
+}
+
+/// Result of [`monodromy`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Monodromy {
+    /// `Φ(T)`, row-major `2n × 2n`.
+    pub matrix: Vec<f64>,
+    /// State `[q, q̇]` at `t = T`.
+    pub final_state: Vec<f64>,
+    /// Multipliers, exponents and verdict.
+    pub spectrum: FloquetSpectrum,
+}
+
+/// Second-order system plus variational equations in first-order form.
+struct Variational<'a, S: PeriodicallyForced> {
+    system: &'a S,
+    n: usize,
+    minv: Vec<f64>,
+    minv_d: Vec<f64>,
+    force: Vec<f64>,
+    load: Vec<f64>,
+    k: Vec<f64>,
+    minv_k: Vec<f64>,
+}
+
+impl<S: PeriodicallyForced> OdeSystem for Variational<'_, S> {
+    fn dim(&self) -> usize {
+        2 * self.n + 4 * self.n * self.n
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let n = self.n;
+        let nn = 2 * n;
+        let (q, v) = (&y[..n], &y[n..nn]);
+        self.system
+            .restoring_force_and_stiffness(t, q, &mut self.force, &mut self.k);
+        self.system.excitation(t, &mut self.load);
+        for i in 0..n {
+            self.load[i] -= self.force[i];
+        }
+        dydt[..n].copy_from_slice(v);
+        for i in 0..n {
+            dydt[n + i] = (0..n)
+                .map(|j| self.minv[i * n + j] * self.load[j] - self.minv_d[i * n + j] * v[j])
+                .sum();
+        }
+        for i in 0..n {
+            for j in 0..n {
+                self.minv_k[i * n + j] = (0..n)
+                    .map(|l| self.minv[i * n + l] * self.k[l * n + j])
+                    .sum();
+            }
+        }
+        let phi = &y[nn..];
+        let dphi = &mut dydt[nn..];
+        // Top rows: Φ̇_top = Φ_bottom.
+        dphi[..n * nn].copy_from_slice(&phi[n * nn..]);
+        // Bottom rows: −M⁻¹K Φ_top − M⁻¹D Φ_bottom.
+        for i in 0..n {
+            for c in 0..nn {
+                let mut a = 0.0;
+                for l in 0..n {
+                    a -= self.minv_k[i * n + l] * phi[l * nn + c]
+                        + self.minv_d[i * n + l] * phi[(n + l) * nn + c];
+                }
+                dphi[(n + i) * nn + c] = a;
+            }
+        }
+    }
+}
+
+/// Integrates the variational equations over one period `T = 2πν/Ω` from the state `y0`
+/// (`[q(0), q̇(0)]`, length `2n`) at `t = 0` and returns the monodromy matrix, its
+/// multipliers and the stability verdict.
+///
+/// # Errors
+///
+/// [`StabilityError::SingularMass`], [`StabilityError::Integration`],
+/// [`StabilityError::Eigen`].
+pub fn monodromy<S: PeriodicallyForced>(
+    system: &mut S,
+    omega: f64,
+    subharmonic: usize,
+    y0: &[f64],
+    options: &MonodromyOptions,
+) -> Result<Monodromy, StabilityError> {
+    system.set_frequency(omega);
+    let n = system.dim();
+    let nn = 2 * n;
+    assert_eq!(y0.len(), nn, "y0 must be [q, q̇] of length 2n");
+    let mut mass = vec![0.0; n * n];
+    let mut damping = vec![0.0; n * n];
+    system.mass(&mut mass);
+    system.velocity_matrix(&mut damping);
+    let lu = DenseLu::new(&mass, n);
+    let mut minv = vec![0.0; n * n];
+    for c in 0..n {
+        let mut e = vec![0.0; n];
+        e[c] = 1.0;
+        if !lu.solve_in_place(&mut e) {
+            return Err(StabilityError::SingularMass);
+        }
+        for r in 0..n {
+            minv[r * n + c] = e[r];
+        }
+    }
+    let mut minv_d = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            minv_d[i * n + j] = (0..n).map(|l| minv[i * n + l] * damping[l * n + j]).sum();
+        }
+    }
+    let period = 2.0 * PI * subharmonic.max(1) as f64 / omega;
+    let mut ode = Variational {
+        system: &*system,
+        n,
+        minv,
+        minv_d,
+        force: vec![0.0; n],
+        load: vec![0.0; n],
+        k: vec![0.0; n * n],
+        minv_k: vec![0.0; n * n],
+    };
+    let mut y = vec![0.0; nn + nn * nn];
+    y[..nn].copy_from_slice(y0);
+    for i in 0..nn {
+        y[nn + i * nn + i] = 1.0;
+    }
+    let mut integrator = Dop853::new(
+        ode.dim(),
+        Dop853Options {
+            rtol: options.rtol,
+            atol: options.atol,
+            ..Default::default()
+        },
+    );
+    integrator
+        .integrate(&mut ode, 0.0, &mut y, period, |_| Control::Continue)
+        .map_err(|e| StabilityError::Integration(e.to_string()))?;
+    let matrix = y[nn..].to_vec();
+    let multipliers: Vec<c64> = Mat::<f64>::from_fn(nn, nn, |i, j| matrix[i * nn + j])
+        .eigenvalues()
+        .map_err(|_| StabilityError::Eigen)?;
+    let w = omega / subharmonic.max(1) as f64;
+    Ok(Monodromy {
+        matrix,
+        final_state: y[..nn].to_vec(),
+        spectrum: FloquetSpectrum::from_multipliers(multipliers, period, options.tolerance * w),
+    })
+}

@@ -69,6 +69,8 @@ pub enum Command {
     Sweep(SweepArgs),
     /// A steady time history at one ω̄: the journal orbit and the spectra of all coordinates.
     Orbit(OrbitArgs),
+    /// Frequency-response curves by harmonic balance and continuation, with stability.
+    Frc(FrcArgs),
     /// Everything in one folder (--out): modes, Campbell, frequency responses, resonances,
     /// orbits, spectra, summary.json and a self-contained index.html. The default command.
     Report,
@@ -128,4 +130,48 @@ pub struct SweepArgs {
     /// Linear instead of logarithmic peak-to-peak axis.
     #[arg(long)]
     pub linear_y: bool,
+}
+
+/// What `rotordyn frc` sweeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FrcSweepArg {
+    /// The support frequency ω at the configured spin (support vibration only).
+    Frequency,
+    /// The spin Ω (unbalance only: the classic unbalance response).
+    Spin,
+}
+
+/// Options of `rotordyn frc`.
+#[derive(Debug, clap::Args)]
+pub struct FrcArgs {
+    /// Method: `hbm` (periodic harmonic balance).
+    #[arg(long, default_value = "hbm")]
+    pub method: String,
+    /// What is swept (ignored with --lock-ratio).
+    #[arg(long, value_enum, default_value_t = FrcSweepArg::Frequency)]
+    pub sweep: FrcSweepArg,
+    /// Both excitations with ω = r·Ω (r = p/q or a decimal), swept together in ω̄.
+    #[arg(long)]
+    pub lock_ratio: Option<String>,
+    /// First value of the swept variable (ω̄, or Ω̄ for --sweep spin; default sweep.omega_bar_from).
+    #[arg(long)]
+    pub from: Option<f64>,
+    /// Last value (default sweep.omega_bar_to).
+    #[arg(long)]
+    pub to: Option<f64>,
+    /// Harmonics H.
+    #[arg(long, default_value_t = 15)]
+    pub harmonics: usize,
+    /// AFT samples per period as a multiple of 2H + 1 (the Hertz law is not smooth).
+    #[arg(long, default_value_t = 4)]
+    pub oversampling: usize,
+    /// Skip the stability computation (Hill's method at every point).
+    #[arg(long)]
+    pub no_stability: bool,
+    /// Raise H (by 4, up to --max-harmonics) until the share of the highest harmonics is below this.
+    #[arg(long)]
+    pub harmonic_tolerance: Option<f64>,
+    /// Upper limit for --harmonic-tolerance.
+    #[arg(long, default_value_t = 31)]
+    pub max_harmonics: usize,
 }

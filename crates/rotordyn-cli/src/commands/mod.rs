@@ -2,6 +2,7 @@
 
 mod campbell;
 mod check;
+mod frc;
 mod init;
 mod orbit;
 mod report;
@@ -47,5 +48,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Sweep(args)) => sweep::run(&cli, args),
         Some(Command::Orbit(args)) => orbit::run(&cli, args),
         Some(Command::Resonances(args)) => resonances::run(&cli, args),
+        Some(Command::Frc(args)) => frc::run(&cli, args),
     }
 }

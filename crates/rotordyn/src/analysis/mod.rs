@@ -2,6 +2,7 @@
 //! Campbell diagrams.
 
 pub mod campbell;
+pub mod frc;
 pub mod modes;
 pub mod orbit;
 pub mod resonance;

@@ -1,0 +1,378 @@
+//! `rotordyn frc --method hbm`: frequency-response curves by harmonic balance and
+//! pseudo-arclength continuation, with stability (Hill) and bifurcations.
+
+use super::sweep::COORDS;
+use super::{setup, Context};
+use crate::cli::{Cli, FrcArgs, FrcSweepArg};
+use crate::config::ConfigError;
+use crate::output::{csv_row, csv_string, num, write_atomic, Format};
+use crate::plot::{Chart, LineStyle, Marker, Series};
+use anyhow::{Context as _, Result};
+use rotordyn::analysis::frc::{
+    bifurcation_name, continue_frc, Frc, FrcError, FrcOptions, FrcPoint, FrcSweep,
+};
+use serde_json::json;
+use std::io::Write;
+use std::path::Path;
+
+/// The CSV header of `frc.csv`.
+pub const HEADER: [&str; 16] = [
+    "branch",
+    "point",
+    "omega_bar",
+    "spin_bar",
+    "p2p_xA",
+    "p2p_yA",
+    "p2p_xB",
+    "p2p_yB",
+    "p2p_zA",
+    "stable",
+    "bifurcation",
+    "residual",
+    "harmonics",
+    "iterations",
+    "harmonic_share",
+    "max_real_exponent",
+];
+
+fn row(p: &FrcPoint, w1: f64, z0: f64) -> Vec<String> {
+    let mut r = vec![
+        "1".to_string(),
+        p.index.to_string(),
+        num(p.omega_rad_s / w1),
+        num(p.spin_rad_s / w1),
+    ];
+    r.extend(p.p2p_m.iter().map(|v| num(v / z0)));
+    r.push(p.stable.map_or(String::new(), |s| s.to_string()));
+    r.push(
+        p.bifurcation
+            .map_or(String::new(), |b| bifurcation_name(b).to_string()),
+    );
+    r.push(num(p.residual));
+    r.push(p.harmonics.to_string());
+    r.push(p.iterations.to_string());
+    r.push(num(p.harmonic_share));
+    r.push(p.max_real_exponent.map_or(String::new(), num));
+    r
+}
+
+/// Parses `--lock-ratio` as `p/q` or a decimal (turned into the nearest fraction with q ≤ 12).
+pub fn parse_ratio(s: &str) -> Result<(u32, u32), ConfigError> {
+    let bad = || {
+        ConfigError(format!(
+            "--lock-ratio: expected a positive ratio such as 2, 3/2 or 0.5, got `{s}`"
+        ))
+    };
+    let (p, q) = if let Some((a, b)) = s.split_once('/') {
+        (
+            a.trim().parse::<u32>().map_err(|_| bad())?,
+            b.trim().parse::<u32>().map_err(|_| bad())?,
+        )
+    } else {
+        let r: f64 = s.trim().parse().map_err(|_| bad())?;
+        if !(r.is_finite() && r > 0.0) {
+            return Err(bad());
+        }
+        let (mut best, mut err) = ((1u32, 1u32), f64::INFINITY);
+        for q in 1..=12u32 {
+            let p = (r * q as f64).round().max(1.0) as u32;
+            let e = (p as f64 / q as f64 - r).abs();
+            if e < err - 1e-12 {
+                best = (p, q);
+                err = e;
+            }
+        }
+        if err > 1e-9 * r {
+            return Err(ConfigError(format!(
+                "--lock-ratio: {r} is not a ratio of small integers; give it as p/q (nearest: {}/{})",
+                best.0, best.1
+            )));
+        }
+        best
+    };
+    if p == 0 || q == 0 {
+        return Err(bad());
+    }
+    let g = gcd(p, q);
+    Ok((p / g, q / g))
+}
+
+fn gcd(a: u32, b: u32) -> u32 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+/// Runs a continuation and writes `frc.csv` (rows as they are found), `frc.json` and plots.
+pub fn execute(
+    ctx: &Context,
+    cli: &Cli,
+    sweep: FrcSweep,
+    opts: &FrcOptions,
+    out: &Path,
+    stem: &str,
+) -> Result<Frc> {
+    let s = &ctx.system;
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let path = out.join(format!("{stem}.csv"));
+    let mut file =
+        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    file.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
+    let bar = if cli.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new_spinner()
+    };
+    let mut io_error = None;
+    let clock = std::time::Instant::now();
+    let frc = continue_frc(s, sweep, opts, |p| {
+        if let Err(e) = csv_row(&row(p, w1, z0))
+            .map_err(std::io::Error::other)
+            .and_then(|l| file.write_all(l.as_bytes()))
+        {
+            io_error.get_or_insert(e);
+        }
+        bar.set_message(format!(
+            "continuation: {} points, ω̄ = {:.4}",
+            p.index + 1,
+            p.omega_rad_s / w1
+        ));
+        bar.tick();
+    })
+    .map_err(|e| match e {
+        FrcError::NotPeriodic(m) | FrcError::Unsupported(m) => anyhow::Error::new(ConfigError(m)),
+        other => anyhow::anyhow!("{other}"),
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = io_error {
+        return Err(e).with_context(|| format!("writing {}", path.display()));
+    }
+    let wall = clock.elapsed().as_secs_f64();
+    // the final file carries the bifurcations, which are known only at the end
+    let rows: Vec<Vec<String>> = frc.points.iter().map(|p| row(p, w1, z0)).collect();
+    write_atomic(&path, csv_string(&HEADER, &rows)?.as_bytes())?;
+    let x_spin = matches!(sweep, FrcSweep::Spin);
+    for c in [3usize, 0, 1, 2, 4] {
+        frc_chart(&frc, c, w1, z0, x_spin, ctx.system.preload().is_some())
+            .save(&out.join(format!("{stem}_{}", COORDS[c])), (1100, 650))?;
+    }
+    let meta = json!({
+        "sweep": match sweep { FrcSweep::Frequency => "frequency".to_string(), FrcSweep::Spin => "spin".into(), FrcSweep::Locked { p, q } => format!("locked {p}/{q}") },
+        "harmonics": opts.harmonics,
+        "samples_per_period": frc.samples,
+        "points": frc.points.len(),
+        "stop": format!("{:?}", frc.stop),
+        "stable_points": frc.points.iter().filter(|p| p.stable == Some(true)).count(),
+        "unstable_points": frc.points.iter().filter(|p| p.stable == Some(false)).count(),
+        "bifurcations": frc.points.iter().filter_map(|p| p.bifurcation.map(|b| json!({"point": p.index, "kind": bifurcation_name(b), "omega_bar": p.omega_rad_s / w1, "spin_bar": p.spin_rad_s / w1}))).collect::<Vec<_>>(),
+        "max_harmonic_share": frc.points.iter().map(|p| p.harmonic_share).fold(0.0, f64::max),
+        "wall_s": wall,
+        "reference_length_m": z0,
+        "omega1_rad_s": w1,
+    });
+    write_atomic(
+        &out.join(format!("{stem}.json")),
+        serde_json::to_string_pretty(&meta)?.as_bytes(),
+    )?;
+    Ok(frc)
+}
+
+/// The continued curve of coordinate `c`: stable parts solid, unstable dashed, bifurcations
+/// marked.
+pub fn frc_chart(frc: &Frc, c: usize, w1: f64, z0: f64, x_spin: bool, ball: bool) -> Chart {
+    let x = |p: &FrcPoint| {
+        if x_spin {
+            p.spin_rad_s / w1
+        } else {
+            p.omega_rad_s / w1
+        }
+    };
+    let mut chart = Chart {
+        title: format!(
+            "Frequency response of {} (harmonic balance, H = {})",
+            COORDS[c],
+            frc.points.first().map_or(0, |p| p.harmonics)
+        ),
+        x_label: if x_spin {
+            "spin Ω/ω₁".into()
+        } else {
+            "support frequency ω/ω₁".into()
+        },
+        y_label: format!(
+            "peak-to-peak {} / {}",
+            COORDS[c],
+            if ball { "z0" } else { "µm" }
+        ),
+        log_y: true,
+        ..Default::default()
+    };
+    // split into runs of equal stability; NaN separates runs so each draws on its own
+    let mut stable = Vec::new();
+    let mut unstable = Vec::new();
+    let mut unknown = Vec::new();
+    for w in frc.points.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let seg = [
+            (x(a), a.p2p_m[c] / z0),
+            (x(b), b.p2p_m[c] / z0),
+            (f64::NAN, f64::NAN),
+        ];
+        match (a.stable, b.stable) {
+            (Some(true), Some(true)) => stable.extend(seg),
+            (Some(false), _) | (_, Some(false)) => unstable.extend(seg),
+            _ => unknown.extend(seg),
+        }
+    }
+    if !stable.is_empty() {
+        chart.series.push(Series {
+            label: "stable".into(),
+            points: stable,
+            style: LineStyle::Solid,
+            color: 0,
+        });
+    }
+    if !unstable.is_empty() {
+        chart.series.push(Series {
+            label: "unstable".into(),
+            points: unstable,
+            style: LineStyle::Dashed,
+            color: 1,
+        });
+    }
+    if !unknown.is_empty() {
+        chart.series.push(Series {
+            label: "stability not computed".into(),
+            points: unknown,
+            style: LineStyle::Solid,
+            color: 7,
+        });
+    }
+    let bif: Vec<(f64, f64)> = frc
+        .points
+        .iter()
+        .filter(|p| p.bifurcation.is_some())
+        .map(|p| (x(p), p.p2p_m[c] / z0))
+        .collect();
+    if !bif.is_empty() {
+        chart.series.push(Series {
+            label: "bifurcations".into(),
+            points: bif,
+            style: LineStyle::Points,
+            color: 2,
+        });
+    }
+    let _ = Marker {
+        x: 0.0,
+        label: String::new(),
+        major: false,
+    };
+    chart
+}
+
+pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
+    if args.method != "hbm" {
+        return Err(ConfigError(format!(
+            "--method: `{}` is not available; use hbm (the time-domain response is `rotordyn sweep`)",
+            args.method
+        ))
+        .into());
+    }
+    let ctx = setup(cli)?;
+    let cfg = &ctx.loaded.config.sweep;
+    let sweep = match (args.lock_ratio.as_deref(), args.sweep) {
+        (Some(r), _) => {
+            let (p, q) = parse_ratio(r)?;
+            FrcSweep::Locked { p, q }
+        }
+        (None, FrcSweepArg::Frequency) => FrcSweep::Frequency,
+        (None, FrcSweepArg::Spin) => FrcSweep::Spin,
+    };
+    let (from, to) = (
+        args.from.unwrap_or(cfg.omega_bar_from),
+        args.to.unwrap_or(cfg.omega_bar_to),
+    );
+    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > from) {
+        return Err(
+            ConfigError(format!("--from/--to: need 0 < from < to, got {from}, {to}")).into(),
+        );
+    }
+    if !(1..=60).contains(&args.harmonics) {
+        return Err(ConfigError(format!(
+            "--harmonics: must be between 1 and 60, got {}",
+            args.harmonics
+        ))
+        .into());
+    }
+    if !(2..=64).contains(&args.oversampling) {
+        return Err(ConfigError(format!(
+            "--oversampling: must be between 2 and 64, got {}",
+            args.oversampling
+        ))
+        .into());
+    }
+    let mut opts = FrcOptions {
+        harmonics: args.harmonics,
+        oversampling: args.oversampling,
+        from_bar: from,
+        to_bar: to,
+        stability: !args.no_stability,
+        ..Default::default()
+    };
+    // optional harmonic convergence: raise H until the share of the top harmonics is small
+    let mut frc = execute(&ctx, cli, sweep, &opts, &cli.out, "frc")?;
+    if let Some(tol) = args.harmonic_tolerance {
+        while frc
+            .points
+            .iter()
+            .map(|p| p.harmonic_share)
+            .fold(0.0, f64::max)
+            > tol
+            && opts.harmonics < args.max_harmonics
+        {
+            opts.harmonics = (opts.harmonics + 4).min(args.max_harmonics);
+            if !cli.quiet {
+                eprintln!(
+                    "highest-harmonic share above {tol:e}: H = {}",
+                    opts.harmonics
+                );
+            }
+            frc = execute(&ctx, cli, sweep, &opts, &cli.out, "frc")?;
+        }
+    }
+    let w1 = ctx.system.omega1();
+    let z0 = ctx.system.reference_length_m();
+    match cli.format {
+        Format::Csv => print!("{}", std::fs::read_to_string(cli.out.join("frc.csv"))?),
+        Format::Json => print!("{}", std::fs::read_to_string(cli.out.join("frc.json"))?),
+        Format::Table => {
+            println!(
+                "Harmonic balance H = {} ({} samples/period): {} points, stop {:?}; {} stable, {} unstable",
+                opts.harmonics,
+                frc.samples,
+                frc.points.len(),
+                frc.stop,
+                frc.points.iter().filter(|p| p.stable == Some(true)).count(),
+                frc.points.iter().filter(|p| p.stable == Some(false)).count()
+            );
+            for p in frc.points.iter().filter(|p| p.bifurcation.is_some()) {
+                println!(
+                    "  {:<16} at ω̄ = {:.5}, Ω̄ = {:.5}, p2p y_B = {:.4}",
+                    bifurcation_name(p.bifurcation.expect("filtered")),
+                    p.omega_rad_s / w1,
+                    p.spin_rad_s / w1,
+                    p.p2p_m[3] / z0
+                );
+            }
+            if !cli.quiet {
+                eprintln!(
+                    "wrote {}/frc.csv, frc.json, frc_<coord>.svg/png",
+                    cli.out.display()
+                );
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,187 @@
+//! `rotordyn frc --method hbm` end to end.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn rotordyn(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run rotordyn")
+}
+
+#[test]
+fn frc_writes_the_contract_columns_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let out = rotordyn(
+        &[
+            "frc",
+            "--method",
+            "hbm",
+            "--from",
+            "1.5",
+            "--to",
+            "3.0",
+            "--harmonics",
+            "7",
+            "--out",
+            "f",
+            "--set",
+            "excitation.unbalance_eccentricity_m=0",
+            "--set",
+            "excitation.support_acceleration_m_s2=[0,10,0,10,0]",
+        ],
+        p,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(p.join("f/frc.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for col in [
+        "branch",
+        "point",
+        "omega_bar",
+        "spin_bar",
+        "p2p_xA",
+        "p2p_yA",
+        "p2p_xB",
+        "p2p_yB",
+        "p2p_zA",
+        "stable",
+        "bifurcation",
+        "residual",
+        "harmonics",
+    ] {
+        assert!(header.contains(&col), "column {col} missing");
+    }
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert!(rows.len() > 10);
+    let iw = header.iter().position(|c| *c == "omega_bar").unwrap();
+    let is = header.iter().position(|c| *c == "stable").unwrap();
+    let ir = header.iter().position(|c| *c == "residual").unwrap();
+    let first: f64 = rows[0][iw].parse().unwrap();
+    let last: f64 = rows.last().unwrap()[iw].parse().unwrap();
+    assert!(
+        (first - 1.5).abs() < 1e-9 && (last - 3.0).abs() < 1e-6,
+        "{first} … {last}"
+    );
+    assert!(rows.iter().all(|r| r[is] == "true" || r[is] == "false"));
+    assert!(rows.iter().all(|r| r[ir].parse::<f64>().unwrap() < 1e-6));
+    // the soft resonance of the cylindrical modes folds twice at least
+    let folds = rows
+        .iter()
+        .filter(|r| r.iter().any(|f| f == "fold"))
+        .count();
+    assert!(folds >= 2, "{folds} folds");
+    for f in ["frc_yB.svg", "frc_yB.png", "frc.json"] {
+        assert!(p.join("f").join(f).exists(), "{f} missing");
+    }
+    let svg = std::fs::read_to_string(p.join("f/frc_yB.svg")).unwrap();
+    assert!(svg.contains("stable") && svg.contains("bifurcations"));
+}
+
+#[test]
+fn non_periodic_requests_name_the_lock_ratio_and_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    for args in [vec!["frc"], vec!["frc", "--sweep", "spin"]] {
+        let out = rotordyn(&args, p);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("--lock-ratio"), "{err}");
+    }
+    for (args, key) in [
+        (vec!["frc", "--lock-ratio", "pi"], "--lock-ratio"),
+        (vec!["frc", "--lock-ratio", "0.3333"], "--lock-ratio"),
+        (vec!["frc", "--method", "shooting"], "--method"),
+        (vec!["frc", "--harmonics", "0"], "--harmonics"),
+        (
+            vec![
+                "frc",
+                "--set",
+                "bearing.cage=\"rotating\"",
+                "--set",
+                "excitation.unbalance_eccentricity_m=0",
+            ],
+            "cage",
+        ),
+    ] {
+        let out = rotordyn(&args, p);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(key), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn locked_ratio_and_spin_sweeps_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let out = rotordyn(
+        &[
+            "frc",
+            "--lock-ratio",
+            "2",
+            "--from",
+            "2.6",
+            "--to",
+            "3.2",
+            "--harmonics",
+            "8",
+            "--out",
+            "l",
+            "--format",
+            "json",
+        ],
+        p,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["sweep"], "locked 2/1");
+    // ω = 2Ω along the whole curve
+    let csv = std::fs::read_to_string(p.join("l/frc.csv")).unwrap();
+    for l in csv.lines().skip(1) {
+        let f: Vec<f64> = l
+            .split(',')
+            .skip(2)
+            .take(2)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert!((f[0] - 2.0 * f[1]).abs() < 1e-9 * f[0], "{l}");
+    }
+    let out = rotordyn(
+        &[
+            "frc",
+            "--sweep",
+            "spin",
+            "--from",
+            "0.3",
+            "--to",
+            "1.2",
+            "--harmonics",
+            "5",
+            "--out",
+            "s",
+            "--set",
+            "excitation.support_acceleration_m_s2=[0,0,0,0,0]",
+        ],
+        p,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

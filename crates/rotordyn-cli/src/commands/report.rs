@@ -56,7 +56,7 @@ pub fn run(cli: &Cli) -> Result<()> {
     let (w1, z0) = (s.omega1(), s.reference_length_m());
     let mut stage = Stage {
         quiet: cli.quiet,
-        total: 6,
+        total: 7,
         n: 0,
         clock: std::time::Instant::now(),
     };
@@ -162,6 +162,52 @@ pub fn run(cli: &Cli) -> Result<()> {
         }
     }
 
+    stage.next("periodic response by harmonic balance (support vibration only)");
+    // the configured joint excitation is quasi-periodic; the periodic part that harmonic
+    // balance can continue is the support vibration alone (unbalance switched off)
+    let hbm = {
+        let mut spec = s.spec().clone();
+        spec.unbalance_eccentricity_m = 0.0;
+        let sys_a = rotordyn::model::system::RotorBearingSystem::new(&spec);
+        match sys_a {
+            Ok(sys_a)
+                if sys_a
+                    .spec()
+                    .support_acceleration_m_s2
+                    .iter()
+                    .any(|a| *a != 0.0) =>
+            {
+                let ctx_a = Context {
+                    system: sys_a,
+                    loaded: ctx.loaded.clone(),
+                };
+                let opts = rotordyn::analysis::frc::FrcOptions {
+                    harmonics: 11,
+                    from_bar: plan.grid[0] / w1,
+                    to_bar: plan.grid[plan.grid.len() - 1] / w1,
+                    ..Default::default()
+                };
+                match super::frc::execute(
+                    &ctx_a,
+                    cli,
+                    rotordyn::analysis::frc::FrcSweep::Frequency,
+                    &opts,
+                    &out,
+                    "frc",
+                ) {
+                    Ok(f) => Some(f),
+                    Err(e) => {
+                        if !cli.quiet {
+                            eprintln!("  harmonic balance: {e:#}");
+                        }
+                        None
+                    }
+                }
+            }
+            _ => None,
+        }
+    };
+
     stage.next("summary.json and index.html");
     let resonances: Vec<serde_json::Value> = found.iter().map(|f| resonance_json(f, z0)).collect();
     let summary_all = json!({
@@ -172,6 +218,16 @@ pub fn run(cli: &Cli) -> Result<()> {
         "sweep": run.meta,
         "critical_speeds": campbell.critical_speeds.iter().map(|c| json!({"mode": c.track, "spin_bar": c.spin_bar, "spin_rad_s": c.spin_rad_s})).collect::<Vec<_>>(),
         "resonances": resonances,
+        "harmonic_balance": hbm.as_ref().map(|f| json!({
+            "case": "support vibration only (unbalance off), swept in ω̄ at the configured spin",
+            "harmonics": f.points.first().map(|p| p.harmonics),
+            "points": f.points.len(),
+            "stop": format!("{:?}", f.stop),
+            "reached_omega_bar": f.points.iter().map(|p| p.omega_rad_s / w1).fold(0.0, f64::max),
+            "unstable_points": f.points.iter().filter(|p| p.stable == Some(false)).count(),
+            "bifurcations": f.points.iter().filter(|p| p.bifurcation.is_some()).count(),
+            "files": ["frc.csv", "frc.json", "frc_yB.svg", "frc_yB.png"],
+        })),
         "paper_orbits": paper.iter().map(|(wb, j, fig, o)| json!({
             "omega_bar": wb, "figure": fig, "journal": if *j == 0 { "A" } else { "B" },
             "loops": o.as_ref().map(|o| o.loops[*j]),
@@ -183,7 +239,15 @@ pub fn run(cli: &Cli) -> Result<()> {
         &out.join("summary.json"),
         serde_json::to_string_pretty(&summary_all)?.as_bytes(),
     )?;
-    let html = index_html(&ctx, &out, &modes, &found, &orbit_files, &paper)?;
+    let html = index_html(
+        &ctx,
+        &out,
+        &modes,
+        &found,
+        &orbit_files,
+        &paper,
+        hbm.as_ref(),
+    )?;
     write_atomic(&out.join("index.html"), html.as_bytes())?;
     let wall = stage.clock.elapsed().as_secs_f64();
     match cli.format {
@@ -247,6 +311,7 @@ fn index_html(
     found: &[Found],
     orbit_files: &[(String, String, String)],
     paper: &[(f64, usize, &str, Option<OrbitData>)],
+    hbm: Option<&rotordyn::analysis::frc::Frc>,
 ) -> Result<String> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
@@ -329,6 +394,22 @@ fn index_html(
     }
     h.push_str("</div>\n");
 
+    h.push_str("<h3>Periodic response by harmonic balance</h3>\n");
+    match hbm {
+        Some(f) => {
+            let reached = f.points.iter().map(|p| p.omega_rad_s / w1).fold(0.0, f64::max);
+            let unstable = f.points.iter().filter(|p| p.stable == Some(false)).count();
+            h.push_str(&format!(
+                "<p>With the unbalance switched off the support vibration alone is periodic, and its response is continued by harmonic balance (H = {}, pseudo-arclength continuation through the folds), with stability by Hill's method: stable branches solid, unstable dashed, bifurcations marked. {} points, {} unstable; the branch {}.</p>\n",
+                f.points.first().map_or(0, |p| p.harmonics),
+                f.points.len(),
+                unstable,
+                if ends_at_top(f) { "covers the whole range".to_string() } else { format!("turns back at ω̄ ≈ {reached:.3} and closes on itself (around the axial resonance the balls lose contact; the time-domain sweep above marks those points not steady)") }
+            ));
+            h.push_str(&inline_svg(out, "frc_yB.svg"));
+        }
+        None => h.push_str("<p class=\"note\">Harmonic balance was not run (no support vibration, or the continuation failed: see the console).</p>\n"),
+    }
     h.push_str("<h2>Resonances</h2>\n<p>Every distinct peak of the response, labelled as ω̄ₖ/n (mode k, n = 1 a main resonance, n ≥ 2 a super-resonance) or as a combination with the spin, (ω̄ₖ − mΩ̄)/n, by the nearest low-order candidate whose resonant tone is present in the orbit's spectrum and whose whirl matches. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω.</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th></tr>");
     for f in found {
         let r = &f.resonance;
@@ -376,4 +457,18 @@ fn index_html(
     }
     h.push_str("<h2>Notes</h2>\n<ul class=\"note\"><li>The paper's race data fix the free contact angle at about 11.2°, so its α = 15° is taken as the contact angle under preload (interpretation A); preload, damping, unbalance, support amplitudes and spin are not in the paper and are the documented defaults of the configuration.</li><li>The paper's mode-3 super-resonances at ω̄ = 0.5619 and 0.3746 imply ω̄₃ ≈ 1.12, which its data do not give with any realistic preload: this report reproduces the paper's phenomena (soft main resonances, super-resonances at ω̄ₖ/n with n loops, superposed modes), not its numbers.</li><li>Files: <code>modes.csv</code>, <code>campbell.csv</code>, <code>sweep.csv</code>, <code>resonances.csv</code>, <code>orbit_*.csv</code>, <code>*_spectrum.csv</code>, <code>summary.json</code>.</li></ul>\n</body></html>\n");
     Ok(h)
+}
+
+/// Whether a continued curve ended at the upper end of its range (not back at the start).
+fn ends_at_top(f: &rotordyn::analysis::frc::Frc) -> bool {
+    match (f.points.first(), f.points.last()) {
+        (Some(a), Some(b)) => {
+            b.omega_rad_s > a.omega_rad_s
+                && matches!(
+                    f.stop,
+                    rotordyn::numerics::continuation::StopReason::ReachedEnd
+                )
+        }
+        _ => false,
+    }
 }

@@ -285,3 +285,43 @@ pub fn check_table(system: &RotorBearingSystem, source: &str) -> String {
     ));
     s
 }
+
+/// The modes as CSV: index, frequencies, damping ratio, shape, whirl and the mode-shape
+/// amplitudes in q order (largest = 1).
+pub fn modes_csv(modes: &ModalResult) -> anyhow::Result<String> {
+    use crate::output::{csv_string, num};
+    let rows: Vec<Vec<String>> = modes
+        .modes
+        .iter()
+        .map(|m| {
+            let mut r = vec![
+                m.index.to_string(),
+                num(m.omega_rad_s),
+                num(m.freq_hz),
+                num(m.omega_bar),
+                num(m.damping_ratio),
+                m.shape.as_str().to_string(),
+                m.whirl.as_str().to_string(),
+            ];
+            r.extend(m.shape_vector.iter().map(|c| num(c.norm())));
+            r
+        })
+        .collect();
+    csv_string(
+        &[
+            "index",
+            "omega_rad_s",
+            "freq_hz",
+            "omega_bar",
+            "damping_ratio",
+            "shape",
+            "whirl",
+            "amp_x1",
+            "amp_y1",
+            "amp_x2",
+            "amp_y2",
+            "amp_z",
+        ],
+        &rows,
+    )
+}

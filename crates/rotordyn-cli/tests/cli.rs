@@ -43,13 +43,15 @@ fn user_error(args: &[&str], dir: &Path, key: &str) {
 }
 
 #[test]
-fn no_arguments_prints_the_modes_of_the_paper_case() {
+fn no_command_runs_the_report_on_the_paper_case() {
     let dir = tempfile::tempdir().unwrap();
-    let out = ok(&[], dir.path());
-    assert!(out.contains("Natural frequencies"));
+    // a coarse grid keeps it short; without a command the report goes to rotordyn-out/
+    let out = ok(&["--quiet", "--set", "sweep.points=24", "--set", "campbell.points=5"], dir.path());
+    assert!(out.contains("Natural frequencies") && out.contains("Report written to"));
     for w in ["axial", "cylindrical", "conical", "forward", "backward"] {
         assert!(out.contains(w), "{w} missing in {out}");
     }
+    assert!(dir.path().join("rotordyn-out/index.html").exists());
 }
 
 #[test]

@@ -83,45 +83,7 @@ pub fn run_modes(cli: &Cli) -> Result<()> {
                 &ctx.loaded.table
             ))?
         ),
-        Format::Csv => {
-            let rows: Vec<Vec<String>> = modes
-                .modes
-                .iter()
-                .map(|m| {
-                    let mut r = vec![
-                        m.index.to_string(),
-                        num(m.omega_rad_s),
-                        num(m.freq_hz),
-                        num(m.omega_bar),
-                        num(m.damping_ratio),
-                        m.shape.as_str().to_string(),
-                        m.whirl.as_str().to_string(),
-                    ];
-                    r.extend(m.shape_vector.iter().map(|c| num(c.norm())));
-                    r
-                })
-                .collect();
-            print!(
-                "{}",
-                csv_string(
-                    &[
-                        "index",
-                        "omega_rad_s",
-                        "freq_hz",
-                        "omega_bar",
-                        "damping_ratio",
-                        "shape",
-                        "whirl",
-                        "amp_x1",
-                        "amp_y1",
-                        "amp_x2",
-                        "amp_y2",
-                        "amp_z"
-                    ],
-                    &rows
-                )?
-            );
-        }
+        Format::Csv => print!("{}", crate::summary::modes_csv(&modes)?),
     }
     Ok(())
 }

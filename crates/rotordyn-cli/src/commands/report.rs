@@ -6,10 +6,10 @@
 use super::campbell::write_campbell;
 use super::orbit::{compute_from, write_files, OrbitData};
 use super::resonances::{find, resonance_json, state_near, table, write_table, Found};
-use super::sweep::{execute, plan, COORDS};
+use super::sweep::{execute, plan};
 use super::{setup, Context};
 use crate::cli::{Cli, SweepArgs};
-use crate::output::{csv_string, num, write_atomic, Format};
+use crate::output::{write_atomic, Format};
 use crate::summary::{modes_table, summary_json};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::modes::modal_analysis;
@@ -65,36 +65,9 @@ pub fn run(cli: &Cli) -> Result<()> {
     let modes = modal_analysis(s, s.spin(), None)?;
     let summary = summary_json(s, &modes, &ctx.loaded.source, &ctx.loaded.table);
     write_atomic(&out.join("modes.txt"), modes_table(s, &modes).as_bytes())?;
-    let mode_rows: Vec<Vec<String>> = modes
-        .modes
-        .iter()
-        .map(|m| {
-            vec![
-                m.index.to_string(),
-                num(m.omega_rad_s),
-                num(m.freq_hz),
-                num(m.omega_bar),
-                num(m.damping_ratio),
-                m.shape.as_str().into(),
-                m.whirl.as_str().into(),
-            ]
-        })
-        .collect();
     write_atomic(
         &out.join("modes.csv"),
-        csv_string(
-            &[
-                "index",
-                "omega_rad_s",
-                "freq_hz",
-                "omega_bar",
-                "damping_ratio",
-                "shape",
-                "whirl",
-            ],
-            &mode_rows,
-        )?
-        .as_bytes(),
+        crate::summary::modes_csv(&modes)?.as_bytes(),
     )?;
 
     stage.next("Campbell diagram");
@@ -412,21 +385,19 @@ fn index_html(
     }
     h.push_str("<h2>Resonances</h2>\n<p>Every distinct peak of the response, labelled as ω̄ₖ/n (mode k, n = 1 a main resonance, n ≥ 2 a super-resonance) or as a combination with the spin, (ω̄ₖ − mΩ̄)/n, by the nearest low-order candidate whose resonant tone is present in the orbit's spectrum and whose whirl matches. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω.</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th></tr>");
     for f in found {
-        let r = &f.resonance;
-        let l = r.label;
-        h.push_str(&format!(
-            "<tr><td>{:.4}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td>{:.4}</td></tr>",
-            r.omega_bar,
-            l.map_or("?".into(), |l| l.text()),
-            l.map_or("", |l| l.kind()),
-            l.map_or(String::new(), |l| l.mode.to_string()),
-            l.map_or("", |l| l.shape.as_str()),
-            l.map_or("", |l| l.whirl.as_str()),
-            r.character.as_str(),
-            r.loops.map_or("-".into(), |x| x.to_string()),
-            COORDS[r.coordinate],
-            r.p2p_m / z0
-        ));
+        let c = super::resonances::cells(f, z0);
+        let left = [
+            false, true, true, false, true, true, true, false, true, false,
+        ];
+        h.push_str("<tr>");
+        for (text, l) in c.iter().zip(left) {
+            h.push_str(&format!(
+                "<td{}>{}</td>",
+                if l { " class=\"l\"" } else { "" },
+                esc(text)
+            ));
+        }
+        h.push_str("</tr>");
     }
     h.push_str("</table>\n");
     if found.is_empty() {

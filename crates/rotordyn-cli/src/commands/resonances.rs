@@ -171,28 +171,40 @@ pub fn write_table(found: &[Found], z0: f64, out: &Path) -> Result<String> {
     Ok(csv)
 }
 
+/// Display cells of a resonance, shared by the text table and the HTML report:
+/// ω̄, label, kind, mode, shape, whirl, character, loops, coordinate, p2p/z0.
+pub fn cells(f: &Found, z0: f64) -> [String; 10] {
+    let r = &f.resonance;
+    let l = r.label;
+    [
+        format!("{:.4}", r.omega_bar),
+        l.map_or("?".into(), |l| l.text()),
+        l.map_or(String::new(), |l| l.kind().into()),
+        l.map_or(String::new(), |l| l.mode.to_string()),
+        l.map_or(String::new(), |l| l.shape.as_str().into()),
+        l.map_or(String::new(), |l| l.whirl.as_str().into()),
+        r.character.as_str().into(),
+        r.loops.map_or("-".into(), |x| x.to_string()),
+        COORDS[r.coordinate].into(),
+        format!("{:.4}", r.p2p_m / z0),
+    ]
+}
+
 /// A text table of the resonances.
 pub fn table(found: &[Found], z0: f64) -> String {
-    let mut s = format!(
-        "{:>8}  {:<14} {:<11} {:>4} {:<12} {:<9} {:<7} {:>5}  {:<4} {:>9}\n",
-        "ω̄", "label", "kind", "mode", "shape", "whirl", "char.", "loops", "of", "p2p/z0"
-    );
+    let line = |c: &[String]| {
+        format!(
+            "{:>8}  {:<14} {:<11} {:>4} {:<12} {:<9} {:<7} {:>5}  {:<4} {:>9}\n",
+            c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9]
+        )
+    };
+    let head = [
+        "ω̄", "label", "kind", "mode", "shape", "whirl", "char.", "loops", "of", "p2p/z0",
+    ]
+    .map(String::from);
+    let mut s = line(&head);
     for f in found {
-        let r = &f.resonance;
-        let l = r.label;
-        s.push_str(&format!(
-            "{:>8.4}  {:<14} {:<11} {:>4} {:<12} {:<9} {:<7} {:>5}  {:<4} {:>9.4}\n",
-            r.omega_bar,
-            l.map_or("?".into(), |l| l.text()),
-            l.map_or("", |l| l.kind()),
-            l.map_or(String::new(), |l| l.mode.to_string()),
-            l.map_or("", |l| l.shape.as_str()),
-            l.map_or("", |l| l.whirl.as_str()),
-            r.character.as_str(),
-            r.loops.map_or("-".into(), |x| x.to_string()),
-            COORDS[r.coordinate],
-            r.p2p_m / z0
-        ));
+        s.push_str(&line(&cells(f, z0)));
     }
     s
 }

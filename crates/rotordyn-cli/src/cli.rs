@@ -165,9 +165,13 @@ pub struct FrcArgs {
     /// AFT samples per period as a multiple of 2H + 1 (the Hertz law is not smooth).
     #[arg(long, default_value_t = 4)]
     pub oversampling: usize,
-    /// Skip the stability computation (Hill's method at every point).
+    /// Skip the stability computation (Hill's method).
     #[arg(long)]
     pub no_stability: bool,
+    /// Hill's method on every N-th point, at folds and wherever the verdict changes (then on
+    /// every point between); the others take their agreeing neighbours' verdict. 1: every point.
+    #[arg(long, default_value_t = 4)]
+    pub stability_stride: usize,
     /// Raise H (by 4, up to --max-harmonics) until the share of the highest harmonics is below this.
     #[arg(long)]
     pub harmonic_tolerance: Option<f64>,

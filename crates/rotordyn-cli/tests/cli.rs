@@ -46,7 +46,16 @@ fn user_error(args: &[&str], dir: &Path, key: &str) {
 fn no_command_runs_the_report_on_the_paper_case() {
     let dir = tempfile::tempdir().unwrap();
     // a coarse grid keeps it short; without a command the report goes to rotordyn-out/
-    let out = ok(&["--quiet", "--set", "sweep.points=24", "--set", "campbell.points=5"], dir.path());
+    let out = ok(
+        &[
+            "--quiet",
+            "--set",
+            "sweep.points=24",
+            "--set",
+            "campbell.points=5",
+        ],
+        dir.path(),
+    );
     assert!(out.contains("Natural frequencies") && out.contains("Report written to"));
     for w in ["axial", "cylindrical", "conical", "forward", "backward"] {
         assert!(out.contains(w), "{w} missing in {out}");

@@ -65,8 +65,23 @@ fn rotor(c: &mut Criterion) {
     let stab = FrcOptions {
         harmonics: 15,
         stability: true,
+        stability_stride: 1,
         ..Default::default()
     };
+    let strided = FrcOptions {
+        harmonics: 15,
+        stability: true,
+        stability_stride: 4,
+        ..Default::default()
+    };
+    g.bench_function("H15_0.2_to_7.0_with_hill_stride_4", |b| {
+        b.iter(|| {
+            continue_frc(&system, FrcSweep::Frequency, &strided, |_| {})
+                .unwrap()
+                .points
+                .len()
+        })
+    });
     g.sample_size(10).measurement_time(Duration::from_secs(120));
     g.bench_function("H15_0.2_to_7.0_with_hill_every_point", |b| {
         b.iter(|| {

@@ -16,7 +16,7 @@ use std::io::Write;
 use std::path::Path;
 
 /// The CSV header of `frc.csv`.
-pub const HEADER: [&str; 16] = [
+pub const HEADER: [&str; 17] = [
     "branch",
     "point",
     "omega_bar",
@@ -33,6 +33,7 @@ pub const HEADER: [&str; 16] = [
     "iterations",
     "harmonic_share",
     "max_real_exponent",
+    "stability_source",
 ];
 
 fn row(p: &FrcPoint, w1: f64, z0: f64) -> Vec<String> {
@@ -53,6 +54,11 @@ fn row(p: &FrcPoint, w1: f64, z0: f64) -> Vec<String> {
     r.push(p.iterations.to_string());
     r.push(num(p.harmonic_share));
     r.push(p.max_real_exponent.map_or(String::new(), num));
+    r.push(match (p.stable, p.stability_inferred) {
+        (None, _) => String::new(),
+        (Some(_), false) => "hill".into(),
+        (Some(_), true) => "inferred".into(),
+    });
     r
 }
 
@@ -313,12 +319,16 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
         ))
         .into());
     }
+    if args.stability_stride == 0 {
+        return Err(ConfigError("--stability-stride: must be at least 1".into()).into());
+    }
     let mut opts = FrcOptions {
         harmonics: args.harmonics,
         oversampling: args.oversampling,
         from_bar: from,
         to_bar: to,
         stability: !args.no_stability,
+        stability_stride: args.stability_stride,
         ..Default::default()
     };
     // optional harmonic convergence: raise H until the share of the top harmonics is small

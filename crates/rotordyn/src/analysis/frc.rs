@@ -20,7 +20,7 @@ use crate::model::system::{RotorBearingSystem, Support};
 use crate::numerics::continuation::{trace, ContinuationOptions, ObserverControl, StopReason};
 use crate::numerics::hbm::{FrequencyDerivative, HarmonicBalance, PeriodicallyForced};
 use crate::numerics::small::Vec5;
-use crate::numerics::stability::bifurcation::{detect, Bifurcation};
+use crate::numerics::stability::bifurcation::Bifurcation;
 use crate::numerics::stability::floquet::FloquetSpectrum;
 use crate::numerics::stability::hill::{hill_stability, HillOptions};
 use crate::numerics::SecondOrderSystem;
@@ -186,8 +186,13 @@ pub struct FrcOptions {
     pub ds: (f64, f64, f64),
     /// Largest number of points.
     pub max_points: usize,
-    /// Compute stability by Hill's method at every point.
+    /// Compute stability by Hill's method.
     pub stability: bool,
+    /// Hill's method on every `stability_stride`-th point, at folds and determinant sign
+    /// changes and their neighbours, and on every point of an interval whose two ends differ in
+    /// their number of unstable exponents; the points between two evaluated points that agree
+    /// take their verdict (`stability_inferred`). 1 evaluates every point.
+    pub stability_stride: usize,
 }
 
 impl Default for FrcOptions {
@@ -200,6 +205,7 @@ impl Default for FrcOptions {
             ds: (0.01, 1e-6, 0.08),
             max_points: 20_000,
             stability: true,
+            stability_stride: 4,
         }
     }
 }
@@ -217,8 +223,11 @@ pub struct FrcPoint {
     pub p2p_m: Vec5,
     /// Stability by Hill's method (None when not computed or when it failed).
     pub stable: Option<bool>,
-    /// Largest real part of the Floquet exponents (1/s).
+    /// Largest real part of the Floquet exponents (1/s), where Hill's method was evaluated.
     pub max_real_exponent: Option<f64>,
+    /// The verdict is taken from the evaluated neighbours, which agree (see
+    /// [`FrcOptions::stability_stride`]).
+    pub stability_inferred: bool,
     /// Bifurcation located between the previous point and this one.
     pub bifurcation: Option<Bifurcation>,
     /// Whether this point is a located fold.
@@ -290,8 +299,10 @@ pub fn continue_frc(
     let mut spectra: Vec<Option<FloquetSpectrum>> = Vec::new();
     let mut points: Vec<FrcPoint> = Vec::new();
     let top = (h / 5).max(1);
+    let stride = opts.stability_stride.max(1);
     let branch = trace(&mut hb, &x0, &copts, |hb, point| {
-        let spectrum = if opts.stability {
+        let i = points.len();
+        let spectrum = if opts.stability && (stride == 1 || i % stride == 0) {
             hill_stability(hb, &point.x, point.lambda, &hill).ok()
         } else {
             None
@@ -308,6 +319,7 @@ pub fn continue_frc(
             p2p_m: std::array::from_fn(|i| p2p[i]),
             stable: spectrum.as_ref().map(|s| s.stable),
             max_real_exponent: spectrum.as_ref().map(|s| s.max_real),
+            stability_inferred: false,
             bifurcation: None,
             fold: point.fold.is_some(),
             residual: point.residual_norm,
@@ -321,11 +333,66 @@ pub fn continue_frc(
         ObserverControl::Continue
     })
     .map_err(|e| FrcError::Continuation(e.to_string()))?;
-    // bifurcations from consecutive spectra (where both exist)
-    if opts.stability && spectra.iter().all(Option::is_some) {
-        let sp: Vec<FloquetSpectrum> = spectra.into_iter().map(|s| s.expect("checked")).collect();
-        for (i, kind) in detect(&branch.points, &sp) {
-            points[i].bifurcation = Some(kind);
+    let n = points.len();
+    if opts.stability && n > 0 {
+        let mut evaluate = |i: usize, spectra: &mut Vec<Option<FloquetSpectrum>>| {
+            if spectra[i].is_none() {
+                let p = &branch.points[i];
+                spectra[i] = hill_stability(&mut hb, &p.x, p.lambda, &hill).ok();
+            }
+        };
+        // the last point, folds and determinant sign changes with their neighbours
+        evaluate(n - 1, &mut spectra);
+        for i in 1..n {
+            let (a, b) = (&branch.points[i - 1], &branch.points[i]);
+            if b.fold.is_some() || a.det_sign * b.det_sign < 0.0 {
+                for j in i.saturating_sub(1)..(i + 2).min(n) {
+                    evaluate(j, &mut spectra);
+                }
+            }
+        }
+        // every interval whose ends disagree is evaluated in full
+        let count = |s: &Option<FloquetSpectrum>| s.as_ref().map(|s| s.unstable_count);
+        let mut i = 0;
+        while i < n {
+            let Some(j) = (i + 1..n).find(|&j| spectra[j].is_some()) else {
+                break;
+            };
+            if j > i + 1
+                && (count(&spectra[i]) != count(&spectra[j]) || count(&spectra[i]).is_none())
+            {
+                for k in i + 1..j {
+                    evaluate(k, &mut spectra);
+                }
+            }
+            i = j;
+        }
+        for (k, p) in points.iter_mut().enumerate() {
+            match &spectra[k] {
+                Some(sp) => {
+                    p.stable = Some(sp.stable);
+                    p.max_real_exponent = Some(sp.max_real);
+                }
+                None => {
+                    let prev = (0..k).rev().find_map(|j| spectra[j].as_ref());
+                    p.stable = prev.map(|s| s.stable);
+                    p.stability_inferred = p.stable.is_some();
+                }
+            }
+        }
+        // bifurcations between consecutive evaluated points
+        for k in 1..n {
+            if let (Some(a), Some(b)) = (&spectra[k - 1], &spectra[k]) {
+                let (pa, pb) = (&branch.points[k - 1], &branch.points[k]);
+                points[k].bifurcation = crate::numerics::stability::bifurcation::classify(
+                    a,
+                    b,
+                    pb.fold.is_some(),
+                    pa.det_sign * pb.det_sign < 0.0,
+                );
+            } else if branch.points[k].fold.is_some() {
+                points[k].bifurcation = Some(Bifurcation::Fold);
+            }
         }
     } else {
         for (i, p) in branch.points.iter().enumerate() {

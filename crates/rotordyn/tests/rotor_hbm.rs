@@ -184,3 +184,44 @@ fn non_periodic_cases_are_refused_with_a_pointer_to_the_lock_ratio() {
         Err(FrcError::Unsupported(_))
     ));
 }
+
+#[test]
+fn strided_stability_finds_the_same_verdicts_and_bifurcations_as_every_point() {
+    let s = support_only();
+    let base = FrcOptions {
+        harmonics: 7,
+        from_bar: 1.8,
+        to_bar: 2.4,
+        ..Default::default()
+    };
+    let every = continue_frc(
+        &s,
+        FrcSweep::Frequency,
+        &FrcOptions {
+            stability_stride: 1,
+            ..base.clone()
+        },
+        |_| {},
+    )
+    .unwrap();
+    let strided = continue_frc(
+        &s,
+        FrcSweep::Frequency,
+        &FrcOptions {
+            stability_stride: 5,
+            ..base
+        },
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(every.points.len(), strided.points.len());
+    assert!(
+        every.points.iter().any(|p| p.stable == Some(false)),
+        "the range should hold an unstable branch"
+    );
+    assert!(strided.points.iter().any(|p| p.stability_inferred));
+    for (a, b) in every.points.iter().zip(&strided.points) {
+        assert_eq!(a.stable, b.stable, "point {}", a.index);
+        assert_eq!(a.bifurcation, b.bifurcation, "point {}", a.index);
+    }
+}

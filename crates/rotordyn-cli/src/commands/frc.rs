@@ -6,7 +6,7 @@ use super::{setup, Context};
 use crate::cli::{Cli, FrcArgs, FrcSweepArg};
 use crate::config::ConfigError;
 use crate::output::{csv_row, csv_string, num, write_atomic, Format};
-use crate::plot::{Chart, LineStyle, Marker, Series};
+use crate::plot::{Chart, LineStyle, Series};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::frc::{
     bifurcation_name, continue_frc, Frc, FrcError, FrcOptions, FrcPoint, FrcSweep,
@@ -270,11 +270,6 @@ pub fn frc_chart(frc: &Frc, c: usize, w1: f64, z0: f64, x_spin: bool, ball: bool
             color: 2,
         });
     }
-    let _ = Marker {
-        x: 0.0,
-        label: String::new(),
-        major: false,
-    };
     chart
 }
 

@@ -185,3 +185,52 @@ fn locked_ratio_and_spin_sweeps_run() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn harmonic_tolerance_raises_h_until_the_top_harmonics_are_small() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let args = [
+        "frc",
+        "--from",
+        "1.8",
+        "--to",
+        "2.3",
+        "--harmonics",
+        "2",
+        "--no-stability",
+        "--out",
+        "h",
+        "--format",
+        "json",
+        "--set",
+        "excitation.unbalance_eccentricity_m=0",
+        "--set",
+        "excitation.support_acceleration_m_s2=[0,10,0,10,0]",
+    ];
+    let share_at = |extra: &[&str]| -> (u64, f64) {
+        let mut a: Vec<&str> = args.to_vec();
+        a.extend_from_slice(extra);
+        let out = rotordyn(&a, p);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        (
+            v["harmonics"].as_u64().unwrap(),
+            v["max_harmonic_share"].as_f64().unwrap(),
+        )
+    };
+    let (h0, share0) = share_at(&[]);
+    assert_eq!(h0, 2);
+    let tol = share0 / 20.0;
+    let tol_s = format!("{tol:e}");
+    let (h1, share1) = share_at(&["--harmonic-tolerance", &tol_s, "--max-harmonics", "18"]);
+    assert!(h1 > 2, "H was not raised");
+    assert!(
+        share1 <= tol || h1 == 18,
+        "share {share1:e} above {tol:e} at H = {h1}"
+    );
+}

@@ -230,7 +230,7 @@ pub fn run(cli: &Cli) -> Result<()> {
             print!("{}", modes_table(s, &modes));
             println!();
             println!(
-                "Resonances of the sweep (ω̄ {}…{}, {} points, up and down):",
+                "Resonances of the sweep (ω̄ {:.4}…{:.4}, {} points, up and down):",
                 plan.grid[0] / w1,
                 plan.grid[plan.grid.len() - 1] / w1,
                 plan.grid.len()

@@ -309,7 +309,7 @@ fn report_run(cli: &Cli, ctx: &RunContext, plan: &SweepPlan, run: &SweepRun) -> 
         Format::Json => println!("{}", serde_json::to_string_pretty(meta)?),
         Format::Table => {
             println!(
-                "Sweep ω̄ {from}…{to}, {n} points × {} direction(s), Ω̄ = {:.4}: {} steady, {} not steady, {} failed; {:.1} s wall",
+                "Sweep ω̄ {from:.4}…{to:.4}, {n} points × {} direction(s), Ω̄ = {:.4}: {} steady, {} not steady, {} failed; {:.1} s wall",
                 dirs.len(),
                 s.spin() / w1,
                 counts("steady"),

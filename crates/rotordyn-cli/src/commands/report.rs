@@ -105,21 +105,13 @@ pub fn run(cli: &Cli) -> Result<()> {
     stage.next("orbits at the paper's ω̄ (Figs. 3–6)");
     let mut paper = Vec::new();
     for (wb, journal, fig) in PAPER_ORBITS {
-        let fake = Resonance {
-            omega_bar: wb,
-            omega_bar_up: None,
-            omega_bar_down: None,
-            direction: rotordyn::analysis::sweep::Direction::Up,
-            coordinate: 3,
-            p2p_m: 0.0,
-            prominence: 1.0,
-            label: None,
-            candidates: Vec::new(),
-            character: rotordyn::analysis::resonance::Character::Linear,
-            hysteresis: 0.0,
-            loops: None,
-        };
-        let start = state_near(&run.points, &fake, w1).unwrap_or_else(|| RunState::rest(s));
+        let start = state_near(
+            &run.points,
+            rotordyn::analysis::sweep::Direction::Up,
+            wb,
+            w1,
+        )
+        .unwrap_or_else(|| RunState::rest(s));
         match compute_from(s, plan.opts, wb, &start, 16384, 4) {
             Ok(o) => {
                 let stem = format!("orbit_{wb:.4}");

@@ -11,7 +11,7 @@ use rotordyn::analysis::resonance::{
     identify_resonances, merge_same_labels, refine_with_orbit, Resonance, ResonanceOptions,
 };
 use rotordyn::analysis::steady::{RunState, SteadyOptions};
-use rotordyn::analysis::sweep::SweepPoint;
+use rotordyn::analysis::sweep::{Direction, SweepPoint};
 use serde_json::{json, Value};
 use std::path::Path;
 
@@ -21,15 +21,20 @@ pub struct Found {
     pub orbit: Option<OrbitData>,
 }
 
-/// The end state of the computed point nearest to `omega_bar` in the representative direction
-/// (so that an orbit stays on the sweep's branch).
-pub fn state_near(points: &[SweepPoint], r: &Resonance, w1: f64) -> Option<RunState> {
+/// The end state of the computed point of `direction` nearest to `omega_bar` (so that an orbit
+/// started there stays on the sweep's branch).
+pub fn state_near(
+    points: &[SweepPoint],
+    direction: Direction,
+    omega_bar: f64,
+    w1: f64,
+) -> Option<RunState> {
     points
         .iter()
-        .filter(|p| p.direction == r.direction)
+        .filter(|p| p.direction == direction)
         .min_by(|a, b| {
-            let da = (a.result.omega_rad_s / w1 - r.omega_bar).abs();
-            let db = (b.result.omega_rad_s / w1 - r.omega_bar).abs();
+            let da = (a.result.omega_rad_s / w1 - omega_bar).abs();
+            let db = (b.result.omega_rad_s / w1 - omega_bar).abs();
             da.total_cmp(&db)
         })
         .map(|p| p.result.end)
@@ -58,7 +63,8 @@ pub fn find(
         .enumerate()
         .map(|(i, mut r)| {
             progress(i, total);
-            let start = state_near(&run.points, &r, w1).unwrap_or_else(|| RunState::rest(s));
+            let start = state_near(&run.points, r.direction, r.omega_bar, w1)
+                .unwrap_or_else(|| RunState::rest(s));
             let orbit = compute_from(s, opts, r.omega_bar, &start, 16384, 4).ok();
             if let Some(o) = &orbit {
                 let j = o.dominant_journal();

@@ -355,15 +355,12 @@ impl RotorOde {
     }
 
     fn refresh(&mut self) {
-        let m = self.system.mass_matrix();
-        for j in 0..5 {
-            let mut e = [0.0; 5];
-            e[j] = 1.0;
-            let col = crate::numerics::small::solve5(m, &e)
-                .expect("the mass matrix is positive definite");
-            for i in 0..5 {
-                self.mass_inverse[i][j] = col[i];
-            }
+        let mut m = [0.0; 25];
+        crate::numerics::small::flatten_into(self.system.mass_matrix(), &mut m);
+        let inv =
+            crate::numerics::linalg::inverse(&m, 5).expect("the mass matrix is positive definite");
+        for (i, row) in self.mass_inverse.iter_mut().enumerate() {
+            row.copy_from_slice(&inv[5 * i..5 * i + 5]);
         }
         self.velocity = self.system.velocity_matrix_at(self.system.spin());
     }

@@ -118,6 +118,25 @@ fn permutation_sign(perm: &[usize]) -> f64 {
     sign
 }
 
+/// The inverse of a row-major `n × n` matrix, column by column from its LU factors; `None` if
+/// it is singular to working precision.
+pub fn inverse(a: &[f64], n: usize) -> Option<Vec<f64>> {
+    let lu = DenseLu::new(a, n);
+    let mut inv = vec![0.0; n * n];
+    let mut e = vec![0.0; n];
+    for c in 0..n {
+        e.iter_mut().for_each(|v| *v = 0.0);
+        e[c] = 1.0;
+        if !lu.solve_in_place(&mut e) {
+            return None;
+        }
+        for r in 0..n {
+            inv[r * n + c] = e[r];
+        }
+    }
+    Some(inv)
+}
+
 /// Euclidean norm.
 pub fn norm2(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()

@@ -42,16 +42,7 @@ impl<S: SecondOrderSystem> FirstOrderForm<S> {
         let mut m = vec![0.0; n * n];
         self.system.mass(&mut m);
         self.system.velocity_matrix(&mut self.velocity);
-        let mf = faer::Mat::<f64>::from_fn(n, n, |i, j| m[i * n + j]);
-        use faer::linalg::solvers::DenseSolveCore;
-        let inv = mf.partial_piv_lu().inverse();
-        for i in 0..n {
-            for j in 0..n {
-                let v = inv[(i, j)];
-                assert!(v.is_finite(), "singular mass matrix");
-                self.mass_inverse[i * n + j] = v;
-            }
-        }
+        self.mass_inverse = crate::numerics::linalg::inverse(&m, n).expect("singular mass matrix");
     }
 
     /// The wrapped system.

@@ -135,18 +135,7 @@ pub fn hill_spectrum(
     assert_eq!(mass.len(), n * n);
     assert_eq!(damping.len(), n * n);
     // M⁻¹ column by column.
-    let lu = DenseLu::new(mass, n);
-    let mut minv = vec![0.0; n * n];
-    for c in 0..n {
-        let mut e = vec![0.0; n];
-        e[c] = 1.0;
-        if !lu.solve_in_place(&mut e) {
-            return Err(StabilityError::SingularMass);
-        }
-        for r in 0..n {
-            minv[r * n + c] = e[r];
-        }
-    }
+    let minv = crate::numerics::linalg::inverse(mass, n).ok_or(StabilityError::SingularMass)?;
     // Δ1 = blkdiag(D) + 2 M ∇ (row-major m × m).
     let mut d1 = vec![0.0; m * m];
     for b in 0..nc {

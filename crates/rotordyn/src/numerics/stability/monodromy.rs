@@ -29,7 +29,6 @@ use crate::numerics::integrate::{Control, Dop853, Dop853Options, OdeSystem};
 use faer::{c64, Mat};
 
 use crate::numerics::hbm::forced::PeriodicallyForced;
-use crate::numerics::linalg::DenseLu;
 use crate::numerics::stability::floquet::FloquetSpectrum;
 pub use crate::numerics::stability::floquet::{exponents_to_multipliers, multipliers_to_exponents};
 use crate::numerics::stability::hill::StabilityError;
@@ -148,18 +147,7 @@ pub fn monodromy<S: PeriodicallyForced>(
     let mut damping = vec![0.0; n * n];
     system.mass(&mut mass);
     system.velocity_matrix(&mut damping);
-    let lu = DenseLu::new(&mass, n);
-    let mut minv = vec![0.0; n * n];
-    for c in 0..n {
-        let mut e = vec![0.0; n];
-        e[c] = 1.0;
-        if !lu.solve_in_place(&mut e) {
-            return Err(StabilityError::SingularMass);
-        }
-        for r in 0..n {
-            minv[r * n + c] = e[r];
-        }
-    }
+    let minv = crate::numerics::linalg::inverse(&mass, n).ok_or(StabilityError::SingularMass)?;
     let mut minv_d = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..n {

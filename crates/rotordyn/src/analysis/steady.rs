@@ -100,6 +100,9 @@ pub struct RunState {
     pub support_phase: f64,
     /// Support frequency ω the state was computed at (rad/s).
     pub omega: f64,
+    /// The integrator's last step size (s), the first step of what follows: part of the state
+    /// so that a run resumed from a saved state repeats an uninterrupted one bit for bit.
+    pub step_hint_s: Option<f64>,
 }
 
 impl RunState {
@@ -112,6 +115,7 @@ impl RunState {
             y,
             support_phase: 0.0,
             omega: f64::NAN,
+            step_hint_s: None,
         }
     }
 }
@@ -434,6 +438,7 @@ impl SteadyStateRunner {
         } else {
             start.support_phase
         };
+        self.last_h = start.step_hint_s;
         let sys = &mut self.form.system;
         sys.set_support_frequency(omega);
         sys.set_support_phase(phase);
@@ -502,6 +507,7 @@ impl SteadyStateRunner {
                 y: y_end,
                 support_phase: phase,
                 omega,
+                step_hint_s: self.last_h,
             },
         }
     }

@@ -80,6 +80,11 @@ pub struct SweepCfg {
     pub window_periods: f64,
     pub max_window_periods: f64,
     pub steady_tolerance: f64,
+    pub error_floor: f64,
+    pub min_decay_times: f64,
+    pub phase_resolution_deg: f64,
+    pub shooting: bool,
+    pub lock_max_denominator: i64,
     pub max_windows: i64,
     pub displacement_bound_z0: f64,
 }
@@ -114,6 +119,29 @@ impl SweepCfg {
             )));
         }
         let tolerance = pos("steady_tolerance", self.steady_tolerance)?;
+        if tolerance > 0.1 {
+            return Err(err(format!(
+                "sweep.steady_tolerance: must lie in (0, 0.1], got {tolerance}"
+            )));
+        }
+        if !(self.error_floor.is_finite() && (0.0..=1.0).contains(&self.error_floor)) {
+            return Err(err(format!(
+                "sweep.error_floor: must lie in [0, 1], got {}",
+                self.error_floor
+            )));
+        }
+        if !(self.min_decay_times.is_finite() && (0.0..=1000.0).contains(&self.min_decay_times)) {
+            return Err(err(format!(
+                "sweep.min_decay_times: must lie in [0, 1000], got {}",
+                self.min_decay_times
+            )));
+        }
+        let res = self.phase_resolution_deg;
+        if !(res.is_finite() && (0.1..=360.0).contains(&res)) {
+            return Err(err(format!(
+                "sweep.phase_resolution_deg: must lie in [0.1, 360], got {res}"
+            )));
+        }
         if !(2..=100_000).contains(&self.max_windows) {
             return Err(err(format!(
                 "sweep.max_windows: must be between 2 and 100000, got {}",
@@ -126,6 +154,18 @@ impl SweepCfg {
             window_periods,
             max_window_periods,
             tolerance,
+            error_floor: self.error_floor,
+            min_decay_times: self.min_decay_times,
+            phase_resolution_deg: res,
+            shooting: self.shooting,
+            lock_max_denominator: match self.lock_max_denominator {
+                q @ 0..=64 => q as u64,
+                q => {
+                    return Err(err(format!(
+                        "sweep.lock_max_denominator: must be between 0 and 64, got {q}"
+                    )))
+                }
+            },
             max_windows: self.max_windows as usize,
             displacement_bound_m: pos("displacement_bound_z0", self.displacement_bound_z0)? * z0,
         })

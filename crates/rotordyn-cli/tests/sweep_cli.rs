@@ -22,7 +22,7 @@ fn ok(args: &[&str], dir: &Path) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
-const HEADER: &str = "direction,index,omega_bar,omega_rad_s,p2p_xA,p2p_yA,p2p_xB,p2p_yB,p2p_zA,steady,outcome,windows,window_s,simulated_s,rhs_evaluations,message";
+const HEADER: &str = "direction,index,omega_bar,omega_rad_s,p2p_xA,p2p_yA,p2p_xB,p2p_yB,p2p_zA,steady,outcome,windows,window_s,simulated_s,rhs_evaluations,method,error_estimate,stable,max_multiplier,phases,phase_spread,phase_resolution_deg,decay_rate_1_s,min_time_s,message";
 
 #[test]
 fn sweep_writes_csv_json_and_plots_and_does_not_depend_on_threads() {

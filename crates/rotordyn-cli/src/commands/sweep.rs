@@ -20,7 +20,7 @@ use std::sync::Mutex;
 pub const COORDS: [&str; 5] = ["xA", "yA", "xB", "yB", "zA"];
 
 /// The CSV header of a sweep.
-pub const HEADER: [&str; 16] = [
+pub const HEADER: [&str; 25] = [
     "direction",
     "index",
     "omega_bar",
@@ -36,6 +36,15 @@ pub const HEADER: [&str; 16] = [
     "window_s",
     "simulated_s",
     "rhs_evaluations",
+    "method",
+    "error_estimate",
+    "stable",
+    "max_multiplier",
+    "phases",
+    "phase_spread",
+    "phase_resolution_deg",
+    "decay_rate_1_s",
+    "min_time_s",
     "message",
 ];
 
@@ -59,8 +68,24 @@ fn row(p: &SweepPoint, w1: f64, z0: f64) -> Vec<String> {
     v.push(num(r.window_s));
     v.push(num(r.simulated_s));
     v.push(r.rhs_evaluations.to_string());
-    v.push(match &r.outcome {
-        Outcome::Failed(m) => m.clone(),
+    let d = &r.diagnostics;
+    let opt = |x: Option<f64>| x.map_or(String::new(), num);
+    v.push(d.method.as_str().to_string());
+    v.push(if failed {
+        String::new()
+    } else {
+        num(d.error_estimate)
+    });
+    v.push(d.stability.map_or(String::new(), |s| s.stable.to_string()));
+    v.push(opt(d.stability.map(|s| s.max_multiplier)));
+    v.push(d.phases.to_string());
+    v.push(opt(d.phase_spread));
+    v.push(opt(d.phase_resolution_deg));
+    v.push(num(d.decay_rate_1_s));
+    v.push(num(d.min_time_s));
+    v.push(match (&r.outcome, &d.note) {
+        (Outcome::Failed(m), _) => m.clone(),
+        (_, Some(n)) => n.clone(),
         _ => String::new(),
     });
     v

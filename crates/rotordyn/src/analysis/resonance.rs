@@ -555,6 +555,7 @@ mod synthetic {
                 simulated_s: 0.02,
                 rhs_evaluations: 0,
                 end: rest,
+                diagnostics: Default::default(),
             },
         }
     }

@@ -1,35 +1,54 @@
 //! The steady response at one support-vibration frequency, by time integration (DOP853): the
-//! seed paper's own method.
+//! seed paper's own method, made trustworthy.
 //!
-//! # Steady-state test
-//! The response to unbalance (Ω) and support vibration (ω) is in general quasi-periodic: its
-//! spectrum holds the combination tones `mω + nΩ`, some of them slow. A window must therefore
-//! span (nearly) whole cycles of both excitations, so that successive windows sample the same
-//! part of the torus. Its length is taken from the continued-fraction convergents `p/q` of
-//! `ω/Ω`: `L = p·2π/ω ≈ q·2π/Ω` holds `p` cycles of ω and `q` of Ω, and the residual tone
-//! `δ = |qω − pΩ|` makes a tone `mω + nΩ` slip by `n·2π|q r − p|/r` per `L` (`r = ω/Ω`). `L`
-//! is repeated to at least `window_periods · T` (`T = max(2π/ω, 2π/Ω)`), at most
-//! `max_window_periods · T`, and the first convergent whose window slips by at most 0.02 rad
-//! per unit of `n` is used (see [`common_window`]). Without unbalance the window is
-//! `window_periods` periods of ω.
+//! # What "steady" means
+//! The excitation is the unbalance at Ω and the support vibration `sin(ωt + ψ)` at ω.
+//! - **Periodic excitation** (one of the two alone, or `ω/Ω = p/q` exactly with
+//!   `q ≤ lock_max_denominator`, common period `T = 2πq/Ω`): the
+//!   steady state is a periodic orbit, found by *shooting* ([`crate::numerics::shooting`]):
+//!   Newton on the period map from the state the sweep brings, the variational equations
+//!   integrated by the same DOP853. Its monodromy matrix gives the Floquet multipliers
+//!   (`stable`, `max_multiplier`). An unstable orbit is not what a sweep would settle on: the
+//!   point then falls back to time marching, as it does when Newton fails.
+//! - **Joint excitation at a rational ratio** (the case above with both excitations): the
+//!   steady states form a family of periodic orbits parametrised by the relative phase ψ of the
+//!   excitations, and which one a sweep lands on depends on its history. Shifting ψ by `2π/q`
+//!   gives the same orbit shifted in time, so the family is sampled at
+//!   `J = ⌈360°/(q·phase_resolution_deg)⌉` phases `ψ₀ + j·2π/(qJ)` (each solved by chord
+//!   iterations from its neighbour); the reported p2p is the envelope over all of them, and
+//!   `phase_spread` how much the p2p of one orbit depends on ψ.
+//! - **Joint excitation at an irrational ratio** (or a rational one of higher order): the
+//!   response fills a 2-torus, and its p2p is the envelope over the torus. A window of whole
+//!   near-common periods (continued-fraction convergents of `ω/Ω`, [`common_window`]) is
+//!   marched until the support phases seen at the revolutions of the rotor cover the circle
+//!   with gaps at most `phase_resolution_deg` (or the best the window limit allows); the gap
+//!   reached is reported.
 //!
-//! In each window every coordinate's mean and RMS about the mean are integrated (two-point
-//! Gauss on the cubic Hermite interpolant of each step), and its extremes are found exactly on
-//! the dense output: besides the step ends, each sign change of a velocity inside a step is
-//! located by the Illinois method on the interpolant and the position evaluated there. The
-//! point is steady at window `k ≥ 2` when the means and RMS values of windows `k` and `k − 1`
-//! agree: `max_i |rms_k,i − rms_{k−1},i| ≤ tol · max_i rms_k,i`, and likewise for the means.
-//! (Averages, unlike extremes, settle to a steady value on a quasi-periodic response too: the
-//! extreme over a finite window depends on how closely the peaks of the two tones happen to
-//! align in it.) The reported peak-to-peak values are taken over the last two windows together.
-//! After `max_windows` windows the point is reported *not steady*
-//! with its last window. NaN/Inf, a step-size underflow or a displacement beyond
-//! `displacement_bound_m` fail the point (the sweep goes on from the last good state).
+//! # The steady-state test of time marching
+//! The test is first order in the residual transient `ε`: over successive windows of length
+//! `T_w` it compares the extremes of every coordinate and, for a periodic excitation, the
+//! states on the stroboscopic section (every period; velocities scaled by the excitation's
+//! angular frequency). A transient decaying by `ρ` per window leaves in the last window an
+//! error of `D ρ/(1 − ρ)` for a change `D` between the last two windows; `ρ` is the larger of
+//! `exp(−σ T_w)`, with `σ` the slowest decay rate of the system linearised at the state the
+//! point starts from, and the observed ratio of successive changes. A point is steady when the
+//! estimated error of every coordinate's p2p is below `tolerance · max(p2p, error_floor ·
+//! largest p2p)`, after at least `min_decay_times / σ` seconds. The relative figure is reported
+//! as `error_estimate`. A shooting point's estimate is the next Newton correction (first order
+//! in the distance from the orbit). The p2p values are the extremes of the last window (of the
+//! accepted orbit for shooting), found exactly on DOP853's dense output: besides the step ends,
+//! each sign change of a velocity inside a step is located by the Illinois method on the
+//! interpolant and the position evaluated there.
+//!
+//! After `max_windows` windows a marching point is reported *not steady* with its last
+//! window. NaN/Inf, a step-size underflow or a displacement beyond `displacement_bound_m` fail
+//! the point (the sweep goes on from the last good state).
 
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::integrate::{
     Control, DenseStep, Dop853, Dop853Options, IntegrateError, OdeSystem,
 };
+use crate::numerics::shooting::{PeriodMap, PeriodicOrbit, ShootingOptions};
 use crate::numerics::small::{Mat5, Vec5};
 use std::f64::consts::PI;
 
@@ -42,10 +61,26 @@ pub struct SteadyOptions {
     pub atol: f64,
     /// Minimum window length in periods of the slower excitation.
     pub window_periods: f64,
-    /// Maximum window length in periods of the slower excitation.
+    /// Maximum window length in periods of the slower excitation; also the longest common
+    /// period solved as a periodic orbit.
     pub max_window_periods: f64,
-    /// Relative agreement of successive windows' peak-to-peak values.
+    /// Largest estimated error of a reported p2p, relative to
+    /// `max(p2p, error_floor · largest p2p)`, for a point to count as steady.
     pub tolerance: f64,
+    /// Floor of the error reference, as a fraction of the largest coordinate's p2p (a
+    /// coordinate that hardly moves is not held to a relative accuracy of its own).
+    pub error_floor: f64,
+    /// Shortest marching time before a verdict, in time constants `1/σ` of the slowest
+    /// decaying mode of the system linearised at the start state.
+    pub min_decay_times: f64,
+    /// Largest gap (degrees) of the relative phase of the two excitations over which the
+    /// envelope of a joint response is taken (torus windows, phases of a locked family).
+    pub phase_resolution_deg: f64,
+    /// Solve periodic points by shooting (otherwise every point is marched).
+    pub shooting: bool,
+    /// Largest denominator `q` of a ratio `ω/Ω = p/q` solved as a locked periodic family; a
+    /// longer common period is marched as a torus.
+    pub lock_max_denominator: u64,
     /// Windows after which a point is given up as not steady.
     pub max_windows: usize,
     /// A displacement beyond this (m) fails the point.
@@ -60,8 +95,87 @@ impl Default for SteadyOptions {
             window_periods: 4.0,
             max_window_periods: 64.0,
             tolerance: 1e-3,
+            error_floor: 0.05,
+            min_decay_times: 1.0,
+            phase_resolution_deg: 15.0,
+            shooting: true,
+            lock_max_denominator: 4,
             max_windows: 60,
             displacement_bound_m: 1e-3,
+        }
+    }
+}
+
+/// How the steady state of a point was obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// A periodic orbit by Newton on the period map (several for a locked joint excitation).
+    Shooting,
+    /// Time marching of a periodic excitation until the transient is gone.
+    Transient,
+    /// Time marching of a quasi-periodic (joint) excitation: the envelope over the torus.
+    Torus,
+}
+
+impl Method {
+    /// `shooting`, `transient` or `torus`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Shooting => "shooting",
+            Method::Transient => "transient",
+            Method::Torus => "torus",
+        }
+    }
+}
+
+/// Floquet stability of a periodic point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitStability {
+    /// All multipliers inside the unit circle.
+    pub stable: bool,
+    /// The largest multiplier modulus.
+    pub max_multiplier: f64,
+}
+
+/// How far a point's numbers can be trusted, and how they were obtained.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostics {
+    /// The method that produced the point.
+    pub method: Method,
+    /// Estimated error of every coordinate's p2p (m).
+    pub error_m: Vec5,
+    /// `max_i error_i / max(p2p_i, error_floor · max_j p2p_j)`: compare with the tolerance.
+    pub error_estimate: f64,
+    /// Floquet stability (shooting points).
+    pub stability: Option<OrbitStability>,
+    /// Relative phases computed (locked joint excitation), 1 otherwise.
+    pub phases: usize,
+    /// `max_i (max_ψ p2p_i − min_ψ p2p_i) / max(…)` over the phases of a locked joint point,
+    /// with the reference of [`Diagnostics::error_estimate`].
+    pub phase_spread: Option<f64>,
+    /// Largest gap (degrees) of the support phase over which a joint envelope is taken.
+    pub phase_resolution_deg: Option<f64>,
+    /// Slowest decay rate σ (1/s) of the system linearised at the start state.
+    pub decay_rate_1_s: f64,
+    /// Shortest marching time before a verdict (s): `min_decay_times / σ`.
+    pub min_time_s: f64,
+    /// Why a periodic point was marched instead of shot, if it was.
+    pub note: Option<String>,
+}
+
+impl Default for Diagnostics {
+    fn default() -> Self {
+        Diagnostics {
+            method: Method::Transient,
+            error_m: [f64::NAN; 5],
+            error_estimate: f64::NAN,
+            stability: None,
+            phases: 1,
+            phase_spread: None,
+            phase_resolution_deg: None,
+            decay_rate_1_s: f64::NAN,
+            min_time_s: 0.0,
+            note: None,
         }
     }
 }
@@ -69,7 +183,7 @@ impl Default for SteadyOptions {
 /// How a point ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    /// Successive windows agreed.
+    /// The estimated error of every p2p is within the tolerance.
     Steady,
     /// `max_windows` reached without agreement; the last window is reported.
     NotSteady,
@@ -125,11 +239,12 @@ impl RunState {
 pub struct SteadyResult {
     /// Support frequency ω (rad/s).
     pub omega_rad_s: f64,
-    /// Peak-to-peak of every coordinate over the last two windows (m).
+    /// Peak-to-peak of every coordinate (m): over the last window, the periodic orbit, or the
+    /// envelope over the phases of a locked joint excitation.
     pub p2p_m: Vec5,
-    /// Minimum of every coordinate over the last two windows (m).
+    /// Minimum of every coordinate (m), as for `p2p_m`.
     pub min_m: Vec5,
-    /// Maximum of every coordinate over the last two windows (m).
+    /// Maximum of every coordinate (m), as for `p2p_m`.
     pub max_m: Vec5,
     /// Mean of every coordinate in the last window (m).
     pub mean_m: Vec5,
@@ -147,6 +262,8 @@ pub struct SteadyResult {
     pub rhs_evaluations: usize,
     /// State at the end (the start of the next point of a sweep).
     pub end: RunState,
+    /// Method, error estimate, stability and phase information.
+    pub diagnostics: Diagnostics,
 }
 
 /// The window length `T_w` (s) for spin `spin`, support frequency `omega` (rad/s); see the
@@ -397,13 +514,123 @@ impl OdeSystem for RotorOde {
     }
 }
 
-/// Integrates one rotor at a sequence of frequencies: owns the integrator and the first-order
-/// form, so a sweep allocates once.
+/// What the excitation of one point is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    /// Periodic with period `period` (s); `lock` = `Some(q)` for both excitations at
+    /// `ω/Ω = p/q`.
+    Periodic { period: f64, lock: Option<u64> },
+    /// Both excitations, quasi-periodic (or of a period beyond the window limit).
+    Torus,
+}
+
+/// The exact ratio `ω/Ω = p/q` (to 1e-9), if its common period is at most `max_len` (s).
+fn locked_ratio(omega: f64, spin: f64, max_len: f64) -> Option<(u64, u64)> {
+    let r = omega / spin;
+    let (mut h0, mut h1) = (0.0_f64, 1.0_f64);
+    let (mut k0, mut k1) = (1.0_f64, 0.0_f64);
+    let mut x = r;
+    for _ in 0..40 {
+        let a = x.floor();
+        let (h, k) = (a * h1 + h0, a * k1 + k0);
+        (h0, h1, k0, k1) = (h1, h, k1, k);
+        if k * 2.0 * PI / spin > max_len {
+            return None;
+        }
+        if h >= 1.0 && (k * r - h).abs() <= 1e-9 * h {
+            return Some((h as u64, k as u64));
+        }
+        let frac = x - a;
+        if frac < 1e-12 {
+            return None;
+        }
+        x = 1.0 / frac;
+    }
+    None
+}
+
+/// Largest gap (degrees) of the support phases `ω t_k` at the `n` revolutions `t_k = 2πk/Ω`.
+pub fn phase_gap_deg(omega: f64, spin: f64, n: usize) -> f64 {
+    let r = omega / spin;
+    let mut ph: Vec<f64> = (0..n.max(1))
+        .map(|k| (k as f64 * r).rem_euclid(1.0))
+        .collect();
+    ph.sort_by(f64::total_cmp);
+    let mut gap = 1.0 - ph[ph.len() - 1] + ph[0];
+    for w in ph.windows(2) {
+        gap = gap.max(w[1] - w[0]);
+    }
+    360.0 * gap
+}
+
+/// The slowest decay rate σ (1/s) of `system` linearised at `q` (tangent stiffness there) at
+/// its spin: `min −Re s` over the roots of `M s² + D s + K = 0`.
+pub fn slowest_decay_rate(system: &RotorBearingSystem, t: f64, q: &Vec5) -> f64 {
+    let (_, k) = system.force_and_stiffness5(t, q);
+    let modes = crate::analysis::modes::modes_of_matrices(
+        system.mass_matrix(),
+        &system.velocity_matrix_at(system.spin()),
+        &k,
+        system.omega1(),
+    );
+    let slowest = modes.map_or(f64::INFINITY, |m| {
+        m.modes
+            .iter()
+            .map(|m| -m.eigenvalue.0)
+            .fold(f64::INFINITY, f64::min)
+    });
+    if slowest.is_finite() {
+        slowest.max(0.0)
+    } else {
+        // no oscillatory mode: the viscous rate of the rigid body
+        system.damping() / (2.0 * system.rotor().total_mass_kg())
+    }
+}
+
+/// Estimated p2p error of every coordinate from the changes `d_max`, `d_min` of the extremes
+/// and `d_sec` of the section state between two windows, for a decay ratio `rho` per window.
+fn remaining_error(d_max: &Vec5, d_min: &Vec5, d_sec: &Vec5, rho: f64) -> Vec5 {
+    let f = rho / (1.0 - rho);
+    std::array::from_fn(|i| (d_max[i] + d_min[i]).max(2.0 * d_sec[i]) * f)
+}
+
+/// `max_i e_i / max(p2p_i, floor · max_j p2p_j)`.
+fn relative_error(e: &Vec5, p2p: &Vec5, floor: f64) -> f64 {
+    let top = p2p.iter().copied().fold(0.0, f64::max);
+    (0..5)
+        .map(|i| {
+            let r = p2p[i].max(floor * top);
+            if r > 0.0 {
+                e[i] / r
+            } else if e[i] == 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A point's position-equivalent size of a state difference: `|Δq_i| + |Δv_i| / w`.
+fn state_error(dy: &[f64], w: f64) -> Vec5 {
+    std::array::from_fn(|i| dy[i].abs() + dy[5 + i].abs() / w)
+}
+
+/// Integrates one rotor at a sequence of frequencies: owns the integrators and the first-order
+/// forms, so a sweep allocates once.
 pub struct SteadyStateRunner {
     form: RotorOde,
     integrator: Dop853,
+    map: PeriodMap<RotorBearingSystem>,
     opts: SteadyOptions,
     last_h: Option<f64>,
+}
+
+/// A periodic point solved by shooting, one relative phase.
+struct Shot {
+    orbit: PeriodicOrbit,
+    ext: Extrema,
+    error: Vec5,
 }
 
 impl SteadyStateRunner {
@@ -417,9 +644,15 @@ impl SteadyStateRunner {
                 ..Default::default()
             },
         );
+        let shooting = ShootingOptions {
+            rtol: opts.rtol,
+            atol: opts.atol,
+            ..Default::default()
+        };
         SteadyStateRunner {
             form: RotorOde::new(system.clone()),
             integrator,
+            map: PeriodMap::new(system.clone(), &shooting),
             opts,
             last_h: None,
         }
@@ -430,6 +663,13 @@ impl SteadyStateRunner {
         &self.form.system
     }
 
+    fn set_support(&mut self, omega: f64, phase: f64) {
+        for sys in [&mut self.form.system, self.map.system_mut()] {
+            sys.set_support_frequency(omega);
+            sys.set_support_phase(phase);
+        }
+    }
+
     /// Steady response at `omega` (rad/s) from `start`. The support phase is chosen so that
     /// `sin(ωt + ψ)` continues `start`'s excitation without a jump.
     pub fn run(&mut self, omega: f64, start: &RunState) -> SteadyResult {
@@ -438,48 +678,331 @@ impl SteadyStateRunner {
         } else {
             start.support_phase
         };
+        self.set_support(omega, phase);
         self.last_h = start.step_hint_s;
-        let sys = &mut self.form.system;
-        sys.set_support_frequency(omega);
-        sys.set_support_phase(phase);
+        let sys = &self.form.system;
+        let spin = sys.spin();
         let unbalance = sys.unbalance_active();
-        let tw = window_length(sys.spin(), omega, unbalance, &self.opts);
-        let evals0 = self.form.evaluations;
+        let support = sys.excitation().support_force_n.iter().any(|f| *f != 0.0);
+        let tw = window_length(spin, omega, unbalance, &self.opts);
+        let slow = (2.0 * PI / omega).max(if unbalance { 2.0 * PI / spin } else { 0.0 });
+        let kind = if !unbalance {
+            Kind::Periodic {
+                period: 2.0 * PI / omega,
+                lock: None,
+            }
+        } else if !support {
+            Kind::Periodic {
+                period: 2.0 * PI / spin,
+                lock: None,
+            }
+        } else {
+            match locked_ratio(omega, spin, self.opts.max_window_periods * slow) {
+                Some((_, q)) if q <= self.opts.lock_max_denominator => Kind::Periodic {
+                    period: q as f64 * 2.0 * PI / spin,
+                    lock: Some(q),
+                },
+                _ => Kind::Torus,
+            }
+        };
+        let q_start: Vec5 = std::array::from_fn(|i| start.y[i]);
+        let sigma = slowest_decay_rate(sys, start.t, &q_start);
+        let min_time = if sigma > 0.0 && sigma.is_finite() {
+            self.opts.min_decay_times / sigma
+        } else {
+            f64::INFINITY
+        };
+        let evals0 = self.form.evaluations + self.map.evaluations();
+        let mut note = None;
+        let mut from = *start;
+        if let (Kind::Periodic { period, lock }, true) = (kind, self.opts.shooting) {
+            // Newton from the state the sweep brings; where it fails (a guess outside its
+            // basin), march a time constant closer and try again.
+            for attempt in 0..3 {
+                match self.shoot_family(omega, phase, period, lock, &from, tw, sigma, min_time) {
+                    Ok(mut r) => {
+                        r.simulated_s += from.t - start.t;
+                        r.rhs_evaluations = self.form.evaluations + self.map.evaluations() - evals0;
+                        if attempt > 0 {
+                            r.diagnostics.note = Some(format!(
+                                "shooting converged after {:.4} s of marching",
+                                from.t - start.t
+                            ));
+                        }
+                        return r;
+                    }
+                    Err(why) => note = Some(why),
+                }
+                self.set_support(omega, phase);
+                let advance = (min_time.min(1e3 * period) / period).ceil().max(1.0) * period;
+                let (mut t, mut y) = (from.t, from.y);
+                if self
+                    .integrate_span(&mut t, &mut y, advance, |_| {})
+                    .is_err()
+                {
+                    from = *start;
+                    break;
+                }
+                from = RunState {
+                    t,
+                    y,
+                    step_hint_s: self.last_h,
+                    ..from
+                };
+            }
+        }
+        let (section, tw) = match kind {
+            Kind::Periodic { period, .. } => {
+                (Some(period), (tw / period).round().max(1.0) * period)
+            }
+            Kind::Torus => (None, self.torus_window(spin, omega)),
+        };
+        // windows of at least an eighth of the minimum time: max_windows then spans several
+        // time constants however light the damping
+        let tw = match section {
+            Some(p) if min_time.is_finite() => tw.max((min_time / 8.0 / p).ceil() * p),
+            _ => tw,
+        };
+        let mut r = self.march(omega, phase, &from, tw, section, sigma, min_time);
+        r.simulated_s += from.t - start.t;
+        if let Kind::Torus = kind {
+            r.diagnostics.method = Method::Torus;
+            let n = (r.window_s * spin / (2.0 * PI)).round() as usize;
+            r.diagnostics.phase_resolution_deg = Some(phase_gap_deg(omega, spin, n));
+        }
+        r.diagnostics.note = note;
+        r.rhs_evaluations = self.form.evaluations + self.map.evaluations() - evals0;
+        r
+    }
+
+    /// The torus window: whole near-common periods, at least `window_periods` periods of the
+    /// slower excitation and enough revolutions for the phase resolution.
+    fn torus_window(&self, spin: f64, omega: f64) -> f64 {
+        let o = &self.opts;
+        let slow = (2.0 * PI / omega).max(2.0 * PI / spin);
+        let revolutions = (360.0 / o.phase_resolution_deg).ceil();
+        let min_len = (o.window_periods * slow).max(revolutions * 2.0 * PI / spin);
+        let max_len = (o.max_window_periods * slow).max(min_len);
+        common_window(omega, spin, min_len, max_len)
+    }
+
+    /// Shooting at every relative phase of the family (one without a lock); `Err` with the
+    /// reason to march instead.
+    #[allow(clippy::too_many_arguments)]
+    fn shoot_family(
+        &mut self,
+        omega: f64,
+        phase: f64,
+        period: f64,
+        lock: Option<u64>,
+        start: &RunState,
+        tw: f64,
+        sigma: f64,
+        min_time: f64,
+    ) -> Result<SteadyResult, String> {
+        let phases = match lock {
+            Some(q) => (360.0 / (q as f64 * self.opts.phase_resolution_deg))
+                .ceil()
+                .max(1.0) as usize,
+            None => 1,
+        };
+        let w_ref = 2.0 * PI / period;
+        self.map.set_step_hint(self.last_h);
+        let first = self.shoot(start.t, period, &start.y, None, w_ref)?;
+        let stability = OrbitStability {
+            stable: first.orbit.max_multiplier() < 1.0,
+            max_multiplier: first.orbit.max_multiplier(),
+        };
+        if !stability.stable {
+            return Err(format!(
+                "the periodic orbit found by shooting is unstable (largest multiplier {:.4}); marched instead",
+                stability.max_multiplier
+            ));
+        }
+        let end_y: [f64; 10] = first.orbit.y0.as_slice().try_into().expect("state of 10");
+        let end_h = self.map.step_hint();
+        let mut iterations = first.orbit.iterations;
+        let mut ext = first.ext;
+        let mut error = first.error;
+        let mut p2p_min = first.ext.p2p();
+        let mut p2p_max = p2p_min;
+        let mut chord = first.orbit.monodromy.clone();
+        let mut guess = first.orbit.y0.clone();
+        let dpsi = match lock {
+            Some(q) => 2.0 * PI / (q as f64 * phases as f64),
+            None => 0.0,
+        };
+        for j in 1..phases {
+            self.set_support(omega, phase + j as f64 * dpsi);
+            let shot = self
+                .shoot(start.t, period, &guess, Some(&chord), w_ref)
+                .map_err(|e| format!("relative phase {j} of {phases}: {e}"))?;
+            iterations += shot.orbit.iterations;
+            ext = ext.union(&shot.ext);
+            let p = shot.ext.p2p();
+            for i in 0..5 {
+                error[i] = error[i].max(shot.error[i]);
+                p2p_min[i] = p2p_min[i].min(p[i]);
+                p2p_max[i] = p2p_max[i].max(p[i]);
+            }
+            if shot.orbit.tangent_iterations > 0 {
+                chord = shot.orbit.monodromy.clone();
+            }
+            guess = shot.orbit.y0;
+        }
+        self.set_support(omega, phase);
+        self.last_h = end_h;
+        let p2p = ext.p2p();
+        let spread: Vec5 = std::array::from_fn(|i| p2p_max[i] - p2p_min[i]);
+        Ok(SteadyResult {
+            omega_rad_s: omega,
+            p2p_m: p2p,
+            min_m: ext.min,
+            max_m: ext.max,
+            mean_m: first.ext.mean(),
+            rms_m: first.ext.rms(),
+            outcome: Outcome::Steady,
+            windows: iterations,
+            window_s: tw,
+            simulated_s: iterations as f64 * period,
+            rhs_evaluations: 0,
+            end: RunState {
+                t: start.t + period,
+                y: end_y,
+                support_phase: phase,
+                omega,
+                step_hint_s: end_h,
+            },
+            diagnostics: Diagnostics {
+                method: Method::Shooting,
+                error_estimate: relative_error(&error, &p2p, self.opts.error_floor),
+                error_m: error,
+                stability: Some(stability),
+                phases,
+                phase_spread: lock.map(|_| relative_error(&spread, &p2p, self.opts.error_floor)),
+                phase_resolution_deg: lock.map(|_| dpsi.to_degrees()),
+                decay_rate_1_s: sigma,
+                min_time_s: min_time,
+                note: None,
+            },
+        })
+    }
+
+    /// One periodic orbit by shooting, accepted when its estimated p2p error is a tenth of
+    /// the tolerance (the estimate is first order, the iteration quadratic).
+    fn shoot(
+        &mut self,
+        t0: f64,
+        period: f64,
+        guess: &[f64],
+        chord: Option<&[f64]>,
+        w_ref: f64,
+    ) -> Result<Shot, String> {
+        let bound = self.opts.displacement_bound_m;
+        let (tol, floor) = (self.opts.tolerance, self.opts.error_floor);
+        let shooting = ShootingOptions {
+            rtol: self.opts.rtol,
+            atol: self.opts.atol,
+            ..Default::default()
+        };
+        let ext = std::cell::RefCell::new(Extrema::new(&guess[..5]));
+        let mut accepted: Option<(Extrema, Vec5)> = None;
+        let orbit = self
+            .map
+            .solve(
+                t0,
+                period,
+                guess,
+                chord,
+                &shooting,
+                |y| *ext.borrow_mut() = Extrema::new(&y[..5]),
+                |step| {
+                    if step.y()[..5].iter().any(|q| q.abs() > bound) {
+                        return Control::Stop;
+                    }
+                    ext.borrow_mut().add_step(step);
+                    Control::Continue
+                },
+                |_, delta| {
+                    let e = ext.borrow();
+                    let err: Vec5 = state_error(delta, w_ref).map(|d| 2.0 * d);
+                    let ok = relative_error(&err, &e.p2p(), floor) <= 0.1 * tol;
+                    if ok {
+                        accepted = Some((*e, err));
+                    }
+                    ok
+                },
+            )
+            .map_err(|e| format!("shooting failed: {e}"))?;
+        let (ext, error) = accepted.expect("an accepted orbit has its extremes");
+        Ok(Shot { orbit, ext, error })
+    }
+
+    /// Time marching with the first-order steady-state test (see the module documentation);
+    /// `section` is the excitation period for periodic points (stroboscopic differences).
+    #[allow(clippy::too_many_arguments)]
+    fn march(
+        &mut self,
+        omega: f64,
+        phase: f64,
+        start: &RunState,
+        tw: f64,
+        section: Option<f64>,
+        sigma: f64,
+        min_time: f64,
+    ) -> SteadyResult {
+        let (tol, floor) = (self.opts.tolerance, self.opts.error_floor);
+        let rho_model = (-sigma * tw).exp();
+        let w_ref = section.map_or(omega, |p| 2.0 * PI / p);
         let mut t = start.t;
         let mut y = start.y;
-        let mut previous: Option<Extrema> = None;
+        let mut previous: Option<(Extrema, [f64; 10])> = None;
+        let mut last_change: Option<f64> = None;
         let mut last = Extrema::new(&y[..5]);
         let mut outcome = Outcome::NotSteady;
         let mut windows = 0;
+        let mut error = [f64::INFINITY; 5];
         let mut good = (t, y);
         while windows < self.opts.max_windows {
             windows += 1;
             match self.window(&mut t, &mut y, tw) {
                 Ok(ext) => {
                     good = (t, y);
-                    last = match &previous {
-                        Some(prev) => ext.union(prev),
-                        None => ext,
-                    };
-                    let mut steady = false;
-                    if let Some(prev) = previous {
-                        let (rms, prev_rms) = (ext.rms(), prev.rms());
-                        let (mean, prev_mean) = (ext.mean(), prev.mean());
-                        let scale = rms.iter().copied().fold(0.0, f64::max);
+                    last = ext;
+                    if let Some((prev, y_prev)) = &previous {
+                        let d_max: Vec5 = std::array::from_fn(|i| (ext.max[i] - prev.max[i]).abs());
+                        let d_min: Vec5 = std::array::from_fn(|i| (ext.min[i] - prev.min[i]).abs());
+                        let d_sec: Vec5 = match section {
+                            Some(_) => {
+                                let dy: [f64; 10] = std::array::from_fn(|i| y[i] - y_prev[i]);
+                                state_error(&dy, w_ref)
+                            }
+                            None => [0.0; 5],
+                        };
                         let change = (0..5)
-                            .map(|i| {
-                                (rms[i] - prev_rms[i])
-                                    .abs()
-                                    .max((mean[i] - prev_mean[i]).abs())
-                            })
+                            .map(|i| d_max[i] + d_min[i] + d_sec[i])
                             .fold(0.0, f64::max);
-                        steady = change <= self.opts.tolerance * scale;
+                        let rho_obs = last_change.map(|c| if c > 0.0 { change / c } else { 0.0 });
+                        last_change = Some(change);
+                        let p2p = ext.p2p();
+                        let (rho, strict) = match rho_obs {
+                            Some(r) if r >= 1.0 => (rho_model, 0.1),
+                            Some(r) => (rho_model.max(r), 1.0),
+                            None => (rho_model, 1.0),
+                        };
+                        if rho < 1.0 {
+                            error = remaining_error(&d_max, &d_min, &d_sec, rho);
+                            if t - start.t >= min_time
+                                && relative_error(&error, &p2p, floor) <= strict * tol
+                            {
+                                outcome = Outcome::Steady;
+                                break;
+                            }
+                        } else {
+                            error = [f64::INFINITY; 5];
+                        }
                     }
-                    previous = Some(ext);
-                    if steady {
-                        outcome = Outcome::Steady;
-                        break;
-                    }
+                    previous = Some((ext, y));
                 }
                 Err(msg) => {
                     outcome = Outcome::Failed(msg);
@@ -489,25 +1012,33 @@ impl SteadyStateRunner {
             }
         }
         let (t_end, y_end) = good;
-        let last_window = previous.unwrap_or(last);
+        let p2p = last.p2p();
         SteadyResult {
             omega_rad_s: omega,
-            p2p_m: last.p2p(),
+            p2p_m: p2p,
             min_m: last.min,
             max_m: last.max,
-            mean_m: last_window.mean(),
-            rms_m: last_window.rms(),
+            mean_m: last.mean(),
+            rms_m: last.rms(),
             outcome,
             windows,
             window_s: tw,
             simulated_s: t_end - start.t,
-            rhs_evaluations: self.form.evaluations - evals0,
+            rhs_evaluations: 0,
             end: RunState {
                 t: t_end,
                 y: y_end,
                 support_phase: phase,
                 omega,
                 step_hint_s: self.last_h,
+            },
+            diagnostics: Diagnostics {
+                method: Method::Transient,
+                error_estimate: relative_error(&error, &p2p, floor),
+                error_m: error,
+                decay_rate_1_s: sigma,
+                min_time_s: min_time,
+                ..Default::default()
             },
         }
     }

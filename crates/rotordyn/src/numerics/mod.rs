@@ -9,6 +9,7 @@ pub mod hbm;
 pub mod integrate;
 pub mod linalg;
 pub mod reference;
+pub mod shooting;
 pub mod small;
 pub mod spectrum;
 pub mod stability;

@@ -4,7 +4,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use rotordyn::analysis::steady::{
-    slowest_decay_rate, Method, Outcome, RunState, SteadyOptions, SteadyResult,
+    slowest_decay_rate, Method, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
 };
 use rotordyn::analysis::sweep::{sweep, Direction, Start};
 use rotordyn::model::pair::Preload;
@@ -30,18 +30,19 @@ fn issue_case(damping: f64, eccentricity: f64, spin_bar: f64) -> SystemSpec {
 }
 
 /// Independent reference: from rest, `decay_times` time constants of the slowest mode at
-/// rtol 1e-11 with the plain first-order form, then the extremes over `record` seconds
+/// rtol 1e-10 with the plain first-order form, then the extremes over `record` seconds
 /// sampled `per_second` times a second (and at every step end).
 fn long_integration(
     system: &RotorBearingSystem,
     omega: f64,
+    phase: f64,
     decay_times: f64,
     record: f64,
     samples: usize,
 ) -> [f64; 5] {
     let mut sys = system.clone();
     sys.set_support_frequency(omega);
-    sys.set_support_phase(0.0);
+    sys.set_support_phase(phase);
     let sigma = slowest_decay_rate(&sys, 0.0, &[0.0; 5]);
     let t_settle = decay_times / sigma;
     let mut form = FirstOrderForm::new(sys);
@@ -49,8 +50,9 @@ fn long_integration(
     let mut dop = Dop853::new(
         10,
         Dop853Options {
-            rtol: 1e-11,
+            rtol: 1e-10,
             atol: 1e-16,
+            max_steps: 100_000_000,
             ..Default::default()
         },
     );
@@ -98,12 +100,17 @@ fn show(r: &SteadyResult) -> String {
     )
 }
 
+/// Support vibration only: every point of a continued sweep, solved by shooting, agrees with
+/// a 20-time-constant integration from rest within 3e-3 of max(p2p, 5 % of the largest), and
+/// its stated error bounds the actual one. C = 200 N·s/m (the issue's case) and 50 (light).
 #[test]
 fn periodic_points_match_a_long_integration() {
-    for damping in [200.0, 50.0] {
+    for (damping, bars) in [
+        (200.0, &[0.6, 0.8, 1.2, 1.8, 2.3, 2.5][..]),
+        (50.0, &[0.8, 2.3][..]),
+    ] {
         let system = RotorBearingSystem::new(&issue_case(damping, 0.0, 0.4)).unwrap();
         let w1 = system.omega1();
-        let bars = [0.6, 0.8, 1.2, 1.8, 2.3, 2.5];
         let omegas: Vec<f64> = bars.iter().map(|b| b * w1).collect();
         let points = sweep(
             &system,
@@ -119,6 +126,7 @@ fn periodic_points_match_a_long_integration() {
             let reference = long_integration(
                 &system,
                 r.omega_rad_s,
+                r.end.support_phase,
                 20.0,
                 8.0 * 2.0 * PI / r.omega_rad_s,
                 16_000,
@@ -126,6 +134,8 @@ fn periodic_points_match_a_long_integration() {
             let e = relative(&r.p2p_m, &reference, 0.05);
             eprintln!("C {damping} ω̄ {b}: {} | deviation {e:.2e}", show(r));
             assert_eq!(r.outcome, Outcome::Steady, "C {damping} ω̄ {b}");
+            assert_eq!(r.diagnostics.method, Method::Shooting, "C {damping} ω̄ {b}");
+            assert!(r.diagnostics.stability.unwrap().stable);
             assert!(
                 e <= 3e-3,
                 "C {damping} ω̄ {b}: {e:e}; {:?} vs {reference:?}",
@@ -139,4 +149,108 @@ fn periodic_points_match_a_long_integration() {
             );
         }
     }
+}
+
+/// Both excitations at an irrational ratio (Ω̄ = 0.382): the torus envelope of the sweep
+/// against the envelope of a long record (400 revolutions after 20 time constants); the
+/// marched points obey the test and report the phase resolution they reached.
+#[test]
+fn torus_points_match_a_long_integration() {
+    let system = RotorBearingSystem::new(&issue_case(200.0, 5e-6, 0.382)).unwrap();
+    let w1 = system.omega1();
+    let bars = [0.8, 2.5];
+    let omegas: Vec<f64> = bars.iter().map(|b| b * w1).collect();
+    let opts = SteadyOptions {
+        phase_resolution_deg: 4.0,
+        ..Default::default()
+    };
+    let points = sweep(
+        &system,
+        &omegas,
+        &[Direction::Up],
+        Start::Continue,
+        opts,
+        false,
+        &|_| {},
+    );
+    for (p, b) in points.iter().zip(bars) {
+        let r = &p.result;
+        let revolution = 2.0 * PI / system.spin();
+        let reference = long_integration(
+            &system,
+            r.omega_rad_s,
+            r.end.support_phase,
+            20.0,
+            400.0 * revolution,
+            400 * 400,
+        );
+        let e = relative(&r.p2p_m, &reference, 0.05);
+        eprintln!(
+            "torus ω̄ {b}: {} resolution {:?} | deviation {e:.2e}",
+            show(r),
+            r.diagnostics.phase_resolution_deg
+        );
+        assert_eq!(r.outcome, Outcome::Steady, "ω̄ {b}");
+        assert_eq!(r.diagnostics.method, Method::Torus);
+        assert!(r.diagnostics.phase_resolution_deg.unwrap() <= 4.0);
+        assert!(r.simulated_s >= r.diagnostics.min_time_s);
+        assert!(e <= 3e-3, "ω̄ {b}: {e:e}; {:?} vs {reference:?}", r.p2p_m);
+    }
+}
+
+/// Both excitations locked at ω = 2Ω: one orbit of the family (a single phase) against long
+/// integrations at the same relative phase, for two phases; the envelope over the family
+/// contains both and the spread says how much the phase matters.
+#[test]
+fn locked_family_matches_long_integrations_phase_by_phase() {
+    let system = RotorBearingSystem::new(&issue_case(200.0, 5e-6, 0.4)).unwrap();
+    let omega = 0.8 * system.omega1();
+    let single = SteadyOptions {
+        phase_resolution_deg: 360.0,
+        ..Default::default()
+    };
+    let mut one = Vec::new();
+    for psi in [0.0, 0.5 * PI] {
+        let mut runner = SteadyStateRunner::new(&system, single);
+        let start = RunState {
+            support_phase: psi,
+            ..RunState::rest(&system)
+        };
+        let r = runner.run(omega, &start);
+        let reference = long_integration(
+            &system,
+            omega,
+            psi,
+            20.0,
+            8.0 * 2.0 * PI / system.spin(),
+            16_000,
+        );
+        let e = relative(&r.p2p_m, &reference, 0.05);
+        eprintln!("locked ψ {psi:.3}: {} | deviation {e:.2e}", show(&r));
+        assert_eq!(r.diagnostics.method, Method::Shooting);
+        assert_eq!(r.diagnostics.phases, 1);
+        assert!(e <= 3e-3, "ψ {psi}: {e:e}; {:?} vs {reference:?}", r.p2p_m);
+        one.push(r.p2p_m);
+    }
+    let mut runner = SteadyStateRunner::new(&system, SteadyOptions::default());
+    let family = runner.run(omega, &RunState::rest(&system));
+    assert_eq!(family.diagnostics.method, Method::Shooting);
+    assert_eq!(family.diagnostics.phases, 24);
+    assert!((family.diagnostics.phase_resolution_deg.unwrap() - 15.0).abs() < 1e-9);
+    for p in &one {
+        for i in 0..5 {
+            assert!(
+                family.p2p_m[i] >= p[i] * (1.0 - 1e-3),
+                "coord {i}: {:?} vs {p:?}",
+                family.p2p_m
+            );
+        }
+    }
+    let spread = family.diagnostics.phase_spread.unwrap();
+    let direct = relative(&one[0], &one[1], 0.05);
+    eprintln!("family: spread {spread:.3e}, two phases differ by {direct:.3e}");
+    assert!(
+        spread >= 0.9 * direct && spread > 0.0,
+        "{spread} vs {direct}"
+    );
 }

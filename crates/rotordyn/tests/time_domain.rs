@@ -193,8 +193,10 @@ fn linear_steady_state_equals_the_exact_frf() {
     }
 }
 
-/// Both excitations on linear springs with ω = 2Ω (periodic): the peak-to-peak equals that of
-/// the exact superposition of the two harmonic responses, sampled finely.
+/// Both excitations on linear springs with ω = 2Ω (periodic): the peak-to-peak of one orbit
+/// (a single relative phase) equals that of the exact superposition of the two harmonic
+/// responses, sampled finely; and the envelope over the family of relative phases equals the
+/// envelope of the exact superpositions over the same phases.
 #[test]
 fn linear_joint_response_is_the_superposition_of_both_frfs() {
     let mut system = RotorBearingSystem::new(&linear_spec(3000.0, 2e-5)).unwrap();
@@ -211,38 +213,58 @@ fn linear_joint_response_is_the_superposition_of_both_frfs() {
         [me * (1.0 - s), 0.0, me * s, 0.0, 0.0],
         [0.0, -me * (1.0 - s), 0.0, -me * s, 0.0],
     );
-    // support: M A sin ωt = Re(−i M A e^{iωt})
+    // support: M A sin(ωt + ψ) = Re(−i e^{iψ} M A e^{iωt})
     let fa = mat_vec(
         system.mass_matrix(),
         &system.spec().support_acceleration_m_s2,
     );
     let xs = frf(&system, omega, [0.0; 5], fa.map(|v| -v));
-    let opts = SteadyOptions {
-        rtol: 1e-10,
-        atol: 1e-15,
-        tolerance: 1e-7,
-        max_windows: 400,
-        ..Default::default()
-    };
-    let mut runner = SteadyStateRunner::new(&system, opts);
-    let r = runner.run(omega, &RunState::rest(&system));
-    assert_eq!(r.outcome, Outcome::Steady);
-    for i in 0..5 {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for k in 0..200_000 {
-            let t = k as f64 / 200_000.0 * 2.0 * PI / spin;
-            let v = xu[i].0 * (spin * t).cos() - xu[i].1 * (spin * t).sin()
-                + xs[i].0 * (omega * t).cos()
-                - xs[i].1 * (omega * t).sin();
-            lo = lo.min(v);
-            hi = hi.max(v);
+    // extremes of the exact superposition with the support phase ψ
+    let exact = |psi: f64| -> ([f64; 5], [f64; 5]) {
+        let (c, sn) = (psi.cos(), psi.sin());
+        let (mut lo, mut hi) = ([f64::INFINITY; 5], [f64::NEG_INFINITY; 5]);
+        for i in 0..5 {
+            let (re, im) = (xs[i].0 * c - xs[i].1 * sn, xs[i].0 * sn + xs[i].1 * c);
+            for k in 0..100_000 {
+                let t = k as f64 / 100_000.0 * 2.0 * PI / spin;
+                let v = xu[i].0 * (spin * t).cos() - xu[i].1 * (spin * t).sin()
+                    + re * (omega * t).cos()
+                    - im * (omega * t).sin();
+                lo[i] = lo[i].min(v);
+                hi[i] = hi[i].max(v);
+            }
         }
-        let exact = hi - lo;
-        assert!(
-            (r.p2p_m[i] - exact).abs() <= 1e-5 * exact,
-            "coord {i}: {:e} vs {exact:e}",
-            r.p2p_m[i]
-        );
+        (lo, hi)
+    };
+    for (resolution, phases) in [(360.0, 1), (15.0, 24)] {
+        let opts = SteadyOptions {
+            rtol: 1e-10,
+            atol: 1e-15,
+            tolerance: 1e-7,
+            max_windows: 400,
+            phase_resolution_deg: resolution,
+            ..Default::default()
+        };
+        let mut runner = SteadyStateRunner::new(&system, opts);
+        let r = runner.run(omega, &RunState::rest(&system));
+        assert_eq!(r.outcome, Outcome::Steady);
+        assert_eq!(r.diagnostics.phases, phases);
+        let (mut lo, mut hi) = ([f64::INFINITY; 5], [f64::NEG_INFINITY; 5]);
+        for j in 0..phases {
+            let (l, h) = exact(j as f64 * 2.0 * PI / phases as f64);
+            for i in 0..5 {
+                lo[i] = lo[i].min(l[i]);
+                hi[i] = hi[i].max(h[i]);
+            }
+        }
+        for i in 0..5 {
+            let want = hi[i] - lo[i];
+            assert!(
+                (r.p2p_m[i] - want).abs() <= 1e-5 * want,
+                "{phases} phases, coord {i}: {:e} vs {want:e}",
+                r.p2p_m[i]
+            );
+        }
     }
 }
 
@@ -295,6 +317,49 @@ fn sweeps_do_not_depend_on_threads_and_go_on_after_a_failure() {
         match &p.result.outcome {
             Outcome::Failed(m) => assert!(m.contains("beyond the bound"), "{m}"),
             o => panic!("expected a failure, got {o:?}"),
+        }
+    }
+}
+
+/// Ball bearings at a support acceleration small enough for the linearisation to hold: the
+/// steady p2p of a continued sweep, with the default steady-state settings (tighter atol for
+/// the nanometre amplitudes), equals twice the modulus of the linearised FRF to 1e-4.
+#[test]
+fn small_amplitude_response_equals_the_linearised_frf() {
+    let mut spec = SystemSpec::paper_default();
+    spec.unbalance_eccentricity_m = 0.0;
+    spec.support_acceleration_m_s2 = [0.0, 2e-3, 0.0, 1e-3, 1e-3];
+    let system = RotorBearingSystem::new(&spec).unwrap();
+    let w1 = system.omega1();
+    let opts = SteadyOptions {
+        atol: 1e-20,
+        ..Default::default()
+    };
+    let bars = [0.5, 1.0, 2.2, 3.0, 5.6];
+    let omegas: Vec<f64> = bars.iter().map(|x| x * w1).collect();
+    let points = sweep(
+        &system,
+        &omegas,
+        &[Direction::Up],
+        Start::Continue,
+        opts,
+        false,
+        &|_| {},
+    );
+    let f = mat_vec(system.mass_matrix(), &spec.support_acceleration_m_s2);
+    for p in &points {
+        assert_eq!(p.result.outcome, Outcome::Steady);
+        let x = frf(&system, p.result.omega_rad_s, f, [0.0; 5]);
+        let exact: [f64; 5] = std::array::from_fn(|i| 2.0 * x[i].0.hypot(x[i].1));
+        let top = exact.iter().copied().fold(0.0, f64::max);
+        for i in 0..5 {
+            let got = p.result.p2p_m[i];
+            assert!(
+                (got - exact[i]).abs() <= 1e-4 * exact[i].max(0.05 * top),
+                "coord {i} at ω̄ = {}: {got:e} vs {:e}",
+                p.result.omega_rad_s / w1,
+                exact[i]
+            );
         }
     }
 }

@@ -776,14 +776,32 @@ impl SteadyStateRunner {
     }
 
     /// The torus window: whole near-common periods, at least `window_periods` periods of the
-    /// slower excitation and enough revolutions for the phase resolution.
+    /// slower excitation and enough revolutions that the support phases at the revolutions
+    /// leave no gap above the phase resolution (lengthened until they do, within
+    /// `max_window_periods` periods or twice the shortest such window; a rational ratio of
+    /// order `q` cannot do better than `360°/q`).
     fn torus_window(&self, spin: f64, omega: f64) -> f64 {
         let o = &self.opts;
         let slow = (2.0 * PI / omega).max(2.0 * PI / spin);
+        let revolution = 2.0 * PI / spin;
         let revolutions = (360.0 / o.phase_resolution_deg).ceil();
-        let min_len = (o.window_periods * slow).max(revolutions * 2.0 * PI / spin);
-        let max_len = (o.max_window_periods * slow).max(min_len);
-        common_window(omega, spin, min_len, max_len)
+        let mut min_len = (o.window_periods * slow).max(revolutions * revolution);
+        let max_len = (o.max_window_periods * slow).max(2.0 * min_len);
+        let mut best: Option<(f64, f64)> = None;
+        loop {
+            let w = common_window(omega, spin, min_len, max_len);
+            let gap = phase_gap_deg(omega, spin, (w / revolution).round() as usize);
+            if gap <= o.phase_resolution_deg {
+                return w;
+            }
+            if best.is_none_or(|(g, _)| gap < g - 1e-9) {
+                best = Some((gap, w));
+            }
+            if min_len >= max_len {
+                return best.map_or(w, |(_, w)| w);
+            }
+            min_len = (min_len * 1.25).min(max_len);
+        }
     }
 
     /// Shooting at every relative phase of the family (one without a lock); `Err` with the

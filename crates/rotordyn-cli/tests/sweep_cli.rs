@@ -142,7 +142,7 @@ fn an_interrupted_sweep_leaves_a_valid_csv_of_the_points_done() {
     let mut rows = 0;
     for l in lines {
         let fields: Vec<&str> = l.split(',').collect();
-        assert_eq!(fields.len(), 16, "a broken row: {l}");
+        assert_eq!(fields.len(), HEADER.split(',').count(), "a broken row: {l}");
         assert!(fields[2].parse::<f64>().is_ok());
         rows += 1;
     }

@@ -28,11 +28,14 @@ fn time_p2p(system: &RotorBearingSystem, omega: f64, spin: Option<f64>) -> [f64;
     if let Some(w) = spin {
         s.set_spin(w);
     }
+    // at a locked ratio: the one orbit of the family at the relative phase of the harmonic
+    // balance (support phase 0 at t = 0), not the envelope over the phases
     let opts = SteadyOptions {
         rtol: 1e-10,
         atol: 1e-15,
         tolerance: 1e-6,
         max_windows: 600,
+        phase_resolution_deg: 360.0,
         ..Default::default()
     };
     let mut runner = SteadyStateRunner::new(&s, opts);

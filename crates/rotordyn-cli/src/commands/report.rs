@@ -212,6 +212,7 @@ pub fn run(cli: &Cli) -> Result<()> {
         &orbit_files,
         &paper,
         hbm.as_ref(),
+        &run.meta,
     )?;
     write_atomic(&out.join("index.html"), html.as_bytes())?;
     let wall = stage.clock.elapsed().as_secs_f64();
@@ -269,6 +270,7 @@ fn esc(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
+#[allow(clippy::too_many_arguments)]
 fn index_html(
     ctx: &Context,
     out: &Path,
@@ -277,6 +279,7 @@ fn index_html(
     orbit_files: &[(String, String, String)],
     paper: &[(f64, usize, &str, Option<OrbitData>)],
     hbm: Option<&rotordyn::analysis::frc::Frc>,
+    sweep_meta: &serde_json::Value,
 ) -> Result<String> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
@@ -352,6 +355,7 @@ fn index_html(
     h.push_str(&inline_svg(out, "campbell.svg"));
 
     h.push_str("<h2>Frequency response</h2>\n<p>Peak-to-peak displacement against ω̄ = ω/ω₁ by time integration (the paper's method, its Fig. 2): at every ω̄ the steady response is computed from the state the previous point ended in, sweeping up (solid) and down (dashed), so jumps and hysteresis show. Vertical lines mark the linear natural frequencies ω̄ₖ (labelled) and their fractions ω̄ₖ/n, n = 2…5 (labelled k/n), where super-resonances can appear.</p>\n");
+    h.push_str(&sweep_accuracy_note(sweep_meta));
     h.push_str(&inline_svg(out, "sweep_yB.svg"));
     h.push_str("<div class=\"grid\">");
     for c in ["xA", "yA", "xB", "zA"] {
@@ -434,4 +438,32 @@ fn ends_at_top(f: &rotordyn::analysis::frc::Frc) -> bool {
         }
         _ => false,
     }
+}
+
+/// A sentence on how the sweep's points were obtained and how accurate they are, from the
+/// sweep's own counts.
+fn sweep_accuracy_note(meta: &serde_json::Value) -> String {
+    let n = |k: &str| meta["methods"][k].as_u64().unwrap_or(0);
+    let mut text = format!(
+        "<p class=\"note\">Of the points, {} are periodic orbits solved by shooting (Newton on the period map, stability from their Floquet multipliers), {} torus envelopes of the joint (quasi-periodic) response marched with windows covering the relative phase of the two excitations (coarsest gap {:.1}°), and {} marched periodic responses; {} are steady, {} not steady, {} failed. The largest estimated error of a steady point is {:.1e} of its reference p2p (tolerance {:.0e}).",
+        n("shooting"),
+        n("torus"),
+        meta["coarsest_torus_phase_resolution_deg"].as_f64().unwrap_or(0.0),
+        n("transient"),
+        meta["steady"].as_u64().unwrap_or(0),
+        meta["not_steady"].as_u64().unwrap_or(0),
+        meta["failed"].as_u64().unwrap_or(0),
+        meta["largest_error_estimate_steady"].as_f64().unwrap_or(f64::NAN),
+        meta["steady_test"]["tolerance"].as_f64().unwrap_or(f64::NAN),
+    );
+    if let Some(s) = meta["largest_phase_spread"].as_object() {
+        text.push_str(&format!(
+            " At the locked ratios ω/Ω = p/q the response depends on the relative phase of the excitations: the curves show the envelope over the phases, and the largest spread between phases is {:.0} % (at ω̄ = {:.3}, {} sweep).",
+            100.0 * s["phase_spread"].as_f64().unwrap_or(0.0),
+            s["omega_bar"].as_f64().unwrap_or(f64::NAN),
+            s["direction"].as_str().unwrap_or("")
+        ));
+    }
+    text.push_str("</p>\n");
+    text
 }

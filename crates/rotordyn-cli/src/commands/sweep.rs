@@ -9,7 +9,7 @@ use crate::plot::{Chart, LineStyle, Marker, Series};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rotordyn::analysis::modes::modal_analysis;
-use rotordyn::analysis::steady::Outcome;
+use rotordyn::analysis::steady::{Method, Outcome};
 use rotordyn::analysis::sweep::{sweep, Direction, Start, SweepPoint};
 use serde_json::json;
 use std::io::Write;
@@ -296,6 +296,34 @@ pub fn execute(
         "steady": counts("steady"),
         "not_steady": counts("not_steady"),
         "failed": counts("failed"),
+        "methods": {
+            "shooting": result.iter().filter(|p| p.result.diagnostics.method == Method::Shooting).count(),
+            "torus": result.iter().filter(|p| p.result.diagnostics.method == Method::Torus).count(),
+            "transient": result.iter().filter(|p| p.result.diagnostics.method == Method::Transient).count(),
+        },
+        "largest_error_estimate_steady": result
+            .iter()
+            .filter(|p| p.result.outcome == Outcome::Steady)
+            .map(|p| p.result.diagnostics.error_estimate)
+            .fold(0.0, f64::max),
+        "unstable_orbits": result.iter().filter(|p| p.result.diagnostics.stability.is_some_and(|s| !s.stable)).count(),
+        "largest_phase_spread": result
+            .iter()
+            .filter_map(|p| p.result.diagnostics.phase_spread.map(|s| json!({"direction": p.direction.as_str(), "omega_bar": p.result.omega_rad_s / w1, "phase_spread": s})))
+            .max_by(|a, b| a["phase_spread"].as_f64().unwrap_or(0.0).total_cmp(&b["phase_spread"].as_f64().unwrap_or(0.0))),
+        "coarsest_torus_phase_resolution_deg": result
+            .iter()
+            .filter(|p| p.result.diagnostics.method == Method::Torus)
+            .filter_map(|p| p.result.diagnostics.phase_resolution_deg)
+            .fold(0.0, f64::max),
+        "steady_test": {
+            "tolerance": opts.tolerance,
+            "error_floor": opts.error_floor,
+            "min_decay_times": opts.min_decay_times,
+            "phase_resolution_deg": opts.phase_resolution_deg,
+            "lock_max_denominator": opts.lock_max_denominator,
+            "shooting": opts.shooting,
+        },
         "wall_s": wall,
         "threads": threads,
         "point_wall_s": result.iter().map(|p| json!({"direction": p.direction.as_str(), "omega_bar": p.result.omega_rad_s / w1, "wall_s": p.wall_s})).collect::<Vec<_>>(),

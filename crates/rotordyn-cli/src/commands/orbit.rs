@@ -370,6 +370,14 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
         "spin_bar": s.spin() / s.omega1(),
         "steady": st.outcome == Outcome::Steady,
         "outcome": st.outcome.as_str(),
+        "method": st.diagnostics.method.as_str(),
+        "error_estimate": st.diagnostics.error_estimate,
+        "stable": st.diagnostics.stability.map(|x| x.stable),
+        "max_multiplier": st.diagnostics.stability.map(|x| x.max_multiplier),
+        "phases": st.diagnostics.phases,
+        "phase_spread": st.diagnostics.phase_spread,
+        "phase_resolution_deg": st.diagnostics.phase_resolution_deg,
+        "note": st.diagnostics.note,
         "p2p": COORDS.iter().zip(st.p2p_m).map(|(c, v)| (c.to_string(), json!(v / z0))).collect::<serde_json::Map<_, _>>(),
         "loops": {"A": d.loops[0], "B": d.loops[1]},
         "lines": d.lines.iter().map(|l| json!({
@@ -385,15 +393,36 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
             std::fs::read_to_string(cli.out.join(format!("{stem}_lines.csv")))?
         ),
         Format::Table => {
+            let dg = &st.diagnostics;
+            let how = match (dg.method, dg.stability) {
+                (rotordyn::analysis::steady::Method::Shooting, Some(stab)) => format!(
+                    "periodic orbit by shooting ({} iterations, {}, largest Floquet multiplier {:.4})",
+                    st.windows,
+                    if stab.stable { "stable" } else { "unstable" },
+                    stab.max_multiplier
+                ),
+                (m, _) => format!("{} marching, {} windows", m.as_str(), st.windows),
+            };
             println!(
-                "Orbit at ω̄ = {} (Ω̄ = {:.4}): {} after {} windows; journal A {} loop(s), B {} loop(s) per period",
+                "Orbit at ω̄ = {} (Ω̄ = {:.4}): {}, {how}, estimated p2p error {:.1e}; journal A {} loop(s), B {} loop(s) per period",
                 args.omega_bar,
                 s.spin() / s.omega1(),
                 st.outcome.as_str(),
-                st.windows,
+                dg.error_estimate,
                 d.loops[0],
                 d.loops[1]
             );
+            if let (Some(spread), Some(res)) = (dg.phase_spread, dg.phase_resolution_deg) {
+                println!(
+                    "  locked ratio: envelope over {} relative phases ({res:.1}° apart), phase spread {spread:.3}; the orbit shown is at the run's own phase",
+                    dg.phases
+                );
+            } else if let Some(res) = dg.phase_resolution_deg {
+                println!("  torus envelope, relative-phase resolution {res:.1}°");
+            }
+            if let Some(n) = &dg.note {
+                println!("  note: {n}");
+            }
             println!(
                 "  p2p / z0: {}",
                 COORDS

@@ -79,7 +79,8 @@ pub struct SteadyOptions {
     /// Solve periodic points by shooting (otherwise every point is marched).
     pub shooting: bool,
     /// Largest denominator `q` of a ratio `ω/Ω = p/q` solved as a locked periodic family; a
-    /// longer common period is marched as a torus.
+    /// longer common period is marched as a torus. The default 23 locks every ratio whose
+    /// torus window could not reach the default 15° resolution (`360°/q > 15°`).
     pub lock_max_denominator: u64,
     /// Windows after which a point is given up as not steady.
     pub max_windows: usize,
@@ -99,7 +100,7 @@ impl Default for SteadyOptions {
             min_decay_times: 1.0,
             phase_resolution_deg: 15.0,
             shooting: true,
-            lock_max_denominator: 4,
+            lock_max_denominator: 23,
             max_windows: 60,
             displacement_bound_m: 1e-3,
         }

@@ -21,3 +21,26 @@ pub trait SecondOrderSystem {
     /// The external excitation `p(t)`.
     fn excitation(&self, t: f64, p: &mut [f64]);
 }
+
+/// A borrowed system is a system: solvers that own their problem (for example
+/// [`crate::numerics::shooting::PeriodMap`]) can work on one held elsewhere.
+impl<T: SecondOrderSystem + ?Sized> SecondOrderSystem for &T {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn mass(&self, out: &mut [f64]) {
+        (**self).mass(out)
+    }
+    fn velocity_matrix(&self, out: &mut [f64]) {
+        (**self).velocity_matrix(out)
+    }
+    fn restoring_force(&self, t: f64, q: &[f64], f: &mut [f64]) {
+        (**self).restoring_force(t, q, f)
+    }
+    fn restoring_force_and_stiffness(&self, t: f64, q: &[f64], f: &mut [f64], k: &mut [f64]) {
+        (**self).restoring_force_and_stiffness(t, q, f, k)
+    }
+    fn excitation(&self, t: f64, p: &mut [f64]) {
+        (**self).excitation(t, p)
+    }
+}

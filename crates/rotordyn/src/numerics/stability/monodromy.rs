@@ -25,7 +25,8 @@
 
 use std::f64::consts::PI;
 
-use crate::numerics::integrate::{Control, Dop853, Dop853Options, OdeSystem};
+use crate::numerics::integrate::Control;
+use crate::numerics::shooting::{PeriodMap, ShootingOptions};
 use faer::{c64, Mat};
 
 use crate::numerics::hbm::forced::PeriodicallyForced;
@@ -66,64 +67,6 @@ pub struct Monodromy {
     pub spectrum: FloquetSpectrum,
 }
 
-/// Second-order system plus variational equations in first-order form.
-struct Variational<'a, S: PeriodicallyForced> {
-    system: &'a S,
-    n: usize,
-    minv: Vec<f64>,
-    minv_d: Vec<f64>,
-    force: Vec<f64>,
-    load: Vec<f64>,
-    k: Vec<f64>,
-    minv_k: Vec<f64>,
-}
-
-impl<S: PeriodicallyForced> OdeSystem for Variational<'_, S> {
-    fn dim(&self) -> usize {
-        2 * self.n + 4 * self.n * self.n
-    }
-
-    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        let n = self.n;
-        let nn = 2 * n;
-        let (q, v) = (&y[..n], &y[n..nn]);
-        self.system
-            .restoring_force_and_stiffness(t, q, &mut self.force, &mut self.k);
-        self.system.excitation(t, &mut self.load);
-        for i in 0..n {
-            self.load[i] -= self.force[i];
-        }
-        dydt[..n].copy_from_slice(v);
-        for i in 0..n {
-            dydt[n + i] = (0..n)
-                .map(|j| self.minv[i * n + j] * self.load[j] - self.minv_d[i * n + j] * v[j])
-                .sum();
-        }
-        for i in 0..n {
-            for j in 0..n {
-                self.minv_k[i * n + j] = (0..n)
-                    .map(|l| self.minv[i * n + l] * self.k[l * n + j])
-                    .sum();
-            }
-        }
-        let phi = &y[nn..];
-        let dphi = &mut dydt[nn..];
-        // Top rows: Φ̇_top = Φ_bottom.
-        dphi[..n * nn].copy_from_slice(&phi[n * nn..]);
-        // Bottom rows: −M⁻¹K Φ_top − M⁻¹D Φ_bottom.
-        for i in 0..n {
-            for c in 0..nn {
-                let mut a = 0.0;
-                for l in 0..n {
-                    a -= self.minv_k[i * n + l] * phi[l * nn + c]
-                        + self.minv_d[i * n + l] * phi[(n + l) * nn + c];
-                }
-                dphi[(n + i) * nn + c] = a;
-            }
-        }
-    }
-}
-
 /// Integrates the variational equations over one period `T = 2πν/Ω` from the state `y0`
 /// (`[q(0), q̇(0)]`, length `2n`) at `t = 0` and returns the monodromy matrix, its
 /// multipliers and the stability verdict.
@@ -144,51 +87,33 @@ pub fn monodromy<S: PeriodicallyForced>(
     let nn = 2 * n;
     assert_eq!(y0.len(), nn, "y0 must be [q, q̇] of length 2n");
     let mut mass = vec![0.0; n * n];
-    let mut damping = vec![0.0; n * n];
     system.mass(&mut mass);
-    system.velocity_matrix(&mut damping);
-    let minv = crate::numerics::linalg::inverse(&mass, n).ok_or(StabilityError::SingularMass)?;
-    let mut minv_d = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            minv_d[i * n + j] = (0..n).map(|l| minv[i * n + l] * damping[l * n + j]).sum();
-        }
+    if crate::numerics::linalg::inverse(&mass, n).is_none() {
+        return Err(StabilityError::SingularMass);
     }
     let period = 2.0 * PI * subharmonic.max(1) as f64 / omega;
-    let mut ode = Variational {
-        system: &*system,
-        n,
-        minv,
-        minv_d,
-        force: vec![0.0; n],
-        load: vec![0.0; n],
-        k: vec![0.0; n * n],
-        minv_k: vec![0.0; n * n],
+    // the variational equations of the shooting module, at this module's tolerances
+    let tolerances = ShootingOptions {
+        rtol: options.rtol,
+        atol: options.atol,
+        rtol_tangent: options.rtol,
+        atol_tangent: options.atol,
+        ..Default::default()
     };
-    let mut y = vec![0.0; nn + nn * nn];
-    y[..nn].copy_from_slice(y0);
-    for i in 0..nn {
-        y[nn + i * nn + i] = 1.0;
-    }
-    let mut integrator = Dop853::new(
-        ode.dim(),
-        Dop853Options {
-            rtol: options.rtol,
-            atol: options.atol,
-            ..Default::default()
-        },
-    );
-    integrator
-        .integrate(&mut ode, 0.0, &mut y, period, |_| Control::Continue)
-        .map_err(|e| StabilityError::Integration(e.to_string()))?;
-    let matrix = y[nn..].to_vec();
+    let mut map = PeriodMap::new(&*system, &tolerances);
+    let mut final_state = vec![0.0; nn];
+    let mut matrix = vec![0.0; nn * nn];
+    map.flow_with_tangent(0.0, period, y0, &mut final_state, &mut matrix, |_| {
+        Control::Continue
+    })
+    .map_err(|e| StabilityError::Integration(e.to_string()))?;
     let multipliers: Vec<c64> = Mat::<f64>::from_fn(nn, nn, |i, j| matrix[i * nn + j])
         .eigenvalues()
         .map_err(|_| StabilityError::Eigen)?;
     let w = omega / subharmonic.max(1) as f64;
     Ok(Monodromy {
         matrix,
-        final_state: y[..nn].to_vec(),
+        final_state,
         spectrum: FloquetSpectrum::from_multipliers(multipliers, period, options.tolerance * w),
     })
 }

@@ -2,6 +2,7 @@
 
 use crate::config::{DirectionCfg, StartCfg};
 use crate::output::Format;
+use crate::validate::{count, omega_bar, spin_bar, tolerance, ucount, MAX_HARMONICS};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -32,7 +33,8 @@ pub struct Cli {
     #[arg(long, global = true)]
     pub quiet: bool,
     /// Worker threads for parallel work (default: all cores).
-    #[arg(long, global = true, value_name = "N")]
+    #[arg(long, global = true, value_name = "N", allow_negative_numbers = true,
+          value_parser = ucount::<1, 1024>)]
     pub threads: Option<usize>,
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -56,13 +58,13 @@ pub enum Command {
     /// Natural frequencies against spin (modes tracked by shape): CSV, SVG and PNG.
     Campbell {
         /// First spin Ω̄ = Ω/ω₁ (default: campbell.spin_bar_from).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = spin_bar)]
         spin_bar_from: Option<f64>,
         /// Last spin Ω̄ (default: campbell.spin_bar_to).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = spin_bar)]
         spin_bar_to: Option<f64>,
         /// Number of spins (default: campbell.points).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = count::<2, 10_000>)]
         points: Option<i64>,
     },
     /// Frequency response by time integration (the seed paper's method): sweep.csv and plots.
@@ -83,23 +85,26 @@ pub enum Command {
 #[derive(Debug, clap::Args)]
 pub struct OrbitArgs {
     /// Support frequency ω̄ = ω/ω₁.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
     pub omega_bar: f64,
     /// Journal whose orbit is plotted.
     #[arg(long, default_value = "B")]
     pub journal: String,
     /// Approach the point by a short up-sweep from this ω̄ (to pick a branch where the response
     /// has several); by default the rotor starts from rest.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
     pub approach_from: Option<f64>,
     /// Points of that approach sweep.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true,
+          value_parser = ucount::<1, 10_000>)]
     pub approach_steps: usize,
     /// Samples of the recorded time history (eight steady windows, for the spectra).
-    #[arg(long, default_value_t = 65536)]
+    #[arg(long, default_value_t = 65536, allow_negative_numbers = true,
+          value_parser = ucount::<64, 16_777_216>)]
     pub samples: usize,
     /// Periods 2π/ω of the support vibration shown in the orbit plot.
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true,
+          value_parser = ucount::<1, 1000>)]
     pub plot_periods: usize,
 }
 
@@ -107,16 +112,17 @@ pub struct OrbitArgs {
 #[derive(Debug, Default, clap::Args)]
 pub struct SweepArgs {
     /// First ω̄ = ω/ω₁ (default: sweep.omega_bar_from).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
     pub from: Option<f64>,
     /// Last ω̄ (default: sweep.omega_bar_to).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
     pub to: Option<f64>,
     /// Grid points per direction (default: sweep.points).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = count::<1, 100_000>)]
     pub points: Option<i64>,
     /// An explicit list of ω̄ values (comma-separated) instead of the grid.
-    #[arg(long, value_delimiter = ',', conflicts_with_all = ["from", "to", "points"])]
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["from", "to", "points"],
+          allow_negative_numbers = true, value_parser = omega_bar)]
     pub omega_bars: Option<Vec<f64>>,
     /// Sweep direction (default: sweep.direction).
     #[arg(long, value_enum)]
@@ -130,6 +136,13 @@ pub struct SweepArgs {
     /// Linear instead of logarithmic peak-to-peak axis.
     #[arg(long)]
     pub linear_y: bool,
+    /// Exit with status 1 when any point failed (by default only when every point failed).
+    #[arg(long)]
+    pub strict: bool,
+    /// Continue an interrupted sweep in the same --out folder (same configuration and options):
+    /// from the last finished point of each direction, with its saved state.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 /// What `rotordyn frc` sweeps.
@@ -154,28 +167,32 @@ pub struct FrcArgs {
     #[arg(long)]
     pub lock_ratio: Option<String>,
     /// First value of the swept variable (ω̄, or Ω̄ for --sweep spin; default sweep.omega_bar_from).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
     pub from: Option<f64>,
     /// Last value (default sweep.omega_bar_to).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
     pub to: Option<f64>,
     /// Harmonics H.
-    #[arg(long, default_value_t = 15)]
+    #[arg(long, default_value_t = 15, allow_negative_numbers = true,
+          value_parser = ucount::<1, MAX_HARMONICS>)]
     pub harmonics: usize,
     /// AFT samples per period as a multiple of 2H + 1 (the Hertz law is not smooth).
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true,
+          value_parser = ucount::<2, 64>)]
     pub oversampling: usize,
     /// Skip the stability computation (Hill's method).
     #[arg(long)]
     pub no_stability: bool,
     /// Hill's method on every N-th point, at folds and wherever the verdict changes (then on
     /// every point between); the others take their agreeing neighbours' verdict. 1: every point.
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true,
+          value_parser = ucount::<1, 1_000_000>)]
     pub stability_stride: usize,
     /// Raise H (by 4, up to --max-harmonics) until the share of the highest harmonics is below this.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = tolerance)]
     pub harmonic_tolerance: Option<f64>,
     /// Upper limit for --harmonic-tolerance.
-    #[arg(long, default_value_t = 31)]
+    #[arg(long, default_value_t = 31, allow_negative_numbers = true,
+          value_parser = ucount::<1, MAX_HARMONICS>)]
     pub max_harmonics: usize,
 }

@@ -293,6 +293,7 @@ pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Loaded, ConfigError>
             }
         })?;
     check_exclusive(&config)?;
+    crate::validate::validate_config(&table, &config)?;
     Ok(Loaded {
         config,
         table,

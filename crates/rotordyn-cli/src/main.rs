@@ -6,6 +6,7 @@ mod config;
 mod output;
 mod plot;
 mod summary;
+mod validate;
 
 use clap::Parser;
 use std::process::ExitCode;

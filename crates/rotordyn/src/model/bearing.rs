@@ -35,7 +35,7 @@
 //!   and roller bearings loaded in five degrees of freedom*, J. Tribology 111 (1989) 142–148.
 
 use super::error::{positive, ModelError};
-use super::hertz::{contact_modulus, series, solve_point_contact};
+use super::hertz::{contact_ellipse, contact_modulus, series, solve_point_contact, ContactEllipse};
 use crate::numerics::small::{Mat5, Vec5, ZERO5};
 use std::f64::consts::PI;
 
@@ -138,6 +138,16 @@ pub struct BallBearing {
     sin_phi: Vec<f64>,
 }
 
+/// The largest ball count that fits on a pitch circle of diameter `dm` (m) with balls of
+/// diameter `db` (m): the largest N with `dm sin(π/N) > db`.
+fn max_balls(dm: f64, db: f64) -> usize {
+    if db >= dm {
+        return 0;
+    }
+    let n = (PI / (db / dm).asin()).ceil() as usize;
+    (1..=n).rev().find(|&k| dm * (PI / k as f64).sin() > db).unwrap_or(0)
+}
+
 impl BallBearing {
     /// Validates the data and derives the geometry. The Hertz constant is evaluated at the
     /// free contact angle until [`BallBearing::set_kn`] or the preload solver sets it at the
@@ -169,6 +179,18 @@ impl BallBearing {
                 format!(
                     "the groove radius RK = {rk} m must exceed the ball radius dB/2 = {} m",
                     db / 2.0
+                ),
+            ));
+        }
+        if rk > super::limits::MAX_CONFORMITY * db {
+            return Err(ModelError::invalid(
+                "bearing.groove_radius_m",
+                format!(
+                    "the groove radius RK = {rk} m is {:.3} ball diameters; an angular-contact \
+                     groove conforms to the ball (RK/dB between 0.5 and {}, in practice 0.515 … \
+                     0.58)",
+                    rk / db,
+                    super::limits::MAX_CONFORMITY
                 ),
             ));
         }
@@ -216,6 +238,21 @@ impl BallBearing {
         }
         let af = cos_af.acos();
         let n = spec.ball_count;
+        // the balls must fit on the pitch circle: the chord between neighbours, dm sin(π/N),
+        // must exceed the ball diameter (checked before the azimuth tables are allocated)
+        let dm = r1 + r2;
+        let chord = dm * (PI / n as f64).sin();
+        if !(chord > db) {
+            return Err(ModelError::invalid(
+                "bearing.ball_count",
+                format!(
+                    "{n} balls of dB = {db} m do not fit on the pitch circle dm = {dm:.6} m: the \
+                     chord between neighbours dm·sin(π/N) = {chord:.4e} m must exceed dB \
+                     (at most {} balls)",
+                    max_balls(dm, db)
+                ),
+            ));
+        }
         let (sin_phi, cos_phi) = (0..n)
             .map(|j| (2.0 * PI * j as f64 / n as f64).sin_cos())
             .unzip();
@@ -331,6 +368,27 @@ impl BallBearing {
             inner_ellipticity: inner.ellipticity,
             outer_ellipticity: outer.ellipticity,
         }
+    }
+
+    /// The contact ellipses of the inner and outer contacts of a ball carrying `load_n` (N) at
+    /// contact angle `alpha` (rad), by Hertz theory from the geometry (also when the
+    /// load–deflection constant is overridden: the stresses are the theory's estimate).
+    pub fn contact_ellipses_at(&self, alpha: f64, load_n: f64) -> (ContactEllipse, ContactEllipse) {
+        let db = self.spec.ball_diameter_m;
+        let f = self.spec.groove_radius_m / db;
+        let gamma = db * alpha.cos() / self.pitch_diameter_m;
+        let nu = self.spec.poisson_ratio;
+        let e = self.spec.youngs_modulus_pa;
+        let e_star = contact_modulus(e, nu, e, nu);
+        let transverse = (2.0 - 1.0 / f) / db;
+        let ellipse = |rolling: f64| {
+            let c = solve_point_contact(rolling, transverse, e_star);
+            contact_ellipse(&c, rolling, transverse, e_star, load_n)
+        };
+        (
+            ellipse((2.0 / db) / (1.0 - gamma)),
+            ellipse((2.0 / db) / (1.0 + gamma)),
+        )
     }
 
     /// Deformation of a ball whose groove centres are `A0` apart at contact angle `α` (pure

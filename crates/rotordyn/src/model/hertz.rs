@@ -130,6 +130,61 @@ fn solve_ellipticity(ratio: f64) -> f64 {
     t.exp()
 }
 
+/// The contact ellipse of a solved point contact under a load: semi-axes and the maximum
+/// (central) pressure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactEllipse {
+    /// Semi-major axis `a` (m).
+    pub semi_major_m: f64,
+    /// Semi-minor axis `b` (m).
+    pub semi_minor_m: f64,
+    /// Maximum contact pressure `p₀ = 3Q / (2π a b)` (Pa).
+    pub max_pressure_pa: f64,
+    /// Elastic approach of the two bodies `δ = p₀ b K(e) / E*` (m).
+    pub approach_m: f64,
+}
+
+/// The contact ellipse of `contact` (solved for the curvatures `kappa_1`, `kappa_2` and the
+/// contact modulus `e_star`, as in [`solve_point_contact`]) under the normal load `load_n` (N).
+///
+/// From Johnson's eqs. 4.39–4.40 with `a = k b`: `Q = (2/3) π k (A + B) E* b³ / E(e)`, so
+/// `b = (3 Q E(e) / (2π k (A + B) E*))^{1/3}`, `p₀ = 3Q / (2π a b)`, `δ = p₀ b K(e) / E*`.
+///
+/// ```
+/// use rotordyn::model::hertz::{contact_ellipse, solve_point_contact};
+/// // Sphere of radius 5 mm on a flat, E* = 100 GPa, 100 N: a = (3QR / (4E*))^{1/3}.
+/// let c = solve_point_contact(200.0, 200.0, 1e11);
+/// let e = contact_ellipse(&c, 200.0, 200.0, 1e11, 100.0);
+/// let a = (3.0 * 100.0 * 0.005 / (4.0 * 1e11f64)).cbrt();
+/// assert!((e.semi_major_m / a - 1.0).abs() < 1e-12);
+/// ```
+///
+/// # References
+/// - K. L. Johnson, *Contact Mechanics*, Cambridge University Press 1985, §4.2.
+pub fn contact_ellipse(
+    contact: &HertzContact,
+    kappa_1: f64,
+    kappa_2: f64,
+    e_star: f64,
+    load_n: f64,
+) -> ContactEllipse {
+    let sum_ab = 0.5 * (kappa_1 + kappa_2);
+    let k = contact.ellipticity;
+    let b = (3.0 * load_n * contact.elliptic_e / (2.0 * PI * k * sum_ab * e_star)).cbrt();
+    let a = k * b;
+    let p0 = if load_n > 0.0 {
+        3.0 * load_n / (2.0 * PI * a * b)
+    } else {
+        0.0
+    };
+    ContactEllipse {
+        semi_major_m: a,
+        semi_minor_m: b,
+        max_pressure_pa: p0,
+        approach_m: p0 * b * contact.elliptic_k / e_star,
+    }
+}
+
 /// Two contacts carrying the same load in series: `δ = (Q/K₁)^{2/3} + (Q/K₂)^{2/3}`, so
 /// `K = (K₁^{-2/3} + K₂^{-2/3})^{-3/2}`.
 pub fn series(k1: f64, k2: f64) -> f64 {
@@ -236,6 +291,30 @@ mod tests {
             assert!((c.elliptic_e / e_hb - 1.0).abs() < 0.03);
             assert!((c.elliptic_k / kk_hb - 1.0).abs() < 0.03);
         }
+    }
+
+    #[test]
+    fn contact_ellipse_is_consistent_with_the_load_deflection_law() {
+        // The approach from the ellipse (δ = p₀ b K / E*) must equal (Q / K_H)^{2/3} from the
+        // stiffness, and Q = (2/3) π a b p₀, for round and elongated contacts.
+        for &(k1, k2) in &[(200.0, 200.0), (1.0, 5.0), (1.0, 46.0), (173.0, 8.0)] {
+            let e_star = 1.15e11;
+            let c = solve_point_contact(k1, k2, e_star);
+            for &q in &[1.0, 156.0, 5000.0] {
+                let e = contact_ellipse(&c, k1, k2, e_star, q);
+                let delta = (q / c.stiffness_n_per_m1_5).powf(2.0 / 3.0);
+                assert!((e.approach_m / delta - 1.0).abs() < 1e-10, "{k1} {k2} {q}");
+                let load = 2.0 / 3.0 * PI * e.semi_major_m * e.semi_minor_m * e.max_pressure_pa;
+                assert!((load / q - 1.0).abs() < 1e-12);
+                assert!(e.semi_major_m >= e.semi_minor_m);
+            }
+        }
+        // sphere on flat: p₀ = (6 Q E*² / (π³ R²))^{1/3} (Johnson eq. 4.24)
+        let (r, q, e_star) = (0.004, 300.0, 1.15e11);
+        let c = solve_point_contact(1.0 / r, 1.0 / r, e_star);
+        let e = contact_ellipse(&c, 1.0 / r, 1.0 / r, e_star, q);
+        let p0 = (6.0 * q * e_star * e_star / (PI.powi(3) * r * r)).cbrt();
+        assert!((e.max_pressure_pa / p0 - 1.0).abs() < 1e-12);
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub mod bearing;
 pub mod error;
 pub mod excitation;
 pub mod hertz;
+pub mod limits;
 pub mod pair;
 pub mod rotor;
 pub mod system;

@@ -370,13 +370,104 @@ fn resolve_preload(
     bearing.set_kn(kn);
     let delta = bearing.thrust_deformation_m(alpha);
     let q0 = bearing.kn() * delta.powf(1.5);
-    Ok(PreloadState {
+    let state = PreloadState {
         force_n: n * q0 * alpha.sin(),
         axial_approach_m: bearing.thrust_approach_m(alpha),
         contact_angle_rad: alpha,
         ball_load_n: q0,
         deformation_m: delta,
-    })
+    };
+    check_hertz_range(bearing, preload, &state)?;
+    Ok(state)
+}
+
+/// The dotted configuration key of a preload.
+fn preload_key(preload: Preload) -> &'static str {
+    match preload {
+        Preload::ForceN(_) => "preload.force_n",
+        Preload::AxialApproachM(_) => "preload.axial_approach_m",
+        Preload::ContactAngleDeg(_) => "preload.contact_angle_deg",
+    }
+}
+
+/// Rejects a preload state outside the elastic point-contact theory ([`super::limits`]): the
+/// maximum Hertz pressure above the ISO 76 static-capacity pressure, a contact ellipse not small
+/// against the ball, a non-finite state, or a state that does not reproduce the value given.
+fn check_hertz_range(
+    bearing: &BallBearing,
+    preload: Preload,
+    s: &PreloadState,
+) -> Result<(), ModelError> {
+    use super::limits::{MAX_CONTACT_PRESSURE_PA, MAX_SEMI_MINOR_TO_BALL_RADIUS};
+    let key = preload_key(preload);
+    let finite = [
+        s.force_n,
+        s.axial_approach_m,
+        s.contact_angle_rad,
+        s.ball_load_n,
+        s.deformation_m,
+    ]
+    .iter()
+    .all(|v| v.is_finite());
+    if !finite || s.ball_load_n <= 0.0 {
+        return Err(ModelError::invalid(
+            key,
+            format!(
+                "the preload state is not finite and positive (Fa0 = {:e} N, z0 = {:e} m, \
+                 ball load {:e} N)",
+                s.force_n, s.axial_approach_m, s.ball_load_n
+            ),
+        ));
+    }
+    // the state must be the one asked for (the bisection and atan2 saturate near 90°)
+    let (given, got, unit) = match preload {
+        Preload::ForceN(f) => (f, s.force_n, "N"),
+        Preload::AxialApproachM(z) => (z, s.axial_approach_m, "m"),
+        Preload::ContactAngleDeg(a) => (a, s.contact_angle_rad.to_degrees(), "°"),
+    };
+    if (got - given).abs() > 1e-6 * given.abs() {
+        return Err(ModelError::invalid(
+            key,
+            format!("{given} {unit} cannot be reached: the preload solve gives {got} {unit}"),
+        ));
+    }
+    let (inner, outer) = bearing.contact_ellipses_at(s.contact_angle_rad, s.ball_load_n);
+    let (p_max, race) = if inner.max_pressure_pa >= outer.max_pressure_pa {
+        (inner.max_pressure_pa, "inner")
+    } else {
+        (outer.max_pressure_pa, "outer")
+    };
+    if !(p_max <= MAX_CONTACT_PRESSURE_PA) {
+        return Err(ModelError::invalid(
+            key,
+            format!(
+                "the preload (Fa0 = {:.4e} N, ball load Q0 = {:.4e} N, deformation δ0 = {:.4e} m) \
+                 gives a maximum Hertz contact pressure of {:.3} GPa at the {race} race, above \
+                 {:.1} GPa, the ISO 76 static-capacity pressure of bearing steel: the rings would \
+                 deform plastically, outside the elastic Hertz theory",
+                s.force_n,
+                s.ball_load_n,
+                s.deformation_m,
+                p_max / 1e9,
+                MAX_CONTACT_PRESSURE_PA / 1e9
+            ),
+        ));
+    }
+    let ball_radius = bearing.spec().ball_diameter_m / 2.0;
+    let ratio = inner.semi_minor_m.max(outer.semi_minor_m) / ball_radius;
+    if !(ratio <= MAX_SEMI_MINOR_TO_BALL_RADIUS) {
+        return Err(ModelError::invalid(
+            key,
+            format!(
+                "the preload (ball load Q0 = {:.4e} N, deformation δ0 = {:.4e} m) gives a contact \
+                 ellipse whose semi-minor axis is {ratio:.3} of the ball radius, above \
+                 {MAX_SEMI_MINOR_TO_BALL_RADIUS}: Hertz point-contact theory needs contacts small \
+                 against the ball",
+                s.ball_load_n, s.deformation_m
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Isotropic linear springs at the journals, for comparison with linear codes: radial stiffness

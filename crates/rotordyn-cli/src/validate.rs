@@ -1,0 +1,402 @@
+//! One validation for everything a command reads: a table of rules, one per configuration key
+//! (its admissible range, with the reason), checks that relate several keys, parsers for the
+//! numerical command-line options, and the checks of derived quantities after the system is
+//! assembled. A command validates all of it before it writes anything; `rotordyn check` runs
+//! the same validation, so what `check` accepts every command accepts.
+//!
+//! **Adding a key:** add its field to the section's struct in `config.rs`, its default to
+//! `examples/paper.toml`, and one line to [`RULES`] below, in its section. The test
+//! `every_numeric_key_of_the_default_has_a_rule` fails until the line is there.
+
+use crate::config::{Config, ConfigError};
+use std::ops::Bound::{self, Excluded, Included};
+use toml::{Table, Value};
+
+/// An interval of admissible values.
+#[derive(Debug, Clone, Copy)]
+pub struct Range {
+    lo: Bound<f64>,
+    hi: Bound<f64>,
+}
+
+impl Range {
+    /// `[lo, hi]`.
+    pub const fn closed(lo: f64, hi: f64) -> Self {
+        Range {
+            lo: Included(lo),
+            hi: Included(hi),
+        }
+    }
+    /// `(lo, hi]`.
+    pub const fn above(lo: f64, hi: f64) -> Self {
+        Range {
+            lo: Excluded(lo),
+            hi: Included(hi),
+        }
+    }
+    /// `(lo, hi)`.
+    pub const fn open(lo: f64, hi: f64) -> Self {
+        Range {
+            lo: Excluded(lo),
+            hi: Excluded(hi),
+        }
+    }
+    /// `[lo, hi)`.
+    pub const fn below(lo: f64, hi: f64) -> Self {
+        Range {
+            lo: Included(lo),
+            hi: Excluded(hi),
+        }
+    }
+
+    /// Whether `v` (finite) lies in the range.
+    pub fn contains(&self, v: f64) -> bool {
+        let lo = match self.lo {
+            Included(l) => v >= l,
+            Excluded(l) => v > l,
+            Bound::Unbounded => true,
+        };
+        let hi = match self.hi {
+            Included(h) => v <= h,
+            Excluded(h) => v < h,
+            Bound::Unbounded => true,
+        };
+        v.is_finite() && lo && hi
+    }
+
+    /// `[a, b]`, `(a, b]`, … for messages.
+    pub fn describe(&self) -> String {
+        let (l, lv) = match self.lo {
+            Included(l) => ("[", l),
+            Excluded(l) => ("(", l),
+            Bound::Unbounded => ("(", f64::NEG_INFINITY),
+        };
+        let (h, hv) = match self.hi {
+            Included(h) => ("]", h),
+            Excluded(h) => (")", h),
+            Bound::Unbounded => (")", f64::INFINITY),
+        };
+        format!("{l}{lv}, {hv}{h}")
+    }
+}
+
+/// What one key must be.
+#[derive(Debug, Clone, Copy)]
+pub enum Kind {
+    /// A real number in the range (also every element of an array).
+    Real(Range),
+    /// An integer in `[lo, hi]`.
+    Int(i64, i64),
+}
+
+/// One row of the table: key path, kind, and the reason for the limits (with its unit).
+#[derive(Debug, Clone, Copy)]
+pub struct Rule {
+    /// Dotted key path.
+    pub key: &'static str,
+    /// Type and range.
+    pub kind: Kind,
+    /// Why: the unit and where the limits come from.
+    pub why: &'static str,
+}
+
+const fn real(key: &'static str, range: Range, why: &'static str) -> Rule {
+    Rule {
+        key,
+        kind: Kind::Real(range),
+        why,
+    }
+}
+
+const fn int(key: &'static str, lo: i64, hi: i64, why: &'static str) -> Rule {
+    Rule {
+        key,
+        kind: Kind::Int(lo, hi),
+        why,
+    }
+}
+
+/// Largest harmonic count of the harmonic-balance solver (`--harmonics`, `--max-harmonics`).
+pub const MAX_HARMONICS: i64 = 60;
+
+/// The rules, section by section. Limits are physical (a rotor between a watch and a turbine
+/// generator) or numerical (where the methods work); the physical validity of the bearing
+/// (Hertz range, balls on the pitch circle, groove conformity) is checked by the engine, with
+/// the numbers, when the system is assembled.
+pub const RULES: &[Rule] = &[
+    // [rotor]
+    real("rotor.shaft_length_m", Range::closed(1e-3, 100.0), "m, a rotor between 1 mm and 100 m"),
+    real("rotor.shaft_diameter_m", Range::closed(1e-4, 10.0), "m"),
+    real("rotor.shaft_density_kg_m3", Range::closed(100.0, 1e5), "kg/m³, solid materials"),
+    real("rotor.disk_position_m", Range::closed(0.0, 100.0), "m, between the bearings"),
+    real("rotor.disk_mass_kg", Range::above(0.0, 1e6), "kg"),
+    real("rotor.disk_diametral_inertia_kg_m2", Range::above(0.0, 1e6), "kg·m²"),
+    real("rotor.disk_polar_inertia_kg_m2", Range::above(0.0, 1e6), "kg·m²"),
+    // [bearing]
+    real("bearing.outer_race_radius_m", Range::closed(1e-4, 1.0), "m"),
+    real("bearing.inner_race_radius_m", Range::closed(1e-4, 1.0), "m"),
+    real("bearing.groove_radius_m", Range::closed(1e-5, 1.0), "m"),
+    real("bearing.ball_diameter_m", Range::closed(1e-4, 1.0), "m"),
+    int("bearing.ball_count", 3, 1000, "balls; at least 3 centre the rings"),
+    real("bearing.youngs_modulus_pa", Range::closed(1e8, 1.2e12), "Pa, polymers to diamond"),
+    real("bearing.poisson_ratio", Range::open(-1.0, 0.5), "thermodynamic limits"),
+    real("bearing.free_contact_angle_deg", Range::below(0.0, 90.0), "degrees"),
+    real("bearing.kn_n_per_m1_5", Range::closed(1e5, 1e14), "N/m^1.5"),
+    real("bearing.cage_phase_deg", Range::closed(-360.0, 360.0), "degrees"),
+    real("bearing.radial_stiffness_n_m", Range::closed(1.0, 1e13), "N/m"),
+    real("bearing.axial_stiffness_n_m", Range::closed(1.0, 1e13), "N/m"),
+    // [preload]
+    real("preload.force_n", Range::above(0.0, 1e7), "N per bearing"),
+    real("preload.axial_approach_m", Range::above(0.0, 1e-2), "m"),
+    real("preload.contact_angle_deg", Range::open(0.0, 90.0), "degrees"),
+    // [damping]
+    real("damping.coefficient_n_s_m", Range::closed(0.0, 1e8), "N·s/m"),
+    // [excitation]
+    real("excitation.unbalance_eccentricity_m", Range::closed(0.0, 1e-2), "m"),
+    real(
+        "excitation.support_acceleration_m_s2",
+        Range::closed(-1e4, 1e4),
+        "m/s², at most about 1000 g",
+    ),
+    real("excitation.spin_bar", Range::closed(-100.0, 100.0), "Ω/ω₁"),
+    real("excitation.spin_rad_s", Range::closed(-1e6, 1e6), "rad/s"),
+    // [gravity] (checked even when off, so that a typo does not wait for the day it is on)
+    real("gravity.acceleration_m_s2", Range::closed(0.0, 1e3), "m/s²"),
+    real("gravity.direction", Range::closed(-1e3, 1e3), "a direction, normalised on use"),
+    // [campbell]
+    real("campbell.spin_bar_from", Range::closed(0.0, 100.0), "Ω/ω₁"),
+    real("campbell.spin_bar_to", Range::above(0.0, 100.0), "Ω/ω₁"),
+    int("campbell.points", 2, 10_000, "spins"),
+    // [sweep] — new keys of the sweep go here (one line each)
+    real("sweep.omega_bar_from", Range::above(0.0, 1000.0), "ω/ω₁"),
+    real("sweep.omega_bar_to", Range::above(0.0, 1000.0), "ω/ω₁"),
+    int("sweep.points", 1, 100_000, "points per direction"),
+    real("sweep.rtol", Range::closed(1e-14, 0.1), "relative tolerance of DOP853"),
+    real("sweep.atol", Range::closed(1e-20, 1e-6), "m and m/s, absolute tolerance of DOP853"),
+    real("sweep.window_periods", Range::closed(1.0, 1e4), "periods of the slower excitation"),
+    real("sweep.max_window_periods", Range::closed(1.0, 1e5), "periods"),
+    real("sweep.steady_tolerance", Range::above(0.0, 0.1), "relative change between windows"),
+    int("sweep.max_windows", 2, 100_000, "windows"),
+    real("sweep.displacement_bound_z0", Range::closed(1.0, 1e6), "units of z0"),
+];
+
+/// The rule of `key`, if it has one.
+#[cfg(test)]
+pub fn rule(key: &str) -> Option<&'static Rule> {
+    RULES.iter().find(|r| r.key == key)
+}
+
+fn get<'a>(t: &'a Table, path: &str) -> Option<&'a Value> {
+    let mut parts = path.split('.');
+    let mut v = t.get(parts.next()?)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}
+
+fn check_value(rule: &Rule, key: &str, v: &Value) -> Result<(), ConfigError> {
+    let bad = |got: String, want: String| {
+        Err(ConfigError(format!(
+            "{key}: must be {want} ({}), got {got}",
+            rule.why
+        )))
+    };
+    match (rule.kind, v) {
+        (Kind::Real(range), Value::Float(x)) if !range.contains(*x) => {
+            bad(format!("{x}"), format!("a finite number in {}", range.describe()))
+        }
+        (Kind::Real(range), Value::Integer(i)) if !range.contains(*i as f64) => {
+            bad(format!("{i}"), format!("a finite number in {}", range.describe()))
+        }
+        (Kind::Int(lo, hi), Value::Integer(i)) if !(lo..=hi).contains(i) => {
+            bad(format!("{i}"), format!("an integer in [{lo}, {hi}]"))
+        }
+        (_, Value::Array(items)) => {
+            for (i, item) in items.iter().enumerate() {
+                check_value(rule, &format!("{key}[{i}]"), item)?;
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Checks every key of the merged table against [`RULES`], then the relations between keys.
+/// Types were checked by deserialising `config`.
+pub fn validate_config(table: &Table, config: &Config) -> Result<(), ConfigError> {
+    for rule in RULES {
+        if let Some(v) = get(table, rule.key) {
+            check_value(rule, rule.key, v)?;
+        }
+    }
+    cross_checks(config)
+}
+
+fn cross_checks(c: &Config) -> Result<(), ConfigError> {
+    let e = |m: String| Err(ConfigError(m));
+    let r = &c.rotor;
+    if r.disk_position_m > r.shaft_length_m {
+        return e(format!(
+            "rotor.disk_position_m: the disk must lie between the bearings, 0 ≤ ζ_D ≤ l = {} m; \
+             got {} m",
+            r.shaft_length_m, r.disk_position_m
+        ));
+    }
+    let g = &c.gravity;
+    if g.direction.iter().all(|v| *v == 0.0) {
+        return e(format!(
+            "gravity.direction: must be a non-zero vector, got {:?}",
+            g.direction
+        ));
+    }
+    let cb = &c.campbell;
+    if cb.spin_bar_to <= cb.spin_bar_from {
+        return e(format!(
+            "campbell.spin_bar_to: must exceed campbell.spin_bar_from = {}, got {}",
+            cb.spin_bar_from, cb.spin_bar_to
+        ));
+    }
+    let s = &c.sweep;
+    grid_check(
+        ("sweep.omega_bar_from", s.omega_bar_from),
+        ("sweep.omega_bar_to", s.omega_bar_to),
+        ("sweep.points", s.points),
+    )?;
+    if s.max_window_periods < s.window_periods {
+        return e(format!(
+            "sweep.max_window_periods: must be ≥ sweep.window_periods = {}, got {}",
+            s.window_periods, s.max_window_periods
+        ));
+    }
+    Ok(())
+}
+
+/// A sweep grid: `0 < from ≤ to`, one point when `from = to`, at least two otherwise. Each
+/// value comes with the name of where it came from (a key or a flag), which the message blames.
+pub fn grid_check(
+    from: (&str, f64),
+    to: (&str, f64),
+    points: (&str, i64),
+) -> Result<(), ConfigError> {
+    if to.1 < from.1 {
+        return Err(ConfigError(format!(
+            "{}: must be ≥ {} = {}, got {}",
+            to.0, from.0, from.1, to.1
+        )));
+    }
+    if points.1 == 1 && to.1 != from.1 {
+        return Err(ConfigError(format!(
+            "{}: a range {}…{} needs at least 2 points, got 1",
+            points.0, from.1, to.1
+        )));
+    }
+    if points.1 > 1 && to.1 == from.1 {
+        return Err(ConfigError(format!(
+            "{}: {} = {} = {}: one point, got {}",
+            points.0, from.0, to.0, from.1, points.1
+        )));
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------------
+// Command-line options: clap value parsers, so that a bad value is a usage error (exit 2) that
+// names the flag, before anything runs.
+
+fn parse_real(s: &str) -> Result<f64, String> {
+    s.trim()
+        .parse::<f64>()
+        .map_err(|_| format!("`{s}` is not a number"))
+}
+
+fn in_range(s: &str, range: Range) -> Result<f64, String> {
+    let v = parse_real(s)?;
+    if range.contains(v) {
+        Ok(v)
+    } else {
+        Err(format!("must be a finite number in {}", range.describe()))
+    }
+}
+
+/// ω̄ (or Ω̄ for a spin sweep) of a frequency range: (0, 1000].
+pub fn omega_bar(s: &str) -> Result<f64, String> {
+    in_range(s, Range::above(0.0, 1000.0))
+}
+
+/// A spin Ω̄ of the Campbell diagram: [0, 100].
+pub fn spin_bar(s: &str) -> Result<f64, String> {
+    in_range(s, Range::closed(0.0, 100.0))
+}
+
+/// A relative tolerance: (0, 0.1].
+pub fn tolerance(s: &str) -> Result<f64, String> {
+    in_range(s, Range::above(0.0, 0.1))
+}
+
+/// An integer count in `[LO, HI]`.
+pub fn count<const LO: i64, const HI: i64>(s: &str) -> Result<i64, String> {
+    let v: i64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not an integer"))?;
+    if (LO..=HI).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must be an integer in [{LO}, {HI}]"))
+    }
+}
+
+/// An integer count in `[LO, HI]`, as `usize`.
+pub fn ucount<const LO: i64, const HI: i64>(s: &str) -> Result<usize, String> {
+    count::<LO, HI>(s).map(|v| v as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn numeric_keys(prefix: &str, t: &Table, out: &mut Vec<String>) {
+        for (k, v) in t {
+            let key = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match v {
+                Value::Table(sub) => numeric_keys(&key, sub, out),
+                Value::Float(_) | Value::Integer(_) => out.push(key),
+                Value::Array(a) if a.iter().all(|x| x.is_float() || x.is_integer()) => {
+                    out.push(key)
+                }
+                _ => {}
+            }
+        }
+    }
+
+    #[test]
+    fn every_numeric_key_of_the_default_has_a_rule() {
+        let t: Table = crate::config::DEFAULT_TOML.parse().unwrap();
+        let mut keys = Vec::new();
+        numeric_keys("", &t, &mut keys);
+        assert!(keys.len() > 30, "{keys:?}");
+        for k in keys {
+            assert!(rule(&k).is_some(), "`{k}` has no rule in validate::RULES");
+        }
+    }
+
+    #[test]
+    fn the_default_passes_and_every_rule_admits_its_default() {
+        let l = crate::config::load(None, &[]).unwrap();
+        validate_config(&l.table, &l.config).unwrap();
+    }
+
+    #[test]
+    fn ranges_describe_and_contain() {
+        let r = Range::above(0.0, 0.1);
+        assert!(!r.contains(0.0) && r.contains(0.1) && !r.contains(f64::NAN));
+        assert_eq!(r.describe(), "(0, 0.1]");
+        assert_eq!(count::<1, 5>("0"), Err("must be an integer in [1, 5]".into()));
+        assert!(tolerance("nan").is_err() && tolerance("-1").is_err());
+    }
+}

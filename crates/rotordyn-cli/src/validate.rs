@@ -76,7 +76,16 @@ impl Range {
             Excluded(h) => (")", h),
             Bound::Unbounded => (")", f64::INFINITY),
         };
-        format!("{l}{lv}, {hv}{h}")
+        format!("{l}{}, {}{h}", show(lv), show(hv))
+    }
+}
+
+/// A number for messages: plain when moderate, in exponent form when huge or tiny.
+pub fn show(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
 
@@ -204,10 +213,10 @@ fn check_value(rule: &Rule, key: &str, v: &Value) -> Result<(), ConfigError> {
     };
     match (rule.kind, v) {
         (Kind::Real(range), Value::Float(x)) if !range.contains(*x) => {
-            bad(format!("{x}"), format!("a finite number in {}", range.describe()))
+            bad(show(*x), format!("a finite number in {}", range.describe()))
         }
         (Kind::Real(range), Value::Integer(i)) if !range.contains(*i as f64) => {
-            bad(format!("{i}"), format!("a finite number in {}", range.describe()))
+            bad(show(*i as f64), format!("a finite number in {}", range.describe()))
         }
         (Kind::Int(lo, hi), Value::Integer(i)) if !(lo..=hi).contains(i) => {
             bad(format!("{i}"), format!("an integer in [{lo}, {hi}]"))

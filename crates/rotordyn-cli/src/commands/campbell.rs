@@ -12,27 +12,17 @@ use serde_json::json;
 pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -> Result<()> {
     let ctx = setup(cli)?;
     let cfg = &ctx.loaded.config.campbell;
-    let from = from.unwrap_or(cfg.spin_bar_from);
-    let to = to.unwrap_or(cfg.spin_bar_to);
-    let points = points.unwrap_or(cfg.points);
-    let key = |k: &str| {
-        if cli.command.is_some() {
-            format!("--{k} / campbell.{}", k.replace('-', "_"))
-        } else {
-            k.to_string()
-        }
+    // every value was range-checked where it came from (flag or key); the message names that
+    let pick = |flag: Option<f64>, name: &'static str, cfg: f64, key: &'static str| match flag {
+        Some(v) => (v, name),
+        None => (cfg, key),
     };
-    if !from.is_finite() || !to.is_finite() || from < 0.0 || to <= from {
+    let (from, from_src) = pick(from, "--spin-bar-from", cfg.spin_bar_from, "campbell.spin_bar_from");
+    let (to, to_src) = pick(to, "--spin-bar-to", cfg.spin_bar_to, "campbell.spin_bar_to");
+    let points = points.unwrap_or(cfg.points);
+    if to <= from {
         return Err(ConfigError(format!(
-            "{}: the spin range must satisfy 0 ≤ from < to, got from = {from}, to = {to}",
-            key("spin-bar-from")
-        ))
-        .into());
-    }
-    if !(2..=100_000).contains(&points) {
-        return Err(ConfigError(format!(
-            "{}: must be between 2 and 100000, got {points}",
-            key("points")
+            "{to_src}: the spin range needs from < to, got {from_src} = {from}, {to_src} = {to}"
         ))
         .into());
     }

@@ -117,24 +117,17 @@ pub fn plan(ctx: &RunContext, args: &SweepArgs) -> Result<SweepPlan> {
     let s = &ctx.system;
     let z0 = s.reference_length_m();
     let opts = cfg.steady_options(z0)?;
-    let from = args.from.unwrap_or(cfg.omega_bar_from);
-    let to = args.to.unwrap_or(cfg.omega_bar_to);
-    let points = args.points.unwrap_or(cfg.points);
-    if !(from.is_finite() && to.is_finite() && from > 0.0 && to >= from) {
-        return Err(ConfigError(format!(
-            "--from/--to (sweep.omega_bar_from/to): need 0 < from ≤ to, got {from}, {to}"
-        ))
-        .into());
-    }
-    if !(1..=1_000_000).contains(&points)
-        || (points == 1 && to != from)
-        || (points > 1 && to == from)
-    {
-        return Err(ConfigError(format!(
-            "--points (sweep.points): must be ≥ 2 for a range (1 when from = to), got {points}"
-        ))
-        .into());
-    }
+    // each value was range-checked where it came from; the relation names the flag or key given
+    let (from, from_src) = args
+        .from
+        .map_or((cfg.omega_bar_from, "sweep.omega_bar_from"), |v| (v, "--from"));
+    let (to, to_src) = args
+        .to
+        .map_or((cfg.omega_bar_to, "sweep.omega_bar_to"), |v| (v, "--to"));
+    let (points, points_src) = args
+        .points
+        .map_or((cfg.points, "sweep.points"), |v| (v, "--points"));
+    crate::validate::grid_check((from_src, from), (to_src, to), (points_src, points))?;
     let direction = args.direction.unwrap_or(cfg.direction);
     let start = match args.start.unwrap_or(cfg.start) {
         StartCfg::Continue => Start::Continue,

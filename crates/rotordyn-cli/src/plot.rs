@@ -113,6 +113,7 @@ impl Chart {
             root.present().map_err(|e| anyhow!("SVG plot: {e}"))?;
         }
         crate::output::write_atomic(&svg_path, svg.as_bytes())?;
+        crate::output::will_write(&png_path)?;
         let tmp = with_ext(".partial.png");
         {
             let root = BitMapBackend::new(&tmp, size).into_drawing_area();

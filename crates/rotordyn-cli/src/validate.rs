@@ -134,34 +134,95 @@ pub const MAX_HARMONICS: i64 = 60;
 /// the numbers, when the system is assembled.
 pub const RULES: &[Rule] = &[
     // [rotor]
-    real("rotor.shaft_length_m", Range::closed(1e-3, 100.0), "m, a rotor between 1 mm and 100 m"),
+    real(
+        "rotor.shaft_length_m",
+        Range::closed(1e-3, 100.0),
+        "m, a rotor between 1 mm and 100 m",
+    ),
     real("rotor.shaft_diameter_m", Range::closed(1e-4, 10.0), "m"),
-    real("rotor.shaft_density_kg_m3", Range::closed(100.0, 1e5), "kg/m³, solid materials"),
-    real("rotor.disk_position_m", Range::closed(0.0, 100.0), "m, between the bearings"),
+    real(
+        "rotor.shaft_density_kg_m3",
+        Range::closed(100.0, 1e5),
+        "kg/m³, solid materials",
+    ),
+    real(
+        "rotor.disk_position_m",
+        Range::closed(0.0, 100.0),
+        "m, between the bearings",
+    ),
     real("rotor.disk_mass_kg", Range::above(0.0, 1e6), "kg"),
-    real("rotor.disk_diametral_inertia_kg_m2", Range::above(0.0, 1e6), "kg·m²"),
-    real("rotor.disk_polar_inertia_kg_m2", Range::above(0.0, 1e6), "kg·m²"),
+    real(
+        "rotor.disk_diametral_inertia_kg_m2",
+        Range::above(0.0, 1e6),
+        "kg·m²",
+    ),
+    real(
+        "rotor.disk_polar_inertia_kg_m2",
+        Range::above(0.0, 1e6),
+        "kg·m²",
+    ),
     // [bearing]
     real("bearing.outer_race_radius_m", Range::closed(1e-4, 1.0), "m"),
     real("bearing.inner_race_radius_m", Range::closed(1e-4, 1.0), "m"),
     real("bearing.groove_radius_m", Range::closed(1e-5, 1.0), "m"),
     real("bearing.ball_diameter_m", Range::closed(1e-4, 1.0), "m"),
-    int("bearing.ball_count", 3, 1000, "balls; at least 3 centre the rings"),
-    real("bearing.youngs_modulus_pa", Range::closed(1e8, 1.2e12), "Pa, polymers to diamond"),
-    real("bearing.poisson_ratio", Range::open(-1.0, 0.5), "thermodynamic limits"),
-    real("bearing.free_contact_angle_deg", Range::below(0.0, 90.0), "degrees"),
+    int(
+        "bearing.ball_count",
+        3,
+        1000,
+        "balls; at least 3 centre the rings",
+    ),
+    real(
+        "bearing.youngs_modulus_pa",
+        Range::closed(1e8, 1.2e12),
+        "Pa, polymers to diamond",
+    ),
+    real(
+        "bearing.poisson_ratio",
+        Range::open(-1.0, 0.5),
+        "thermodynamic limits",
+    ),
+    real(
+        "bearing.free_contact_angle_deg",
+        Range::below(0.0, 90.0),
+        "degrees",
+    ),
     real("bearing.kn_n_per_m1_5", Range::closed(1e5, 1e14), "N/m^1.5"),
-    real("bearing.cage_phase_deg", Range::closed(-360.0, 360.0), "degrees"),
-    real("bearing.radial_stiffness_n_m", Range::closed(1.0, 1e13), "N/m"),
-    real("bearing.axial_stiffness_n_m", Range::closed(1.0, 1e13), "N/m"),
+    real(
+        "bearing.cage_phase_deg",
+        Range::closed(-360.0, 360.0),
+        "degrees",
+    ),
+    real(
+        "bearing.radial_stiffness_n_m",
+        Range::closed(1.0, 1e13),
+        "N/m",
+    ),
+    real(
+        "bearing.axial_stiffness_n_m",
+        Range::closed(1.0, 1e13),
+        "N/m",
+    ),
     // [preload]
     real("preload.force_n", Range::above(0.0, 1e7), "N per bearing"),
     real("preload.axial_approach_m", Range::above(0.0, 1e-2), "m"),
-    real("preload.contact_angle_deg", Range::open(0.0, 90.0), "degrees"),
+    real(
+        "preload.contact_angle_deg",
+        Range::open(0.0, 90.0),
+        "degrees",
+    ),
     // [damping]
-    real("damping.coefficient_n_s_m", Range::closed(0.0, 1e8), "N·s/m"),
+    real(
+        "damping.coefficient_n_s_m",
+        Range::closed(0.0, 1e8),
+        "N·s/m",
+    ),
     // [excitation]
-    real("excitation.unbalance_eccentricity_m", Range::closed(0.0, 1e-2), "m"),
+    real(
+        "excitation.unbalance_eccentricity_m",
+        Range::closed(0.0, 1e-2),
+        "m",
+    ),
     real(
         "excitation.support_acceleration_m_s2",
         Range::closed(-1e4, 1e4),
@@ -171,7 +232,11 @@ pub const RULES: &[Rule] = &[
     real("excitation.spin_rad_s", Range::closed(-1e6, 1e6), "rad/s"),
     // [gravity] (checked even when off, so that a typo does not wait for the day it is on)
     real("gravity.acceleration_m_s2", Range::closed(0.0, 1e3), "m/s²"),
-    real("gravity.direction", Range::closed(-1e3, 1e3), "a direction, normalised on use"),
+    real(
+        "gravity.direction",
+        Range::closed(-1e3, 1e3),
+        "a direction, normalised on use",
+    ),
     // [campbell]
     real("campbell.spin_bar_from", Range::closed(0.0, 100.0), "Ω/ω₁"),
     real("campbell.spin_bar_to", Range::above(0.0, 100.0), "Ω/ω₁"),
@@ -180,13 +245,37 @@ pub const RULES: &[Rule] = &[
     real("sweep.omega_bar_from", Range::above(0.0, 1000.0), "ω/ω₁"),
     real("sweep.omega_bar_to", Range::above(0.0, 1000.0), "ω/ω₁"),
     int("sweep.points", 1, 100_000, "points per direction"),
-    real("sweep.rtol", Range::closed(1e-14, 0.1), "relative tolerance of DOP853"),
-    real("sweep.atol", Range::closed(1e-20, 1e-6), "m and m/s, absolute tolerance of DOP853"),
-    real("sweep.window_periods", Range::closed(1.0, 1e4), "periods of the slower excitation"),
-    real("sweep.max_window_periods", Range::closed(1.0, 1e5), "periods"),
-    real("sweep.steady_tolerance", Range::above(0.0, 0.1), "relative change between windows"),
+    real(
+        "sweep.rtol",
+        Range::closed(1e-14, 0.1),
+        "relative tolerance of DOP853",
+    ),
+    real(
+        "sweep.atol",
+        Range::closed(1e-20, 1e-6),
+        "m and m/s, absolute tolerance of DOP853",
+    ),
+    real(
+        "sweep.window_periods",
+        Range::closed(1.0, 1e4),
+        "periods of the slower excitation",
+    ),
+    real(
+        "sweep.max_window_periods",
+        Range::closed(1.0, 1e5),
+        "periods",
+    ),
+    real(
+        "sweep.steady_tolerance",
+        Range::above(0.0, 0.1),
+        "relative change between windows",
+    ),
     int("sweep.max_windows", 2, 100_000, "windows"),
-    real("sweep.displacement_bound_z0", Range::closed(1.0, 1e6), "units of z0"),
+    real(
+        "sweep.displacement_bound_z0",
+        Range::closed(1.0, 1e6),
+        "units of z0",
+    ),
 ];
 
 /// The rule of `key`, if it has one.
@@ -215,9 +304,10 @@ fn check_value(rule: &Rule, key: &str, v: &Value) -> Result<(), ConfigError> {
         (Kind::Real(range), Value::Float(x)) if !range.contains(*x) => {
             bad(show(*x), format!("a finite number in {}", range.describe()))
         }
-        (Kind::Real(range), Value::Integer(i)) if !range.contains(*i as f64) => {
-            bad(show(*i as f64), format!("a finite number in {}", range.describe()))
-        }
+        (Kind::Real(range), Value::Integer(i)) if !range.contains(*i as f64) => bad(
+            show(*i as f64),
+            format!("a finite number in {}", range.describe()),
+        ),
         (Kind::Int(lo, hi), Value::Integer(i)) if !(lo..=hi).contains(i) => {
             bad(format!("{i}"), format!("an integer in [{lo}, {hi}]"))
         }
@@ -405,7 +495,10 @@ mod tests {
         let r = Range::above(0.0, 0.1);
         assert!(!r.contains(0.0) && r.contains(0.1) && !r.contains(f64::NAN));
         assert_eq!(r.describe(), "(0, 0.1]");
-        assert_eq!(count::<1, 5>("0"), Err("must be an integer in [1, 5]".into()));
+        assert_eq!(
+            count::<1, 5>("0"),
+            Err("must be an integer in [1, 5]".into())
+        );
         assert!(tolerance("nan").is_err() && tolerance("-1").is_err());
     }
 }

@@ -17,7 +17,12 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
         Some(v) => (v, name),
         None => (cfg, key),
     };
-    let (from, from_src) = pick(from, "--spin-bar-from", cfg.spin_bar_from, "campbell.spin_bar_from");
+    let (from, from_src) = pick(
+        from,
+        "--spin-bar-from",
+        cfg.spin_bar_from,
+        "campbell.spin_bar_from",
+    );
     let (to, to_src) = pick(to, "--spin-bar-to", cfg.spin_bar_to, "campbell.spin_bar_to");
     let points = points.unwrap_or(cfg.points);
     if to <= from {

@@ -124,8 +124,11 @@ pub fn execute(
     let (w1, z0) = (s.omega1(), s.reference_length_m());
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join(format!("{stem}.csv"));
-    let mut file =
-        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    // rows stream into `<stem>.csv.partial`, which becomes `<stem>.csv` at the end
+    let partial = crate::output::temp_path(&path);
+    crate::output::will_write(&partial)?;
+    let mut file = std::fs::File::create(&partial)
+        .with_context(|| format!("cannot write {}", partial.display()))?;
     file.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
     let bar = if cli.quiet {
         indicatif::ProgressBar::hidden()
@@ -159,7 +162,9 @@ pub fn execute(
     let wall = clock.elapsed().as_secs_f64();
     // the final file carries the bifurcations, which are known only at the end
     let rows: Vec<Vec<String>> = frc.points.iter().map(|p| row(p, w1, z0)).collect();
+    drop(file);
     write_atomic(&path, csv_string(&HEADER, &rows)?.as_bytes())?;
+    crate::output::remove_output(&partial)?;
     let x_spin = matches!(sweep, FrcSweep::Spin);
     for c in [3usize, 0, 1, 2, 4] {
         frc_chart(&frc, c, w1, z0, x_spin, ctx.system.preload().is_some())
@@ -170,6 +175,8 @@ pub fn execute(
         "harmonics": opts.harmonics,
         "samples_per_period": frc.samples,
         "points": frc.points.len(),
+        "complete": true,
+        "rows": rows.len(),
         "stop": format!("{:?}", frc.stop),
         "stable_points": frc.points.iter().filter(|p| p.stable == Some(true)).count(),
         "unstable_points": frc.points.iter().filter(|p| p.stable == Some(false)).count(),

@@ -53,7 +53,11 @@ fn derived_checks(s: &RotorBearingSystem) -> Result<(), ConfigError> {
     }
     let m = s.mass_matrix();
     let k = &s.statics().stiffness_n_m;
-    if m.iter().flatten().chain(k.iter().flatten()).any(|v| !v.is_finite()) {
+    if m.iter()
+        .flatten()
+        .chain(k.iter().flatten())
+        .any(|v| !v.is_finite())
+    {
         return Err(ConfigError(
             "rotor/bearing: the mass or stiffness matrix is not finite".into(),
         ));
@@ -143,6 +147,22 @@ fn check_options(cli: &Cli) -> Result<(), ConfigError> {
 /// Dispatches a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
     check_options(&cli)?;
+    let command = match &cli.command {
+        None | Some(Command::Report) => Some("report"),
+        Some(Command::Campbell { .. }) => Some("campbell"),
+        Some(Command::Sweep(_)) => Some("sweep"),
+        Some(Command::Orbit(_)) => Some("orbit"),
+        Some(Command::Frc(_)) => Some("frc"),
+        Some(Command::Resonances(_)) => Some("resonances"),
+        Some(Command::Init { .. } | Command::Check | Command::Modes) => None,
+    };
+    if let Some(name) = command {
+        let keep: &[&str] = match &cli.command {
+            Some(Command::Sweep(a)) if a.resume => sweep::RESUME_KEEP,
+            _ => &[],
+        };
+        crate::output::start_run(&cli.out, name, keep);
+    }
     match &cli.command {
         Some(Command::Init { file, force }) => init::run(file, *force, cli.quiet),
         Some(Command::Check) => check::run_check(&cli),

@@ -9,11 +9,12 @@ use crate::plot::{Chart, LineStyle, Marker, Series};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rotordyn::analysis::modes::modal_analysis;
-use rotordyn::analysis::steady::Outcome;
-use rotordyn::analysis::sweep::{sweep, Direction, Start, SweepPoint};
+use rotordyn::analysis::steady::{Outcome, RunState};
+use rotordyn::analysis::sweep::{sweep_resumable, Direction, Start, SweepPoint};
 use serde_json::json;
 use std::io::Write;
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
 use std::sync::Mutex;
 
 /// Coordinate names in q order, as in the seed paper (x_A = x1/z0, …, z_A = z/z0).
@@ -101,14 +102,88 @@ pub struct SweepRun {
     pub modes: rotordyn::analysis::modes::ModalResult,
     pub meta: serde_json::Value,
     pub wall_s: f64,
+    /// Stopped before every point was done (`points` are those done).
+    pub interrupted: bool,
 }
+
+/// Files of an interrupted sweep that `--resume` reads: kept when the folder is reused.
+pub const RESUME_KEEP: &[&str] = &[crate::checkpoint::STATE_FILE];
 
 pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     let ctx = setup(cli)?;
     let plan = plan(&ctx, args)?;
     let coords = plot_coordinates(&args.plot)?;
-    let run = execute(&ctx, cli, &plan, &coords, args.linear_y, &cli.out)?;
-    report_run(cli, &ctx, &plan, &run)
+    if args.resume {
+        match crate::output::previous_run(&cli.out) {
+            Some((c, false)) if c == "sweep" => {}
+            Some((c, true)) if c == "sweep" => {
+                return Err(ConfigError(format!(
+                    "--resume: the sweep in {} is complete; nothing to resume",
+                    cli.out.display()
+                ))
+                .into())
+            }
+            _ => {
+                return Err(ConfigError(format!(
+                    "--resume: {} holds no interrupted sweep",
+                    cli.out.display()
+                ))
+                .into())
+            }
+        }
+    }
+    crate::interrupt::stoppable();
+    let control = Control {
+        resume: args.resume,
+        stop: Some(crate::interrupt::flag()),
+    };
+    let run = execute_with(&ctx, cli, &plan, &coords, args.linear_y, &cli.out, &control)?;
+    report_run(cli, &ctx, &plan, &run)?;
+    let total = plan.grid.len() * plan.dirs.len();
+    if run.interrupted {
+        return Err(crate::interrupt::Interrupted(format!(
+            "interrupted: {} of {total} points done and kept in {}; continue with the same \
+             command and --resume",
+            run.points.len(),
+            cli.out.display()
+        ))
+        .into());
+    }
+    let failed = run
+        .points
+        .iter()
+        .filter(|p| matches!(p.result.outcome, Outcome::Failed(_)))
+        .count();
+    if failed == run.points.len() {
+        anyhow::bail!("every point of the sweep failed ({failed} of {total}); see the message column of sweep.csv");
+    }
+    if args.strict && failed > 0 {
+        anyhow::bail!(
+            "--strict: {failed} of {total} points failed; see the message column of sweep.csv"
+        );
+    }
+    Ok(())
+}
+
+/// How a sweep run may stop and where it starts.
+#[derive(Default)]
+pub struct Control {
+    /// Continue from the checkpoint in the output folder.
+    pub resume: bool,
+    /// Stop between points when set.
+    pub stop: Option<&'static AtomicBool>,
+}
+
+/// What a resumed run must match: the merged configuration, the grid, directions, start and
+/// the steady-state options.
+fn fingerprint(ctx: &RunContext, plan: &SweepPlan) -> serde_json::Value {
+    json!({
+        "config": ctx.loaded.table.to_string(),
+        "grid_rad_s": plan.grid.iter().map(|w| format!("{:016x}", w.to_bits())).collect::<Vec<_>>(),
+        "directions": plan.dirs.iter().map(|d| d.as_str()).collect::<Vec<_>>(),
+        "start": match plan.start { Start::Continue => "continue", Start::Rest => "rest" },
+        "steady": format!("{:?}", plan.opts),
+    })
 }
 
 /// The plan from the flags, falling back on the `[sweep]` configuration.
@@ -120,7 +195,9 @@ pub fn plan(ctx: &RunContext, args: &SweepArgs) -> Result<SweepPlan> {
     // each value was range-checked where it came from; the relation names the flag or key given
     let (from, from_src) = args
         .from
-        .map_or((cfg.omega_bar_from, "sweep.omega_bar_from"), |v| (v, "--from"));
+        .map_or((cfg.omega_bar_from, "sweep.omega_bar_from"), |v| {
+            (v, "--from")
+        });
     let (to, to_src) = args
         .to
         .map_or((cfg.omega_bar_to, "sweep.omega_bar_to"), |v| (v, "--to"));
@@ -176,6 +253,22 @@ pub fn execute(
     linear_y: bool,
     out: &Path,
 ) -> Result<SweepRun> {
+    execute_with(ctx, cli, plan, coords, linear_y, out, &Control::default())
+}
+
+/// [`execute`] that can stop between points and resume: rows stream into `sweep.csv.partial`
+/// and each finished point into the checkpoint `sweep.state.jsonl`; at the end `sweep.csv` is
+/// written in canonical order (also when stopped: the points done), `sweep.json` says whether
+/// the run is `complete` and how many `rows` it has, and a complete run drops its checkpoint.
+pub fn execute_with(
+    ctx: &RunContext,
+    cli: &Cli,
+    plan: &SweepPlan,
+    coords: &[usize],
+    linear_y: bool,
+    out: &Path,
+    control: &Control,
+) -> Result<SweepRun> {
     let s = &ctx.system;
     let z0 = s.reference_length_m();
     let w1 = s.omega1();
@@ -185,12 +278,22 @@ pub fn execute(
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()));
 
+    let fp = fingerprint(ctx, plan);
+    let (restored, resume) = if control.resume {
+        crate::checkpoint::read(out, &fp, RunState::rest(s))?
+    } else {
+        (Vec::new(), Vec::new())
+    };
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let csv_path = out.join("sweep.csv");
-    let mut file = std::fs::File::create(&csv_path)
-        .with_context(|| format!("cannot write {}", csv_path.display()))?;
-    file.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
+    let partial_path = crate::output::temp_path(&csv_path);
+    crate::output::will_write(&partial_path)?;
+    let mut file = std::fs::File::create(&partial_path)
+        .with_context(|| format!("cannot write {}", partial_path.display()))?;
+    let restored_rows: Vec<Vec<String>> = restored.iter().map(|r| r.row.clone()).collect();
+    file.write_all(csv_string(&HEADER, &restored_rows)?.as_bytes())?;
     let file = Mutex::new(file);
+    let checkpoint = crate::checkpoint::Checkpoint::create(out, &fp, &restored)?;
 
     let bar = if cli.quiet {
         ProgressBar::hidden()
@@ -204,13 +307,16 @@ pub fn execute(
         .expect("valid template")
         .progress_chars("=> "),
     );
+    bar.set_position(restored.len() as u64);
     let write_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
-    let on_point = |p: &SweepPoint| {
+    let on_point = |p: &SweepPoint, carry: &RunState| {
+        let r = row(p, w1, z0);
         let mut f = file.lock().expect("csv lock");
-        let written = csv_row(&row(p, w1, z0))
+        let written = csv_row(&r)
             .map_err(std::io::Error::other)
             .and_then(|line| f.write_all(line.as_bytes()))
-            .and_then(|_| f.flush());
+            .and_then(|_| f.flush())
+            .and_then(|_| checkpoint.append(p, carry, &r));
         if let Err(e) = written {
             write_error.lock().expect("lock").get_or_insert(e);
         }
@@ -221,17 +327,45 @@ pub fn execute(
         ));
         bar.inc(1);
     };
+    let never = AtomicBool::new(false);
+    let stop = control.stop.unwrap_or(&never);
     let t0 = std::time::Instant::now();
-    let result = sweep(s, grid, dirs, start, opts, threads >= 2, &on_point);
+    let computed = sweep_resumable(
+        s,
+        grid,
+        dirs,
+        start,
+        opts,
+        threads >= 2,
+        &resume,
+        stop,
+        &on_point,
+    );
     let wall = t0.elapsed().as_secs_f64();
     bar.finish_and_clear();
+    drop(file);
     if let Some(e) = write_error.into_inner().expect("lock") {
-        return Err(e).with_context(|| format!("writing {}", csv_path.display()));
+        return Err(e).with_context(|| format!("writing {}", partial_path.display()));
     }
+    // the rows of restored points as they were written, the others from their results
+    let mut rows_of: Vec<(SweepPoint, Vec<String>)> = restored
+        .into_iter()
+        .map(|r| (r.point, r.row))
+        .chain(computed.into_iter().map(|p| {
+            let r = row(&p, w1, z0);
+            (p, r)
+        }))
+        .collect();
+    rows_of.sort_by_key(|(p, _)| (p.direction, p.index));
+    let complete = rows_of.len() == n * dirs.len();
+    let (result, rows): (Vec<SweepPoint>, Vec<Vec<String>>) = rows_of.into_iter().unzip();
     // canonical order (up, then down), replacing the streamed file atomically
-    let rows: Vec<Vec<String>> = result.iter().map(|p| row(p, w1, z0)).collect();
     let csv = csv_string(&HEADER, &rows)?;
     write_atomic(&csv_path, csv.as_bytes())?;
+    crate::output::remove_output(&partial_path)?;
+    if complete {
+        crate::output::remove_output(&out.join(crate::checkpoint::STATE_FILE))?;
+    }
 
     let modes = modal_analysis(s, s.spin(), None)?;
     for &c in coords {
@@ -268,6 +402,9 @@ pub fn execute(
         "threads": threads,
         "point_wall_s": result.iter().map(|p| json!({"direction": p.direction.as_str(), "omega_bar": p.result.omega_rad_s / w1, "wall_s": p.wall_s})).collect::<Vec<_>>(),
         "natural_frequencies_omega_bar": modes.modes.iter().map(|m| json!({"mode": m.index, "omega_bar": m.omega_bar, "shape": m.shape.as_str(), "whirl": m.whirl.as_str()})).collect::<Vec<_>>(),
+        "complete": complete,
+        "rows": result.len(),
+        "resumed": control.resume,
         "files": std::iter::once("sweep.csv".to_string()).chain(coords.iter().flat_map(|&c| [format!("sweep_{}.svg", COORDS[c]), format!("sweep_{}.png", COORDS[c])])).collect::<Vec<_>>(),
     });
     write_atomic(
@@ -279,6 +416,7 @@ pub fn execute(
         modes,
         meta,
         wall_s: wall,
+        interrupted: !complete,
     })
 }
 
@@ -314,7 +452,7 @@ fn report_run(cli: &Cli, ctx: &RunContext, plan: &SweepPlan, run: &SweepRun) -> 
                 let peak = result
                     .iter()
                     .filter(|p| {
-                        p.direction == *d && p.result.outcome != Outcome::Failed(String::new())
+                        p.direction == *d && !matches!(p.result.outcome, Outcome::Failed(_))
                     })
                     .max_by(|a, b| a.result.p2p_m[3].total_cmp(&b.result.p2p_m[3]));
                 if let Some(p) = peak {

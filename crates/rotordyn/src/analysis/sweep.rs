@@ -69,7 +69,9 @@ pub fn sweep_one(
         next_index: 0,
         state: RunState::rest(system),
     };
-    sweep_one_from(system, omegas, start, opts, &from, &never, |p, _| on_point(p))
+    sweep_one_from(system, omegas, start, opts, &from, &never, |p, _| {
+        on_point(p)
+    })
 }
 
 /// Where a direction of a sweep (re)starts: the index of the first point to compute and the

@@ -145,7 +145,10 @@ fn max_balls(dm: f64, db: f64) -> usize {
         return 0;
     }
     let n = (PI / (db / dm).asin()).ceil() as usize;
-    (1..=n).rev().find(|&k| dm * (PI / k as f64).sin() > db).unwrap_or(0)
+    (1..=n)
+        .rev()
+        .find(|&k| dm * (PI / k as f64).sin() > db)
+        .unwrap_or(0)
 }
 
 impl BallBearing {

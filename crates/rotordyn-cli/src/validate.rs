@@ -132,150 +132,58 @@ pub const MAX_HARMONICS: i64 = 60;
 /// generator) or numerical (where the methods work); the physical validity of the bearing
 /// (Hertz range, balls on the pitch circle, groove conformity) is checked by the engine, with
 /// the numbers, when the system is assembled.
+#[rustfmt::skip]
 pub const RULES: &[Rule] = &[
     // [rotor]
-    real(
-        "rotor.shaft_length_m",
-        Range::closed(1e-3, 100.0),
-        "m, a rotor between 1 mm and 100 m",
-    ),
+    real("rotor.shaft_length_m", Range::closed(1e-3, 100.0), "m, a rotor between 1 mm and 100 m"),
     real("rotor.shaft_diameter_m", Range::closed(1e-4, 10.0), "m"),
-    real(
-        "rotor.shaft_density_kg_m3",
-        Range::closed(100.0, 1e5),
-        "kg/m³, solid materials",
-    ),
-    real(
-        "rotor.disk_position_m",
-        Range::closed(0.0, 100.0),
-        "m, between the bearings",
-    ),
-    real("rotor.disk_mass_kg", Range::above(0.0, 1e6), "kg"),
-    real(
-        "rotor.disk_diametral_inertia_kg_m2",
-        Range::above(0.0, 1e6),
-        "kg·m²",
-    ),
-    real(
-        "rotor.disk_polar_inertia_kg_m2",
-        Range::above(0.0, 1e6),
-        "kg·m²",
-    ),
+    real("rotor.shaft_density_kg_m3", Range::closed(100.0, 1e5), "kg/m³, solid materials"),
+    real("rotor.disk_position_m", Range::closed(0.0, 100.0), "m, between the bearings"),
+    real("rotor.disk_mass_kg", Range::closed(1e-6, 1e6), "kg"),
+    real("rotor.disk_diametral_inertia_kg_m2", Range::closed(1e-12, 1e6), "kg·m²"),
+    real("rotor.disk_polar_inertia_kg_m2", Range::closed(1e-12, 1e6), "kg·m²"),
     // [bearing]
     real("bearing.outer_race_radius_m", Range::closed(1e-4, 1.0), "m"),
     real("bearing.inner_race_radius_m", Range::closed(1e-4, 1.0), "m"),
     real("bearing.groove_radius_m", Range::closed(1e-5, 1.0), "m"),
     real("bearing.ball_diameter_m", Range::closed(1e-4, 1.0), "m"),
-    int(
-        "bearing.ball_count",
-        3,
-        1000,
-        "balls; at least 3 centre the rings",
-    ),
-    real(
-        "bearing.youngs_modulus_pa",
-        Range::closed(1e8, 1.2e12),
-        "Pa, polymers to diamond",
-    ),
-    real(
-        "bearing.poisson_ratio",
-        Range::open(-1.0, 0.5),
-        "thermodynamic limits",
-    ),
-    real(
-        "bearing.free_contact_angle_deg",
-        Range::below(0.0, 90.0),
-        "degrees",
-    ),
+    int("bearing.ball_count", 3, 1000, "balls; at least 3 centre the rings"),
+    real("bearing.youngs_modulus_pa", Range::closed(1e8, 1.2e12), "Pa, polymers to diamond"),
+    real("bearing.poisson_ratio", Range::open(-1.0, 0.5), "thermodynamic limits"),
+    real("bearing.free_contact_angle_deg", Range::below(0.0, 90.0), "degrees"),
     real("bearing.kn_n_per_m1_5", Range::closed(1e5, 1e14), "N/m^1.5"),
-    real(
-        "bearing.cage_phase_deg",
-        Range::closed(-360.0, 360.0),
-        "degrees",
-    ),
-    real(
-        "bearing.radial_stiffness_n_m",
-        Range::closed(1.0, 1e13),
-        "N/m",
-    ),
-    real(
-        "bearing.axial_stiffness_n_m",
-        Range::closed(1.0, 1e13),
-        "N/m",
-    ),
+    real("bearing.cage_phase_deg", Range::closed(-360.0, 360.0), "degrees"),
+    real("bearing.radial_stiffness_n_m", Range::closed(1.0, 1e13), "N/m"),
+    real("bearing.axial_stiffness_n_m", Range::closed(1.0, 1e13), "N/m"),
     // [preload]
-    real("preload.force_n", Range::above(0.0, 1e7), "N per bearing"),
-    real("preload.axial_approach_m", Range::above(0.0, 1e-2), "m"),
-    real(
-        "preload.contact_angle_deg",
-        Range::open(0.0, 90.0),
-        "degrees",
-    ),
+    real("preload.force_n", Range::closed(1e-3, 1e7), "N per bearing"),
+    real("preload.axial_approach_m", Range::closed(1e-9, 1e-2), "m"),
+    real("preload.contact_angle_deg", Range::open(0.0, 90.0), "degrees, above the free contact angle"),
     // [damping]
-    real(
-        "damping.coefficient_n_s_m",
-        Range::closed(0.0, 1e8),
-        "N·s/m",
-    ),
+    real("damping.coefficient_n_s_m", Range::closed(0.0, 1e8), "N·s/m"),
     // [excitation]
-    real(
-        "excitation.unbalance_eccentricity_m",
-        Range::closed(0.0, 1e-2),
-        "m",
-    ),
-    real(
-        "excitation.support_acceleration_m_s2",
-        Range::closed(-1e4, 1e4),
-        "m/s², at most about 1000 g",
-    ),
+    real("excitation.unbalance_eccentricity_m", Range::closed(0.0, 1e-2), "m"),
+    real("excitation.support_acceleration_m_s2", Range::closed(-1e4, 1e4), "m/s², at most about 1000 g"),
     real("excitation.spin_bar", Range::closed(-100.0, 100.0), "Ω/ω₁"),
     real("excitation.spin_rad_s", Range::closed(-1e6, 1e6), "rad/s"),
     // [gravity] (checked even when off, so that a typo does not wait for the day it is on)
     real("gravity.acceleration_m_s2", Range::closed(0.0, 1e3), "m/s²"),
-    real(
-        "gravity.direction",
-        Range::closed(-1e3, 1e3),
-        "a direction, normalised on use",
-    ),
+    real("gravity.direction", Range::closed(-1e3, 1e3), "a direction, normalised on use"),
     // [campbell]
     real("campbell.spin_bar_from", Range::closed(0.0, 100.0), "Ω/ω₁"),
     real("campbell.spin_bar_to", Range::above(0.0, 100.0), "Ω/ω₁"),
     int("campbell.points", 2, 10_000, "spins"),
-    // [sweep] — new keys of the sweep go here (one line each)
-    real("sweep.omega_bar_from", Range::above(0.0, 1000.0), "ω/ω₁"),
-    real("sweep.omega_bar_to", Range::above(0.0, 1000.0), "ω/ω₁"),
+    // [sweep] — new keys of the sweep go here, one line each
+    real("sweep.omega_bar_from", OMEGA_BAR, "ω/ω₁"),
+    real("sweep.omega_bar_to", OMEGA_BAR, "ω/ω₁"),
     int("sweep.points", 1, 100_000, "points per direction"),
-    real(
-        "sweep.rtol",
-        Range::closed(1e-14, 0.1),
-        "relative tolerance of DOP853",
-    ),
-    real(
-        "sweep.atol",
-        Range::closed(1e-20, 1e-6),
-        "m and m/s, absolute tolerance of DOP853",
-    ),
-    real(
-        "sweep.window_periods",
-        Range::closed(1.0, 1e4),
-        "periods of the slower excitation",
-    ),
-    real(
-        "sweep.max_window_periods",
-        Range::closed(1.0, 1e5),
-        "periods",
-    ),
-    real(
-        "sweep.steady_tolerance",
-        Range::above(0.0, 0.1),
-        "relative change between windows",
-    ),
+    real("sweep.rtol", Range::closed(1e-14, 0.1), "relative tolerance of DOP853"),
+    real("sweep.atol", Range::closed(1e-20, 1e-6), "m and m/s, absolute tolerance of DOP853"),
+    real("sweep.window_periods", Range::closed(1.0, 1e4), "periods of the slower excitation"),
+    real("sweep.max_window_periods", Range::closed(1.0, 1e5), "periods"),
+    real("sweep.steady_tolerance", Range::closed(1e-12, 0.1), "relative change between windows"),
     int("sweep.max_windows", 2, 100_000, "windows"),
-    real(
-        "sweep.displacement_bound_z0",
-        Range::closed(1.0, 1e6),
-        "units of z0",
-    ),
+    real("sweep.displacement_bound_z0", Range::closed(1.0, 1e6), "units of z0"),
 ];
 
 /// The rule of `key`, if it has one.
@@ -418,9 +326,13 @@ fn in_range(s: &str, range: Range) -> Result<f64, String> {
     }
 }
 
-/// ω̄ (or Ω̄ for a spin sweep) of a frequency range: (0, 1000].
+/// Admissible ω̄ of a sweep or an orbit: below 1e-3 one window of the support period lasts
+/// thousands of periods of the rotor's modes.
+pub const OMEGA_BAR: Range = Range::closed(1e-3, 1000.0);
+
+/// ω̄ (or Ω̄ for a spin sweep) of a frequency range: [1e-3, 1000].
 pub fn omega_bar(s: &str) -> Result<f64, String> {
-    in_range(s, Range::above(0.0, 1000.0))
+    in_range(s, OMEGA_BAR)
 }
 
 /// A spin Ω̄ of the Campbell diagram: [0, 100].

@@ -119,7 +119,8 @@ fn an_interrupted_sweep_leaves_a_valid_csv_of_the_points_done() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let csv = p.join("run/sweep.csv");
+    // rows stream into sweep.csv.partial, renamed sweep.csv when the run ends
+    let csv = p.join("run/sweep.csv.partial");
     let start = Instant::now();
     loop {
         let n = std::fs::read_to_string(&csv)

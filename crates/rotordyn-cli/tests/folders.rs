@@ -1,0 +1,309 @@
+//! Output folders that tell the truth, interrupted runs and resumed sweeps, exit statuses that
+//! mean something: end to end, with real signals.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn rotordyn(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run rotordyn")
+}
+
+fn spawn(args: &[&str], dir: &Path) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run rotordyn")
+}
+
+fn json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Waits until `file` has at least `lines` lines.
+fn wait_for_lines(file: &Path, lines: usize) {
+    let start = Instant::now();
+    while std::fs::read_to_string(file)
+        .map(|s| s.lines().count())
+        .unwrap_or(0)
+        < lines
+    {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "{} did not grow in time",
+            file.display()
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+fn signal(child: &Child, sig: &str) {
+    let ok = Command::new("kill")
+        .args([sig, &child.id().to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "kill {sig}");
+}
+
+/// A sweep of 2 × 16 points that takes a second or two.
+const SWEEP: &[&str] = &[
+    "--quiet", "sweep", "--from", "0.5", "--to", "3.0", "--points", "16", "--out",
+];
+
+fn sweep_args(out: &str, extra: &[&str]) -> Vec<String> {
+    SWEEP
+        .iter()
+        .map(|s| s.to_string())
+        .chain(std::iter::once(out.to_string()))
+        .chain(extra.iter().map(|s| s.to_string()))
+        .collect()
+}
+
+fn run_sweep(dir: &Path, out: &str, extra: &[&str]) -> Output {
+    let a = sweep_args(out, extra);
+    rotordyn(&a.iter().map(String::as_str).collect::<Vec<_>>(), dir)
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let whole = run_sweep(p, "whole", &[]);
+    assert!(whole.status.success());
+    let reference = std::fs::read_to_string(p.join("whole/sweep.csv")).unwrap();
+    assert_eq!(reference.lines().count(), 1 + 32);
+
+    let a = sweep_args("cut", &[]);
+    let child = spawn(&a.iter().map(String::as_str).collect::<Vec<_>>(), p);
+    wait_for_lines(&p.join("cut/sweep.csv.partial"), 6);
+    signal(&child, "-INT");
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("--resume"), "{err}");
+    // the finished rows are kept, in a complete CSV, and the JSON says how far the run got
+    let meta = json(&p.join("cut/sweep.json"));
+    assert_eq!(meta["complete"], false);
+    let csv = std::fs::read_to_string(p.join("cut/sweep.csv")).unwrap();
+    let rows = csv.lines().count() - 1;
+    assert_eq!(meta["rows"].as_u64(), Some(rows as u64));
+    assert!((5..32).contains(&rows), "{rows} rows");
+    assert!(!p.join("cut/sweep.csv.partial").exists());
+    assert!(p.join("cut/sweep.state.jsonl").exists());
+    assert_eq!(json(&p.join("cut/manifest.json"))["complete"], false);
+    // every kept row is a row of the uninterrupted run
+    for l in csv.lines() {
+        assert!(reference.lines().any(|r| r == l), "{l}");
+    }
+
+    let resumed = run_sweep(p, "cut", &["--resume"]);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    // bit for bit: the CSV has no timing columns
+    assert_eq!(
+        std::fs::read_to_string(p.join("cut/sweep.csv")).unwrap(),
+        reference
+    );
+    let meta = json(&p.join("cut/sweep.json"));
+    assert_eq!(meta["complete"], true);
+    assert_eq!(meta["rows"], 32);
+    assert!(!p.join("cut/sweep.state.jsonl").exists());
+    let manifest = json(&p.join("cut/manifest.json"));
+    assert_eq!(manifest["complete"], true);
+    let listed: Vec<String> = manifest["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect();
+    let mut present = files(&p.join("cut"));
+    present.retain(|f| f != "manifest.json");
+    assert_eq!(listed, present);
+    // nothing left to resume
+    let again = run_sweep(p, "cut", &["--resume"]);
+    assert_eq!(again.status.code(), Some(2));
+}
+
+#[test]
+fn a_killed_sweep_resumes_from_its_checkpoint_and_a_rerun_leaves_no_old_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    assert!(run_sweep(p, "whole", &[]).status.success());
+    let reference = std::fs::read_to_string(p.join("whole/sweep.csv")).unwrap();
+    // a complete run first, so that the killed rerun has old files to lie with
+    assert!(run_sweep(p, "k", &["--plot", "all"]).status.success());
+    assert!(p.join("k/sweep_zA.png").exists());
+
+    let a = sweep_args("k", &[]);
+    let mut child = spawn(&a.iter().map(String::as_str).collect::<Vec<_>>(), p);
+    wait_for_lines(&p.join("k/sweep.state.jsonl"), 6);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    // no summary of the earlier run beside the new rows, none of its plots, and the manifest
+    // says the run did not complete
+    let left = files(&p.join("k"));
+    assert!(
+        !left.iter().any(|f| f == "sweep.json" || f == "sweep.csv"),
+        "{left:?}"
+    );
+    assert!(!left.iter().any(|f| f.starts_with("sweep_")), "{left:?}");
+    assert!(left.iter().any(|f| f == "sweep.csv.partial"), "{left:?}");
+    assert_eq!(json(&p.join("k/manifest.json"))["complete"], false);
+
+    // other settings do not resume
+    let other = run_sweep(
+        p,
+        "k",
+        &["--resume", "--set", "damping.coefficient_n_s_m=400"],
+    );
+    assert_eq!(other.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&other.stderr).contains("config"));
+
+    let resumed = run_sweep(p, "k", &["--resume"]);
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(p.join("k/sweep.csv")).unwrap(),
+        reference
+    );
+}
+
+#[test]
+fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let out = p.join("o");
+    std::fs::create_dir(&out).unwrap();
+    // a folder of an earlier report (no manifest: an older version), plus a file of the user
+    for f in [
+        "summary.json",
+        "resonance_2.2500.csv",
+        "resonance_2.2500.svg",
+        "orbit_0.9858_spectrum.png",
+        "sweep.json",
+        "frc.csv",
+    ] {
+        std::fs::write(out.join(f), "old").unwrap();
+    }
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let r = rotordyn(&["--quiet", "campbell", "--points", "5", "--out", "o"], p);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_eq!(
+        files(&out),
+        [
+            "campbell.csv",
+            "campbell.png",
+            "campbell.svg",
+            "manifest.json",
+            "notes.txt"
+        ]
+    );
+    let m = json(&out.join("manifest.json"));
+    assert_eq!(m["command"], "campbell");
+    assert_eq!(m["complete"], true);
+
+    // with a manifest: exactly the files it lists go
+    std::fs::write(out.join("resonance_1.0000.csv"), "listed").unwrap();
+    std::fs::write(out.join("resonance_3.0000.csv"), "not listed: not ours").unwrap();
+    let mut m = m;
+    m["files"]
+        .as_array_mut()
+        .unwrap()
+        .push("resonance_1.0000.csv".into());
+    std::fs::write(out.join("manifest.json"), m.to_string()).unwrap();
+    assert!(run_sweep(p, "o", &["--direction", "up"]).status.success());
+    let left = files(&out);
+    assert!(!left.iter().any(|f| f.starts_with("campbell")), "{left:?}");
+    assert!(!left.contains(&"resonance_1.0000.csv".to_string()));
+    assert!(left.contains(&"resonance_3.0000.csv".to_string()));
+    assert!(left.contains(&"notes.txt".to_string()));
+    assert_eq!(json(&out.join("manifest.json"))["command"], "sweep");
+
+    // a configuration error writes and removes nothing
+    let before = files(&out);
+    let bad = rotordyn(
+        &[
+            "--quiet",
+            "--set",
+            "sweep.atol=1e300",
+            "sweep",
+            "--out",
+            "o",
+        ],
+        p,
+    );
+    assert_eq!(bad.status.code(), Some(2));
+    assert_eq!(files(&out), before);
+}
+
+#[test]
+fn a_sweep_whose_every_point_failed_exits_1_and_strict_fails_on_any() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    // a displacement bound of 1 z0 under a strong support vibration fails points
+    let all_fail = [
+        "--set",
+        "sweep.displacement_bound_z0=1",
+        "--set",
+        "excitation.support_acceleration_m_s2=[0, 5000, 0, 5000, 0]",
+    ];
+    let out = run_sweep(p, "f", &all_fail);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("every point"), "{err}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        !stdout.contains("largest p2p"),
+        "a failed point reported: {stdout}"
+    );
+
+    let some_fail = [
+        "--set",
+        "sweep.displacement_bound_z0=1",
+        "--set",
+        "excitation.support_acceleration_m_s2=[0, 100, 0, 100, 0]",
+    ];
+    let out = run_sweep(p, "s", &some_fail);
+    assert!(out.status.success());
+    let csv = std::fs::read_to_string(p.join("s/sweep.csv")).unwrap();
+    let failed = csv.lines().filter(|l| l.contains(",failed,")).count();
+    assert!(failed > 0 && failed < 32, "{failed} failed");
+    // the largest p2p of the summary is a point that did not fail
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    for line in stdout.lines().filter(|l| l.contains("largest p2p")) {
+        let at = line.split("ω̄ = ").nth(1).unwrap().trim();
+        let at: f64 = at.parse().unwrap();
+        let dir = line.trim().split(':').next().unwrap();
+        let ok = csv.lines().skip(1).any(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            f[0] == dir && (f[2].parse::<f64>().unwrap() - at).abs() < 1e-4 && f[10] != "failed"
+        });
+        assert!(ok, "{line}");
+    }
+    let strict = run_sweep(p, "s", &[&some_fail[..], &["--strict"]].concat());
+    assert_eq!(strict.status.code(), Some(1));
+}

@@ -210,7 +210,8 @@ pub fn will_write(path: &Path) -> Result<()> {
     else {
         return Ok(());
     };
-    if !run.begun {
+    let first = !run.begun;
+    if first {
         run.begun = true;
         std::fs::create_dir_all(&run.dir)
             .with_context(|| format!("cannot create the folder {}", run.dir.display()))?;
@@ -255,10 +256,8 @@ pub fn will_write(path: &Path) -> Result<()> {
             }
         }
     }
-    if name != MANIFEST && run.files.insert(name) {
-        let bytes = manifest_json(run, false)?;
-        write_atomic_raw(&run.dir.join(MANIFEST), &bytes)?;
-    } else if run.files.is_empty() {
+    let added = name != MANIFEST && run.files.insert(name);
+    if added || first {
         let bytes = manifest_json(run, false)?;
         write_atomic_raw(&run.dir.join(MANIFEST), &bytes)?;
     }

@@ -98,7 +98,7 @@ pub fn regime_warnings(s: &RotorBearingSystem) -> Vec<String> {
     let unbalance = solve5(k, &f_u).unwrap_or([f64::INFINITY; 5]);
     let big = |v: &[f64; 5]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     let x = big(&support) + big(&unbalance);
-    if !(x <= z0) {
+    if x.is_nan() || x > z0 {
         out.push(format!(
             "the support vibration and the unbalance deflect the journals quasi-statically by \
              about {:.3} z0 (z0 = {:.4e} m, the preload's axial approach): the balls lose contact \

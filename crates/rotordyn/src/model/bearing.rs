@@ -245,7 +245,7 @@ impl BallBearing {
         // must exceed the ball diameter (checked before the azimuth tables are allocated)
         let dm = r1 + r2;
         let chord = dm * (PI / n as f64).sin();
-        if !(chord > db) {
+        if chord.is_nan() || chord <= db {
             return Err(ModelError::invalid(
                 "bearing.ball_count",
                 format!(

@@ -437,7 +437,7 @@ fn check_hertz_range(
     } else {
         (outer.max_pressure_pa, "outer")
     };
-    if !(p_max <= MAX_CONTACT_PRESSURE_PA) {
+    if p_max.is_nan() || p_max > MAX_CONTACT_PRESSURE_PA {
         return Err(ModelError::invalid(
             key,
             format!(
@@ -455,7 +455,7 @@ fn check_hertz_range(
     }
     let ball_radius = bearing.spec().ball_diameter_m / 2.0;
     let ratio = inner.semi_minor_m.max(outer.semi_minor_m) / ball_radius;
-    if !(ratio <= MAX_SEMI_MINOR_TO_BALL_RADIUS) {
+    if ratio.is_nan() || ratio > MAX_SEMI_MINOR_TO_BALL_RADIUS {
         return Err(ModelError::invalid(
             key,
             format!(

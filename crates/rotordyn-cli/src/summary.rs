@@ -7,6 +7,15 @@ use rotordyn::model::pair::Cage;
 use rotordyn::model::system::{RotorBearingSystem, Support};
 use serde_json::{json, Value};
 
+/// The larger Hertz pressure of the inner and outer contacts under the preload (Pa).
+fn max_contact_pressure_pa(
+    b: &rotordyn::model::bearing::BallBearing,
+    p: &rotordyn::model::pair::PreloadState,
+) -> f64 {
+    let (i, o) = b.contact_ellipses_at(p.contact_angle_rad, p.ball_load_n);
+    i.max_pressure_pa.max(o.max_pressure_pa)
+}
+
 /// Text naming the contact-angle interpretation in force.
 pub fn interpretation_text(system: &RotorBearingSystem) -> &'static str {
     match system.ball_bearing().map(|b| b.interpretation()) {
@@ -61,6 +70,8 @@ pub fn summary_json(
                     "contact_angle_deg": p.contact_angle_rad.to_degrees(),
                     "ball_load_n": p.ball_load_n,
                     "deformation_m": p.deformation_m,
+                    "max_contact_pressure_pa": max_contact_pressure_pa(b, p),
+                    "max_contact_pressure_limit_pa": rotordyn::model::limits::MAX_CONTACT_PRESSURE_PA,
                 }),
             )
         }
@@ -245,8 +256,17 @@ pub fn check_table(system: &RotorBearingSystem, source: &str) -> String {
                 p.ball_load_n
             ));
             s.push_str(&format!(
-                "  ball deformation δ0            {:.4} µm\n\n",
+                "  ball deformation δ0            {:.4} µm\n",
                 p.deformation_m * 1e6
+            ));
+            let (inner, outer) = pair
+                .bearing()
+                .contact_ellipses_at(p.contact_angle_rad, p.ball_load_n);
+            s.push_str(&format!(
+                "  max contact pressure p0        {:.3} GPa inner, {:.3} GPa outer (limit {:.1} GPa, ISO 76)\n\n",
+                inner.max_pressure_pa / 1e9,
+                outer.max_pressure_pa / 1e9,
+                rotordyn::model::limits::MAX_CONTACT_PRESSURE_PA / 1e9
             ));
         }
         Support::Linear(l) => {

@@ -139,6 +139,11 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     };
     let run = execute_with(&ctx, cli, &plan, &coords, args.linear_y, &cli.out, &control)?;
     report_run(cli, &ctx, &plan, &run)?;
+    if !cli.quiet {
+        if let Some(w) = regime_warning(&ctx, &run.points) {
+            eprintln!("warning: {w}");
+        }
+    }
     let total = plan.grid.len() * plan.dirs.len();
     if run.interrupted {
         return Err(crate::interrupt::Interrupted(format!(
@@ -163,6 +168,37 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Peak-to-peak response (units of z0) above which the balls are out of contact for most of
+/// each period: an amplitude of 5 z0 unloads a ball for far more than half the period.
+const OUT_OF_REGIME_P2P_Z0: f64 = 10.0;
+
+/// A warning when points of the sweep respond beyond [`OUT_OF_REGIME_P2P_Z0`] (ball bearings).
+fn regime_warning(ctx: &RunContext, points: &[SweepPoint]) -> Option<String> {
+    let s = &ctx.system;
+    s.preload()?;
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let far: Vec<f64> = points
+        .iter()
+        .filter(|p| !matches!(p.result.outcome, Outcome::Failed(_)))
+        .filter(|p| p.result.p2p_m.iter().any(|x| x / z0 > OUT_OF_REGIME_P2P_Z0))
+        .map(|p| p.result.omega_rad_s / w1)
+        .collect();
+    if far.is_empty() {
+        return None;
+    }
+    let (lo, hi) = far
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(*x), b.max(*x))
+        });
+    Some(format!(
+        "{} point(s) between ω̄ = {lo:.4} and {hi:.4} respond with more than \
+         {OUT_OF_REGIME_P2P_Z0} z0 peak to peak: the balls are out of contact for most of each \
+         period there, at the edge of the quasi-static contact model",
+        far.len()
+    ))
 }
 
 /// How a sweep run may stop and where it starts.

@@ -636,6 +636,86 @@ mod tests {
         );
     }
 
+    #[test]
+    fn contact_pressure_agrees_with_hamrock_brewe_closed_form() {
+        // Hamrock & Brewe (1983): D_y = 2 (6 k² ℰ W R / (π E'))^{1/3},
+        // D_x = 2 (6 ℰ W R / (π k E'))^{1/3}, p_max = 6 W / (π D_x D_y); a few per cent.
+        let b = bearing();
+        let alpha = 15f64.to_radians();
+        let db = b.spec().ball_diameter_m;
+        let f = b.spec().groove_radius_m / db;
+        let gamma = db * alpha.cos() / b.pitch_diameter_m();
+        let e_prime = 2.0 * contact_modulus(2.1e11, 0.3, 2.1e11, 0.3);
+        let transverse = (2.0 - 1.0 / f) / db;
+        let w = 156.0;
+        let (inner, outer) = b.contact_ellipses_at(alpha, w);
+        for (kx, ellipse) in [
+            ((2.0 / db) / (1.0 - gamma), inner),
+            ((2.0 / db) / (1.0 + gamma), outer),
+        ] {
+            let (rx, ry) = (1.0 / kx, 1.0 / transverse);
+            let r = 1.0 / (kx + transverse);
+            let k = 1.0339 * (ry / rx).powf(0.636);
+            let e = 1.0003 + 0.5968 * rx / ry;
+            let dy = 2.0 * (6.0 * k * k * e * w * r / (PI * e_prime)).cbrt();
+            let dx = 2.0 * (6.0 * e * w * r / (PI * k * e_prime)).cbrt();
+            let p = 6.0 * w / (PI * dx * dy);
+            assert!(
+                (ellipse.max_pressure_pa / p - 1.0).abs() < 0.03,
+                "{} vs HB {p}",
+                ellipse.max_pressure_pa
+            );
+            assert!((ellipse.semi_major_m / (dy / 2.0) - 1.0).abs() < 0.03);
+            assert!((ellipse.semi_minor_m / (dx / 2.0) - 1.0).abs() < 0.03);
+        }
+        // the inner contact (more curved) carries the higher pressure
+        assert!(inner.max_pressure_pa > outer.max_pressure_pa);
+    }
+
+    #[test]
+    fn balls_fit_on_the_pitch_circle_up_to_the_chord_limit() {
+        // paper bearing: dm = 43.517 mm, dB = 11.51 mm; dm sin(π/11) = 12.26 mm > dB,
+        // dm sin(π/12) = 11.26 mm < dB
+        for (n, fits) in [
+            (3, true),
+            (11, true),
+            (12, false),
+            (30, false),
+            (usize::MAX, false),
+        ] {
+            let mut s = BallBearingSpec::paper();
+            s.ball_count = n;
+            let r = BallBearing::new(s);
+            assert_eq!(r.is_ok(), fits, "{n} balls");
+            if let Err(e) = r {
+                let e = e.to_string();
+                assert!(
+                    e.starts_with("bearing.ball_count") && e.contains("at most 11"),
+                    "{e}"
+                );
+            }
+        }
+        assert_eq!(max_balls(43.517e-3, 11.51e-3), 11);
+    }
+
+    #[test]
+    fn the_groove_must_conform_to_the_ball() {
+        for (rk, ok) in [
+            (5.76e-3, true),
+            (11.5e-3, true),
+            (11.52e-3, false),
+            (1.0, false),
+        ] {
+            let mut s = BallBearingSpec::paper();
+            s.groove_radius_m = rk;
+            let r = BallBearing::new(s);
+            assert_eq!(r.is_ok(), ok, "RK = {rk}: {r:?}");
+            if let Err(e) = r {
+                assert!(e.to_string().starts_with("bearing.groove_radius_m"));
+            }
+        }
+    }
+
     /// Central differences of `reaction` against the analytic stiffness.
     fn check_stiffness(b: &BallBearing, u: &Vec5, cage: f64) {
         let (_, k) = b.reaction_and_stiffness(u, cage);

@@ -639,6 +639,61 @@ mod tests {
     }
 
     #[test]
+    fn preloads_beyond_the_hertz_range_are_rejected_with_the_key_given() {
+        // the ISO 76 limit lies between these: the default (15°) is far below it
+        let mut s = PairSpec::paper();
+        let p = pair(&s);
+        let (inner, _) = p
+            .bearing()
+            .contact_ellipses_at(p.preload().contact_angle_rad, p.preload().ball_load_n);
+        assert!(inner.max_pressure_pa > 0.5e9 && inner.max_pressure_pa < 2.0e9);
+        // find the force at 4.2 GPa by bisection on the force, then check either side of it
+        let pressure = |f: f64| {
+            // the thrust state of force f, solved here without the range check
+            let b = BallBearing::new(BallBearingSpec::paper()).unwrap();
+            let n = b.ball_count() as f64;
+            let (mut lo, mut hi) = (b.free_contact_angle_rad(), 1.5);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                let kn = b.hertz_at(mid).combined;
+                if n * kn * b.thrust_deformation_m(mid).powf(1.5) * mid.sin() < f {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let kn = b.hertz_at(lo).combined;
+            let q = kn * b.thrust_deformation_m(lo).powf(1.5);
+            b.contact_ellipses_at(lo, q).0.max_pressure_pa
+        };
+        let (mut lo, mut hi) = (100.0_f64, 1e6_f64);
+        for _ in 0..60 {
+            let mid = (lo * hi).sqrt();
+            if pressure(mid) < crate::model::limits::MAX_CONTACT_PRESSURE_PA {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        s.preload = Preload::ForceN(lo * 0.99);
+        assert!(PreloadedPair::new(&s, 0.5).is_ok());
+        s.preload = Preload::ForceN(lo * 1.01);
+        let e = PreloadedPair::new(&s, 0.5).unwrap_err().to_string();
+        assert!(e.starts_with("preload.force_n") && e.contains("GPa"), "{e}");
+        // the same state given as an approach or an angle is blamed on that key
+        for (p, key) in [
+            (Preload::AxialApproachM(1.0), "preload.axial_approach_m"),
+            (Preload::AxialApproachM(1e300), "preload.axial_approach_m"),
+            (Preload::ContactAngleDeg(60.0), "preload.contact_angle_deg"),
+            (Preload::ForceN(1e9), "preload.force_n"),
+        ] {
+            s.preload = p;
+            let e = PreloadedPair::new(&s, 0.5).unwrap_err().to_string();
+            assert!(e.starts_with(key), "{e}");
+        }
+    }
+
+    #[test]
     fn rotating_cage_turns_at_the_train_frequency() {
         let mut s = PairSpec::paper();
         s.cage = Cage::Rotating;

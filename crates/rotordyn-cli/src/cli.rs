@@ -100,7 +100,7 @@ pub struct OrbitArgs {
     pub approach_steps: usize,
     /// Samples of the recorded time history (eight steady windows, for the spectra).
     #[arg(long, default_value_t = 65536, allow_negative_numbers = true,
-          value_parser = ucount::<64, 16_777_216>)]
+          value_parser = ucount::<64, 4_000_000>)]
     pub samples: usize,
     /// Periods 2π/ω of the support vibration shown in the orbit plot.
     #[arg(long, default_value_t = 4, allow_negative_numbers = true,

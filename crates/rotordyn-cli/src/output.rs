@@ -115,21 +115,57 @@ pub fn matrix_table(m: &[[f64; 5]; 5]) -> String {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The output folder of a run: a manifest of the files this run wrote, and no files of an
-// earlier run left beside them.
+// The output folder: a manifest of the files each command's latest run wrote, and no files of
+// an earlier run of that command left beside them.
 
 /// Name of the manifest in an output folder.
 pub const MANIFEST: &str = "manifest.json";
+
+/// One command's latest run in a folder.
+#[derive(Debug, Clone, PartialEq)]
+struct RunEntry {
+    command: String,
+    complete: bool,
+    files: BTreeSet<String>,
+}
+
+impl RunEntry {
+    fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "command": self.command,
+            "complete": self.complete,
+            "files": self.files.iter().collect::<Vec<_>>(),
+        })
+    }
+
+    fn from_json(v: &serde_json::Value) -> Option<Self> {
+        Some(RunEntry {
+            command: v.get("command")?.as_str()?.to_string(),
+            complete: v.get("complete")?.as_bool()?,
+            files: v
+                .get("files")?
+                .as_array()?
+                .iter()
+                .filter_map(|f| f.as_str())
+                // a manifest names plain files of its folder, nothing else
+                .filter(|f| !f.contains('/') && !f.contains('\\') && *f != ".." && *f != ".")
+                .map(str::to_string)
+                .collect(),
+        })
+    }
+}
 
 /// The output folder of the running command.
 #[derive(Debug)]
 struct RunFolder {
     dir: PathBuf,
-    command: String,
+    /// This run.
+    run: RunEntry,
+    /// The latest runs of the other commands in the folder, as the manifest lists them.
+    others: Vec<RunEntry>,
     /// Files of an earlier run kept for this one (a resumed sweep's checkpoint).
     keep: Vec<String>,
     begun: bool,
-    files: BTreeSet<String>,
 }
 
 static RUN: Mutex<Option<RunFolder>> = Mutex::new(None);
@@ -158,49 +194,66 @@ pub fn is_tool_output(name: &str) -> bool {
 pub fn start_run(dir: &Path, command: &str, keep: &[&str]) {
     *RUN.lock().expect("run lock") = Some(RunFolder {
         dir: dir.to_path_buf(),
-        command: command.to_string(),
+        run: RunEntry {
+            command: command.to_string(),
+            complete: false,
+            files: BTreeSet::new(),
+        },
+        others: Vec::new(),
         keep: keep.iter().map(|s| s.to_string()).collect(),
         begun: false,
-        files: BTreeSet::new(),
     });
 }
 
-/// The command recorded in the manifest of `dir`, and whether that run completed.
-pub fn previous_run(dir: &Path) -> Option<(String, bool)> {
+/// The runs listed in the manifest of `dir` (`None` without a readable manifest).
+fn read_manifest(dir: &Path) -> Option<Vec<RunEntry>> {
     let text = std::fs::read_to_string(dir.join(MANIFEST)).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-    Some((
-        v.get("command")?.as_str()?.to_string(),
-        v.get("complete")?.as_bool()?,
-    ))
+    Some(
+        v.get("runs")?
+            .as_array()?
+            .iter()
+            .filter_map(RunEntry::from_json)
+            .collect(),
+    )
 }
 
-fn manifest_json(run: &RunFolder, complete: bool) -> Result<Vec<u8>> {
-    Ok(serde_json::to_string_pretty(&serde_json::json!({
+/// Whether the latest run of `command` in `dir` completed (`None`: no such run listed).
+pub fn previous_run(dir: &Path, command: &str) -> Option<bool> {
+    read_manifest(dir)?
+        .into_iter()
+        .find(|r| r.command == command)
+        .map(|r| r.complete)
+}
+
+fn write_manifest(f: &RunFolder) -> Result<()> {
+    let mut runs: Vec<serde_json::Value> = f.others.iter().map(RunEntry::to_json).collect();
+    runs.push(f.run.to_json());
+    let bytes = serde_json::to_string_pretty(&serde_json::json!({
         "tool": "rotordyn",
         "version": env!("CARGO_PKG_VERSION"),
-        "command": run.command,
-        "complete": complete,
-        "files": run.files.iter().collect::<Vec<_>>(),
+        "latest": f.run.command,
+        "runs": runs,
     }))?
-    .into_bytes())
+    .into_bytes();
+    write_atomic_raw(&f.dir.join(MANIFEST), &bytes)
 }
 
-/// Called before a file of the run is written: on the first one, removes the files of the
-/// earlier run in the folder — those its manifest lists or, without a manifest, those named as
-/// this tool names its outputs ([`is_tool_output`]) — except `keep`, and writes an incomplete
-/// manifest; then records `path` in the manifest. Paths outside the run's folder are not
-/// recorded.
+/// Called before a file of the run is written. On the first one: removes the files of the
+/// earlier run of this command in the folder — those the manifest lists for it or, in a folder
+/// without a manifest, every file named as this tool names its outputs ([`is_tool_output`]) —
+/// except `keep`, and writes the manifest with this run incomplete. Then records `path` as this
+/// run's (and no longer another command's). Paths outside the run's folder are not recorded.
 pub fn will_write(path: &Path) -> Result<()> {
     let mut guard = RUN.lock().expect("run lock");
-    let Some(run) = guard.as_mut() else {
+    let Some(f) = guard.as_mut() else {
         return Ok(());
     };
     let parent = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    if parent != run.dir.as_path() {
+    if parent != f.dir.as_path() {
         return Ok(());
     }
     let Some(name) = path
@@ -210,27 +263,24 @@ pub fn will_write(path: &Path) -> Result<()> {
     else {
         return Ok(());
     };
-    let first = !run.begun;
+    let first = !f.begun;
     if first {
-        run.begun = true;
-        std::fs::create_dir_all(&run.dir)
-            .with_context(|| format!("cannot create the folder {}", run.dir.display()))?;
-        let stale: Vec<String> = match std::fs::read_to_string(run.dir.join(MANIFEST))
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        {
-            Some(m) => m["files"]
-                .as_array()
-                .map(|a| {
-                    a.iter()
-                        .filter_map(|f| f.as_str())
-                        // a manifest names plain files of its folder, nothing else
-                        .filter(|f| !f.contains('/') && !f.contains('\\') && *f != "..")
-                        .map(str::to_string)
-                        .collect()
-                })
-                .unwrap_or_default(),
-            None => std::fs::read_dir(&run.dir)
+        f.begun = true;
+        std::fs::create_dir_all(&f.dir)
+            .with_context(|| format!("cannot create the folder {}", f.dir.display()))?;
+        let stale: Vec<String> = match read_manifest(&f.dir) {
+            Some(runs) => {
+                let mut stale = Vec::new();
+                for r in runs {
+                    if r.command == f.run.command {
+                        stale.extend(r.files);
+                    } else {
+                        f.others.push(r);
+                    }
+                }
+                stale
+            }
+            None => std::fs::read_dir(&f.dir)
                 .map(|rd| {
                     rd.filter_map(|e| e.ok())
                         .filter(|e| e.file_type().map(|t| t.is_file()).unwrap_or(false))
@@ -240,9 +290,9 @@ pub fn will_write(path: &Path) -> Result<()> {
                 })
                 .unwrap_or_default(),
         };
-        for f in stale {
-            if f != MANIFEST && !run.keep.contains(&f) {
-                let p = run.dir.join(&f);
+        for name in stale {
+            if name != MANIFEST && !f.keep.contains(&name) {
+                let p = f.dir.join(&name);
                 if p.is_file() {
                     std::fs::remove_file(&p).with_context(|| {
                         format!("cannot remove {} of an earlier run", p.display())
@@ -250,16 +300,22 @@ pub fn will_write(path: &Path) -> Result<()> {
                 }
             }
         }
-        for k in &run.keep {
-            if run.dir.join(k).is_file() {
-                run.files.insert(k.clone());
+        for k in &f.keep {
+            if f.dir.join(k).is_file() {
+                f.run.files.insert(k.clone());
             }
         }
     }
-    let added = name != MANIFEST && run.files.insert(name);
-    if added || first {
-        let bytes = manifest_json(run, false)?;
-        write_atomic_raw(&run.dir.join(MANIFEST), &bytes)?;
+    let mut changed = first;
+    if name != MANIFEST && f.run.files.insert(name.clone()) {
+        changed = true;
+        for o in &mut f.others {
+            o.files.remove(&name);
+        }
+        f.others.retain(|o| !o.files.is_empty());
+    }
+    if changed {
+        write_manifest(f)?;
     }
     Ok(())
 }
@@ -271,11 +327,10 @@ pub fn remove_output(path: &Path) -> Result<()> {
         std::fs::remove_file(path).with_context(|| format!("cannot remove {}", path.display()))?;
     }
     let mut guard = RUN.lock().expect("run lock");
-    if let Some(run) = guard.as_mut() {
+    if let Some(f) = guard.as_mut() {
         if let Some(name) = path.file_name().and_then(|n| n.to_str()) {
-            if run.files.remove(name) && run.begun {
-                let bytes = manifest_json(run, false)?;
-                write_atomic_raw(&run.dir.join(MANIFEST), &bytes)?;
+            if f.run.files.remove(name) && f.begun {
+                write_manifest(f)?;
             }
         }
     }
@@ -284,11 +339,11 @@ pub fn remove_output(path: &Path) -> Result<()> {
 
 /// Ends the run: writes the manifest with `complete` (when the run wrote anything).
 pub fn finish_run(complete: bool) -> Result<()> {
-    let guard = RUN.lock().expect("run lock");
-    if let Some(run) = guard.as_ref() {
-        if run.begun {
-            let bytes = manifest_json(run, complete)?;
-            write_atomic_raw(&run.dir.join(MANIFEST), &bytes)?;
+    let mut guard = RUN.lock().expect("run lock");
+    if let Some(f) = guard.as_mut() {
+        if f.begun {
+            f.run.complete = complete;
+            write_manifest(f)?;
         }
     }
     Ok(())

@@ -45,6 +45,18 @@ fn wait_for_lines(file: &Path, lines: usize) {
     }
 }
 
+/// The entry of `command` in the manifest at `path`.
+fn run_entry(path: &Path, command: &str) -> Value {
+    let m = json(path);
+    m["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["command"] == command)
+        .cloned()
+        .unwrap_or_else(|| panic!("no {command} run in {m}"))
+}
+
 fn signal(child: &Child, sig: &str) {
     let ok = Command::new("kill")
         .args([sig, &child.id().to_string()])
@@ -108,7 +120,10 @@ fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
     assert!((5..32).contains(&rows), "{rows} rows");
     assert!(!p.join("cut/sweep.csv.partial").exists());
     assert!(p.join("cut/sweep.state.jsonl").exists());
-    assert_eq!(json(&p.join("cut/manifest.json"))["complete"], false);
+    assert_eq!(
+        run_entry(&p.join("cut/manifest.json"), "sweep")["complete"],
+        false
+    );
     // every kept row is a row of the uninterrupted run
     for l in csv.lines() {
         assert!(reference.lines().any(|r| r == l), "{l}");
@@ -129,7 +144,7 @@ fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
     assert_eq!(meta["complete"], true);
     assert_eq!(meta["rows"], 32);
     assert!(!p.join("cut/sweep.state.jsonl").exists());
-    let manifest = json(&p.join("cut/manifest.json"));
+    let manifest = run_entry(&p.join("cut/manifest.json"), "sweep");
     assert_eq!(manifest["complete"], true);
     let listed: Vec<String> = manifest["files"]
         .as_array()
@@ -169,7 +184,10 @@ fn a_killed_sweep_resumes_from_its_checkpoint_and_a_rerun_leaves_no_old_summary(
     );
     assert!(!left.iter().any(|f| f.starts_with("sweep_")), "{left:?}");
     assert!(left.iter().any(|f| f == "sweep.csv.partial"), "{left:?}");
-    assert_eq!(json(&p.join("k/manifest.json"))["complete"], false);
+    assert_eq!(
+        run_entry(&p.join("k/manifest.json"), "sweep")["complete"],
+        false
+    );
 
     // other settings do not resume
     let other = run_sweep(
@@ -222,26 +240,50 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
             "notes.txt"
         ]
     );
-    let m = json(&out.join("manifest.json"));
-    assert_eq!(m["command"], "campbell");
+    let m = run_entry(&out.join("manifest.json"), "campbell");
     assert_eq!(m["complete"], true);
 
-    // with a manifest: exactly the files it lists go
+    // with a manifest: a rerun of a command removes exactly the files listed for its earlier
+    // run that it does not write again
     std::fs::write(out.join("resonance_1.0000.csv"), "listed").unwrap();
     std::fs::write(out.join("resonance_3.0000.csv"), "not listed: not ours").unwrap();
-    let mut m = m;
-    m["files"]
-        .as_array_mut()
-        .unwrap()
-        .push("resonance_1.0000.csv".into());
-    std::fs::write(out.join("manifest.json"), m.to_string()).unwrap();
-    assert!(run_sweep(p, "o", &["--direction", "up"]).status.success());
+    let mut manifest = json(&out.join("manifest.json"));
+    for r in manifest["runs"].as_array_mut().unwrap() {
+        r["files"]
+            .as_array_mut()
+            .unwrap()
+            .push("resonance_1.0000.csv".into());
+    }
+    std::fs::write(out.join("manifest.json"), manifest.to_string()).unwrap();
+    let r = rotordyn(&["--quiet", "campbell", "--points", "5", "--out", "o"], p);
+    assert!(r.status.success());
     let left = files(&out);
-    assert!(!left.iter().any(|f| f.starts_with("campbell")), "{left:?}");
-    assert!(!left.contains(&"resonance_1.0000.csv".to_string()));
+    assert!(
+        !left.contains(&"resonance_1.0000.csv".to_string()),
+        "{left:?}"
+    );
     assert!(left.contains(&"resonance_3.0000.csv".to_string()));
     assert!(left.contains(&"notes.txt".to_string()));
-    assert_eq!(json(&out.join("manifest.json"))["command"], "sweep");
+    // another command keeps the campbell run's files; the manifest lists both runs
+    assert!(run_sweep(p, "o", &["--direction", "up"]).status.success());
+    let left = files(&out);
+    assert!(left.contains(&"campbell.csv".to_string()), "{left:?}");
+    assert!(left.contains(&"sweep.csv".to_string()), "{left:?}");
+    let m = json(&out.join("manifest.json"));
+    assert_eq!(m["latest"], "sweep");
+    assert_eq!(m["runs"].as_array().unwrap().len(), 2);
+    // every file of the folder but the user's is listed, by exactly one run
+    let mut listed: Vec<String> = m["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| r["files"].as_array().unwrap().clone())
+        .map(|f| f.as_str().unwrap().to_string())
+        .collect();
+    listed.sort();
+    let mut ours = left.clone();
+    ours.retain(|f| !["manifest.json", "notes.txt", "resonance_3.0000.csv"].contains(&f.as_str()));
+    assert_eq!(listed, ours);
 
     // a configuration error writes and removes nothing
     let before = files(&out);

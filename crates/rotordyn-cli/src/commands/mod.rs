@@ -69,6 +69,21 @@ fn derived_checks(s: &RotorBearingSystem) -> Result<(), ConfigError> {
              rad/s"
         )));
     }
+    // the modes at the configured spin: a NaN here would reach every output as a null
+    let modal = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)
+        .map_err(|e| ConfigError(format!("rotor/bearing: the modal analysis fails: {e}")))?;
+    let finite_mode = |m: &rotordyn::analysis::modes::Mode| {
+        m.omega_rad_s.is_finite()
+            && m.damping_ratio.is_finite()
+            && m.shape_vector
+                .iter()
+                .all(|c| c.re.is_finite() && c.im.is_finite())
+    };
+    if !modal.modes.iter().all(finite_mode) {
+        return Err(ConfigError(
+            "rotor/bearing: the natural frequencies or mode shapes are not finite".into(),
+        ));
+    }
     let spin = s.spin();
     if spin.abs() > 1e6 {
         return Err(ConfigError(format!(

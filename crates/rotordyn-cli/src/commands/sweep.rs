@@ -114,9 +114,9 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     let plan = plan(&ctx, args)?;
     let coords = plot_coordinates(&args.plot)?;
     if args.resume {
-        match crate::output::previous_run(&cli.out) {
-            Some((c, false)) if c == "sweep" => {}
-            Some((c, true)) if c == "sweep" => {
+        match crate::output::previous_run(&cli.out, "sweep") {
+            Some(false) => {}
+            Some(true) => {
                 return Err(ConfigError(format!(
                     "--resume: the sweep in {} is complete; nothing to resume",
                     cli.out.display()

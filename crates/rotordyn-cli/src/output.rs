@@ -291,8 +291,16 @@ pub fn will_write(path: &Path) -> Result<()> {
                 .unwrap_or_default(),
         };
         for name in stale {
-            if name != MANIFEST && !f.keep.contains(&name) {
-                let p = f.dir.join(&name);
+            if name == MANIFEST || f.keep.contains(&name) {
+                continue;
+            }
+            // with the temporary files a kill may have left behind mid-write
+            let mut doomed = vec![name.clone(), format!("{name}.partial")];
+            if let Some(stem) = name.strip_suffix(".png") {
+                doomed.push(format!("{stem}.partial.png"));
+            }
+            for n in doomed {
+                let p = f.dir.join(&n);
                 if p.is_file() {
                     std::fs::remove_file(&p).with_context(|| {
                         format!("cannot remove {} of an earlier run", p.display())

@@ -378,6 +378,7 @@ fn generated_bad_configurations_and_options_exit_2_naming_the_key() {
         }
     }
     assert!(cases.len() >= 300, "{} cases", cases.len());
+    eprintln!("{} bad inputs", cases.len());
     // two workers: the machine is shared
     let chunks: Vec<_> = cases.chunks(cases.len().div_ceil(2)).collect();
     std::thread::scope(|s| {

@@ -377,6 +377,39 @@ fn generated_bad_configurations_and_options_exit_2_naming_the_key() {
             ));
         }
     }
+    // flags that do not apply, and contradictory ranges, are named
+    for (args, name) in [
+        (&["resonances", "--resume"][..], "--resume"),
+        (&["frc", "--from", "3", "--to", "2"][..], "--to"),
+        (
+            &[
+                "frc",
+                "--harmonics",
+                "21",
+                "--max-harmonics",
+                "11",
+                "--harmonic-tolerance",
+                "0.01",
+            ][..],
+            "--max-harmonics",
+        ),
+        (
+            &["campbell", "--spin-bar-from", "2", "--spin-bar-to", "1"][..],
+            "--spin-bar-to",
+        ),
+        (&["campbell", "--spin-bar-from", "5"][..], "--spin-bar-from"),
+        (&["sweep", "--from", "9"][..], "--from"),
+        (&["sweep", "--to", "0.1"][..], "--to"),
+        (
+            &["sweep", "--from", "2", "--to", "2", "--points", "3"][..],
+            "--points",
+        ),
+        (&["sweep", "--resume"][..], "--resume"),
+    ] {
+        let mut a: Vec<String> = vec!["--quiet".into()];
+        a.extend(args.iter().map(|s| s.to_string()));
+        cases.push((a, name.to_string()));
+    }
     assert!(cases.len() >= 300, "{} cases", cases.len());
     eprintln!("{} bad inputs", cases.len());
     // two workers: the machine is shared

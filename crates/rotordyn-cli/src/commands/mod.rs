@@ -129,6 +129,13 @@ pub fn regime_warnings(s: &RotorBearingSystem) -> Vec<String> {
 
 /// Relations between options of one command that clap cannot express.
 fn check_options(cli: &Cli) -> Result<(), ConfigError> {
+    if let Some(Command::Resonances(a)) = &cli.command {
+        if a.resume {
+            return Err(ConfigError(
+                "--resume: only `rotordyn sweep` resumes; rerun `rotordyn resonances` whole".into(),
+            ));
+        }
+    }
     if let Some(Command::Frc(a)) = &cli.command {
         if a.harmonic_tolerance.is_some() && a.max_harmonics < a.harmonics {
             return Err(ConfigError(format!(

@@ -244,5 +244,5 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
             }
         }
     }
-    Ok(())
+    super::sweep::check_outcomes(&run.points, args.strict)
 }

@@ -154,15 +154,23 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         ))
         .into());
     }
-    let failed = run
-        .points
+    check_outcomes(&run.points, args.strict)
+}
+
+/// The exit status of a finished sweep: an error (exit 1) when every point failed or, with
+/// `strict`, when any did. Outcomes are compared by kind.
+pub fn check_outcomes(points: &[SweepPoint], strict: bool) -> Result<()> {
+    let total = points.len();
+    let failed = points
         .iter()
         .filter(|p| matches!(p.result.outcome, Outcome::Failed(_)))
         .count();
-    if failed == run.points.len() {
-        anyhow::bail!("every point of the sweep failed ({failed} of {total}); see the message column of sweep.csv");
+    if failed == total {
+        anyhow::bail!(
+            "every point of the sweep failed ({failed} of {total}); see the message column of sweep.csv"
+        );
     }
-    if args.strict && failed > 0 {
+    if strict && failed > 0 {
         anyhow::bail!(
             "--strict: {failed} of {total} points failed; see the message column of sweep.csv"
         );

@@ -211,10 +211,17 @@ pub fn read(
         .ok_or_else(|| ConfigError(format!("--resume: {} is not a checkpoint", path.display())))?;
     let saved = &head["fingerprint"];
     if saved != fingerprint {
-        let differs: Vec<&str> = ["config", "grid_rad_s", "directions", "start", "steady"]
-            .into_iter()
-            .filter(|k| saved[*k] != fingerprint[*k])
-            .collect();
+        let differs: Vec<&str> = [
+            "config",
+            "grid_rad_s",
+            "directions",
+            "start",
+            "steady",
+            "header",
+        ]
+        .into_iter()
+        .filter(|k| saved[*k] != fingerprint[*k])
+        .collect();
         return Err(ConfigError(format!(
             "--resume: the sweep in {} was run with other settings ({} differ); give the same \
              configuration and options, or run without --resume",

@@ -285,6 +285,15 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     ours.retain(|f| !["manifest.json", "notes.txt", "resonance_3.0000.csv"].contains(&f.as_str()));
     assert_eq!(listed, ours);
 
+    // a manifest names files of its own folder only: a hostile one cannot delete elsewhere
+    std::fs::write(p.join("victim.txt"), "keep me").unwrap();
+    let hostile = serde_json::json!({"tool": "rotordyn", "runs": [{"command": "campbell",
+        "complete": true, "files": ["../victim.txt", "/etc/passwd", "..", "."]}]});
+    std::fs::write(out.join("manifest.json"), hostile.to_string()).unwrap();
+    let r = rotordyn(&["--quiet", "campbell", "--points", "5", "--out", "o"], p);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(p.join("victim.txt").exists());
+
     // a configuration error writes and removes nothing
     let before = files(&out);
     let bad = rotordyn(

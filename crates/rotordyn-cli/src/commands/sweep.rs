@@ -227,6 +227,7 @@ fn fingerprint(ctx: &RunContext, plan: &SweepPlan) -> serde_json::Value {
         "directions": plan.dirs.iter().map(|d| d.as_str()).collect::<Vec<_>>(),
         "start": match plan.start { Start::Continue => "continue", Start::Rest => "rest" },
         "steady": format!("{:?}", plan.opts),
+        "header": HEADER,
     })
 }
 

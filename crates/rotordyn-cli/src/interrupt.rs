@@ -21,7 +21,7 @@ pub fn install() {
         if STOPPABLE.load(Ordering::SeqCst) && !STOP.swap(true, Ordering::SeqCst) {
             eprintln!("\ninterrupted: finishing the points in progress (again to quit at once)");
         } else {
-            std::process::exit(EXIT_INTERRUPTED as i32);
+            crate::output::exit_now(EXIT_INTERRUPTED as i32);
         }
     });
     if let Err(e) = result {

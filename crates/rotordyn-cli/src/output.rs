@@ -308,6 +308,8 @@ pub fn will_write(path: &Path) -> Result<()> {
                 }
             }
         }
+        // a manifest update cut short by a kill
+        let _ = std::fs::remove_file(temp_path(&f.dir.join(MANIFEST)));
         for k in &f.keep {
             if f.dir.join(k).is_file() {
                 f.run.files.insert(k.clone());
@@ -343,6 +345,14 @@ pub fn remove_output(path: &Path) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Exits the process with `code` once no manifest update is in progress (for a signal that
+/// cannot wait for an orderly stop): the manifest on disk is then whole, and says
+/// `complete: false` for this run.
+pub fn exit_now(code: i32) -> ! {
+    let _guard = RUN.lock();
+    std::process::exit(code)
 }
 
 /// Ends the run: writes the manifest with `complete` (when the run wrote anything).

@@ -358,3 +358,74 @@ fn a_sweep_whose_every_point_failed_exits_1_and_strict_fails_on_any() {
     let strict = run_sweep(p, "s", &[&some_fail[..], &["--strict"]].concat());
     assert_eq!(strict.status.code(), Some(1));
 }
+
+#[test]
+fn frc_streams_into_a_partial_file_and_a_rejected_case_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    // both excitations without a lock are quasi-periodic: rejected before any file
+    let r = rotordyn(&["--quiet", "frc", "--harmonics", "5", "--out", "q"], p);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(!p.join("q").exists());
+    let r = rotordyn(
+        &[
+            "--quiet",
+            "--set",
+            "excitation.unbalance_eccentricity_m=0",
+            "frc",
+            "--from",
+            "1.5",
+            "--to",
+            "2.5",
+            "--harmonics",
+            "5",
+            "--no-stability",
+            "--out",
+            "q",
+        ],
+        p,
+    );
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let meta = json(&p.join("q/frc.json"));
+    assert_eq!(meta["complete"], true);
+    let rows = std::fs::read_to_string(p.join("q/frc.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert_eq!(meta["rows"].as_u64(), Some(rows as u64));
+    assert!(!p.join("q/frc.csv.partial").exists());
+    assert_eq!(
+        run_entry(&p.join("q/manifest.json"), "frc")["complete"],
+        true
+    );
+}
+
+#[test]
+fn a_sweep_beyond_the_contact_regime_warns() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = rotordyn(
+        &[
+            "--set",
+            "excitation.support_acceleration_m_s2=[0, 3000, 0, 3000, 0]",
+            "sweep",
+            "--from",
+            "2.5",
+            "--to",
+            "3",
+            "--points",
+            "2",
+            "--direction",
+            "up",
+            "--out",
+            "w",
+        ],
+        dir.path(),
+    );
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    assert!(
+        err.contains("out of contact for most of each period"),
+        "{err}"
+    );
+}

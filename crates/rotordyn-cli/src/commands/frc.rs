@@ -122,14 +122,22 @@ pub fn execute(
 ) -> Result<Frc> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join(format!("{stem}.csv"));
-    // rows stream into `<stem>.csv.partial`, which becomes `<stem>.csv` at the end
+    // rows stream into `<stem>.csv.partial`, which becomes `<stem>.csv` at the end; it is
+    // opened with the first point, so that a case the continuation rejects writes nothing
     let partial = crate::output::temp_path(&path);
-    crate::output::will_write(&partial)?;
-    let mut file = std::fs::File::create(&partial)
-        .with_context(|| format!("cannot write {}", partial.display()))?;
-    file.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
+    let open_partial = || -> std::io::Result<std::fs::File> {
+        std::fs::create_dir_all(out)?;
+        crate::output::will_write(&partial).map_err(std::io::Error::other)?;
+        let mut f = std::fs::File::create(&partial)?;
+        f.write_all(
+            csv_string(&HEADER, &[])
+                .map_err(std::io::Error::other)?
+                .as_bytes(),
+        )?;
+        Ok(f)
+    };
+    let mut file: Option<std::fs::File> = None;
     let bar = if cli.quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -138,9 +146,16 @@ pub fn execute(
     let mut io_error = None;
     let clock = std::time::Instant::now();
     let frc = continue_frc(s, sweep, opts, |p| {
+        if file.is_none() && io_error.is_none() {
+            match open_partial() {
+                Ok(f) => file = Some(f),
+                Err(e) => io_error = Some(e),
+            }
+        }
+        let Some(f) = file.as_mut() else { return };
         if let Err(e) = csv_row(&row(p, w1, z0))
             .map_err(std::io::Error::other)
-            .and_then(|l| file.write_all(l.as_bytes()))
+            .and_then(|l| f.write_all(l.as_bytes()))
         {
             io_error.get_or_insert(e);
         }

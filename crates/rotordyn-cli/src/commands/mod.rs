@@ -8,6 +8,7 @@ mod orbit;
 mod report;
 mod resonances;
 mod sweep;
+mod sweep_control;
 
 use crate::cli::{Cli, Command};
 use crate::config::{self, ConfigError};
@@ -180,7 +181,7 @@ pub fn run(cli: Cli) -> Result<()> {
     };
     if let Some(name) = command {
         let keep: &[&str] = match &cli.command {
-            Some(Command::Sweep(a)) if a.resume => sweep::RESUME_KEEP,
+            Some(Command::Sweep(a)) if a.resume => sweep_control::RESUME_KEEP,
             _ => &[],
         };
         crate::output::start_run(&cli.out, name, keep);

@@ -244,5 +244,5 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
             }
         }
     }
-    super::sweep::check_outcomes(&run.points, args.strict)
+    super::sweep_control::check_outcomes(&run.points, args.strict)
 }

@@ -58,8 +58,9 @@ fn run_entry(path: &Path, command: &str) -> Value {
 }
 
 fn signal(child: &Child, sig: &str) {
-    let ok = Command::new("kill")
-        .args([sig, &child.id().to_string()])
+    // the shell's own `kill`: no procps needed
+    let ok = Command::new("sh")
+        .args(["-c", &format!("kill {sig} {}", child.id())])
         .status()
         .unwrap()
         .success();

@@ -35,7 +35,7 @@
 //!   and roller bearings loaded in five degrees of freedom*, J. Tribology 111 (1989) 142–148.
 
 use super::error::{positive, ModelError};
-use super::hertz::{contact_modulus, series, solve_point_contact};
+use super::hertz::{contact_ellipse, contact_modulus, series, solve_point_contact, ContactEllipse};
 use crate::numerics::small::{Mat5, Vec5, ZERO5};
 use std::f64::consts::PI;
 
@@ -138,6 +138,19 @@ pub struct BallBearing {
     sin_phi: Vec<f64>,
 }
 
+/// The largest ball count that fits on a pitch circle of diameter `dm` (m) with balls of
+/// diameter `db` (m): the largest N with `dm sin(π/N) > db`.
+fn max_balls(dm: f64, db: f64) -> usize {
+    if db >= dm {
+        return 0;
+    }
+    let n = (PI / (db / dm).asin()).ceil() as usize;
+    (1..=n)
+        .rev()
+        .find(|&k| dm * (PI / k as f64).sin() > db)
+        .unwrap_or(0)
+}
+
 impl BallBearing {
     /// Validates the data and derives the geometry. The Hertz constant is evaluated at the
     /// free contact angle until [`BallBearing::set_kn`] or the preload solver sets it at the
@@ -169,6 +182,18 @@ impl BallBearing {
                 format!(
                     "the groove radius RK = {rk} m must exceed the ball radius dB/2 = {} m",
                     db / 2.0
+                ),
+            ));
+        }
+        if rk > super::limits::MAX_CONFORMITY * db {
+            return Err(ModelError::invalid(
+                "bearing.groove_radius_m",
+                format!(
+                    "the groove radius RK = {rk} m is {:.3} ball diameters; an angular-contact \
+                     groove conforms to the ball (RK/dB between 0.5 and {}, in practice 0.515 … \
+                     0.58)",
+                    rk / db,
+                    super::limits::MAX_CONFORMITY
                 ),
             ));
         }
@@ -216,6 +241,21 @@ impl BallBearing {
         }
         let af = cos_af.acos();
         let n = spec.ball_count;
+        // the balls must fit on the pitch circle: the chord between neighbours, dm sin(π/N),
+        // must exceed the ball diameter (checked before the azimuth tables are allocated)
+        let dm = r1 + r2;
+        let chord = dm * (PI / n as f64).sin();
+        if chord.is_nan() || chord <= db {
+            return Err(ModelError::invalid(
+                "bearing.ball_count",
+                format!(
+                    "{n} balls of dB = {db} m do not fit on the pitch circle dm = {dm:.6} m: the \
+                     chord between neighbours dm·sin(π/N) = {chord:.4e} m must exceed dB \
+                     (at most {} balls)",
+                    max_balls(dm, db)
+                ),
+            ));
+        }
         let (sin_phi, cos_phi) = (0..n)
             .map(|j| (2.0 * PI * j as f64 / n as f64).sin_cos())
             .unzip();
@@ -331,6 +371,27 @@ impl BallBearing {
             inner_ellipticity: inner.ellipticity,
             outer_ellipticity: outer.ellipticity,
         }
+    }
+
+    /// The contact ellipses of the inner and outer contacts of a ball carrying `load_n` (N) at
+    /// contact angle `alpha` (rad), by Hertz theory from the geometry (also when the
+    /// load–deflection constant is overridden: the stresses are the theory's estimate).
+    pub fn contact_ellipses_at(&self, alpha: f64, load_n: f64) -> (ContactEllipse, ContactEllipse) {
+        let db = self.spec.ball_diameter_m;
+        let f = self.spec.groove_radius_m / db;
+        let gamma = db * alpha.cos() / self.pitch_diameter_m;
+        let nu = self.spec.poisson_ratio;
+        let e = self.spec.youngs_modulus_pa;
+        let e_star = contact_modulus(e, nu, e, nu);
+        let transverse = (2.0 - 1.0 / f) / db;
+        let ellipse = |rolling: f64| {
+            let c = solve_point_contact(rolling, transverse, e_star);
+            contact_ellipse(&c, rolling, transverse, e_star, load_n)
+        };
+        (
+            ellipse((2.0 / db) / (1.0 - gamma)),
+            ellipse((2.0 / db) / (1.0 + gamma)),
+        )
     }
 
     /// Deformation of a ball whose groove centres are `A0` apart at contact angle `α` (pure
@@ -573,6 +634,86 @@ mod tests {
             h.outer,
             ko
         );
+    }
+
+    #[test]
+    fn contact_pressure_agrees_with_hamrock_brewe_closed_form() {
+        // Hamrock & Brewe (1983): D_y = 2 (6 k² ℰ W R / (π E'))^{1/3},
+        // D_x = 2 (6 ℰ W R / (π k E'))^{1/3}, p_max = 6 W / (π D_x D_y); a few per cent.
+        let b = bearing();
+        let alpha = 15f64.to_radians();
+        let db = b.spec().ball_diameter_m;
+        let f = b.spec().groove_radius_m / db;
+        let gamma = db * alpha.cos() / b.pitch_diameter_m();
+        let e_prime = 2.0 * contact_modulus(2.1e11, 0.3, 2.1e11, 0.3);
+        let transverse = (2.0 - 1.0 / f) / db;
+        let w = 156.0;
+        let (inner, outer) = b.contact_ellipses_at(alpha, w);
+        for (kx, ellipse) in [
+            ((2.0 / db) / (1.0 - gamma), inner),
+            ((2.0 / db) / (1.0 + gamma), outer),
+        ] {
+            let (rx, ry) = (1.0 / kx, 1.0 / transverse);
+            let r = 1.0 / (kx + transverse);
+            let k = 1.0339 * (ry / rx).powf(0.636);
+            let e = 1.0003 + 0.5968 * rx / ry;
+            let dy = 2.0 * (6.0 * k * k * e * w * r / (PI * e_prime)).cbrt();
+            let dx = 2.0 * (6.0 * e * w * r / (PI * k * e_prime)).cbrt();
+            let p = 6.0 * w / (PI * dx * dy);
+            assert!(
+                (ellipse.max_pressure_pa / p - 1.0).abs() < 0.03,
+                "{} vs HB {p}",
+                ellipse.max_pressure_pa
+            );
+            assert!((ellipse.semi_major_m / (dy / 2.0) - 1.0).abs() < 0.03);
+            assert!((ellipse.semi_minor_m / (dx / 2.0) - 1.0).abs() < 0.03);
+        }
+        // the inner contact (more curved) carries the higher pressure
+        assert!(inner.max_pressure_pa > outer.max_pressure_pa);
+    }
+
+    #[test]
+    fn balls_fit_on_the_pitch_circle_up_to_the_chord_limit() {
+        // paper bearing: dm = 43.517 mm, dB = 11.51 mm; dm sin(π/11) = 12.26 mm > dB,
+        // dm sin(π/12) = 11.26 mm < dB
+        for (n, fits) in [
+            (3, true),
+            (11, true),
+            (12, false),
+            (30, false),
+            (usize::MAX, false),
+        ] {
+            let mut s = BallBearingSpec::paper();
+            s.ball_count = n;
+            let r = BallBearing::new(s);
+            assert_eq!(r.is_ok(), fits, "{n} balls");
+            if let Err(e) = r {
+                let e = e.to_string();
+                assert!(
+                    e.starts_with("bearing.ball_count") && e.contains("at most 11"),
+                    "{e}"
+                );
+            }
+        }
+        assert_eq!(max_balls(43.517e-3, 11.51e-3), 11);
+    }
+
+    #[test]
+    fn the_groove_must_conform_to_the_ball() {
+        for (rk, ok) in [
+            (5.76e-3, true),
+            (11.5e-3, true),
+            (11.52e-3, false),
+            (1.0, false),
+        ] {
+            let mut s = BallBearingSpec::paper();
+            s.groove_radius_m = rk;
+            let r = BallBearing::new(s);
+            assert_eq!(r.is_ok(), ok, "RK = {rk}: {r:?}");
+            if let Err(e) = r {
+                assert!(e.to_string().starts_with("bearing.groove_radius_m"));
+            }
+        }
     }
 
     /// Central differences of `reaction` against the analytic stiffness.

@@ -370,13 +370,104 @@ fn resolve_preload(
     bearing.set_kn(kn);
     let delta = bearing.thrust_deformation_m(alpha);
     let q0 = bearing.kn() * delta.powf(1.5);
-    Ok(PreloadState {
+    let state = PreloadState {
         force_n: n * q0 * alpha.sin(),
         axial_approach_m: bearing.thrust_approach_m(alpha),
         contact_angle_rad: alpha,
         ball_load_n: q0,
         deformation_m: delta,
-    })
+    };
+    check_hertz_range(bearing, preload, &state)?;
+    Ok(state)
+}
+
+/// The dotted configuration key of a preload.
+fn preload_key(preload: Preload) -> &'static str {
+    match preload {
+        Preload::ForceN(_) => "preload.force_n",
+        Preload::AxialApproachM(_) => "preload.axial_approach_m",
+        Preload::ContactAngleDeg(_) => "preload.contact_angle_deg",
+    }
+}
+
+/// Rejects a preload state outside the elastic point-contact theory ([`super::limits`]): the
+/// maximum Hertz pressure above the ISO 76 static-capacity pressure, a contact ellipse not small
+/// against the ball, a non-finite state, or a state that does not reproduce the value given.
+fn check_hertz_range(
+    bearing: &BallBearing,
+    preload: Preload,
+    s: &PreloadState,
+) -> Result<(), ModelError> {
+    use super::limits::{MAX_CONTACT_PRESSURE_PA, MAX_SEMI_MINOR_TO_BALL_RADIUS};
+    let key = preload_key(preload);
+    let finite = [
+        s.force_n,
+        s.axial_approach_m,
+        s.contact_angle_rad,
+        s.ball_load_n,
+        s.deformation_m,
+    ]
+    .iter()
+    .all(|v| v.is_finite());
+    if !finite || s.ball_load_n <= 0.0 {
+        return Err(ModelError::invalid(
+            key,
+            format!(
+                "the preload state is not finite and positive (Fa0 = {:e} N, z0 = {:e} m, \
+                 ball load {:e} N)",
+                s.force_n, s.axial_approach_m, s.ball_load_n
+            ),
+        ));
+    }
+    // the state must be the one asked for (the bisection and atan2 saturate near 90°)
+    let (given, got, unit) = match preload {
+        Preload::ForceN(f) => (f, s.force_n, "N"),
+        Preload::AxialApproachM(z) => (z, s.axial_approach_m, "m"),
+        Preload::ContactAngleDeg(a) => (a, s.contact_angle_rad.to_degrees(), "°"),
+    };
+    if (got - given).abs() > 1e-6 * given.abs() {
+        return Err(ModelError::invalid(
+            key,
+            format!("{given} {unit} cannot be reached: the preload solve gives {got} {unit}"),
+        ));
+    }
+    let (inner, outer) = bearing.contact_ellipses_at(s.contact_angle_rad, s.ball_load_n);
+    let (p_max, race) = if inner.max_pressure_pa >= outer.max_pressure_pa {
+        (inner.max_pressure_pa, "inner")
+    } else {
+        (outer.max_pressure_pa, "outer")
+    };
+    if p_max.is_nan() || p_max > MAX_CONTACT_PRESSURE_PA {
+        return Err(ModelError::invalid(
+            key,
+            format!(
+                "the preload (Fa0 = {:.4e} N, ball load Q0 = {:.4e} N, deformation δ0 = {:.4e} m) \
+                 gives a maximum Hertz contact pressure of {:.3} GPa at the {race} race, above \
+                 {:.1} GPa, the ISO 76 static-capacity pressure of bearing steel: the rings would \
+                 deform plastically, outside the elastic Hertz theory",
+                s.force_n,
+                s.ball_load_n,
+                s.deformation_m,
+                p_max / 1e9,
+                MAX_CONTACT_PRESSURE_PA / 1e9
+            ),
+        ));
+    }
+    let ball_radius = bearing.spec().ball_diameter_m / 2.0;
+    let ratio = inner.semi_minor_m.max(outer.semi_minor_m) / ball_radius;
+    if ratio.is_nan() || ratio > MAX_SEMI_MINOR_TO_BALL_RADIUS {
+        return Err(ModelError::invalid(
+            key,
+            format!(
+                "the preload (ball load Q0 = {:.4e} N, deformation δ0 = {:.4e} m) gives a contact \
+                 ellipse whose semi-minor axis is {ratio:.3} of the ball radius, above \
+                 {MAX_SEMI_MINOR_TO_BALL_RADIUS}: Hertz point-contact theory needs contacts small \
+                 against the ball",
+                s.ball_load_n, s.deformation_m
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Isotropic linear springs at the journals, for comparison with linear codes: radial stiffness
@@ -541,6 +632,61 @@ mod tests {
             (Preload::AxialApproachM(-1e-6), "preload.axial_approach_m"),
         ] {
             let mut s = PairSpec::paper();
+            s.preload = p;
+            let e = PreloadedPair::new(&s, 0.5).unwrap_err().to_string();
+            assert!(e.starts_with(key), "{e}");
+        }
+    }
+
+    #[test]
+    fn preloads_beyond_the_hertz_range_are_rejected_with_the_key_given() {
+        // the ISO 76 limit lies between these: the default (15°) is far below it
+        let mut s = PairSpec::paper();
+        let p = pair(&s);
+        let (inner, _) = p
+            .bearing()
+            .contact_ellipses_at(p.preload().contact_angle_rad, p.preload().ball_load_n);
+        assert!(inner.max_pressure_pa > 0.5e9 && inner.max_pressure_pa < 2.0e9);
+        // find the force at 4.2 GPa by bisection on the force, then check either side of it
+        let pressure = |f: f64| {
+            // the thrust state of force f, solved here without the range check
+            let b = BallBearing::new(BallBearingSpec::paper()).unwrap();
+            let n = b.ball_count() as f64;
+            let (mut lo, mut hi) = (b.free_contact_angle_rad(), 1.5);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                let kn = b.hertz_at(mid).combined;
+                if n * kn * b.thrust_deformation_m(mid).powf(1.5) * mid.sin() < f {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let kn = b.hertz_at(lo).combined;
+            let q = kn * b.thrust_deformation_m(lo).powf(1.5);
+            b.contact_ellipses_at(lo, q).0.max_pressure_pa
+        };
+        let (mut lo, mut hi) = (100.0_f64, 1e6_f64);
+        for _ in 0..60 {
+            let mid = (lo * hi).sqrt();
+            if pressure(mid) < crate::model::limits::MAX_CONTACT_PRESSURE_PA {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        s.preload = Preload::ForceN(lo * 0.99);
+        assert!(PreloadedPair::new(&s, 0.5).is_ok());
+        s.preload = Preload::ForceN(lo * 1.01);
+        let e = PreloadedPair::new(&s, 0.5).unwrap_err().to_string();
+        assert!(e.starts_with("preload.force_n") && e.contains("GPa"), "{e}");
+        // the same state given as an approach or an angle is blamed on that key
+        for (p, key) in [
+            (Preload::AxialApproachM(1.0), "preload.axial_approach_m"),
+            (Preload::AxialApproachM(1e300), "preload.axial_approach_m"),
+            (Preload::ContactAngleDeg(60.0), "preload.contact_angle_deg"),
+            (Preload::ForceN(1e9), "preload.force_n"),
+        ] {
             s.preload = p;
             let e = PreloadedPair::new(&s, 0.5).unwrap_err().to_string();
             assert!(e.starts_with(key), "{e}");

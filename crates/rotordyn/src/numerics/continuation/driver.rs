@@ -27,6 +27,9 @@ pub enum StopReason {
     },
     /// The observer returned [`ObserverControl::Stop`].
     ObserverStopped,
+    /// The branch returned to its first point: it is a closed curve (an isola, or a loop
+    /// of the branch through the start), fully traced.
+    Closed,
 }
 
 /// A traced branch.
@@ -80,13 +83,16 @@ where
         match stepper.step() {
             Ok(point) => {
                 let control = observer(stepper.problem_mut(), &point);
-                let at_end = point.at_end;
+                let (at_end, closes) = (point.at_end, point.closes);
                 points.push(point);
                 if control == ObserverControl::Stop {
                     break StopReason::ObserverStopped;
                 }
                 if at_end {
                     break StopReason::ReachedEnd;
+                }
+                if closes {
+                    break StopReason::Closed;
                 }
             }
             Err(ContinuationError::StepTooSmall { at }) => break StopReason::StepTooSmall { at },

@@ -5,17 +5,26 @@
 //! Work is done in scaled variables `ỹ = (x ./ x_scale, λ / λ_scale)`; arclength, tangents
 //! and step sizes are measured there.
 //!
-//! * **Start**: Newton in `x` at the fixed `λ₀` (`λ_min` for `direction = +1`, `λ_max` for
-//!   `−1`); the initial tangent has its `λ`-component along `direction`.
+//! * **Start**: Newton in `x` at the fixed `λ₀` ([`ContinuationOptions::lambda_start`], or
+//!   `λ_min` for `direction = +1`, `λ_max` for `−1`); the initial tangent has its
+//!   `λ`-component along `direction`.
+//! * **Scaling**: `x_scale` and `lambda_scale` are fixed scales, or with
+//!   [`ContinuationOptions::scale_by_solution`] lower bounds of a solution-relative scale
+//!   `max(x_scale_j, ‖x‖₂)` re-evaluated at every step (the tangent is transformed with
+//!   it), so that the step length is a relative change of the solution.
 //! * **Predictor**: `ỹ_p = ỹ_i + Δs t_i` with the unit tangent `t_i`, the null vector of the
 //!   scaled Jacobian `[R_x R_λ]`, obtained from the bordered system
 //!   `[R_x R_λ; t_{i−1}ᵀ] t = e_{m+1}` and thereby oriented along the previous tangent.
 //! * **Corrector**: Newton on the bordered system `R(ỹ) = 0`,
 //!   `t_iᵀ (ỹ − ỹ_i) = Δs` (Keller's pseudo-arclength condition).
 //! * **Step control**: after success `Δs ← Δs · clamp(target/iterations, ½, 2)` within
-//!   `[ds_min, ds_max]`; on failure (no convergence, or the tangent turned by more than
-//!   `max_turn_angle`) `Δs` is halved and the step retried; below `ds_min` the step fails
-//!   with [`ContinuationError::StepTooSmall`].
+//!   `[ds_min, ds_max]`, and before the predictor `Δs` is cut so that the predicted
+//!   relative change of `x` stays below `max_relative_change`; on failure (no convergence,
+//!   Newton updates contracting by less than `max_contraction`, or the tangent turned by
+//!   more than `max_turn_angle`) `Δs` is halved and the step retried; below `ds_min` the
+//!   step fails with [`ContinuationError::StepTooSmall`].
+//! * **Closure**: a step whose chord passes the first point again, in the direction the
+//!   branch left it, ends the branch ([`StopReason::Closed`]): an isola or a loop.
 //! * **Range ends**: a corrected point beyond `[λ_min, λ_max]` is replaced by a point solved
 //!   at exactly the crossed bound (Newton at fixed `λ` from the interpolated guess); it is
 //!   marked [`Point::at_end`] and the driver stops.
@@ -46,6 +55,7 @@ mod options;
 mod point;
 #[cfg(test)]
 mod tests;
+pub mod workspace;
 
 pub use arclength::PseudoArclength;
 pub use driver::{trace, Branch, ObserverControl, StopReason};

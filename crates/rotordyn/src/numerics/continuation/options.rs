@@ -36,6 +36,21 @@ pub struct ContinuationOptions {
     pub locate_folds: bool,
     /// Tolerance on the `λ`-component of the unit scaled tangent at a located fold.
     pub fold_tolerance: f64,
+    /// Start the branch at this parameter instead of the range end given by `direction`
+    /// (it must lie in `[lambda_min, lambda_max]`).
+    pub lambda_start: Option<f64>,
+    /// Scale the unknowns by the solution's own size: `x̃_j = x_j / max(x_scale_j, ‖x‖₂)`,
+    /// re-evaluated at every step, so that a step changes the solution by about `Δs` of its
+    /// size whatever its magnitude.
+    pub scale_by_solution: bool,
+    /// Largest predicted relative change of the solution `‖Δx‖/max(‖x‖, ‖x_scale‖/√m)` per
+    /// step; a longer predictor is shortened before the corrector runs.
+    pub max_relative_change: f64,
+    /// Largest contraction `‖δ_{k+1}‖/‖δ_k‖` of consecutive Newton updates of a corrector;
+    /// a corrector contracting more slowly is abandoned and the step retried shorter.
+    pub max_contraction: f64,
+    /// Stop when the branch returns to its first point ([`StopReason::Closed`](super::StopReason::Closed)).
+    pub detect_closure: bool,
 }
 
 impl Default for ContinuationOptions {
@@ -56,6 +71,11 @@ impl Default for ContinuationOptions {
             max_turn_angle: 0.5,
             locate_folds: true,
             fold_tolerance: 1e-9,
+            lambda_start: None,
+            scale_by_solution: false,
+            max_relative_change: f64::INFINITY,
+            max_contraction: 0.7,
+            detect_closure: true,
         }
     }
 }
@@ -104,6 +124,17 @@ impl ContinuationOptions {
         }
         if self.max_turn_angle.is_nan() || self.max_turn_angle <= 0.0 {
             return bad("max_turn_angle must be positive");
+        }
+        if let Some(l) = self.lambda_start {
+            if !(l >= self.lambda_min && l <= self.lambda_max) {
+                return bad("lambda_start must lie in [lambda_min, lambda_max]");
+            }
+        }
+        if self.max_relative_change.is_nan() || self.max_relative_change <= 0.0 {
+            return bad("max_relative_change must be positive");
+        }
+        if self.max_contraction.is_nan() || self.max_contraction <= 0.0 {
+            return bad("max_contraction must be positive");
         }
         Ok(())
     }

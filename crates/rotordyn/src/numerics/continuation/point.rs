@@ -34,6 +34,9 @@ pub struct Point {
     pub fold: Option<Fold>,
     /// The point lies on an end of the parameter range (the last point).
     pub at_end: bool,
+    /// The step to this point passed the first point of the branch again: the branch is a
+    /// closed curve (the last point).
+    pub closes: bool,
 }
 
 impl Point {

@@ -17,11 +17,15 @@
 
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
-use crate::numerics::continuation::{trace, ContinuationOptions, ObserverControl, StopReason};
+use crate::numerics::continuation::{
+    trace, ContinuationOptions, ObserverControl, Point, StopReason,
+};
+use crate::numerics::hbm::harmonic_balance::{solve_by_amplitude_homotopy, HomotopyOptions};
 use crate::numerics::hbm::{FrequencyDerivative, HarmonicBalance, PeriodicallyForced};
 use crate::numerics::small::Vec5;
 use crate::numerics::stability::bifurcation::Bifurcation;
 use crate::numerics::stability::floquet::FloquetSpectrum;
+use crate::numerics::stability::hbm_floquet::{hbm_floquet, HbmFloquetOptions};
 use crate::numerics::stability::hill::{hill_stability, HillOptions};
 use crate::numerics::SecondOrderSystem;
 use thiserror::Error;
@@ -170,6 +174,19 @@ impl PeriodicallyForced for RotorHbm {
     }
 }
 
+/// How the stability of the periodic solutions is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StabilityMethod {
+    /// Floquet multipliers of the monodromy matrix integrated along the harmonic-balance
+    /// solution (4th-order Magnus, [`crate::numerics::stability::hbm_floquet`]): `2n × 2n`
+    /// matrices only, about a millisecond per point.
+    #[default]
+    Monodromy,
+    /// Hill's method: the full `2n(2H+1)` eigenproblem with eigenvectors
+    /// ([`crate::numerics::stability::hill`]).
+    Hill,
+}
+
 /// Settings of a rotor continuation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrcOptions {
@@ -182,13 +199,18 @@ pub struct FrcOptions {
     pub from_bar: f64,
     /// End of the range (same units).
     pub to_bar: f64,
-    /// Initial, minimum and maximum arclength steps (scaled units: z0 and ω₁).
+    /// Initial, minimum and maximum arclength steps (scaled units: the solution's size, at
+    /// least z0, and ω₁ — or a fiftieth of a range wider than 50).
     pub ds: (f64, f64, f64),
-    /// Largest number of points.
+    /// Largest number of points over all branches ([`BranchEnd::MaxPoints`]).
     pub max_points: usize,
-    /// Compute stability by Hill's method.
+    /// Largest number of branches traced to cover the range.
+    pub max_branches: usize,
+    /// Compute stability.
     pub stability: bool,
-    /// Hill's method on every `stability_stride`-th point, at folds and determinant sign
+    /// How.
+    pub stability_method: StabilityMethod,
+    /// Stability on every `stability_stride`-th point, at folds and determinant sign
     /// changes and their neighbours, and on every point of an interval whose two ends differ in
     /// their number of unstable exponents; the points between two evaluated points that agree
     /// take their verdict (`stability_inferred`). 1 evaluates every point.
@@ -204,8 +226,10 @@ impl Default for FrcOptions {
             to_bar: 7.0,
             ds: (0.01, 1e-6, 0.08),
             max_points: 20_000,
+            max_branches: 8,
             stability: true,
-            stability_stride: 4,
+            stability_method: StabilityMethod::Monodromy,
+            stability_stride: 1,
         }
     }
 }
@@ -213,6 +237,8 @@ impl Default for FrcOptions {
 /// One point of a continued curve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrcPoint {
+    /// Branch number (1, 2, …; see [`Frc::branches`]).
+    pub branch: usize,
     /// Point number along the branch.
     pub index: usize,
     /// Support frequency ω (rad/s).
@@ -221,9 +247,9 @@ pub struct FrcPoint {
     pub spin_rad_s: f64,
     /// Peak-to-peak of every coordinate over one period (m).
     pub p2p_m: Vec5,
-    /// Stability by Hill's method (None when not computed or when it failed).
+    /// Stability (None when not computed or when it failed).
     pub stable: Option<bool>,
-    /// Largest real part of the Floquet exponents (1/s), where Hill's method was evaluated.
+    /// Largest real part of the Floquet exponents (1/s), where stability was evaluated.
     pub max_real_exponent: Option<f64>,
     /// The verdict is taken from the evaluated neighbours, which agree (see
     /// [`FrcOptions::stability_stride`]).
@@ -242,19 +268,299 @@ pub struct FrcPoint {
     pub harmonic_share: f64,
 }
 
-/// A continued curve.
+/// How the first point of a branch was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StartMethod {
+    /// Newton from the linear response.
+    Newton,
+    /// Continuation in the excitation amplitude from the linear response at 1/1000 of the
+    /// excitation, after Newton failed; `points` continuation points.
+    AmplitudeHomotopy {
+        /// Points of the homotopy.
+        points: usize,
+    },
+}
+
+/// Why a branch ended, in the swept variable's units (ω̄ or Ω̄).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BranchEnd {
+    /// A point on an end of the requested range.
+    ReachedEnd {
+        /// The end reached.
+        at_bar: f64,
+    },
+    /// The branch came back to its first point: a closed curve.
+    Closed,
+    /// The corrector failed with the smallest step after the point at `at_bar`.
+    StepTooSmall {
+        /// Last point.
+        at_bar: f64,
+    },
+    /// The point limit ([`FrcOptions::max_points`]) was reached.
+    MaxPoints {
+        /// Last point.
+        at_bar: f64,
+    },
+    /// The branch ran onto an earlier branch (the rest of the curve is already traced).
+    Joined {
+        /// The earlier branch.
+        branch: usize,
+        /// Where.
+        at_bar: f64,
+    },
+}
+
+/// One traced branch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrcBranch {
+    /// Number (1, 2, …).
+    pub index: usize,
+    /// Where it started (ω̄ or Ω̄).
+    pub start_bar: f64,
+    /// Initial direction in the swept variable (+1 up, −1 down).
+    pub direction: i32,
+    /// How the first point was found.
+    pub start: StartMethod,
+    /// Why it ended.
+    pub end: BranchEnd,
+    /// Smallest and largest swept value it reached: it covers this interval.
+    pub span_bar: (f64, f64),
+    /// Its points are `Frc::points[first_point .. first_point + points]`.
+    pub first_point: usize,
+    /// Number of points.
+    pub points: usize,
+    /// Swept values of the folds along it.
+    pub folds_bar: Vec<f64>,
+}
+
+impl FrcBranch {
+    /// Why the branch ended, in words (`var` is the swept variable's name, e.g. `ω̄`).
+    pub fn describe_end(&self, var: &str, range: (f64, f64)) -> String {
+        let end_name = |at: f64| {
+            if (at - range.0).abs() <= (at - range.1).abs() {
+                "lower"
+            } else {
+                "upper"
+            }
+        };
+        let folds = match self.folds_bar.len() {
+            0 => String::new(),
+            1 => format!(" after turning at a fold at {var} = {:.4}", self.folds_bar[0]),
+            k => format!(" after {k} folds"),
+        };
+        match self.end {
+            BranchEnd::ReachedEnd { at_bar } => {
+                let back = (at_bar - self.start_bar).abs() <= 1e-9 * at_bar.abs().max(1e-9);
+                format!(
+                    "reached the {} end of the range, {var} = {at_bar:.4}{folds}{}",
+                    end_name(at_bar),
+                    if back { " (back where it started)" } else { "" }
+                )
+            }
+            BranchEnd::Closed => format!(
+                "closed on itself{folds}: a closed curve spanning {var} = {:.4}–{:.4}, traced once around",
+                self.span_bar.0, self.span_bar.1
+            ),
+            BranchEnd::StepTooSmall { at_bar } => format!(
+                "stopped at {var} = {at_bar:.4}{folds}: the corrector failed even with the smallest step (a non-smooth point such as a change of ball contact, or a bifurcation)"
+            ),
+            BranchEnd::MaxPoints { at_bar } => format!(
+                "stopped at {var} = {at_bar:.4}{folds}: the point limit was reached"
+            ),
+            BranchEnd::Joined { branch, at_bar } => format!(
+                "ran onto branch {branch} at {var} = {at_bar:.4}{folds} (the rest of that curve is already traced)"
+            ),
+        }
+    }
+
+    /// How the branch started, in words.
+    pub fn describe_start(&self, var: &str) -> String {
+        let dir = if self.direction > 0 { "up" } else { "down" };
+        match self.start {
+            StartMethod::Newton => format!(
+                "started at {var} = {:.4} going {dir}, by Newton from the linear response",
+                self.start_bar
+            ),
+            StartMethod::AmplitudeHomotopy { points } => format!(
+                "started at {var} = {:.4} going {dir}, by continuation in the excitation amplitude from the linear response ({points} points; Newton alone did not converge)",
+                self.start_bar
+            ),
+        }
+    }
+}
+
+/// A part of the requested range that no branch covers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gap {
+    /// Lower end (ω̄ or Ω̄).
+    pub from_bar: f64,
+    /// Upper end.
+    pub to_bar: f64,
+    /// Why it was not covered.
+    pub reason: String,
+}
+
+/// What part of the requested range the branches cover.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coverage {
+    /// The requested range (ω̄ or Ω̄).
+    pub requested: (f64, f64),
+    /// The union of the branches' spans, merged and sorted.
+    pub covered: Vec<(f64, f64)>,
+    /// The uncovered parts with the reason.
+    pub gaps: Vec<Gap>,
+}
+
+impl Coverage {
+    /// Whether the whole requested range is covered.
+    pub fn complete(&self) -> bool {
+        self.gaps.is_empty()
+    }
+
+    /// Covered share of the requested range (0…1).
+    pub fn fraction(&self) -> f64 {
+        let w = self.requested.1 - self.requested.0;
+        let c: f64 = self.covered.iter().map(|(a, b)| b - a).sum();
+        (c / w).clamp(0.0, 1.0)
+    }
+}
+
+/// A continued curve: one or more branches.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frc {
-    /// Points in continuation order.
+    /// Points of all branches, branch after branch, each in continuation order.
     pub points: Vec<FrcPoint>,
-    /// Why the continuation stopped.
+    /// Why the first branch stopped.
     pub stop: StopReason,
     /// AFT samples per period used.
     pub samples: usize,
+    /// The branches.
+    pub branches: Vec<FrcBranch>,
+    /// What they cover.
+    pub coverage: Coverage,
+}
+
+/// Merged, sorted union of intervals.
+fn union(mut spans: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    spans.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for (a, b) in spans {
+        match out.last_mut() {
+            Some(last) if a <= last.1 => last.1 = last.1.max(b),
+            _ => out.push((a, b)),
+        }
+    }
+    out
+}
+
+/// The parts of `[lo, hi]` outside `covered` (sorted, merged), ignoring slivers below `tol`.
+fn complement(lo: f64, hi: f64, covered: &[(f64, f64)], tol: f64) -> Vec<(f64, f64)> {
+    let mut gaps = Vec::new();
+    let mut at = lo;
+    for &(a, b) in covered {
+        if a > at + tol {
+            gaps.push((at, a.min(hi)));
+        }
+        at = at.max(b);
+    }
+    if hi > at + tol {
+        gaps.push((at, hi));
+    }
+    gaps
+}
+
+/// A candidate start: swept value and directions to trace from it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Candidate {
+    bar: f64,
+    directions: &'static [i32],
+}
+
+/// Candidate starts for a gap `(a, b)` of `[lo, hi]`, most promising first: the uncovered
+/// end of the range (going inwards), then points inside the gap in both directions.
+fn candidates(gap: (f64, f64), lo: f64, hi: f64, tol: f64) -> Vec<Candidate> {
+    let (a, b) = gap;
+    let mut c = Vec::new();
+    if a <= lo + tol {
+        c.push(Candidate {
+            bar: lo,
+            directions: &[1],
+        });
+    }
+    if b >= hi - tol {
+        c.push(Candidate {
+            bar: hi,
+            directions: &[-1],
+        });
+    }
+    for f in [0.5, 0.25, 0.75] {
+        c.push(Candidate {
+            bar: a + f * (b - a),
+            directions: &[1, -1],
+        });
+    }
+    c
+}
+
+/// Previous branches' points in scaled variables, to recognise a branch that runs onto one
+/// of them.
+struct Traced {
+    /// `(branch, scaled [x, λ])` per point, branch after branch.
+    points: Vec<(usize, Vec<f64>)>,
+}
+
+impl Traced {
+    /// The earlier branch (other than `skip`) one of whose segments passes within a fifth of
+    /// its length of `y` (the sagitta of an arc turning by ≤ 0.5 rad is about a sixteenth).
+    fn hit(&self, y: &[f64], skip: &[usize]) -> Option<usize> {
+        let lam = y.len() - 1;
+        for w in self.points.windows(2) {
+            let ((ba, a), (bb, b)) = (&w[0], &w[1]);
+            if ba != bb || skip.contains(ba) {
+                continue;
+            }
+            let (lo, hi) = (a[lam].min(b[lam]), a[lam].max(b[lam]));
+            let mut len2 = 0.0;
+            for j in 0..y.len() {
+                len2 += (b[j] - a[j]) * (b[j] - a[j]);
+            }
+            let len = len2.sqrt();
+            if y[lam] < lo - 0.2 * len || y[lam] > hi + 0.2 * len || len == 0.0 {
+                continue;
+            }
+            let mut along = 0.0;
+            for j in 0..y.len() {
+                along += (b[j] - a[j]) * (y[j] - a[j]);
+            }
+            let theta = (along / len2).clamp(0.0, 1.0);
+            let mut d2 = 0.0;
+            for j in 0..y.len() {
+                let p = a[j] + theta * (b[j] - a[j]);
+                d2 += (y[j] - p) * (y[j] - p);
+            }
+            if d2.sqrt() <= 0.2 * len {
+                return Some(*ba);
+            }
+        }
+        None
+    }
 }
 
 /// Continues the case `sweep` of `system` over `opts`' range, calling `observer` on every point
 /// as it is found (stability and bifurcations are filled in afterwards in the result).
+///
+/// The range is covered by as many branches as needed (up to [`FrcOptions::max_branches`]):
+/// the first starts at the lower end going up; while part of the range is uncovered (the
+/// branch turned at a fold and left through the lower end, closed on itself, or stopped), a
+/// new branch starts at the uncovered end of the range, or inside an interior gap in both
+/// directions. A start where Newton from the linear response fails is reached by
+/// continuation in the excitation amplitude ([`solve_by_amplitude_homotopy`]). A branch
+/// that runs onto an earlier one stops there.
+///
+/// # Errors
+///
+/// [`FrcError::NotPeriodic`], [`FrcError::Unsupported`] for the case;
+/// [`FrcError::Continuation`] if no branch could be started anywhere in the range.
 pub fn continue_frc(
     system: &RotorBearingSystem,
     sweep: FrcSweep,
@@ -264,10 +570,18 @@ pub fn continue_frc(
     let rotor = RotorHbm::new(system, sweep)?;
     let w1 = system.omega1();
     let (a, b) = sweep.multiples();
-    // the swept variable in units of ω₁ → base frequency
+    let var = match sweep {
+        FrcSweep::Spin => "Ω̄",
+        _ => "ω̄",
+    };
+    // the swept variable in units of ω₁ ↔ base frequency
     let to_base = |bar: f64| match sweep {
         FrcSweep::Spin => bar * w1,
         _ => bar * w1 / a,
+    };
+    let to_bar = |base: f64| match sweep {
+        FrcSweep::Spin => base / w1,
+        _ => base * a / w1,
     };
     let h = opts.harmonics.max(1);
     let mut hb = HarmonicBalance::new(rotor, h, opts.oversampling.max(2));
@@ -280,132 +594,335 @@ pub fn continue_frc(
     let force_scale = system.preload().map_or(1.0, |p| p.force_n.max(1.0));
     hb.set_residual_scale(force_scale);
     let m = hb.unknowns();
-    let copts = ContinuationOptions {
-        lambda_min: to_base(opts.from_bar),
-        lambda_max: to_base(opts.to_bar),
+    let (lo_bar, hi_bar) = (opts.from_bar, opts.to_bar);
+    let lambda_scale = w1 * ((hi_bar - lo_bar) / 50.0).max(1.0);
+    let base_options = ContinuationOptions {
+        lambda_min: to_base(lo_bar),
+        lambda_max: to_base(hi_bar),
         ds_initial: opts.ds.0,
         ds_min: opts.ds.1,
         ds_max: opts.ds.2,
         max_points: opts.max_points,
         newton_tol: 1e-9,
         x_scale: vec![z0; m],
-        lambda_scale: w1,
+        lambda_scale,
+        scale_by_solution: true,
+        max_relative_change: 0.3,
         ..Default::default()
     };
-    let x0 = hb
-        .linearized_guess(copts.lambda_min)
-        .map_err(|e| FrcError::Continuation(format!("no starting point: {e}")))?;
-    let hill = HillOptions::default();
-    let mut spectra: Vec<Option<FloquetSpectrum>> = Vec::new();
-    let mut points: Vec<FrcPoint> = Vec::new();
+    let tol = 1e-9 * (hi_bar - lo_bar);
     let top = (h / 5).max(1);
-    let stride = opts.stability_stride.max(1);
-    let branch = trace(&mut hb, &x0, &copts, |hb, point| {
-        let i = points.len();
-        let spectrum = if opts.stability && (stride == 1 || i % stride == 0) {
-            hill_stability(hb, &point.x, point.lambda, &hill).ok()
-        } else {
-            None
-        };
-        let p2p = hb.peak_to_peak(&point.x);
-        let fp = FrcPoint {
-            index: points.len(),
-            omega_rad_s: a * point.lambda,
-            spin_rad_s: if b > 0.0 {
-                b * point.lambda
-            } else {
-                system.spin()
-            },
-            p2p_m: std::array::from_fn(|i| p2p[i]),
-            stable: spectrum.as_ref().map(|s| s.stable),
-            max_real_exponent: spectrum.as_ref().map(|s| s.max_real),
-            stability_inferred: false,
-            bifurcation: None,
-            fold: point.fold.is_some(),
-            residual: point.residual_norm,
-            iterations: point.iterations,
-            harmonics: h,
-            harmonic_share: hb.harmonic_share(&point.x, top),
-        };
-        observer(&fp);
-        points.push(fp);
-        spectra.push(spectrum);
-        ObserverControl::Continue
-    })
-    .map_err(|e| FrcError::Continuation(e.to_string()))?;
-    let n = points.len();
-    if opts.stability && n > 0 {
-        let mut evaluate = |i: usize, spectra: &mut Vec<Option<FloquetSpectrum>>| {
-            if spectra[i].is_none() {
-                let p = &branch.points[i];
-                spectra[i] = hill_stability(&mut hb, &p.x, p.lambda, &hill).ok();
-            }
-        };
-        // the last point, folds and determinant sign changes with their neighbours
-        evaluate(n - 1, &mut spectra);
-        for i in 1..n {
-            let (a, b) = (&branch.points[i - 1], &branch.points[i]);
-            if b.fold.is_some() || a.det_sign * b.det_sign < 0.0 {
-                for j in i.saturating_sub(1)..(i + 2).min(n) {
-                    evaluate(j, &mut spectra);
-                }
-            }
+    let mut points: Vec<FrcPoint> = Vec::new();
+    let mut raw: Vec<Point> = Vec::new();
+    let mut branches: Vec<FrcBranch> = Vec::new();
+    let mut traced = Traced { points: Vec::new() };
+    let mut failed: Vec<f64> = Vec::new();
+    let mut first_stop = StopReason::ReachedEnd;
+    let mut budget_hit = false;
+    let scaled = |x: &[f64], lambda: f64| -> Vec<f64> {
+        x.iter()
+            .map(|v| v / z0)
+            .chain(std::iter::once(lambda / lambda_scale))
+            .collect()
+    };
+    'cover: loop {
+        let covered = union(branches.iter().map(|b| b.span_bar).collect());
+        let gaps = complement(lo_bar, hi_bar, &covered, tol);
+        if gaps.is_empty() || branches.len() >= opts.max_branches || budget_hit {
+            break;
         }
-        // every interval whose ends disagree is evaluated in full
-        let count = |s: &Option<FloquetSpectrum>| s.as_ref().map(|s| s.unstable_count);
-        let mut i = 0;
-        while i < n {
-            let Some(j) = (i + 1..n).find(|&j| spectra[j].is_some()) else {
-                break;
+        let Some(cand) = gaps
+            .iter()
+            .flat_map(|g| candidates(*g, lo_bar, hi_bar, tol))
+            .find(|c| !failed.iter().any(|f| (f - c.bar).abs() <= tol))
+        else {
+            break;
+        };
+        // the first point: Newton from the linear response, else the amplitude homotopy
+        let lambda0 = to_base(cand.bar);
+        let mut start = StartMethod::Newton;
+        let mut x0 = hb.linearized_guess(lambda0).ok().and_then(|mut x| {
+            hb.solve(&mut x, lambda0, base_options.newton_tol, 30)
+                .ok()
+                .map(|_| x)
+        });
+        if x0.is_none() {
+            let homotopy = HomotopyOptions {
+                x_scale: vec![z0; m],
+                newton_tol: base_options.newton_tol,
+                ..Default::default()
             };
-            if j > i + 1
-                && (count(&spectra[i]) != count(&spectra[j]) || count(&spectra[i]).is_none())
-            {
-                for k in i + 1..j {
-                    evaluate(k, &mut spectra);
-                }
-            }
-            i = j;
-        }
-        for (k, p) in points.iter_mut().enumerate() {
-            match &spectra[k] {
-                Some(sp) => {
-                    p.stable = Some(sp.stable);
-                    p.max_real_exponent = Some(sp.max_real);
-                }
-                None => {
-                    let prev = (0..k).rev().find_map(|j| spectra[j].as_ref());
-                    p.stable = prev.map(|s| s.stable);
-                    p.stability_inferred = p.stable.is_some();
-                }
+            if let Ok((x, n)) = solve_by_amplitude_homotopy(&mut hb, lambda0, &homotopy) {
+                start = StartMethod::AmplitudeHomotopy { points: n };
+                x0 = Some(x);
             }
         }
-        // bifurcations between consecutive evaluated points
-        for k in 1..n {
-            if let (Some(a), Some(b)) = (&spectra[k - 1], &spectra[k]) {
-                let (pa, pb) = (&branch.points[k - 1], &branch.points[k]);
-                points[k].bifurcation = crate::numerics::stability::bifurcation::classify(
-                    a,
-                    b,
-                    pb.fold.is_some(),
-                    pa.det_sign * pb.det_sign < 0.0,
-                );
-            } else if branch.points[k].fold.is_some() {
-                points[k].bifurcation = Some(Bifurcation::Fold);
+        let Some(x0) = x0 else {
+            failed.push(cand.bar);
+            continue;
+        };
+        let siblings_from = branches.len() + 1;
+        for &direction in cand.directions {
+            let remaining = opts.max_points.saturating_sub(points.len());
+            if remaining == 0 || branches.len() >= opts.max_branches {
+                budget_hit = remaining == 0;
+                break 'cover;
             }
+            let index = branches.len() + 1;
+            let skip: Vec<usize> = (siblings_from..=index).collect();
+            let copts = ContinuationOptions {
+                lambda_start: Some(lambda0),
+                direction,
+                max_points: remaining,
+                ..base_options.clone()
+            };
+            let first_point = points.len();
+            let mut joined: Option<usize> = None;
+            let mut count = 0usize;
+            let result = trace(&mut hb, &x0, &copts, |hb, point| {
+                let p2p = hb.peak_to_peak(&point.x);
+                let fp = FrcPoint {
+                    branch: index,
+                    index: count,
+                    omega_rad_s: a * point.lambda,
+                    spin_rad_s: if b > 0.0 {
+                        b * point.lambda
+                    } else {
+                        system.spin()
+                    },
+                    p2p_m: std::array::from_fn(|i| p2p[i]),
+                    stable: None,
+                    max_real_exponent: None,
+                    stability_inferred: false,
+                    bifurcation: None,
+                    fold: point.fold.is_some(),
+                    residual: point.residual_norm,
+                    iterations: point.iterations,
+                    harmonics: h,
+                    harmonic_share: hb.harmonic_share(&point.x, top),
+                };
+                observer(&fp);
+                points.push(fp);
+                count += 1;
+                let y = scaled(&point.x, point.lambda);
+                if count > 1 {
+                    if let Some(k) = traced.hit(&y, &skip) {
+                        joined = Some(k);
+                        return ObserverControl::Stop;
+                    }
+                }
+                ObserverControl::Continue
+            });
+            let branch = match result {
+                Ok(b) => b,
+                Err(_) => {
+                    points.truncate(first_point);
+                    failed.push(cand.bar);
+                    continue 'cover;
+                }
+            };
+            if branches.is_empty() {
+                first_stop = branch.stop;
+            }
+            let last_bar = to_bar(branch.points.last().map_or(lambda0, |p| p.lambda));
+            let end = match (branch.stop, joined) {
+                (_, Some(k)) => BranchEnd::Joined {
+                    branch: k,
+                    at_bar: last_bar,
+                },
+                (StopReason::ReachedEnd, _) => BranchEnd::ReachedEnd { at_bar: last_bar },
+                (StopReason::Closed, _) => BranchEnd::Closed,
+                (StopReason::StepTooSmall { at }, _) => BranchEnd::StepTooSmall {
+                    at_bar: to_bar(at),
+                },
+                (StopReason::MaxPoints | StopReason::ObserverStopped, _) => {
+                    budget_hit = true;
+                    BranchEnd::MaxPoints { at_bar: last_bar }
+                }
+            };
+            let bars: Vec<f64> = branch.points.iter().map(|p| to_bar(p.lambda)).collect();
+            let span = bars
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), v| {
+                    (l.min(*v), u.max(*v))
+                });
+            branches.push(FrcBranch {
+                index,
+                start_bar: cand.bar,
+                direction,
+                start,
+                end,
+                span_bar: span,
+                first_point,
+                points: branch.points.len(),
+                folds_bar: branch.folds().map(|f| to_bar(f.lambda)).collect(),
+            });
+            for p in &branch.points {
+                traced.points.push((index, scaled(&p.x, p.lambda)));
+            }
+            raw.extend(branch.points);
+        }
+    }
+    if branches.is_empty() {
+        return Err(FrcError::Continuation(format!(
+            "no periodic solution could be started anywhere in {var} = {lo_bar}–{hi_bar}: Newton from the linear response and the continuation in the excitation amplitude failed at {var} = {}",
+            failed
+                .iter()
+                .map(|f| format!("{f:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    let covered = union(branches.iter().map(|b| b.span_bar).collect());
+    let gaps = complement(lo_bar, hi_bar, &covered, tol)
+        .into_iter()
+        .map(|(from_bar, to_bar)| {
+            let tried: Vec<String> = failed
+                .iter()
+                .filter(|f| **f >= from_bar - tol && **f <= to_bar + tol)
+                .map(|f| format!("{f:.4}"))
+                .collect();
+            let reason = if budget_hit {
+                format!("the point limit ({}) was reached", opts.max_points)
+            } else if branches.len() >= opts.max_branches {
+                format!("the branch limit ({}) was reached", opts.max_branches)
+            } else if !tried.is_empty() {
+                format!(
+                    "no periodic solution could be started there (tried {var} = {}; Newton and the amplitude homotopy failed)",
+                    tried.join(", ")
+                )
+            } else {
+                "no branch reached it".to_string()
+            };
+            Gap {
+                from_bar,
+                to_bar,
+                reason,
+            }
+        })
+        .collect();
+    let coverage = Coverage {
+        requested: (lo_bar, hi_bar),
+        covered,
+        gaps,
+    };
+    if opts.stability {
+        for br in &branches {
+            let range = br.first_point..br.first_point + br.points;
+            assess_stability(
+                &mut hb,
+                &raw[range.clone()],
+                &mut points[range],
+                opts.stability_stride.max(1),
+                opts.stability_method,
+            );
         }
     } else {
-        for (i, p) in branch.points.iter().enumerate() {
-            if p.fold.is_some() {
-                points[i].bifurcation = Some(Bifurcation::Fold);
+        for (p, r) in points.iter_mut().zip(&raw) {
+            if r.fold.is_some() {
+                p.bifurcation = Some(Bifurcation::Fold);
             }
         }
     }
     Ok(Frc {
         points,
-        stop: branch.stop,
+        stop: first_stop,
         samples: hb.samples(),
+        branches,
+        coverage,
     })
+}
+
+/// Stability of one point by the chosen method.
+fn spectrum_at(
+    hb: &mut HarmonicBalance<RotorHbm>,
+    p: &Point,
+    method: StabilityMethod,
+) -> Option<FloquetSpectrum> {
+    match method {
+        StabilityMethod::Hill => hill_stability(hb, &p.x, p.lambda, &HillOptions::default()).ok(),
+        StabilityMethod::Monodromy => {
+            hbm_floquet(hb, &p.x, p.lambda, &HbmFloquetOptions::default()).ok()
+        }
+    }
+}
+
+/// Stability along one branch: every `stride`-th point, the last point, folds and
+/// determinant sign changes with their neighbours, and every point of an interval whose
+/// evaluated ends disagree; the others take the verdict of their agreeing neighbours. Then
+/// the bifurcations between consecutive evaluated points.
+fn assess_stability(
+    hb: &mut HarmonicBalance<RotorHbm>,
+    raw: &[Point],
+    points: &mut [FrcPoint],
+    stride: usize,
+    method: StabilityMethod,
+) {
+    let n = points.len();
+    if n == 0 {
+        return;
+    }
+    let mut spectra: Vec<Option<FloquetSpectrum>> = vec![None; n];
+    let mut done = vec![false; n];
+    let mut evaluate = |i: usize, spectra: &mut Vec<Option<FloquetSpectrum>>| {
+        if !done[i] {
+            spectra[i] = spectrum_at(hb, &raw[i], method);
+            done[i] = true;
+        }
+    };
+    for i in (0..n).step_by(stride) {
+        evaluate(i, &mut spectra);
+    }
+    evaluate(n - 1, &mut spectra);
+    for i in 1..n {
+        let (a, b) = (&raw[i - 1], &raw[i]);
+        if b.fold.is_some() || a.det_sign * b.det_sign < 0.0 {
+            for j in i.saturating_sub(1)..(i + 2).min(n) {
+                evaluate(j, &mut spectra);
+            }
+        }
+    }
+    // every interval whose ends disagree is evaluated in full
+    let count = |s: &Option<FloquetSpectrum>| s.as_ref().map(|s| s.unstable_count);
+    let mut i = 0;
+    while i < n {
+        let Some(j) = (i + 1..n).find(|&j| spectra[j].is_some()) else {
+            break;
+        };
+        if j > i + 1 && (count(&spectra[i]) != count(&spectra[j]) || count(&spectra[i]).is_none())
+        {
+            for k in i + 1..j {
+                evaluate(k, &mut spectra);
+            }
+        }
+        i = j;
+    }
+    for (k, p) in points.iter_mut().enumerate() {
+        match &spectra[k] {
+            Some(sp) => {
+                p.stable = Some(sp.stable);
+                p.max_real_exponent = Some(sp.max_real);
+            }
+            None => {
+                let prev = (0..k).rev().find_map(|j| spectra[j].as_ref());
+                p.stable = prev.map(|s| s.stable);
+                p.stability_inferred = p.stable.is_some();
+            }
+        }
+    }
+    for k in 1..n {
+        if let (Some(a), Some(b)) = (&spectra[k - 1], &spectra[k]) {
+            let (pa, pb) = (&raw[k - 1], &raw[k]);
+            points[k].bifurcation = crate::numerics::stability::bifurcation::classify(
+                a,
+                b,
+                pb.fold.is_some(),
+                pa.det_sign * pb.det_sign < 0.0,
+            );
+        } else if raw[k].fold.is_some() {
+            points[k].bifurcation = Some(Bifurcation::Fold);
+        }
+    }
 }
 
 /// Text of a bifurcation kind for outputs.
@@ -415,5 +932,16 @@ pub fn bifurcation_name(b: Bifurcation) -> &'static str {
         Bifurcation::PeriodDoubling => "period_doubling",
         Bifurcation::NeimarkSacker => "neimark_sacker",
         Bifurcation::BranchPoint => "branch_point",
+    }
+}
+
+/// Text of a branch end kind for outputs (`frc.json`).
+pub fn branch_end_name(e: &BranchEnd) -> &'static str {
+    match e {
+        BranchEnd::ReachedEnd { .. } => "reached_end",
+        BranchEnd::Closed => "closed",
+        BranchEnd::StepTooSmall { .. } => "step_too_small",
+        BranchEnd::MaxPoints { .. } => "max_points",
+        BranchEnd::Joined { .. } => "joined",
     }
 }

@@ -36,7 +36,10 @@
 
 use std::f64::consts::PI;
 
+mod homotopy;
 mod response;
+
+pub use homotopy::{solve_by_amplitude_homotopy, AmplitudeHomotopy, HomotopyOptions};
 
 use crate::numerics::hbm::aft::{cos_index, sin_index, Aft};
 use crate::numerics::hbm::forced::PeriodicallyForced;
@@ -85,6 +88,7 @@ pub struct HarmonicBalance<S: PeriodicallyForced> {
     nu: usize,
     aft: Aft,
     residual_scale: f64,
+    forcing_scale: f64,
     frequency_derivative: FrequencyDerivative,
     cached_omega: Option<f64>,
     mass: Vec<f64>,
@@ -123,6 +127,7 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
             h,
             nu: 1,
             residual_scale: 1.0,
+            forcing_scale: 1.0,
             frequency_derivative: FrequencyDerivative::PhaseOnly,
             cached_omega: None,
             mass: vec![0.0; n * n],
@@ -160,6 +165,30 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
     /// The residual scale (1 unless set).
     pub fn residual_scale(&self) -> f64 {
         self.residual_scale
+    }
+
+    /// Multiplies the excitation `p(t)` by `ε` (default 1): the residual becomes
+    /// `S X + F_nl(X) − ε P`. A homotopy in `ε` from the linear response at small `ε`
+    /// reaches solutions Newton cannot find from the linear guess
+    /// ([`solve_by_amplitude_homotopy`]).
+    pub fn set_forcing_scale(&mut self, epsilon: f64) {
+        assert!(epsilon.is_finite(), "forcing scale must be finite");
+        self.forcing_scale = epsilon;
+    }
+
+    /// The excitation factor `ε` (1 unless set).
+    pub fn forcing_scale(&self) -> f64 {
+        self.forcing_scale
+    }
+
+    /// The Fourier coefficients `P` of the unscaled excitation at `Ω`, divided by the
+    /// residual scale: `∂R/∂ε = −P`.
+    pub fn forcing_coefficients(&mut self, omega: f64, out: &mut [f64]) {
+        self.update_frequency(omega);
+        let s = 1.0 / self.residual_scale;
+        for (o, p) in out.iter_mut().zip(&self.forcing) {
+            *o = p * s;
+        }
     }
 
     /// Chooses how `∂R/∂Ω` is computed.
@@ -299,8 +328,9 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
         }
         self.aft
             .to_frequency_multi(n, &self.f_samples, &mut self.f_coeff);
+        let eps = self.forcing_scale;
         for ((ri, fi), pi) in r.iter_mut().zip(&self.f_coeff).zip(&self.forcing) {
-            *ri += fi - pi;
+            *ri += fi - eps * pi;
         }
     }
 

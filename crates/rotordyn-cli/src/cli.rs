@@ -165,12 +165,12 @@ pub struct FrcArgs {
     /// AFT samples per period as a multiple of 2H + 1 (the Hertz law is not smooth).
     #[arg(long, default_value_t = 4)]
     pub oversampling: usize,
-    /// Skip the stability computation (Hill's method).
+    /// Skip the stability computation.
     #[arg(long)]
     pub no_stability: bool,
-    /// Hill's method on every N-th point, at folds and wherever the verdict changes (then on
+    /// Stability on every N-th point, at folds and wherever the verdict changes (then on
     /// every point between); the others take their agreeing neighbours' verdict. 1: every point.
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 1)]
     pub stability_stride: usize,
     /// Raise H (by 4, up to --max-harmonics) until the share of the highest harmonics is below this.
     #[arg(long)]
@@ -178,4 +178,16 @@ pub struct FrcArgs {
     /// Upper limit for --harmonic-tolerance.
     #[arg(long, default_value_t = 31)]
     pub max_harmonics: usize,
+    /// Stability by `monodromy` (Floquet multipliers along the HB solution, fast) or `hill`.
+    #[arg(long, default_value = "monodromy")]
+    pub stability_method: String,
+    /// Largest number of points over all branches.
+    #[arg(long, default_value_t = 20_000)]
+    pub max_points: usize,
+    /// Largest number of branches traced to cover the range.
+    #[arg(long, default_value_t = 8)]
+    pub max_branches: usize,
+    /// Exit 0 even if part of the range is left uncovered (it is still reported on stderr).
+    #[arg(long)]
+    pub allow_partial: bool,
 }

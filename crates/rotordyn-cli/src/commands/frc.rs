@@ -9,7 +9,8 @@ use crate::output::{csv_row, csv_string, num, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Series};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::frc::{
-    bifurcation_name, continue_frc, Frc, FrcError, FrcOptions, FrcPoint, FrcSweep,
+    bifurcation_name, branch_end_name, continue_frc, Frc, FrcError, FrcOptions, FrcPoint,
+    FrcSweep, StabilityMethod, StartMethod,
 };
 use serde_json::json;
 use std::io::Write;
@@ -38,7 +39,7 @@ pub const HEADER: [&str; 17] = [
 
 fn row(p: &FrcPoint, w1: f64, z0: f64) -> Vec<String> {
     let mut r = vec![
-        "1".to_string(),
+        p.branch.to_string(),
         p.index.to_string(),
         num(p.omega_rad_s / w1),
         num(p.spin_rad_s / w1),
@@ -56,7 +57,7 @@ fn row(p: &FrcPoint, w1: f64, z0: f64) -> Vec<String> {
     r.push(p.max_real_exponent.map_or(String::new(), num));
     r.push(match (p.stable, p.stability_inferred) {
         (None, _) => String::new(),
-        (Some(_), false) => "hill".into(),
+        (Some(_), false) => "computed".into(),
         (Some(_), true) => "inferred".into(),
     });
     r
@@ -127,13 +128,21 @@ pub fn execute(
     let mut file =
         std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
     file.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
-    let bar = if cli.quiet {
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let bar = if cli.quiet || !terminal {
         indicatif::ProgressBar::hidden()
     } else {
         indicatif::ProgressBar::new_spinner()
     };
+    let var = if matches!(sweep, FrcSweep::Spin) {
+        "Ω̄"
+    } else {
+        "ω̄"
+    };
     let mut io_error = None;
     let clock = std::time::Instant::now();
+    let mut last_line = clock;
+    let mut total = 0usize;
     let frc = continue_frc(s, sweep, opts, |p| {
         if let Err(e) = csv_row(&row(p, w1, z0))
             .map_err(std::io::Error::other)
@@ -141,12 +150,24 @@ pub fn execute(
         {
             io_error.get_or_insert(e);
         }
-        bar.set_message(format!(
-            "continuation: {} points, ω̄ = {:.4}",
-            p.index + 1,
+        total += 1;
+        let x = if matches!(sweep, FrcSweep::Spin) {
+            p.spin_rad_s / w1
+        } else {
             p.omega_rad_s / w1
-        ));
-        bar.tick();
+        };
+        let message = format!(
+            "continuation: branch {}, {} points, {var} = {x:.4} (range {}–{})",
+            p.branch, total, opts.from_bar, opts.to_bar
+        );
+        if terminal {
+            bar.set_message(message);
+            bar.tick();
+        } else if !cli.quiet && last_line.elapsed().as_secs_f64() >= 3.0 {
+            // off a terminal: a line every few seconds
+            last_line = std::time::Instant::now();
+            eprintln!("{message}, {:.0} s", clock.elapsed().as_secs_f64());
+        }
     })
     .map_err(|e| match e {
         FrcError::NotPeriodic(m) | FrcError::Unsupported(m) => anyhow::Error::new(ConfigError(m)),
@@ -165,15 +186,19 @@ pub fn execute(
         frc_chart(&frc, c, w1, z0, x_spin, ctx.system.preload().is_some())
             .save(&out.join(format!("{stem}_{}", COORDS[c])), (1100, 650))?;
     }
+    let range = (opts.from_bar, opts.to_bar);
     let meta = json!({
         "sweep": match sweep { FrcSweep::Frequency => "frequency".to_string(), FrcSweep::Spin => "spin".into(), FrcSweep::Locked { p, q } => format!("locked {p}/{q}") },
+        "swept_variable": if x_spin { "spin_bar" } else { "omega_bar" },
         "harmonics": opts.harmonics,
         "samples_per_period": frc.samples,
         "points": frc.points.len(),
         "stop": format!("{:?}", frc.stop),
         "stable_points": frc.points.iter().filter(|p| p.stable == Some(true)).count(),
         "unstable_points": frc.points.iter().filter(|p| p.stable == Some(false)).count(),
-        "bifurcations": frc.points.iter().filter_map(|p| p.bifurcation.map(|b| json!({"point": p.index, "kind": bifurcation_name(b), "omega_bar": p.omega_rad_s / w1, "spin_bar": p.spin_rad_s / w1}))).collect::<Vec<_>>(),
+        "stability_method": if !opts.stability { "none" } else { match opts.stability_method { StabilityMethod::Monodromy => "monodromy", StabilityMethod::Hill => "hill" } },
+        "bifurcations": frc.points.iter().filter_map(|p| p.bifurcation.map(|b| json!({"branch": p.branch, "point": p.index, "kind": bifurcation_name(b), "omega_bar": p.omega_rad_s / w1, "spin_bar": p.spin_rad_s / w1}))).collect::<Vec<_>>(),
+        "coverage": coverage_json(&frc, range, var),
         "max_harmonic_share": frc.points.iter().map(|p| p.harmonic_share).fold(0.0, f64::max),
         "wall_s": wall,
         "reference_length_m": z0,
@@ -184,6 +209,57 @@ pub fn execute(
         serde_json::to_string_pretty(&meta)?.as_bytes(),
     )?;
     Ok(frc)
+}
+
+/// `coverage` of `frc.json`: the requested interval, the covered intervals, the gaps with
+/// their reasons, and every branch with its start, end and folds, in words too.
+pub fn coverage_json(frc: &Frc, range: (f64, f64), var: &str) -> serde_json::Value {
+    let c = &frc.coverage;
+    json!({
+        "requested": [c.requested.0, c.requested.1],
+        "complete": c.complete(),
+        "fraction": c.fraction(),
+        "intervals": c.covered.iter().map(|(a, b)| json!([a, b])).collect::<Vec<_>>(),
+        "gaps": c.gaps.iter().map(|g| json!({"from": g.from_bar, "to": g.to_bar, "reason": g.reason})).collect::<Vec<_>>(),
+        "branches": frc.branches.iter().map(|b| json!({
+            "branch": b.index,
+            "start": b.start_bar,
+            "direction": if b.direction > 0 { "up" } else { "down" },
+            "start_method": match b.start { StartMethod::Newton => "newton", StartMethod::AmplitudeHomotopy { .. } => "amplitude_homotopy" },
+            "span": [b.span_bar.0, b.span_bar.1],
+            "points": b.points,
+            "folds": b.folds_bar,
+            "end": branch_end_name(&b.end),
+            "started": b.describe_start(var),
+            "stopped": b.describe_end(var, range),
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// Lines describing the coverage for a user: one per branch, then the gaps.
+pub fn coverage_lines(frc: &Frc, range: (f64, f64), var: &str) -> Vec<String> {
+    let mut lines: Vec<String> = frc
+        .branches
+        .iter()
+        .map(|b| {
+            format!(
+                "branch {} ({} points, {var} {:.4}–{:.4}): {}; {}",
+                b.index,
+                b.points,
+                b.span_bar.0,
+                b.span_bar.1,
+                b.describe_start(var),
+                b.describe_end(var, range)
+            )
+        })
+        .collect();
+    for g in &frc.coverage.gaps {
+        lines.push(format!(
+            "not covered: {var} {:.4}–{:.4} ({})",
+            g.from_bar, g.to_bar, g.reason
+        ));
+    }
+    lines
 }
 
 /// The continued curve of coordinate `c`: stable parts solid, unstable dashed, bifurcations
@@ -317,6 +393,22 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
     if args.stability_stride == 0 {
         return Err(ConfigError("--stability-stride: must be at least 1".into()).into());
     }
+    let stability_method = match args.stability_method.as_str() {
+        "monodromy" => StabilityMethod::Monodromy,
+        "hill" => StabilityMethod::Hill,
+        other => {
+            return Err(ConfigError(format!(
+                "--stability-method: `{other}` is not available; use monodromy or hill"
+            ))
+            .into())
+        }
+    };
+    if args.max_points < 2 {
+        return Err(ConfigError("--max-points: must be at least 2".into()).into());
+    }
+    if args.max_branches == 0 {
+        return Err(ConfigError("--max-branches: must be at least 1".into()).into());
+    }
     let mut opts = FrcOptions {
         harmonics: args.harmonics,
         oversampling: args.oversampling,
@@ -324,6 +416,9 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
         to_bar: to,
         stability: !args.no_stability,
         stability_stride: args.stability_stride,
+        stability_method,
+        max_points: args.max_points,
+        max_branches: args.max_branches,
         ..Default::default()
     };
     // optional harmonic convergence: raise H until the share of the top harmonics is small
@@ -349,23 +444,35 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
     }
     let w1 = ctx.system.omega1();
     let z0 = ctx.system.reference_length_m();
+    let var = if matches!(sweep, FrcSweep::Spin) {
+        "Ω̄"
+    } else {
+        "ω̄"
+    };
     match cli.format {
         Format::Csv => print!("{}", std::fs::read_to_string(cli.out.join("frc.csv"))?),
         Format::Json => print!("{}", std::fs::read_to_string(cli.out.join("frc.json"))?),
         Format::Table => {
             println!(
-                "Harmonic balance H = {} ({} samples/period): {} points, stop {:?}; {} stable, {} unstable",
+                "Harmonic balance H = {} ({} samples/period): {} points on {} branch(es), {:.1} % of {var} {}–{} covered; {} stable, {} unstable",
                 opts.harmonics,
                 frc.samples,
                 frc.points.len(),
-                frc.stop,
+                frc.branches.len(),
+                100.0 * frc.coverage.fraction(),
+                from,
+                to,
                 frc.points.iter().filter(|p| p.stable == Some(true)).count(),
                 frc.points.iter().filter(|p| p.stable == Some(false)).count()
             );
+            for line in coverage_lines(&frc, (from, to), var) {
+                println!("  {line}");
+            }
             for p in frc.points.iter().filter(|p| p.bifurcation.is_some()) {
                 println!(
-                    "  {:<16} at ω̄ = {:.5}, Ω̄ = {:.5}, p2p y_B = {:.4}",
+                    "  {:<16} branch {} at ω̄ = {:.5}, Ω̄ = {:.5}, p2p y_B = {:.4}",
                     bifurcation_name(p.bifurcation.expect("filtered")),
+                    p.branch,
                     p.omega_rad_s / w1,
                     p.spin_rad_s / w1,
                     p.p2p_m[3] / z0
@@ -377,6 +484,26 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
                     cli.out.display()
                 );
             }
+        }
+    }
+    if !frc.coverage.complete() {
+        let gaps: Vec<String> = frc
+            .coverage
+            .gaps
+            .iter()
+            .map(|g| format!("{var} {:.4}–{:.4} ({})", g.from_bar, g.to_bar, g.reason))
+            .collect();
+        let message = format!(
+            "the continuation covered {:.1} % of the requested range {var} {from}–{to}; not covered: {}",
+            100.0 * frc.coverage.fraction(),
+            gaps.join("; ")
+        );
+        if args.allow_partial {
+            if !cli.quiet {
+                eprintln!("warning: {message}");
+            }
+        } else {
+            anyhow::bail!("{message} (the results are written; --allow-partial accepts them with exit code 0)");
         }
     }
     Ok(())

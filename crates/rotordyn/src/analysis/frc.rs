@@ -584,6 +584,14 @@ pub fn continue_frc(
         _ => base * a / w1,
     };
     let h = opts.harmonics.max(1);
+    if let FrcSweep::Locked { p, q } = sweep {
+        if p.max(q) as usize > h {
+            return Err(FrcError::Unsupported(format!(
+                "--lock-ratio {p}/{q}: the support vibration is harmonic {p} and the unbalance harmonic {q} of the base frequency Ω/{q}, so the harmonic balance needs --harmonics of at least {} (H = {h})",
+                p.max(q)
+            )));
+        }
+    }
     let mut hb = HarmonicBalance::new(rotor, h, opts.oversampling.max(2));
     if matches!(sweep, FrcSweep::Spin | FrcSweep::Locked { .. }) {
         hb.set_frequency_derivative(FrequencyDerivative::CentralDifference {

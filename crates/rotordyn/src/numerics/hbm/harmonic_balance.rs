@@ -368,6 +368,16 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
                 for j in 0..ns {
                     self.g_column[j] = self.k_samples[j * n * n + i * n + c];
                 }
+                // a constant entry (linear or uncoupled terms) multiplies every coefficient
+                let g0 = self.g_column[0];
+                if self.g_column.iter().all(|g| *g == g0) {
+                    if g0 != 0.0 {
+                        for a in 0..nc {
+                            jx[(a * n + i) * m + a * n + c] = g0;
+                        }
+                    }
+                    continue;
+                }
                 self.aft.product_matrix(&self.g_column, &mut self.g_block);
                 for a in 0..nc {
                     let row = (a * n + i) * m;

@@ -69,6 +69,10 @@ impl Default for HbmFloquetOptions {
 /// The monodromy matrix `Φ(T)` (row-major `2n × 2n`) of the HB solution `x` at excitation
 /// frequency `omega`, by `intervals` fourth-order Magnus steps.
 ///
+/// The state is balanced as `[q, q̇/ω_s]` with `ω_s² = ‖M⁻¹K(0)‖∞` so that both blocks of
+/// `A` have norms of order `ω_s` (fewer squarings in the exponentials); `Φ` is returned for
+/// the unbalanced state `[q, q̇]`. Fixed-size kernels for `2n ≤ 12`.
+///
 /// # Errors
 ///
 /// [`StabilityError::SingularMass`].
@@ -79,51 +83,169 @@ pub fn hbm_monodromy_matrix<S: PeriodicallyForced>(
     intervals: usize,
 ) -> Result<Vec<f64>, StabilityError> {
     let n = hb.coordinates();
-    let h_harm = hb.harmonics();
     assert_eq!(x.len(), hb.unknowns(), "x must have n(2H+1) entries");
     let (mass, damping) = hb.linear_matrices(omega);
     let (mass, damping) = (mass.to_vec(), damping.to_vec());
     let minv = crate::numerics::linalg::inverse(&mass, n).ok_or(StabilityError::SingularMass)?;
-    let nn = 2 * n;
     let mut minv_d = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..n {
             minv_d[i * n + j] = (0..n).map(|l| minv[i * n + l] * damping[l * n + j]).sum();
         }
     }
-    let w = hb.base_frequency(omega);
-    let period = 2.0 * PI / w;
-    let steps = intervals.max(1);
-    let h = period / steps as f64;
+    let setup = Setup {
+        n,
+        harmonics: hb.harmonics(),
+        w: hb.base_frequency(omega),
+        intervals: intervals.max(1),
+        minv,
+        minv_d,
+    };
+    macro_rules! fixed {
+        ($($k:literal),*) => {
+            match 2 * n {
+                $($k => Ok(propagate::<$k, S>(hb.system(), x, &setup)),)*
+                _ => Ok(propagate_dyn(hb.system(), x, &setup)),
+            }
+        };
+    }
+    fixed!(2, 4, 6, 8, 10, 12)
+}
+
+/// Inputs of the propagation.
+struct Setup {
+    n: usize,
+    harmonics: usize,
+    w: f64,
+    intervals: usize,
+    minv: Vec<f64>,
+    minv_d: Vec<f64>,
+}
+
+impl Setup {
+    /// Balanced `A(t)` (row-major `2n × 2n`) of the solution `x` into `a`; `q, f, k` are
+    /// buffers. `ws` is the velocity scale (0: choose it here and return it).
+    #[allow(clippy::too_many_arguments)]
+    fn fill<S: PeriodicallyForced>(
+        &self,
+        system: &S,
+        x: &[f64],
+        t: f64,
+        ws: f64,
+        a: &mut [f64],
+        q: &mut [f64],
+        f: &mut [f64],
+        k: &mut [f64],
+    ) -> f64 {
+        let n = self.n;
+        let nn = 2 * n;
+        synthesize(x, n, self.harmonics, self.w * t, q);
+        system.restoring_force_and_stiffness(t, q, f, k);
+        // M⁻¹K into f-free scratch: reuse the lower-left block of `a`
+        a.fill(0.0);
+        let mut norm: f64 = 0.0;
+        for i in 0..n {
+            let mut row = 0.0;
+            for j in 0..n {
+                let mk: f64 = (0..n).map(|l| self.minv[i * n + l] * k[l * n + j]).sum();
+                a[(n + i) * nn + j] = -mk;
+                row += mk.abs();
+            }
+            norm = norm.max(row);
+        }
+        let ws = if ws > 0.0 {
+            ws
+        } else if norm > 0.0 && norm.is_finite() {
+            norm.sqrt()
+        } else {
+            1.0
+        };
+        for i in 0..n {
+            a[i * nn + n + i] = ws;
+            for j in 0..n {
+                a[(n + i) * nn + j] /= ws;
+                a[(n + i) * nn + n + j] = -self.minv_d[i * n + j];
+            }
+        }
+        ws
+    }
+}
+
+/// Fixed-size propagation (`N = 2n`).
+fn propagate<const N: usize, S: PeriodicallyForced>(
+    system: &S,
+    x: &[f64],
+    setup: &Setup,
+) -> Vec<f64> {
+    let n = setup.n;
+    let period = 2.0 * PI / setup.w;
+    let h = period / setup.intervals as f64;
     let c = 3f64.sqrt() / 6.0;
+    let g = 3f64.sqrt() / 12.0 * h * h;
+    let (mut q, mut f, mut k) = (vec![0.0; n], vec![0.0; n], vec![0.0; n * n]);
+    let mut flat = vec![0.0; N * N];
+    let mut ws = 0.0;
+    let mut load = |t: f64, ws: &mut f64| -> [[f64; N]; N] {
+        *ws = setup.fill(system, x, t, *ws, &mut flat, &mut q, &mut f, &mut k);
+        std::array::from_fn(|i| std::array::from_fn(|j| flat[i * N + j]))
+    };
+    let mut phi = fixed::identity::<N>();
+    // the propagator of an interval whose A(t) samples repeat the previous one's (constant
+    // stiffness: a linear system, or a branch point at rest) is reused
+    let mut previous: Option<([[f64; N]; N], [[f64; N]; N], [[f64; N]; N])> = None;
+    for s in 0..setup.intervals {
+        let t0 = s as f64 * h;
+        let a1 = load(t0 + h * (0.5 - c), &mut ws);
+        let a2 = load(t0 + h * (0.5 + c), &mut ws);
+        let e = match &previous {
+            Some((p1, p2, e)) if *p1 == a1 && *p2 == a2 => *e,
+            _ => {
+                let p = fixed::mul(&a2, &a1);
+                let r = fixed::mul(&a1, &a2);
+                let omega: [[f64; N]; N] = std::array::from_fn(|i| {
+                    std::array::from_fn(|j| {
+                        0.5 * h * (a1[i][j] + a2[i][j]) + g * (p[i][j] - r[i][j])
+                    })
+                });
+                let e = fixed::exp(omega);
+                previous = Some((a1, a2, e));
+                e
+            }
+        };
+        phi = fixed::mul(&e, &phi);
+    }
+    // back to [q, q̇]: Φ = S Φ_b S⁻¹ with S = diag(I, ws I)
+    let mut out = vec![0.0; N * N];
+    for i in 0..N {
+        for j in 0..N {
+            let si = if i < n { 1.0 } else { ws };
+            let sj = if j < n { 1.0 } else { 1.0 / ws };
+            out[i * N + j] = si * phi[i][j] * sj;
+        }
+    }
+    out
+}
+
+/// Propagation for any size (row-major buffers).
+fn propagate_dyn<S: PeriodicallyForced>(system: &S, x: &[f64], setup: &Setup) -> Vec<f64> {
+    let n = setup.n;
+    let nn = 2 * n;
+    let period = 2.0 * PI / setup.w;
+    let h = period / setup.intervals as f64;
+    let c = 3f64.sqrt() / 6.0;
+    let g = 3f64.sqrt() / 12.0 * h * h;
     let mut work = Work::new(nn);
-    let mut q = vec![0.0; n];
-    let mut f = vec![0.0; n];
-    let mut k = vec![0.0; n * n];
+    let (mut q, mut f, mut k) = (vec![0.0; n], vec![0.0; n], vec![0.0; n * n]);
     let mut phi = identity(nn);
     let mut a1 = vec![0.0; nn * nn];
     let mut a2 = vec![0.0; nn * nn];
-    let fill_a = |t: f64, a: &mut [f64], q: &mut [f64], f: &mut [f64], k: &mut [f64]| {
-        synthesize(x, n, h_harm, w * t, q);
-        hb.system().restoring_force_and_stiffness(t, q, f, k);
-        a.fill(0.0);
-        for i in 0..n {
-            a[i * nn + n + i] = 1.0;
-            for j in 0..n {
-                let mk: f64 = (0..n).map(|l| minv[i * n + l] * k[l * n + j]).sum();
-                a[(n + i) * nn + j] = -mk;
-                a[(n + i) * nn + n + j] = -minv_d[i * n + j];
-            }
-        }
-    };
-    for s in 0..steps {
+    let mut ws = 0.0;
+    for s in 0..setup.intervals {
         let t0 = s as f64 * h;
-        fill_a(t0 + h * (0.5 - c), &mut a1, &mut q, &mut f, &mut k);
-        fill_a(t0 + h * (0.5 + c), &mut a2, &mut q, &mut f, &mut k);
-        // Ω = h/2 (A1 + A2) + √3/12 h² (A2 A1 − A1 A2)
+        ws = setup.fill(system, x, t0 + h * (0.5 - c), ws, &mut a1, &mut q, &mut f, &mut k);
+        ws = setup.fill(system, x, t0 + h * (0.5 + c), ws, &mut a2, &mut q, &mut f, &mut k);
         matmul(&a2, &a1, &mut work.p, nn);
         matmul(&a1, &a2, &mut work.q, nn);
-        let g = 3f64.sqrt() / 12.0 * h * h;
         for i in 0..nn * nn {
             work.omega[i] = 0.5 * h * (a1[i] + a2[i]) + g * (work.p[i] - work.q[i]);
         }
@@ -131,7 +253,70 @@ pub fn hbm_monodromy_matrix<S: PeriodicallyForced>(
         matmul(&work.e, &phi, &mut work.p, nn);
         phi.copy_from_slice(&work.p);
     }
-    Ok(phi)
+    for i in 0..nn {
+        for j in 0..nn {
+            let si = if i < n { 1.0 } else { ws };
+            let sj = if j < n { 1.0 } else { 1.0 / ws };
+            phi[i * nn + j] *= si * sj;
+        }
+    }
+    phi
+}
+
+/// Fixed-size `N × N` kernels.
+mod fixed {
+    pub(super) fn identity<const N: usize>() -> [[f64; N]; N] {
+        std::array::from_fn(|i| std::array::from_fn(|j| f64::from(u8::from(i == j))))
+    }
+
+    pub(super) fn mul<const N: usize>(a: &[[f64; N]; N], b: &[[f64; N]; N]) -> [[f64; N]; N] {
+        let mut c = [[0.0; N]; N];
+        for i in 0..N {
+            for l in 0..N {
+                let f = a[i][l];
+                for j in 0..N {
+                    c[i][j] += f * b[l][j];
+                }
+            }
+        }
+        c
+    }
+
+    /// `exp(X)` by scaling and squaring with a Taylor polynomial of the degree that makes
+    /// the truncation below `1e-16` for `‖X‖₁ ≤ ½` after scaling.
+    pub(super) fn exp<const N: usize>(mut x: [[f64; N]; N]) -> [[f64; N]; N] {
+        let norm = (0..N)
+            .map(|j| (0..N).map(|i| x[i][j].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let squarings = if norm > 0.5 {
+            (norm / 0.5).log2().ceil() as i32
+        } else {
+            0
+        };
+        let scale = 0.5f64.powi(squarings);
+        let r = norm * scale;
+        x.iter_mut().flatten().for_each(|v| *v *= scale);
+        let mut degree = 1;
+        let mut term = r;
+        while degree < 18 && term * r / (degree + 1) as f64 > 1e-17 {
+            degree += 1;
+            term *= r / degree as f64;
+        }
+        let mut e = identity::<N>();
+        for d in (1..=degree).rev() {
+            let p = mul(&x, &e);
+            let inv = 1.0 / d as f64;
+            for i in 0..N {
+                for j in 0..N {
+                    e[i][j] = p[i][j] * inv + f64::from(u8::from(i == j));
+                }
+            }
+        }
+        for _ in 0..squarings {
+            e = mul(&e, &e);
+        }
+        e
+    }
 }
 
 /// Floquet multipliers, exponents and the verdict of the HB solution `x` at `omega` from
@@ -259,6 +444,20 @@ impl Work {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fixed_and_dynamic_exponentials_agree() {
+        let x = [[0.3, -1.2, 0.5], [2.0, -0.1, 0.7], [-0.4, 0.9, 0.2]];
+        let e = fixed::exp(x);
+        let mut w = Work::new(3);
+        w.omega.copy_from_slice(&x.concat());
+        w.exp_omega(3);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((e[i][j] - w.e[i * 3 + j]).abs() < 1e-13);
+            }
+        }
+    }
 
     #[test]
     fn exponential_of_a_rotation_and_a_decay() {

@@ -10,13 +10,16 @@ use crate::numerics::hbm::aft::{cos_index, harmonic_of, sin_index};
 use crate::numerics::hbm::forced::PeriodicallyForced;
 
 impl<S: PeriodicallyForced> HarmonicBalance<S> {
-    /// `q(τ)` of coordinate `i` at phase `tau` (rad).
+    /// `q(τ)` of coordinate `i` at phase `tau` (rad). The `cos kτ, sin kτ` come from one
+    /// `sin_cos` and the angle-addition recurrence.
     pub fn evaluate(&self, x: &[f64], i: usize, tau: f64) -> f64 {
         let n = self.n;
         let mut v = x[i];
+        let (s1, c1) = tau.sin_cos();
+        let (mut s, mut c) = (s1, c1);
         for k in 1..=self.h {
-            let kt = k as f64 * tau;
-            v += x[cos_index(k) * n + i] * kt.cos() + x[sin_index(k) * n + i] * kt.sin();
+            v += x[cos_index(k) * n + i] * c + x[sin_index(k) * n + i] * s;
+            (c, s) = (c * c1 - s * s1, s * c1 + c * s1);
         }
         v
     }
@@ -35,13 +38,15 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
     fn evaluate_with_derivatives(&self, x: &[f64], i: usize, tau: f64) -> (f64, f64, f64) {
         let n = self.n;
         let (mut v, mut d1, mut d2) = (x[i], 0.0, 0.0);
+        let (s1, c1) = tau.sin_cos();
+        let (mut s, mut c) = (s1, c1);
         for k in 1..=self.h {
             let kf = k as f64;
-            let (s, c) = (kf * tau).sin_cos();
             let (a, b) = (x[cos_index(k) * n + i], x[sin_index(k) * n + i]);
             v += a * c + b * s;
             d1 += kf * (b * c - a * s);
             d2 -= kf * kf * (a * c + b * s);
+            (c, s) = (c * c1 - s * s1, s * c1 + c * s1);
         }
         (v, d1, d2)
     }
@@ -50,15 +55,43 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
     /// `16(2H+1)` samples, refined by Newton's method on `dq/dτ = 0` within the neighbouring
     /// sample intervals.
     pub fn extremes(&self, x: &[f64], i: usize) -> (f64, f64) {
+        self.all_extremes(x)[i]
+    }
+
+    /// [`extremes`](Self::extremes) of every coordinate; the samples of all coordinates share
+    /// one evaluation of `cos kτ, sin kτ` per sample.
+    pub fn all_extremes(&self, x: &[f64]) -> Vec<(f64, f64)> {
+        let n = self.n;
         let ns = 16 * (2 * self.h + 1);
         let dt = 2.0 * PI / ns as f64;
-        let values: Vec<f64> = (0..ns)
-            .map(|j| self.evaluate(x, i, j as f64 * dt))
-            .collect();
-        let refine = |j: usize, sign: f64| -> f64 {
+        // (value, sample) of the smallest and largest sample per coordinate
+        let mut lo = vec![(f64::INFINITY, 0usize); n];
+        let mut hi = vec![(f64::NEG_INFINITY, 0usize); n];
+        let mut q = vec![0.0; n];
+        for j in 0..ns {
+            q.copy_from_slice(&x[..n]);
+            let (s1, c1) = (j as f64 * dt).sin_cos();
+            let (mut s, mut c) = (s1, c1);
+            for k in 1..=self.h {
+                let (ci, si) = (cos_index(k) * n, sin_index(k) * n);
+                for (i, v) in q.iter_mut().enumerate() {
+                    *v += x[ci + i] * c + x[si + i] * s;
+                }
+                (c, s) = (c * c1 - s * s1, s * c1 + c * s1);
+            }
+            for i in 0..n {
+                if q[i] < lo[i].0 {
+                    lo[i] = (q[i], j);
+                }
+                if q[i] > hi[i].0 {
+                    hi[i] = (q[i], j);
+                }
+            }
+        }
+        let refine = |i: usize, (start, j): (f64, usize), sign: f64| -> f64 {
             let tau0 = j as f64 * dt;
             let mut tau = tau0;
-            let mut best = values[j];
+            let mut best = start;
             for _ in 0..8 {
                 let (_, d1, d2) = self.evaluate_with_derivatives(x, i, tau);
                 if d2 == 0.0 {
@@ -76,31 +109,21 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
             }
             best
         };
-        let arg = |sign: f64| {
-            (0..ns)
-                .max_by(|&a, &b| (sign * values[a]).total_cmp(&(sign * values[b])))
-                .expect("samples")
-        };
-        (refine(arg(-1.0), -1.0), refine(arg(1.0), 1.0))
+        (0..n)
+            .map(|i| (refine(i, lo[i], -1.0), refine(i, hi[i], 1.0)))
+            .collect()
     }
 
     /// Peak-to-peak value `max q_i − min q_i` per coordinate (see [`extremes`](Self::extremes)).
     pub fn peak_to_peak(&self, x: &[f64]) -> Vec<f64> {
-        (0..self.n)
-            .map(|i| {
-                let (lo, hi) = self.extremes(x, i);
-                hi - lo
-            })
-            .collect()
+        self.all_extremes(x).iter().map(|(lo, hi)| hi - lo).collect()
     }
 
     /// `max |q_i|` over the period per coordinate (see [`extremes`](Self::extremes)).
     pub fn max_abs(&self, x: &[f64]) -> Vec<f64> {
-        (0..self.n)
-            .map(|i| {
-                let (lo, hi) = self.extremes(x, i);
-                lo.abs().max(hi.abs())
-            })
+        self.all_extremes(x)
+            .iter()
+            .map(|(lo, hi)| lo.abs().max(hi.abs()))
             .collect()
     }
 

@@ -32,7 +32,11 @@ where
         worst = worst.max(d);
         worst_hill =
             worst_hill.max(multiplier_distance(&hill.multipliers, &mono.spectrum.multipliers));
-        if mono.spectrum.max_real.abs() * hb.period(*w) > 1e-3 {
+        if std::env::var("DEBUG_FLOQUET").is_ok() {
+            println!("Ω {w:.3}: max Re λ Magnus {:.4} Hill {:.4} DOP853 {:.4}; |Δμ| {d:.2e}", fast.max_real, hill.max_real, mono.spectrum.max_real);
+        }
+        // away from the stability boundary (|μ| − 1 beyond the methods' spread)
+        if mono.spectrum.max_real.abs() * hb.period(*w) > 5e-3 {
             assert_eq!(fast.stable, mono.spectrum.stable, "Ω = {w}: verdict vs DOP853");
             assert_eq!(fast.stable, hill.stable, "Ω = {w}: verdict vs Hill");
         }
@@ -93,15 +97,41 @@ fn magnus_monodromy_matches_dop853_and_hill_on_the_rotor() {
     let mut hb = HarmonicBalance::new(RotorHbm::new(&s, FrcSweep::Frequency).unwrap(), 15, 4);
     hb.set_residual_scale(300.0);
     let mut pts = Vec::new();
-    for wb in [0.5, 1.5, 2.1, 3.0, 5.6] {
+    for wb in [0.5, 1.5, 3.0, 5.6] {
         let w = wb * w1;
         let mut x = hb.linearized_guess(w).unwrap();
         if hb.solve(&mut x, w, 1e-11, 50).is_ok() {
             pts.push((x, w));
         }
     }
-    assert!(pts.len() >= 4);
+    assert_eq!(pts.len(), 4);
+    // and the soft resonance of the cylindrical modes, through its folds (unstable middle)
+    let z0 = s.reference_length_m();
+    let opts = ContinuationOptions {
+        lambda_min: 1.9 * w1,
+        lambda_max: 2.2 * w1,
+        ds_max: 0.08,
+        newton_tol: 1e-9,
+        x_scale: vec![z0; hb.unknowns()],
+        lambda_scale: w1,
+        scale_by_solution: true,
+        ..Default::default()
+    };
+    let x0 = hb.linearized_guess(opts.lambda_min).unwrap();
+    let branch = trace(&mut hb, &x0, &opts, |_, _| ObserverControl::Continue).unwrap();
+    assert!(branch.folds().count() >= 2);
+    pts.extend(
+        branch
+            .points
+            .iter()
+            .step_by(3)
+            .map(|p| (p.x.clone(), p.lambda)),
+    );
     let (worst, hill, ns, nu) = compare(&mut hb, &pts);
     println!("rotor H=15: {ns} stable, {nu} unstable, worst |Δμ| vs DOP853: Magnus {worst:e}, Hill {hill:e}");
-    assert!(worst < 1e-4, "worst |Δμ| = {worst:e}");
+    assert!(nu >= 5, "{nu} unstable points");
+    // near the loss of ball contact the H = 15 solution is itself an approximation: both
+    // HB-based methods differ from the integrated orbit by up to ~1e-2; Magnus no more
+    // than Hill
+    assert!(worst < 1e-2 && worst <= 1.5 * hill, "Magnus {worst:e}, Hill {hill:e}");
 }

@@ -234,3 +234,123 @@ fn harmonic_tolerance_raises_h_until_the_top_harmonics_are_small() {
         "share {share1:e} above {tol:e} at H = {h1}"
     );
 }
+
+#[test]
+fn a_range_crossed_by_a_fold_is_covered_and_said_so_in_frc_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let out = rotordyn(
+        &[
+            "frc",
+            "--from",
+            "2.0",
+            "--to",
+            "2.6",
+            "--harmonics",
+            "9",
+            "--out",
+            "c",
+            "--set",
+            "excitation.unbalance_eccentricity_m=0",
+        ],
+        p,
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // the table names each branch's start and end in words, in ω̄
+    assert!(stdout.contains("branch 2"), "{stdout}");
+    assert!(stdout.contains("fold"), "{stdout}");
+    assert!(!stdout.contains("rad/s") && !stdout.contains("lambda"), "{stdout}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(p.join("c/frc.json")).unwrap()).unwrap();
+    let c = &v["coverage"];
+    assert_eq!(c["complete"], true, "{c}");
+    assert_eq!(c["intervals"], serde_json::json!([[2.0, 2.6]]));
+    let branches = c["branches"].as_array().unwrap();
+    assert!(branches.len() >= 2);
+    assert_eq!(branches[0]["end"], "reached_end");
+    assert!(branches[0]["stopped"].as_str().unwrap().contains("lower end"));
+    assert_eq!(branches[1]["start"], 2.6);
+    assert_eq!(branches[1]["direction"], "down");
+    // the CSV's branch column follows the branches
+    let csv = std::fs::read_to_string(p.join("c/frc.csv")).unwrap();
+    let ids: std::collections::BTreeSet<&str> =
+        csv.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    assert!(ids.contains("1") && ids.contains("2"), "{ids:?}");
+}
+
+#[test]
+fn partial_coverage_exits_non_zero_unless_allowed() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let args = [
+        "frc",
+        "--from",
+        "0.5",
+        "--to",
+        "3.0",
+        "--harmonics",
+        "5",
+        "--no-stability",
+        "--max-points",
+        "12",
+        "--out",
+        "p",
+        "--set",
+        "excitation.unbalance_eccentricity_m=0",
+    ];
+    let out = rotordyn(&args, p);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("not covered") && err.contains("--allow-partial"), "{err}");
+    assert!(err.contains("point limit"), "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(p.join("p/frc.json")).unwrap()).unwrap();
+    assert_eq!(v["coverage"]["complete"], false);
+    assert_eq!(v["points"], 12);
+    let mut allowed = args.to_vec();
+    allowed.push("--allow-partial");
+    let out = rotordyn(&allowed, p);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("warning") && err.contains("not covered"), "{err}");
+}
+
+#[test]
+fn a_start_inside_the_soft_resonance_band_succeeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let out = rotordyn(
+        &[
+            "frc",
+            "--from",
+            "2.2",
+            "--to",
+            "2.4",
+            "--harmonics",
+            "9",
+            "--out",
+            "s",
+            "--format",
+            "json",
+            "--set",
+            "excitation.unbalance_eccentricity_m=0",
+        ],
+        p,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["coverage"]["complete"], true);
+    assert_eq!(
+        v["coverage"]["branches"][0]["start_method"],
+        "amplitude_homotopy"
+    );
+}

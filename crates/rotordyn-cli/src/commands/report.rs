@@ -191,6 +191,7 @@ pub fn run(cli: &Cli) -> Result<()> {
             "reached_omega_bar": f.points.iter().map(|p| p.omega_rad_s / w1).fold(0.0, f64::max),
             "unstable_points": f.points.iter().filter(|p| p.stable == Some(false)).count(),
             "bifurcations": f.points.iter().filter(|p| p.bifurcation.is_some()).count(),
+            "coverage": super::frc::coverage_json(f, f.coverage.requested, "ω̄"),
             "files": ["frc.csv", "frc.json", "frc_yB.svg", "frc_yB.png"],
         })),
         "paper_orbits": paper.iter().map(|(wb, j, fig, o)| json!({
@@ -362,15 +363,43 @@ fn index_html(
     h.push_str("<h3>Periodic response by harmonic balance</h3>\n");
     match hbm {
         Some(f) => {
-            let reached = f.points.iter().map(|p| p.omega_rad_s / w1).fold(0.0, f64::max);
+            // only what is computed from this curve: its branches, how each started and
+            // ended, what they cover, and the stability found on them
             let unstable = f.points.iter().filter(|p| p.stable == Some(false)).count();
+            let range = f.coverage.requested;
+            let mut kinds: Vec<(&str, usize)> = Vec::new();
+            for p in f.points.iter().filter_map(|p| p.bifurcation) {
+                let name = rotordyn::analysis::frc::bifurcation_name(p);
+                match kinds.iter_mut().find(|(k, _)| *k == name) {
+                    Some((_, c)) => *c += 1,
+                    None => kinds.push((name, 1)),
+                }
+            }
+            let kinds = if kinds.is_empty() {
+                "no bifurcations".to_string()
+            } else {
+                kinds
+                    .iter()
+                    .map(|(k, c)| format!("{c} {}", k.replace('_', " ")))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
             h.push_str(&format!(
-                "<p>With the unbalance switched off the support vibration alone is periodic, and its response is continued by harmonic balance (H = {}, pseudo-arclength continuation through the folds), with stability by Hill's method: stable branches solid, unstable dashed, bifurcations marked. {} points, {} unstable; the branch {}.</p>\n",
+                "<p>With the unbalance switched off the support vibration alone is periodic, and its response is continued by harmonic balance (H = {}, pseudo-arclength continuation through the folds), with stability from the Floquet multipliers: stable branches solid, unstable dashed, bifurcations marked. {} points on {} branch(es), {} unstable; {}. {:.1} % of ω̄ {:.3}–{:.3} is covered{}.</p>\n<ul class=\"note\">",
                 f.points.first().map_or(0, |p| p.harmonics),
                 f.points.len(),
+                f.branches.len(),
                 unstable,
-                if ends_at_top(f) { "covers the whole range".to_string() } else { format!("turns back at ω̄ ≈ {reached:.3} and closes on itself (around the axial resonance the balls lose contact; the time-domain sweep above marks those points not steady)") }
+                kinds,
+                100.0 * f.coverage.fraction(),
+                range.0,
+                range.1,
+                if f.coverage.complete() { "" } else { " (see the gaps below)" }
             ));
+            for line in super::frc::coverage_lines(f, range, "ω̄") {
+                h.push_str(&format!("<li>{}</li>", esc(&line)));
+            }
+            h.push_str("</ul>\n");
             h.push_str(&inline_svg(out, "frc_yB.svg"));
         }
         None => h.push_str("<p class=\"note\">Harmonic balance was not run (no support vibration, or the continuation failed: see the console).</p>\n"),
@@ -420,18 +449,4 @@ fn index_html(
     }
     h.push_str("<h2>Notes</h2>\n<ul class=\"note\"><li>The paper's race data fix the free contact angle at about 11.2°, so its α = 15° is taken as the contact angle under preload (interpretation A); preload, damping, unbalance, support amplitudes and spin are not in the paper and are the documented defaults of the configuration.</li><li>The paper's mode-3 super-resonances at ω̄ = 0.5619 and 0.3746 imply ω̄₃ ≈ 1.12, which its data do not give with any realistic preload: this report reproduces the paper's phenomena (soft main resonances, super-resonances at ω̄ₖ/n with n loops, superposed modes), not its numbers.</li><li>Files: <code>modes.csv</code>, <code>campbell.csv</code>, <code>sweep.csv</code>, <code>resonances.csv</code>, <code>orbit_*.csv</code>, <code>*_spectrum.csv</code>, <code>summary.json</code>.</li></ul>\n</body></html>\n");
     Ok(h)
-}
-
-/// Whether a continued curve ended at the upper end of its range (not back at the start).
-fn ends_at_top(f: &rotordyn::analysis::frc::Frc) -> bool {
-    match (f.points.first(), f.points.last()) {
-        (Some(a), Some(b)) => {
-            b.omega_rad_s > a.omega_rad_s
-                && matches!(
-                    f.stop,
-                    rotordyn::numerics::continuation::StopReason::ReachedEnd
-                )
-        }
-        _ => false,
-    }
 }

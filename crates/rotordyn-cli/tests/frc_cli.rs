@@ -264,7 +264,10 @@ fn a_range_crossed_by_a_fold_is_covered_and_said_so_in_frc_json() {
     // the table names each branch's start and end in words, in ω̄
     assert!(stdout.contains("branch 2"), "{stdout}");
     assert!(stdout.contains("fold"), "{stdout}");
-    assert!(!stdout.contains("rad/s") && !stdout.contains("lambda"), "{stdout}");
+    assert!(
+        !stdout.contains("rad/s") && !stdout.contains("lambda"),
+        "{stdout}"
+    );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(p.join("c/frc.json")).unwrap()).unwrap();
     let c = &v["coverage"];
@@ -273,13 +276,19 @@ fn a_range_crossed_by_a_fold_is_covered_and_said_so_in_frc_json() {
     let branches = c["branches"].as_array().unwrap();
     assert!(branches.len() >= 2);
     assert_eq!(branches[0]["end"], "reached_end");
-    assert!(branches[0]["stopped"].as_str().unwrap().contains("lower end"));
+    assert!(branches[0]["stopped"]
+        .as_str()
+        .unwrap()
+        .contains("lower end"));
     assert_eq!(branches[1]["start"], 2.6);
     assert_eq!(branches[1]["direction"], "down");
     // the CSV's branch column follows the branches
     let csv = std::fs::read_to_string(p.join("c/frc.csv")).unwrap();
-    let ids: std::collections::BTreeSet<&str> =
-        csv.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    let ids: std::collections::BTreeSet<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
     assert!(ids.contains("1") && ids.contains("2"), "{ids:?}");
 }
 
@@ -306,7 +315,10 @@ fn partial_coverage_exits_non_zero_unless_allowed() {
     let out = rotordyn(&args, p);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("not covered") && err.contains("--allow-partial"), "{err}");
+    assert!(
+        err.contains("not covered") && err.contains("--allow-partial"),
+        "{err}"
+    );
     assert!(err.contains("point limit"), "{err}");
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(p.join("p/frc.json")).unwrap()).unwrap();
@@ -317,7 +329,10 @@ fn partial_coverage_exits_non_zero_unless_allowed() {
     let out = rotordyn(&allowed, p);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
-    assert!(err.contains("warning") && err.contains("not covered"), "{err}");
+    assert!(
+        err.contains("warning") && err.contains("not covered"),
+        "{err}"
+    );
 }
 
 #[test]

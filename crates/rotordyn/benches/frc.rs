@@ -17,9 +17,7 @@ use rotordyn::numerics::stability::hill::{hill_stability, HillOptions};
 use std::time::Duration;
 
 /// The Duffing curve of `examples/duffing.rs`, with `stability` called on every point.
-fn duffing_curve(
-    stability: impl Fn(&mut HarmonicBalance<Duffing>, &[f64], f64) -> bool,
-) -> usize {
+fn duffing_curve(stability: impl Fn(&mut HarmonicBalance<Duffing>, &[f64], f64) -> bool) -> usize {
     let mut hb = HarmonicBalance::new(Duffing::new(1.0, 0.05, 1.0, 0.1, 0.18), 7, 2);
     let opts = ContinuationOptions {
         lambda_min: 0.5,

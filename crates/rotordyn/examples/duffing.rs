@@ -1,9 +1,10 @@
 //! Frequency response of the Duffing oscillator `q̈ + 0.05 q̇ + q + 0.1 q³ = 0.18 cos Ωt`
-//! for `Ω ∈ [0.5, 1.6]` by harmonic balance, pseudo-arclength continuation and Hill
-//! stability.
+//! for `Ω ∈ [0.5, 1.6]` by harmonic balance, pseudo-arclength continuation and stability at
+//! every point from the Floquet multipliers of the monodromy along the HB solution (or by
+//! Hill's method with `--hill`).
 //!
 //! ```text
-//! cargo run --release --example duffing -- [--harmonics H] [--samples N]
+//! cargo run --release --example duffing -- [--harmonics H] [--samples N] [--hill]
 //! ```
 //!
 //! Prints CSV to stdout: `omega, a1, max_abs_q, stable` (`a1 = sqrt(Qc1² + Qs1²)`), and a
@@ -15,11 +16,13 @@ use std::time::Instant;
 use rotordyn::numerics::continuation::{trace, ContinuationOptions, ObserverControl};
 use rotordyn::numerics::hbm::harmonic_balance::HarmonicBalance;
 use rotordyn::numerics::reference::Duffing;
+use rotordyn::numerics::stability::hbm_floquet::{hbm_floquet, HbmFloquetOptions};
 use rotordyn::numerics::stability::hill::{hill_stability, HillOptions};
 
-fn parse_args() -> Result<(usize, Option<usize>), String> {
+fn parse_args() -> Result<(usize, Option<usize>, bool), String> {
     let mut harmonics = 7;
     let mut samples = None;
+    let mut hill = false;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let mut value = |name: &str| -> Result<usize, String> {
@@ -31,8 +34,9 @@ fn parse_args() -> Result<(usize, Option<usize>), String> {
         match arg.as_str() {
             "--harmonics" => harmonics = value("--harmonics")?,
             "--samples" => samples = Some(value("--samples")?),
+            "--hill" => hill = true,
             "-h" | "--help" => {
-                return Err("usage: duffing [--harmonics H] [--samples N]".to_string())
+                return Err("usage: duffing [--harmonics H] [--samples N] [--hill]".to_string())
             }
             other => return Err(format!("unknown argument {other}")),
         }
@@ -48,11 +52,11 @@ fn parse_args() -> Result<(usize, Option<usize>), String> {
             ));
         }
     }
-    Ok((harmonics, samples))
+    Ok((harmonics, samples, hill))
 }
 
 fn main() {
-    let (harmonics, samples) = match parse_args() {
+    let (harmonics, samples, use_hill) = match parse_args() {
         Ok(a) => a,
         Err(msg) => {
             eprintln!("{msg}");
@@ -82,12 +86,17 @@ fn main() {
         return;
     }
     let hill = HillOptions::default();
+    let floquet = HbmFloquetOptions::default();
     let mut failures = 0usize;
-    let mut hill_seconds = 0.0;
+    let mut stability_seconds = 0.0;
     let branch = trace(&mut hb, &x0, &options, |hb, point| {
-        let hill_start = Instant::now();
-        let verdict = hill_stability(hb, &point.x, point.lambda, &hill);
-        hill_seconds += hill_start.elapsed().as_secs_f64();
+        let stability_start = Instant::now();
+        let verdict = if use_hill {
+            hill_stability(hb, &point.x, point.lambda, &hill)
+        } else {
+            hbm_floquet(hb, &point.x, point.lambda, &floquet)
+        };
+        stability_seconds += stability_start.elapsed().as_secs_f64();
         let stable = match verdict {
             Ok(s) => s.stable.to_string(),
             Err(_) => {
@@ -115,9 +124,10 @@ fn main() {
     let n = branch.points.len();
     eprintln!(
         "# H = {harmonics}, N = {} samples: {n} points in {elapsed:.3} s ({:.0} points/s; \
-         of which Hill stability {hill_seconds:.3} s), stop: {:?}",
+         of which stability ({}) {stability_seconds:.3} s), stop: {:?}",
         hb.samples(),
         n as f64 / elapsed,
+        if use_hill { "Hill" } else { "monodromy" },
         branch.stop
     );
     for fold in branch.folds() {
@@ -129,6 +139,6 @@ fn main() {
         );
     }
     if failures > 0 {
-        eprintln!("# {failures} Hill evaluations failed");
+        eprintln!("# {failures} stability evaluations failed");
     }
 }

@@ -1,6 +1,7 @@
 //! The rotor's continuation covers the range it is asked for: a start inside a resonance
 //! band, a range crossed by a fold, the stop reasons, the point count of a linear FRC
 //! against the exact linear response, and Floquet verdicts against every-point Hill.
+#![allow(clippy::needless_range_loop)]
 
 use rotordyn::analysis::frc::{
     continue_frc, BranchEnd, Frc, FrcOptions, FrcSweep, StabilityMethod, StartMethod,
@@ -229,12 +230,15 @@ fn monodromy_verdicts_equal_every_point_hill_along_the_rotor_branch() {
     .unwrap();
     let mono = continue_frc(&s, FrcSweep::Frequency, &base, |_| {}).unwrap();
     assert_eq!(hill.points.len(), mono.points.len());
-    let unstable = hill.points.iter().filter(|p| p.stable == Some(false)).count();
+    let unstable = hill
+        .points
+        .iter()
+        .filter(|p| p.stable == Some(false))
+        .count();
     assert!(unstable > 0, "the range holds an unstable branch");
     // away from the stability boundary (|Re λ|·T above the methods' spread, 5e-3, and not
     // next to a fold) the verdicts agree, and so do the bifurcations between two such points
-    let clear = |a: &rotordyn::analysis::frc::FrcPoint,
-                 b: &rotordyn::analysis::frc::FrcPoint| {
+    let clear = |a: &rotordyn::analysis::frc::FrcPoint, b: &rotordyn::analysis::frc::FrcPoint| {
         let t = 2.0 * std::f64::consts::PI / a.omega_rad_s;
         let (ea, eb) = (a.max_real_exponent.unwrap(), b.max_real_exponent.unwrap());
         ea.abs().min(eb.abs()) * t > 5e-3
@@ -250,7 +254,11 @@ fn monodromy_verdicts_equal_every_point_hill_along_the_rotor_branch() {
             continue;
         }
         compared += 1;
-        assert_eq!(a.stable, b.stable, "point {} of branch {}", a.index, a.branch);
+        assert_eq!(
+            a.stable, b.stable,
+            "point {} of branch {}",
+            a.index, a.branch
+        );
         if k > 0
             && a.branch == hill.points[k - 1].branch
             && clear(&hill.points[k - 1], &mono.points[k - 1])
@@ -259,6 +267,9 @@ fn monodromy_verdicts_equal_every_point_hill_along_the_rotor_branch() {
             assert_eq!(a.bifurcation, b.bifurcation, "point {}", a.index);
         }
     }
-    assert!(compared >= 2 * skipped, "{compared} compared, {skipped} at the boundary");
+    assert!(
+        compared >= 2 * skipped,
+        "{compared} compared, {skipped} at the boundary"
+    );
     println!("{compared} points with equal verdicts, {skipped} within the boundary margin");
 }

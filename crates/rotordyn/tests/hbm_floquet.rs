@@ -30,14 +30,22 @@ where
         let hill = hill_stability(hb, x, *w, &HillOptions::default()).unwrap();
         let d = multiplier_distance(&fast.multipliers, &mono.spectrum.multipliers);
         worst = worst.max(d);
-        worst_hill =
-            worst_hill.max(multiplier_distance(&hill.multipliers, &mono.spectrum.multipliers));
+        worst_hill = worst_hill.max(multiplier_distance(
+            &hill.multipliers,
+            &mono.spectrum.multipliers,
+        ));
         if std::env::var("DEBUG_FLOQUET").is_ok() {
-            println!("Ω {w:.3}: max Re λ Magnus {:.4} Hill {:.4} DOP853 {:.4}; |Δμ| {d:.2e}", fast.max_real, hill.max_real, mono.spectrum.max_real);
+            println!(
+                "Ω {w:.3}: max Re λ Magnus {:.4} Hill {:.4} DOP853 {:.4}; |Δμ| {d:.2e}",
+                fast.max_real, hill.max_real, mono.spectrum.max_real
+            );
         }
         // away from the stability boundary (|μ| − 1 beyond the methods' spread)
         if mono.spectrum.max_real.abs() * hb.period(*w) > 5e-3 {
-            assert_eq!(fast.stable, mono.spectrum.stable, "Ω = {w}: verdict vs DOP853");
+            assert_eq!(
+                fast.stable, mono.spectrum.stable,
+                "Ω = {w}: verdict vs DOP853"
+            );
             assert_eq!(fast.stable, hill.stable, "Ω = {w}: verdict vs Hill");
         }
         if fast.stable {
@@ -133,5 +141,8 @@ fn magnus_monodromy_matches_dop853_and_hill_on_the_rotor() {
     // near the loss of ball contact the H = 15 solution is itself an approximation: both
     // HB-based methods differ from the integrated orbit by up to ~1e-2; Magnus no more
     // than Hill
-    assert!(worst < 1e-2 && worst <= 1.5 * hill, "Magnus {worst:e}, Hill {hill:e}");
+    assert!(
+        worst < 1e-2 && worst <= 1.5 * hill,
+        "Magnus {worst:e}, Hill {hill:e}"
+    );
 }

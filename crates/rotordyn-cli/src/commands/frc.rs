@@ -9,8 +9,8 @@ use crate::output::{csv_row, csv_string, num, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Series};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::frc::{
-    bifurcation_name, branch_end_name, continue_frc, Frc, FrcError, FrcOptions, FrcPoint,
-    FrcSweep, StabilityMethod, StartMethod,
+    bifurcation_name, branch_end_name, continue_frc, Frc, FrcError, FrcOptions, FrcPoint, FrcSweep,
+    StabilityMethod, StartMethod,
 };
 use serde_json::json;
 use std::io::Write;

@@ -345,7 +345,10 @@ impl FrcBranch {
         };
         let folds = match self.folds_bar.len() {
             0 => String::new(),
-            1 => format!(" after turning at a fold at {var} = {:.4}", self.folds_bar[0]),
+            1 => format!(
+                " after turning at a fold at {var} = {:.4}",
+                self.folds_bar[0]
+            ),
             k => format!(" after {k} folds"),
         };
         match self.end {
@@ -740,9 +743,9 @@ pub fn continue_frc(
                 },
                 (StopReason::ReachedEnd, _) => BranchEnd::ReachedEnd { at_bar: last_bar },
                 (StopReason::Closed, _) => BranchEnd::Closed,
-                (StopReason::StepTooSmall { at }, _) => BranchEnd::StepTooSmall {
-                    at_bar: to_bar(at),
-                },
+                (StopReason::StepTooSmall { at }, _) => {
+                    BranchEnd::StepTooSmall { at_bar: to_bar(at) }
+                }
                 (StopReason::MaxPoints | StopReason::ObserverStopped, _) => {
                     budget_hit = true;
                     BranchEnd::MaxPoints { at_bar: last_bar }
@@ -897,8 +900,7 @@ fn assess_stability(
         let Some(j) = (i + 1..n).find(|&j| spectra[j].is_some()) else {
             break;
         };
-        if j > i + 1 && (count(&spectra[i]) != count(&spectra[j]) || count(&spectra[i]).is_none())
-        {
+        if j > i + 1 && (count(&spectra[i]) != count(&spectra[j]) || count(&spectra[i]).is_none()) {
             for k in i + 1..j {
                 evaluate(k, &mut spectra);
             }

@@ -289,11 +289,14 @@ impl<P: ContinuationProblem> PseudoArclength<P> {
     pub fn start(&mut self, x0: &[f64]) -> Result<Point, ContinuationError> {
         assert_eq!(x0.len(), self.m, "x0 must have dim() entries");
         let m = self.m;
-        let lambda0 = self.options.lambda_start.unwrap_or(if self.options.direction > 0 {
-            self.options.lambda_min
-        } else {
-            self.options.lambda_max
-        });
+        let lambda0 = self
+            .options
+            .lambda_start
+            .unwrap_or(if self.options.direction > 0 {
+                self.options.lambda_min
+            } else {
+                self.options.lambda_max
+            });
         self.scale.copy_from_slice(&self.floor);
         self.update_scale(x0);
         let mut y = std::mem::take(&mut self.y);
@@ -325,7 +328,12 @@ impl<P: ContinuationProblem> PseudoArclength<P> {
             closes: false,
         };
         self.first = point.x.iter().copied().chain([point.lambda]).collect();
-        self.first_tangent = self.t1.iter().zip(&self.scale).map(|(t, s)| t * s).collect();
+        self.first_tangent = self
+            .t1
+            .iter()
+            .zip(&self.scale)
+            .map(|(t, s)| t * s)
+            .collect();
         self.farthest = 0.0;
         self.ds = self.options.ds_initial;
         self.current = Some(point.clone());

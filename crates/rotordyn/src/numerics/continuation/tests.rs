@@ -181,7 +181,10 @@ fn a_start_inside_the_range_and_a_step_failure_at_a_fold() {
         max_turn_angle: 0.05,
         ..Default::default()
     };
-    let b = trace(&mut Cubic, &[-1.3], &rigid, |_, _| ObserverControl::Continue).unwrap();
+    let b = trace(&mut Cubic, &[-1.3], &rigid, |_, _| {
+        ObserverControl::Continue
+    })
+    .unwrap();
     match b.stop {
         StopReason::StepTooSmall { at } => assert!(at < 0.385 + 1e-9, "{at}"),
         other => panic!("expected StepTooSmall, got {other:?}"),

@@ -94,7 +94,11 @@ impl LuInPlace {
             return self.factor_sparse();
         }
         for j in 0..m {
-            let col = self.a.col_mut(j).try_as_col_major_mut().expect("contiguous column");
+            let col = self
+                .a
+                .col_mut(j)
+                .try_as_col_major_mut()
+                .expect("contiguous column");
             let col = col.as_slice_mut();
             for (i, v) in col.iter_mut().enumerate() {
                 *v = self.fill[i * m + j];
@@ -208,12 +212,20 @@ impl LuInPlace {
                 b.swap(k, self.pivots[k]);
             }
             for i in 1..m {
-                let s: f64 = a[i * m..i * m + i].iter().zip(&b[..i]).map(|(l, x)| l * x).sum();
+                let s: f64 = a[i * m..i * m + i]
+                    .iter()
+                    .zip(&b[..i])
+                    .map(|(l, x)| l * x)
+                    .sum();
                 b[i] -= s;
             }
             for i in (0..m).rev() {
                 let row = &a[i * m..(i + 1) * m];
-                let s: f64 = row[i + 1..].iter().zip(&b[i + 1..]).map(|(u, x)| u * x).sum();
+                let s: f64 = row[i + 1..]
+                    .iter()
+                    .zip(&b[i + 1..])
+                    .map(|(u, x)| u * x)
+                    .sum();
                 b[i] = (b[i] - s) / row[i];
             }
             return b.iter().all(|v| v.is_finite());
@@ -286,7 +298,10 @@ mod tests {
         let mut lu = LuInPlace::new(m);
         lu.matrix_mut().copy_from_slice(&a);
         assert!(lu.factor());
-        assert!(lu.sparse, "the bordered block-diagonal matrix takes the sparse path");
+        assert!(
+            lu.sparse,
+            "the bordered block-diagonal matrix takes the sparse path"
+        );
         let mut y = b;
         assert!(lu.solve(&mut y));
         for (u, v) in y.iter().zip(&x) {

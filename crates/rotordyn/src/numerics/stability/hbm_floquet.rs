@@ -171,6 +171,9 @@ impl Setup {
     }
 }
 
+/// A fixed-size square matrix.
+type Square<const N: usize> = [[f64; N]; N];
+
 /// Fixed-size propagation (`N = 2n`).
 fn propagate<const N: usize, S: PeriodicallyForced>(
     system: &S,
@@ -192,13 +195,13 @@ fn propagate<const N: usize, S: PeriodicallyForced>(
     let mut phi = fixed::identity::<N>();
     // the propagator of an interval whose A(t) samples repeat the previous one's (constant
     // stiffness: a linear system, or a branch point at rest) is reused
-    let mut previous: Option<([[f64; N]; N], [[f64; N]; N], [[f64; N]; N])> = None;
+    let mut previous: Option<[Square<N>; 3]> = None;
     for s in 0..setup.intervals {
         let t0 = s as f64 * h;
         let a1 = load(t0 + h * (0.5 - c), &mut ws);
         let a2 = load(t0 + h * (0.5 + c), &mut ws);
         let e = match &previous {
-            Some((p1, p2, e)) if *p1 == a1 && *p2 == a2 => *e,
+            Some([p1, p2, e]) if *p1 == a1 && *p2 == a2 => *e,
             _ => {
                 let p = fixed::mul(&a2, &a1);
                 let r = fixed::mul(&a1, &a2);
@@ -208,7 +211,7 @@ fn propagate<const N: usize, S: PeriodicallyForced>(
                     })
                 });
                 let e = fixed::exp(omega);
-                previous = Some((a1, a2, e));
+                previous = Some([a1, a2, e]);
                 e
             }
         };
@@ -242,8 +245,26 @@ fn propagate_dyn<S: PeriodicallyForced>(system: &S, x: &[f64], setup: &Setup) ->
     let mut ws = 0.0;
     for s in 0..setup.intervals {
         let t0 = s as f64 * h;
-        ws = setup.fill(system, x, t0 + h * (0.5 - c), ws, &mut a1, &mut q, &mut f, &mut k);
-        ws = setup.fill(system, x, t0 + h * (0.5 + c), ws, &mut a2, &mut q, &mut f, &mut k);
+        ws = setup.fill(
+            system,
+            x,
+            t0 + h * (0.5 - c),
+            ws,
+            &mut a1,
+            &mut q,
+            &mut f,
+            &mut k,
+        );
+        ws = setup.fill(
+            system,
+            x,
+            t0 + h * (0.5 + c),
+            ws,
+            &mut a2,
+            &mut q,
+            &mut f,
+            &mut k,
+        );
         matmul(&a2, &a1, &mut work.p, nn);
         matmul(&a1, &a2, &mut work.q, nn);
         for i in 0..nn * nn {

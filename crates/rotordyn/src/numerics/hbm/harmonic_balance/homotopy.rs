@@ -110,40 +110,41 @@ pub fn solve_by_amplitude_homotopy<S: PeriodicallyForced>(
     let eps0 = options.epsilon0.clamp(1e-12, 0.5);
     hb.set_forcing_scale(eps0);
     let guess = hb.linearized_guess(omega);
-    let result = guess.and_then(|x0| {
-        let copts = ContinuationOptions {
-            lambda_min: eps0,
-            lambda_max: 1.0,
-            ds_initial: 0.05,
-            ds_min: 1e-7,
-            ds_max: 0.2,
-            max_points: options.max_points,
-            newton_tol: options.newton_tol,
-            x_scale: options.x_scale.clone(),
-            lambda_scale: 1.0,
-            scale_by_solution: true,
-            max_relative_change: 0.3,
-            detect_closure: false,
-            locate_folds: false,
-            ..Default::default()
-        };
-        let mut problem = AmplitudeHomotopy::new(hb, omega);
-        let branch = trace(&mut problem, &x0, &copts, |_, _| ObserverControl::Continue)
-            .map_err(|_| HbmError::NotConverged {
-                iterations: 0,
-                residual_norm: f64::NAN,
-            })?;
-        let n = branch.points.len();
-        let last = branch.points.last().expect("a traced branch has its start");
-        if branch.stop == StopReason::ReachedEnd && last.lambda == 1.0 {
-            Ok((last.x.clone(), n))
-        } else {
-            Err(HbmError::NotConverged {
-                iterations: n,
-                residual_norm: last.residual_norm,
-            })
-        }
-    });
+    let result =
+        guess.and_then(|x0| {
+            let copts = ContinuationOptions {
+                lambda_min: eps0,
+                lambda_max: 1.0,
+                ds_initial: 0.05,
+                ds_min: 1e-7,
+                ds_max: 0.2,
+                max_points: options.max_points,
+                newton_tol: options.newton_tol,
+                x_scale: options.x_scale.clone(),
+                lambda_scale: 1.0,
+                scale_by_solution: true,
+                max_relative_change: 0.3,
+                detect_closure: false,
+                locate_folds: false,
+                ..Default::default()
+            };
+            let mut problem = AmplitudeHomotopy::new(hb, omega);
+            let branch = trace(&mut problem, &x0, &copts, |_, _| ObserverControl::Continue)
+                .map_err(|_| HbmError::NotConverged {
+                    iterations: 0,
+                    residual_norm: f64::NAN,
+                })?;
+            let n = branch.points.len();
+            let last = branch.points.last().expect("a traced branch has its start");
+            if branch.stop == StopReason::ReachedEnd && last.lambda == 1.0 {
+                Ok((last.x.clone(), n))
+            } else {
+                Err(HbmError::NotConverged {
+                    iterations: n,
+                    residual_norm: last.residual_norm,
+                })
+            }
+        });
     hb.set_forcing_scale(1.0);
     result
 }

@@ -116,7 +116,10 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
 
     /// Peak-to-peak value `max q_i − min q_i` per coordinate (see [`extremes`](Self::extremes)).
     pub fn peak_to_peak(&self, x: &[f64]) -> Vec<f64> {
-        self.all_extremes(x).iter().map(|(lo, hi)| hi - lo).collect()
+        self.all_extremes(x)
+            .iter()
+            .map(|(lo, hi)| hi - lo)
+            .collect()
     }
 
     /// `max |q_i|` over the period per coordinate (see [`extremes`](Self::extremes)).

@@ -378,11 +378,14 @@ fn index_html(
             let kinds = if kinds.is_empty() {
                 "no bifurcations".to_string()
             } else {
-                kinds
-                    .iter()
-                    .map(|(k, c)| format!("{c} {}", k.replace('_', " ")))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                format!(
+                    "bifurcations: {}",
+                    kinds
+                        .iter()
+                        .map(|(k, c)| format!("{} {c}", k.replace('_', " ")))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
             };
             h.push_str(&format!(
                 "<p>With the unbalance switched off the support vibration alone is periodic, and its response is continued by harmonic balance (H = {}, pseudo-arclength continuation through the folds), with stability from the Floquet multipliers: stable branches solid, unstable dashed, bifurcations marked. {} points on {} branch(es), {} unstable; {}. {:.1} % of ω̄ {:.3}–{:.3} is covered{}.</p>\n<ul class=\"note\">",

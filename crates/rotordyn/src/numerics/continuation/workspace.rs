@@ -26,6 +26,10 @@ pub struct LuInPlace {
     sparse: bool,
     pivots: Vec<usize>,
     columns: Vec<usize>,
+    /// Per row, a lower bound of the column of its first nonzero (sparse path).
+    first: Vec<usize>,
+    /// Rows with a nonzero in the pivot column (sparse path).
+    rows: Vec<usize>,
     a: Mat<f64>,
     rhs: Mat<f64>,
     forward: Vec<usize>,
@@ -63,6 +67,8 @@ impl LuInPlace {
             sparse: false,
             pivots: vec![0; m],
             columns: Vec::with_capacity(m),
+            first: vec![0; m],
+            rows: Vec::with_capacity(m),
             a: Mat::zeros(m, m),
             rhs: Mat::zeros(m, 1),
             forward: vec![0; m],
@@ -88,7 +94,11 @@ impl LuInPlace {
     /// is numerically singular); the determinant sign is then 0.
     pub fn factor(&mut self) -> bool {
         let m = self.m;
-        let nonzeros = self.fill.iter().filter(|v| **v != 0.0).count();
+        let mut nonzeros = 0;
+        for (i, row) in self.fill.chunks_exact(m).enumerate() {
+            self.first[i] = row.iter().position(|v| *v != 0.0).unwrap_or(m);
+            nonzeros += row.iter().filter(|v| **v != 0.0).count();
+        }
         self.sparse = nonzeros * 5 <= m * m;
         if self.sparse {
             return self.factor_sparse();
@@ -133,16 +143,25 @@ impl LuInPlace {
         true
     }
 
-    /// Row elimination in the row-major buffer over the nonzero columns of each pivot row.
+    /// Row elimination in the row-major buffer over the nonzero columns of each pivot row;
+    /// only the rows that can have a nonzero in the pivot column (their first nonzero at or
+    /// left of it) are visited.
     fn factor_sparse(&mut self) -> bool {
         let m = self.m;
         let a = &mut self.fill;
         let mut sign = 1.0;
         for k in 0..m {
+            self.rows.clear();
             let mut best = 0.0f64;
             let mut p = k;
             for i in k..m {
+                if self.first[i] > k {
+                    continue;
+                }
                 let v = a[i * m + k].abs();
+                if v != 0.0 {
+                    self.rows.push(i);
+                }
                 if v > best {
                     best = v;
                     p = i;
@@ -160,6 +179,15 @@ impl LuInPlace {
                 sign = -sign;
                 let (top, bottom) = a.split_at_mut(p * m);
                 top[k * m..(k + 1) * m].swap_with_slice(&mut bottom[..m]);
+                self.first.swap(k, p);
+                // the row list named the rows by their old positions
+                for r in self.rows.iter_mut() {
+                    if *r == p {
+                        *r = k;
+                    } else if *r == k {
+                        *r = p;
+                    }
+                }
             }
             let pivot = a[k * m + k];
             if pivot < 0.0 {
@@ -172,16 +200,16 @@ impl LuInPlace {
                 }
             }
             let inv = 1.0 / pivot;
-            for i in k + 1..m {
-                let l = a[i * m + k];
-                if l == 0.0 {
+            for &i in &self.rows {
+                if i == k {
                     continue;
                 }
-                let l = l * inv;
+                let l = a[i * m + k] * inv;
                 a[i * m + k] = l;
                 for &j in &self.columns {
                     a[i * m + j] -= l * a[k * m + j];
                 }
+                self.first[i] = k + 1;
             }
         }
         self.det_sign = sign;

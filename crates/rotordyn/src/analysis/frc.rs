@@ -1,5 +1,12 @@
 //! Frequency-response curves of the rotor by periodic harmonic balance and pseudo-arclength
-//! continuation, with stability by Hill's method and the bifurcations located.
+//! continuation, covering the requested range with as many branches as needed, with
+//! stability (Floquet multipliers of the monodromy along the HB solution, or Hill's method)
+//! and the bifurcations located.
+//!
+//! [`continue_frc`] returns the branches ([`FrcBranch`]: where and how each started, why it
+//! ended, its span and folds) and the [`Coverage`] of the range (covered intervals, gaps
+//! with their reasons); [`FrcBranch::describe_start`] and [`FrcBranch::describe_end`] say
+//! it in words, in ω̄ or Ω̄.
 //!
 //! Three periodic cases (the joint excitation is quasi-periodic unless the frequencies are
 //! locked):

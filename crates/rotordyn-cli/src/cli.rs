@@ -180,12 +180,12 @@ pub struct FrcArgs {
     #[arg(long, default_value_t = 4, allow_negative_numbers = true,
           value_parser = ucount::<2, 64>)]
     pub oversampling: usize,
-    /// Skip the stability computation (Hill's method).
+    /// Skip the stability computation.
     #[arg(long)]
     pub no_stability: bool,
-    /// Hill's method on every N-th point, at folds and wherever the verdict changes (then on
+    /// Stability on every N-th point, at folds and wherever the verdict changes (then on
     /// every point between); the others take their agreeing neighbours' verdict. 1: every point.
-    #[arg(long, default_value_t = 4, allow_negative_numbers = true,
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true,
           value_parser = ucount::<1, 1_000_000>)]
     pub stability_stride: usize,
     /// Raise H (by 4, up to --max-harmonics) until the share of the highest harmonics is below this.
@@ -195,4 +195,18 @@ pub struct FrcArgs {
     #[arg(long, default_value_t = 31, allow_negative_numbers = true,
           value_parser = ucount::<1, MAX_HARMONICS>)]
     pub max_harmonics: usize,
+    /// Stability by `monodromy` (Floquet multipliers along the HB solution, fast) or `hill`.
+    #[arg(long, default_value = "monodromy")]
+    pub stability_method: String,
+    /// Largest number of points over all branches.
+    #[arg(long, default_value_t = 20_000, allow_negative_numbers = true,
+          value_parser = ucount::<2, 10_000_000>)]
+    pub max_points: usize,
+    /// Largest number of branches traced to cover the range.
+    #[arg(long, default_value_t = 8, allow_negative_numbers = true,
+          value_parser = ucount::<1, 1000>)]
+    pub max_branches: usize,
+    /// Exit 0 even if part of the range is left uncovered (it is still reported on stderr).
+    #[arg(long)]
+    pub allow_partial: bool,
 }

@@ -253,6 +253,17 @@ const OPTIONS: &[(&[&str], &str, &[&str])] = &[
     ),
     (
         &["frc"],
+        "--max-points",
+        &["abc", "-1", "0", "nan", "1e300"],
+    ),
+    (
+        &["frc"],
+        "--max-branches",
+        &["abc", "-1", "0", "1001", "1e300"],
+    ),
+    (&["frc"], "--stability-method", &["fourier", "0"]),
+    (
+        &["frc"],
         "--harmonic-tolerance",
         &["abc", "-1", "0", "nan", "inf", "1e300"],
     ),

@@ -8,6 +8,7 @@ pub mod elliptic;
 pub mod hbm;
 pub mod integrate;
 pub mod linalg;
+pub mod qphbm;
 pub mod reference;
 pub mod small;
 pub mod spectrum;

@@ -8,3 +8,4 @@ pub mod orbit;
 pub mod resonance;
 pub mod steady;
 pub mod sweep;
+pub mod torus;

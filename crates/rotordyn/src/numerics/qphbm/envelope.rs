@@ -12,7 +12,7 @@
 //! ```
 //!
 //! with `|Q̂_k| = √(Qc_k² + Qs_k²)`; the same holds for the minimum. `M` is doubled until
-//! `2ε` is below the requested fraction of the peak-to-peak value (or `M` reaches 2048).
+//! `2ε` is below the requested fraction of the peak-to-peak value (or `M` reaches 512).
 //! The grid extremes are then refined by Newton's method on `∇Q = 0` (a step is kept only if
 //! it raises the maximum / lowers the minimum), so the reported values lie between the grid
 //! values and the true extremes: the peak-to-peak error is at most `2ε`, reported as
@@ -92,7 +92,7 @@ fn refine(set: &HarmonicSet, c: &[f64], start: [f64; 2], start_value: f64, sign:
 }
 
 /// The envelope of the `n`-coordinate solution `x` with the peak-to-peak error bound below
-/// `relative_accuracy` of each coordinate's peak-to-peak value where `M ≤ 2048` allows.
+/// `relative_accuracy` of each coordinate's peak-to-peak value where `M ≤ 512` allows.
 pub fn envelope(set: &HarmonicSet, n: usize, x: &[f64], relative_accuracy: f64) -> Envelope {
     let [e1, e2] = set.truncation().extent();
     let mut m = crate::numerics::hbm::aft::fft_friendly_even(8 * (2 * e1.max(e2) + 1));
@@ -129,7 +129,7 @@ pub fn envelope(set: &HarmonicSet, n: usize, x: &[f64], relative_accuracy: f64) 
                 break;
             }
         }
-        if ok || m >= 2048 {
+        if ok || m >= 512 {
             break;
         }
         m *= 2;

@@ -1,0 +1,801 @@
+//! The rotor's quasi-periodic response to the joint excitation — unbalance at the spin Ω and
+//! support vibration at ω — as an invariant 2-torus in the phases `(Ωt, ωt)`, by quasi-periodic
+//! harmonic balance ([`crate::numerics::qphbm`]), continued in ω̄ at fixed Ω̄ through folds and
+//! rational ratios ω/Ω alike, with its envelope (the peak-to-peak over the torus, with an error
+//! bound), conditioning indicators at every point, and stability by Lyapunov exponents of the
+//! map strobed at 2π/Ω, confirmed at sampled points by a direct time integration from the
+//! torus.
+//!
+//! Conventions: `θ₁ = Ωt` (the unbalance: mass centre at angle Ωt from +x), `θ₂ = ωt` (the
+//! support vibration `sin ωt`, phase ψ = 0). Displacements are scaled by z0 and ω by ω₁ for
+//! the arclength; residuals by the preload force. The fixed cage only (the restoring force
+//! must not depend on time).
+
+use crate::model::pair::Cage;
+use crate::model::system::{RotorBearingSystem, Support};
+use crate::numerics::continuation::{trace, ContinuationOptions, ObserverControl, StopReason};
+use crate::numerics::linalg::norm2;
+use crate::numerics::qphbm::envelope::{envelope, state_at};
+use crate::numerics::qphbm::lyapunov::{
+    torus_lyapunov, torus_time_check, LyapunovOptions, LyapunovSpectrum, TimeCheck,
+};
+use crate::numerics::qphbm::{QuasiPeriodicBalance, QuasiPeriodicallyForced, Truncation};
+use crate::numerics::small::Vec5;
+use crate::numerics::SecondOrderSystem;
+use thiserror::Error;
+
+/// The rotor as a quasi-periodically forced system.
+#[derive(Debug, Clone)]
+pub struct RotorQp {
+    system: RotorBearingSystem,
+    omega: [f64; 2],
+}
+
+impl RotorQp {
+    /// Wraps `system` (fixed cage only).
+    ///
+    /// # Errors
+    ///
+    /// [`TorusError::Unsupported`] for a rotating cage.
+    pub fn new(system: &RotorBearingSystem) -> Result<Self, TorusError> {
+        if let Support::Ball(p) = system.support() {
+            if p.cage() == Cage::Rotating {
+                return Err(TorusError::Unsupported(
+                    "quasi-periodic harmonic balance needs bearing.cage = \"fixed\": a rotating \
+                     cage adds a third, ball-pass frequency; use `rotordyn sweep` for it"
+                        .into(),
+                ));
+            }
+        }
+        let mut s = system.clone();
+        s.set_support_phase(0.0);
+        Ok(Self {
+            omega: [s.spin(), s.support_frequency()],
+            system: s,
+        })
+    }
+
+    /// The wrapped system at the current frequencies.
+    pub fn system(&self) -> &RotorBearingSystem {
+        &self.system
+    }
+}
+
+impl SecondOrderSystem for RotorQp {
+    fn dim(&self) -> usize {
+        5
+    }
+    fn mass(&self, out: &mut [f64]) {
+        self.system.mass(out)
+    }
+    fn velocity_matrix(&self, out: &mut [f64]) {
+        self.system.velocity_matrix(out)
+    }
+    fn restoring_force(&self, _t: f64, q: &[f64], f: &mut [f64]) {
+        self.system.restoring_force(0.0, q, f)
+    }
+    fn restoring_force_and_stiffness(&self, _t: f64, q: &[f64], f: &mut [f64], k: &mut [f64]) {
+        self.system.restoring_force_and_stiffness(0.0, q, f, k)
+    }
+    fn excitation(&self, t: f64, p: &mut [f64]) {
+        self.torus_excitation([self.omega[0] * t, self.omega[1] * t], p)
+    }
+}
+
+impl QuasiPeriodicallyForced for RotorQp {
+    fn set_frequencies(&mut self, omega: [f64; 2]) {
+        self.omega = omega;
+        self.system.set_spin(omega[0]);
+        self.system.set_support_frequency(omega[1]);
+    }
+    fn frequencies(&self) -> [f64; 2] {
+        self.omega
+    }
+    fn torus_excitation(&self, theta: [f64; 2], p: &mut [f64]) {
+        let e = self.system.excitation();
+        let w2 = self.omega[0] * self.omega[0];
+        let (s, c) = theta[0].sin_cos();
+        let (ua, ub) = (e.unbalance_per_spin2[0] * w2, e.unbalance_per_spin2[1] * w2);
+        let sw = theta[1].sin();
+        let (a, g) = (&e.support_force_n, &e.gravity_force_n);
+        p[0] = ua * c + a[0] * sw + g[0];
+        p[1] = ua * s + a[1] * sw + g[1];
+        p[2] = ub * c + a[2] * sw + g[2];
+        p[3] = ub * s + a[3] * sw + g[3];
+        p[4] = a[4] * sw + g[4];
+    }
+}
+
+/// Failures of a torus computation.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum TorusError {
+    /// The model is outside what the method handles.
+    #[error("{0}")]
+    Unsupported(String),
+    /// Bad settings.
+    #[error("{0}")]
+    InvalidOptions(String),
+    /// No point could be computed at all.
+    #[error("quasi-periodic continuation failed: {0}")]
+    Continuation(String),
+}
+
+/// How trustworthy a point is (the worst indicator wins).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quality {
+    /// All indicators within their limits.
+    Ok,
+    /// The outer shell of harmonics carries more than [`TorusOptions::shell_tolerance`]:
+    /// the harmonic set is too small.
+    Truncated,
+    /// The residual on the 2× finer grid exceeds [`TorusOptions::fine_tolerance`] of the
+    /// load: the grid aliases (non-smooth contact law).
+    Aliased,
+    /// The Jacobian's pivot ratio is below [`TorusOptions::pivot_tolerance`] (small
+    /// divisors / a singular linearisation).
+    IllConditioned,
+    /// Newton did not converge (the point of `--omega-bars` is absent).
+    NotConverged,
+}
+
+impl Quality {
+    /// Name for outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quality::Ok => "ok",
+            Quality::Truncated => "truncated",
+            Quality::Aliased => "aliased",
+            Quality::IllConditioned => "ill_conditioned",
+            Quality::NotConverged => "not_converged",
+        }
+    }
+}
+
+/// How a point's stability verdict was obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StabilitySource {
+    /// Lyapunov exponents evaluated at this point.
+    Lyapunov,
+    /// Taken from the evaluated neighbours, which agree.
+    Inferred,
+}
+
+/// Marks on the curve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TorusEvent {
+    /// A fold (limit point in ω) between the previous point and this one.
+    Fold,
+    /// The largest Lyapunov exponent crossed zero upwards between the previous evaluated
+    /// point and this one.
+    StabilityLoss,
+    /// It crossed zero downwards.
+    StabilityGain,
+    /// The continuation failed before this point and restarted here (a gap in the curve).
+    Restart,
+    /// The segment ended here: a step failed, the point budget ran out, or the branch ran
+    /// back more than [`TorusOptions::max_backtrack`] below the farthest ω̄ it had reached.
+    SegmentEnd,
+}
+
+impl TorusEvent {
+    /// Name for outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            TorusEvent::Fold => "fold",
+            TorusEvent::StabilityLoss => "stability_loss",
+            TorusEvent::StabilityGain => "stability_gain",
+            TorusEvent::Restart => "restart",
+            TorusEvent::SegmentEnd => "segment_end",
+        }
+    }
+}
+
+/// Settings of [`continue_torus`] and [`solve_torus_points`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorusOptions {
+    /// Truncation set of harmonics `(k₁, k₂)` of `(Ω, ω)`.
+    pub truncation: Truncation,
+    /// Grid `N_i = oversampling · (2 max|k_i| + 1)` (FFT-friendly), at least 3.
+    pub oversampling: usize,
+    /// Range of ω̄.
+    pub from_bar: f64,
+    /// End of the range.
+    pub to_bar: f64,
+    /// Initial, minimum and maximum arclength steps (scaled: z0, ω₁).
+    pub ds: (f64, f64, f64),
+    /// Largest number of points per segment.
+    pub max_points: usize,
+    /// Gap (in ω̄) skipped before restarting after a failed segment.
+    pub restart_gap: f64,
+    /// A segment that runs back more than this (in ω̄) below the farthest ω̄ it reached is
+    /// ended (a spurious loop; real bistable bands of this rotor are narrower).
+    pub max_backtrack: f64,
+    /// Compute stability (Lyapunov exponents).
+    pub stability: bool,
+    /// Exponents on every N-th point, the last, the folds' neighbours and every point of an
+    /// interval whose ends disagree; the others are inferred.
+    pub stability_stride: usize,
+    /// Lyapunov settings.
+    pub lyapunov: LyapunovOptions,
+    /// Points confirmed by a direct time integration: the first evaluated point and both
+    /// sides of the first stability changes, up to this number.
+    pub time_checks: usize,
+    /// Relative accuracy asked of the envelope's peak-to-peak values.
+    pub envelope_accuracy: f64,
+    /// Limit of the outer-shell share ([`Quality::Truncated`]).
+    pub shell_tolerance: f64,
+    /// Limit of the fine-grid residual relative to the load norm ([`Quality::Aliased`]).
+    pub fine_tolerance: f64,
+    /// Limit of the LU pivot ratio ([`Quality::IllConditioned`]).
+    pub pivot_tolerance: f64,
+}
+
+impl Default for TorusOptions {
+    fn default() -> Self {
+        Self {
+            truncation: Truncation::Box { h1: 2, h2: 8 },
+            oversampling: 3,
+            from_bar: 0.2,
+            to_bar: 7.0,
+            ds: (0.01, 1e-5, 0.1),
+            max_points: 600,
+            restart_gap: 0.02,
+            max_backtrack: 0.3,
+            stability: true,
+            stability_stride: 6,
+            lyapunov: LyapunovOptions::default(),
+            time_checks: 4,
+            envelope_accuracy: 1e-3,
+            shell_tolerance: 1e-2,
+            fine_tolerance: 1e-3,
+            pivot_tolerance: 1e-13,
+        }
+    }
+}
+
+/// One point of the torus curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorusPoint {
+    /// Point number.
+    pub index: usize,
+    /// Segment number (a new one after every restart).
+    pub segment: usize,
+    /// Support frequency ω (rad/s).
+    pub omega_rad_s: f64,
+    /// Spin Ω (rad/s).
+    pub spin_rad_s: f64,
+    /// Peak-to-peak of every coordinate over the torus (m); NaN if not converged.
+    pub p2p_m: Vec5,
+    /// Bound on the error of the peak-to-peak values (largest over the coordinates, m).
+    pub envelope_error_m: f64,
+    /// Stability (None when not computed).
+    pub stable: Option<bool>,
+    /// Largest Lyapunov exponent (1/s), where evaluated.
+    pub max_lyapunov: Option<f64>,
+    /// How the verdict was obtained.
+    pub stability_source: Option<StabilitySource>,
+    /// Direct time-integration check, where run.
+    pub time_check: Option<TimeCheck>,
+    /// Event marked at this point.
+    pub event: Option<TorusEvent>,
+    /// Residual norm (scaled by the preload force).
+    pub residual: f64,
+    /// Residual on the 2× finer grid (scaled).
+    pub fine_residual: f64,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Harmonics `(k₁, k₂)` kept (mean excluded).
+    pub harmonics: usize,
+    /// Share of the outer shell of harmonics.
+    pub harmonic_share: f64,
+    /// Smallest `|k₁Ω + k₂ω| / ω₁` over the set.
+    pub min_divisor_bar: f64,
+    /// LU pivot ratio of the Jacobian.
+    pub pivot_ratio: f64,
+    /// The point's quality.
+    pub quality: Quality,
+    /// The harmonic coefficients (layout of [`crate::numerics::qphbm::lattice`]); empty if
+    /// not converged.
+    pub x: Vec<f64>,
+}
+
+/// A torus curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorusCurve {
+    /// The points in continuation order.
+    pub points: Vec<TorusPoint>,
+    /// Why the last segment stopped.
+    pub stop: StopReason,
+    /// AFT grid.
+    pub grid: (usize, usize),
+    /// Truncation.
+    pub truncation: Truncation,
+    /// Intervals of ω̄ that could not be continued.
+    pub gaps: Vec<(f64, f64)>,
+    /// Fraction of `[from, to]` covered.
+    pub coverage: f64,
+    /// Located changes of stability: `(ω̄ by linear interpolation of the largest exponent,
+    /// event)`.
+    pub stability_changes: Vec<(f64, TorusEvent)>,
+}
+
+/// The solver for one rotor configuration: balance, scales, options.
+pub struct TorusSolver {
+    qb: QuasiPeriodicBalance<RotorQp>,
+    w1: f64,
+    z0: f64,
+    load_norm: f64,
+    opts: TorusOptions,
+}
+
+impl std::fmt::Debug for TorusSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TorusSolver")
+            .field("truncation", &self.opts.truncation)
+            .field("grid", &self.qb.grid())
+            .finish_non_exhaustive()
+    }
+}
+
+impl TorusSolver {
+    /// A solver for `system` at its configured spin.
+    ///
+    /// # Errors
+    ///
+    /// [`TorusError`] for a rotating cage or bad options.
+    pub fn new(system: &RotorBearingSystem, opts: &TorusOptions) -> Result<Self, TorusError> {
+        if opts.oversampling < 3 {
+            return Err(TorusError::InvalidOptions(format!(
+                "oversampling must be at least 3 (the Hertz law is not smooth), got {}",
+                opts.oversampling
+            )));
+        }
+        if !(opts.from_bar > 0.0 && opts.to_bar > opts.from_bar && opts.to_bar.is_finite()) {
+            return Err(TorusError::InvalidOptions(format!(
+                "need 0 < from < to, got {}, {}",
+                opts.from_bar, opts.to_bar
+            )));
+        }
+        let rotor = RotorQp::new(system)?;
+        let w1 = system.omega1();
+        let mut qb =
+            QuasiPeriodicBalance::new(rotor, opts.truncation, opts.oversampling, system.spin());
+        let force_scale = system.preload().map_or(1.0, |p| p.force_n.max(1.0));
+        qb.set_residual_scale(force_scale);
+        // the load norm (scaled) at the start, for the fine-grid test
+        let m = qb.unknowns();
+        let mut r = vec![0.0; m];
+        qb.residual(&vec![0.0; m], opts.from_bar * w1, &mut r);
+        let load_norm = norm2(&r).max(f64::MIN_POSITIVE);
+        Ok(Self {
+            qb,
+            w1,
+            z0: system.reference_length_m(),
+            load_norm,
+            opts: opts.clone(),
+        })
+    }
+
+    /// The balance.
+    pub fn balance(&mut self) -> &mut QuasiPeriodicBalance<RotorQp> {
+        &mut self.qb
+    }
+
+    fn continuation_options(&self, from: f64, to: f64, direction: i32) -> ContinuationOptions {
+        ContinuationOptions {
+            lambda_min: from * self.w1,
+            lambda_max: to * self.w1,
+            ds_initial: self.opts.ds.0,
+            ds_min: self.opts.ds.1,
+            ds_max: self.opts.ds.2,
+            max_points: self.opts.max_points,
+            newton_tol: 1e-9,
+            x_scale: vec![self.z0; self.qb.unknowns()],
+            lambda_scale: self.w1,
+            direction,
+            ..Default::default()
+        }
+    }
+
+    /// A point from converged coefficients (stability not yet evaluated).
+    fn point(&mut self, x: &[f64], omega: f64, residual: f64, iterations: usize) -> TorusPoint {
+        let n = 5;
+        let set = self.qb.set().clone();
+        let env = envelope(&set, n, x, self.opts.envelope_accuracy);
+        let p2p = env.peak_to_peak();
+        let cond = self.qb.conditioning(x, omega);
+        let quality = if cond.pivot_ratio < self.opts.pivot_tolerance {
+            Quality::IllConditioned
+        } else if cond.fine_residual > self.opts.fine_tolerance * self.load_norm {
+            Quality::Aliased
+        } else if cond.shell_share > self.opts.shell_tolerance {
+            Quality::Truncated
+        } else {
+            Quality::Ok
+        };
+        TorusPoint {
+            index: 0,
+            segment: 0,
+            omega_rad_s: omega,
+            spin_rad_s: self.qb.omega1(),
+            p2p_m: std::array::from_fn(|i| p2p[i]),
+            envelope_error_m: env.error_bound.iter().fold(0.0, |a: f64, b| a.max(*b)),
+            stable: None,
+            max_lyapunov: None,
+            stability_source: None,
+            time_check: None,
+            event: None,
+            residual,
+            fine_residual: cond.fine_residual,
+            iterations,
+            harmonics: set.len(),
+            harmonic_share: cond.shell_share,
+            min_divisor_bar: cond.min_divisor / self.w1,
+            pivot_ratio: cond.pivot_ratio,
+            quality,
+            x: x.to_vec(),
+        }
+    }
+
+    fn failed_point(&self, omega: f64) -> TorusPoint {
+        TorusPoint {
+            index: 0,
+            segment: 0,
+            omega_rad_s: omega,
+            spin_rad_s: self.qb.omega1(),
+            p2p_m: [f64::NAN; 5],
+            envelope_error_m: f64::NAN,
+            stable: None,
+            max_lyapunov: None,
+            stability_source: None,
+            time_check: None,
+            event: None,
+            residual: f64::NAN,
+            fine_residual: f64::NAN,
+            iterations: 0,
+            harmonics: self.qb.set().len(),
+            harmonic_share: f64::NAN,
+            min_divisor_bar: f64::NAN,
+            pivot_ratio: f64::NAN,
+            quality: Quality::NotConverged,
+            x: Vec::new(),
+        }
+    }
+
+    /// Newton at fixed ω̄ from `guess` (or the linearised response), falling back on a
+    /// continuation from `from` (a converged point) to the target.
+    fn solve_at(
+        &mut self,
+        omega_bar: f64,
+        guess: Option<(&[f64], f64)>,
+    ) -> Option<(Vec<f64>, f64, usize)> {
+        let omega = omega_bar * self.w1;
+        let mut x = match guess {
+            Some((x, _)) => x.to_vec(),
+            None => self.qb.linearized_guess(omega).ok()?,
+        };
+        if let Ok(it) = self.qb.solve(&mut x, omega, 1e-9, 25) {
+            let mut r = vec![0.0; x.len()];
+            self.qb.residual(&x, omega, &mut r);
+            return Some((x, norm2(&r), it));
+        }
+        let (x0, l0) = guess?;
+        let (lo, hi, dir) = if omega > l0 {
+            (l0 / self.w1, omega_bar, 1)
+        } else {
+            (omega_bar, l0 / self.w1, -1)
+        };
+        let copts = self.continuation_options(lo, hi, dir);
+        let branch = trace(&mut self.qb, x0, &copts, |_, _| ObserverControl::Continue).ok()?;
+        let last = branch.points.last()?;
+        (branch.stop == StopReason::ReachedEnd)
+            .then(|| (last.x.clone(), last.residual_norm, last.iterations))
+    }
+
+    fn lyapunov(&mut self, p: &TorusPoint) -> Option<LyapunovSpectrum> {
+        if p.x.is_empty() {
+            return None;
+        }
+        torus_lyapunov(&mut self.qb, &p.x, p.omega_rad_s, &self.opts.lyapunov).ok()
+    }
+
+    /// Direct time integration from the torus of `p` (see [`torus_time_check`]).
+    pub fn time_check(&mut self, p: &TorusPoint) -> Option<TimeCheck> {
+        if p.x.is_empty() {
+            return None;
+        }
+        torus_time_check(&mut self.qb, &p.x, p.omega_rad_s, &self.opts.lyapunov).ok()
+    }
+
+    /// The physical trajectory on the torus of `p`: `[q, q̇]` at the times `t` (s).
+    pub fn trajectory(&self, p: &TorusPoint, times: &[f64]) -> Vec<Vec<f64>> {
+        let omega = [self.qb.omega1(), p.omega_rad_s];
+        times
+            .iter()
+            .map(|t| state_at(self.qb.set(), 5, &p.x, omega, 0.0, *t))
+            .collect()
+    }
+}
+
+/// Fills in stability (strided Lyapunov exponents, refined where the verdict changes), the
+/// located changes and the time checks.
+fn stability_pass(
+    solver: &mut TorusSolver,
+    points: &mut [TorusPoint],
+    folds: &[bool],
+) -> Vec<(f64, TorusEvent)> {
+    let n = points.len();
+    let mut spectra: Vec<Option<LyapunovSpectrum>> = vec![None; n];
+    let mut evaluated = vec![false; n];
+    let mut evaluate = |i: usize, s: &mut TorusSolver, sp: &mut Vec<Option<LyapunovSpectrum>>| {
+        if !evaluated[i] {
+            evaluated[i] = true;
+            sp[i] = s.lyapunov(&points[i]);
+        }
+    };
+    let stride = solver.opts.stability_stride.max(1);
+    for i in (0..n).step_by(stride) {
+        evaluate(i, solver, &mut spectra);
+    }
+    if n > 0 {
+        evaluate(n - 1, solver, &mut spectra);
+    }
+    for i in 0..n {
+        let restart = points[i].event == Some(TorusEvent::Restart);
+        if folds[i] || restart {
+            for j in i.saturating_sub(1)..(i + 2).min(n) {
+                evaluate(j, solver, &mut spectra);
+            }
+        }
+    }
+    let verdict = |s: &Option<LyapunovSpectrum>| s.as_ref().map(|s| s.stable);
+    let mut i = 0;
+    while i < n {
+        let Some(j) = (i + 1..n).find(|&j| spectra[j].is_some()) else {
+            break;
+        };
+        if j > i + 1 && verdict(&spectra[i]) != verdict(&spectra[j]) {
+            for k in i + 1..j {
+                evaluate(k, solver, &mut spectra);
+            }
+        }
+        i = j;
+    }
+    for (k, p) in points.iter_mut().enumerate() {
+        if let Some(s) = &spectra[k] {
+            p.stable = Some(s.stable);
+            p.max_lyapunov = Some(s.max);
+            p.stability_source = Some(StabilitySource::Lyapunov);
+        } else if p.x.is_empty() {
+            continue;
+        } else {
+            let prev = (0..k).rev().find_map(|j| spectra[j].as_ref());
+            p.stable = prev.map(|s| s.stable);
+            p.stability_source = p.stable.map(|_| StabilitySource::Inferred);
+        }
+    }
+    // changes of stability between consecutive evaluated points of one segment
+    let mut changes = Vec::new();
+    let mut last: Option<usize> = None;
+    let mut checks = vec![0usize];
+    for k in 0..n {
+        let Some(sk) = &spectra[k] else { continue };
+        if let Some(j) = last {
+            let sj = spectra[j].as_ref().expect("evaluated");
+            if sj.stable != sk.stable && points[j].segment == points[k].segment {
+                let (a, b) = (sj.max, sk.max);
+                let (wa, wb) = (points[j].omega_rad_s, points[k].omega_rad_s);
+                let at = if b != a { wa + (wb - wa) * (-a) / (b - a) } else { wb };
+                let ev = if sk.stable {
+                    TorusEvent::StabilityGain
+                } else {
+                    TorusEvent::StabilityLoss
+                };
+                changes.push((at / solver.w1, ev));
+                if points[k].event.is_none() {
+                    points[k].event = Some(ev);
+                }
+                checks.push(j);
+                checks.push(k);
+            }
+        }
+        last = Some(k);
+    }
+    let mut done = 0;
+    for &k in &checks {
+        if done >= solver.opts.time_checks || k >= n {
+            break;
+        }
+        if points[k].time_check.is_none() && !points[k].x.is_empty() {
+            points[k].time_check = solver.time_check(&points[k]);
+            done += 1;
+        }
+    }
+    changes
+}
+
+/// Continues the torus over `opts.from_bar … opts.to_bar` at the configured spin, restarting
+/// past a failed step (the gap is reported), calling `observer` on every point as it is
+/// found (stability is filled in afterwards in the result).
+///
+/// # Errors
+///
+/// [`TorusError`] for unsupported models, bad options, or when no point converges.
+pub fn continue_torus(
+    system: &RotorBearingSystem,
+    opts: &TorusOptions,
+    mut observer: impl FnMut(&TorusPoint),
+) -> Result<TorusCurve, TorusError> {
+    let mut solver = TorusSolver::new(system, opts)?;
+    let w1 = solver.w1;
+    let mut points: Vec<TorusPoint> = Vec::new();
+    let mut folds: Vec<bool> = Vec::new();
+    let mut gaps = Vec::new();
+    let mut start = opts.from_bar;
+    let mut guess: Option<Vec<f64>> = None;
+    let mut stop = StopReason::ReachedEnd;
+    let mut segment = 0;
+    while start < opts.to_bar {
+        // a starting point at `start`, from the last solution if there is one
+        let first = solver.solve_at(start, None).or_else(|| {
+            let g = guess.clone()?;
+            solver.solve_at(start, Some((&g, start * w1)))
+        });
+        let Some((x0, _, _)) = first else {
+            let next = (start + opts.restart_gap).min(opts.to_bar);
+            gaps.push((start, next));
+            start = next;
+            continue;
+        };
+        let copts = solver.continuation_options(start, opts.to_bar, 1);
+        let seg_start = points.len();
+        let branch = {
+            let solver_ref = &mut solver;
+            let mut seg_points: Vec<(Vec<f64>, f64, f64, usize, bool)> = Vec::new();
+            let mut farthest = f64::NEG_INFINITY;
+            let backtrack = opts.max_backtrack * w1;
+            let result = trace(&mut solver_ref.qb, &x0, &copts, |_, p| {
+                farthest = farthest.max(p.lambda);
+                seg_points.push((
+                    p.x.clone(),
+                    p.lambda,
+                    p.residual_norm,
+                    p.iterations,
+                    p.fold.is_some(),
+                ));
+                // a branch running back far below where it came from is a spurious loop of
+                // an under-resolved torus (or an isola): end the segment there
+                if p.lambda < farthest - backtrack {
+                    ObserverControl::Stop
+                } else {
+                    ObserverControl::Continue
+                }
+            });
+            for (x, l, r, it, fold) in seg_points {
+                let mut tp = solver_ref.point(&x, l, r, it);
+                tp.index = points.len();
+                tp.segment = segment;
+                if fold {
+                    tp.event = Some(TorusEvent::Fold);
+                }
+                if points.len() == seg_start && segment > 0 {
+                    tp.event = Some(TorusEvent::Restart);
+                }
+                observer(&tp);
+                points.push(tp);
+                folds.push(fold);
+            }
+            result
+        };
+        stop = match branch {
+            Ok(b) => b.stop,
+            Err(e) if points.is_empty() => return Err(TorusError::Continuation(e.to_string())),
+            Err(_) => StopReason::StepTooSmall { at: start * w1 },
+        };
+        let finished = matches!(stop, StopReason::ReachedEnd)
+            && points
+                .last()
+                .is_some_and(|p| p.omega_rad_s >= opts.to_bar * w1 * (1.0 - 1e-9));
+        if finished {
+            break;
+        }
+        if let Some(p) = points.last_mut() {
+            p.event.get_or_insert(TorusEvent::SegmentEnd);
+        }
+        // restart beyond the farthest ω̄ reached by this segment
+        let reached = points[seg_start..]
+            .iter()
+            .map(|p| p.omega_rad_s / w1)
+            .fold(start, f64::max);
+        let next = (reached + opts.restart_gap).min(opts.to_bar);
+        gaps.push((reached, next));
+        guess = points.last().map(|p| p.x.clone());
+        start = next;
+        segment += 1;
+    }
+    if points.is_empty() {
+        return Err(TorusError::Continuation(format!(
+            "no point converged between ω̄ = {} and {}",
+            opts.from_bar, opts.to_bar
+        )));
+    }
+    let stability_changes = if opts.stability {
+        stability_pass(&mut solver, &mut points, &folds)
+    } else {
+        Vec::new()
+    };
+    let gap_total: f64 = gaps.iter().map(|(a, b)| b - a).sum();
+    Ok(TorusCurve {
+        points,
+        stop,
+        grid: solver.qb.grid(),
+        truncation: opts.truncation,
+        coverage: (1.0 - gap_total / (opts.to_bar - opts.from_bar)).clamp(0.0, 1.0),
+        gaps,
+        stability_changes,
+    })
+}
+
+/// Solves the torus at exactly the given ω̄ values, each started from the previous converged
+/// one (Newton, then a continuation from it if Newton fails); points that do not converge
+/// are reported with [`Quality::NotConverged`].
+///
+/// # Errors
+///
+/// [`TorusError`] for unsupported models or bad options.
+pub fn solve_torus_points(
+    system: &RotorBearingSystem,
+    omega_bars: &[f64],
+    opts: &TorusOptions,
+    mut observer: impl FnMut(&TorusPoint),
+) -> Result<TorusCurve, TorusError> {
+    let lo = omega_bars.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = omega_bars.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut o = opts.clone();
+    o.from_bar = lo;
+    o.to_bar = if hi > lo { hi } else { lo * 1.001 };
+    let mut solver = TorusSolver::new(system, &o)?;
+    let w1 = solver.w1;
+    let mut points = Vec::new();
+    let mut last: Option<(Vec<f64>, f64)> = None;
+    for (i, &wb) in omega_bars.iter().enumerate() {
+        let solved = match &last {
+            Some((x, l)) => solver
+                .solve_at(wb, Some((x, *l)))
+                .or_else(|| solver.solve_at(wb, None)),
+            None => solver.solve_at(wb, None),
+        };
+        let mut p = match solved {
+            Some((x, r, it)) => {
+                last = Some((x.clone(), wb * w1));
+                solver.point(&x, wb * w1, r, it)
+            }
+            None => solver.failed_point(wb * w1),
+        };
+        p.index = i;
+        observer(&p);
+        points.push(p);
+    }
+    if o.stability {
+        for p in points.iter_mut() {
+            if let Some(s) = solver.lyapunov(p) {
+                p.stable = Some(s.stable);
+                p.max_lyapunov = Some(s.max);
+                p.stability_source = Some(StabilitySource::Lyapunov);
+            }
+        }
+        for p in points.iter_mut().take(o.time_checks) {
+            p.time_check = solver.time_check(p);
+        }
+    }
+    let failed = points.iter().filter(|p| p.x.is_empty()).count();
+    Ok(TorusCurve {
+        grid: solver.qb.grid(),
+        truncation: o.truncation,
+        coverage: 1.0 - failed as f64 / points.len().max(1) as f64,
+        gaps: Vec::new(),
+        stability_changes: Vec::new(),
+        points,
+        stop: StopReason::ReachedEnd,
+    })
+}

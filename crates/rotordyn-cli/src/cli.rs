@@ -82,6 +82,9 @@ pub enum Command {
 /// Options of `rotordyn orbit`.
 #[derive(Debug, clap::Args)]
 pub struct OrbitArgs {
+    /// Method: `time` (time integration) or `qp` (the torus by quasi-periodic harmonic balance).
+    #[arg(long, default_value = "time")]
+    pub method: String,
     /// Support frequency ω̄ = ω/ω₁.
     #[arg(long)]
     pub omega_bar: f64,
@@ -144,7 +147,8 @@ pub enum FrcSweepArg {
 /// Options of `rotordyn frc`.
 #[derive(Debug, clap::Args)]
 pub struct FrcArgs {
-    /// Method: `hbm` (periodic harmonic balance).
+    /// Method: `hbm` (periodic harmonic balance) or `qp` (quasi-periodic harmonic balance of
+    /// the joint excitation, the response as a 2-torus).
     #[arg(long, default_value = "hbm")]
     pub method: String,
     /// What is swept (ignored with --lock-ratio).
@@ -178,4 +182,7 @@ pub struct FrcArgs {
     /// Upper limit for --harmonic-tolerance.
     #[arg(long, default_value_t = 31)]
     pub max_harmonics: usize,
+    /// Options of `--method qp`.
+    #[command(flatten)]
+    pub qp: crate::commands::frc_qp::QpArgs,
 }

@@ -274,9 +274,12 @@ pub fn frc_chart(frc: &Frc, c: usize, w1: f64, z0: f64, x_spin: bool, ball: bool
 }
 
 pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
+    if args.method == "qp" {
+        return super::frc_qp::run(cli, args);
+    }
     if args.method != "hbm" {
         return Err(ConfigError(format!(
-            "--method: `{}` is not available; use hbm (the time-domain response is `rotordyn sweep`)",
+            "--method: `{}` is not available; use hbm or qp (the time-domain response is `rotordyn sweep`)",
             args.method
         ))
         .into());

@@ -3,8 +3,10 @@
 mod campbell;
 mod check;
 mod frc;
+pub(crate) mod frc_qp;
 mod init;
 mod orbit;
+mod orbit_qp;
 mod report;
 mod resonances;
 mod sweep;

@@ -317,6 +317,16 @@ pub fn write_files(
 }
 
 pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
+    match args.method.as_str() {
+        "qp" => return super::orbit_qp::run(cli, args),
+        "time" => {}
+        other => {
+            return Err(ConfigError(format!(
+                "--method: `{other}` is not one of time, qp"
+            ))
+            .into())
+        }
+    }
     let ctx = setup(cli)?;
     let s = &ctx.system;
     let opts = ctx

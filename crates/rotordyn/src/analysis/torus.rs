@@ -492,7 +492,8 @@ impl TorusSolver {
             .then(|| (last.x.clone(), last.residual_norm, last.iterations))
     }
 
-    fn lyapunov(&mut self, p: &TorusPoint) -> Option<LyapunovSpectrum> {
+    /// Lyapunov exponents of the torus of `p` (see [`torus_lyapunov`]).
+    pub fn lyapunov(&mut self, p: &TorusPoint) -> Option<LyapunovSpectrum> {
         if p.x.is_empty() {
             return None;
         }

@@ -1,0 +1,464 @@
+//! `rotordyn frc --method qp`: the quasi-periodic response to the joint excitation (unbalance
+//! at Ω, support vibration at ω) as a 2-torus, by quasi-periodic harmonic balance, continued in
+//! ω̄ at the configured spin, with stability by Lyapunov exponents.
+
+use super::sweep::COORDS;
+use super::{setup, Context};
+use crate::cli::{Cli, FrcArgs};
+use crate::config::ConfigError;
+use crate::output::{csv_row, csv_string, num, write_atomic, Format};
+use crate::plot::{Chart, LineStyle, Series};
+use anyhow::{Context as _, Result};
+use rotordyn::analysis::torus::{
+    continue_torus, solve_torus_points, Quality, StabilitySource, TorusCurve, TorusError,
+    TorusOptions, TorusPoint,
+};
+use rotordyn::numerics::qphbm::Truncation;
+use serde_json::json;
+use std::io::Write;
+use std::path::Path;
+
+/// Options of `rotordyn frc` that only `--method qp` uses.
+#[derive(Debug, Clone, clap::Args)]
+pub struct QpArgs {
+    /// (qp) Solve at exactly these ω̄ (comma-separated), each started from the previous one,
+    /// instead of continuing over --from/--to.
+    #[arg(long, value_delimiter = ',')]
+    pub omega_bars: Option<Vec<f64>>,
+    /// (qp) Truncation set of the harmonics (k₁, k₂) of (Ω, ω): `box` (|k₁| ≤ --spin-harmonics,
+    /// |k₂| ≤ --support-harmonics) or `diamond` (|k₁| + |k₂| ≤ --diamond-order).
+    #[arg(long, default_value = "box")]
+    pub truncation: String,
+    /// (qp) Largest harmonic of the spin Ω in the box.
+    #[arg(long, default_value_t = 2)]
+    pub spin_harmonics: usize,
+    /// (qp) Largest harmonic of the support frequency ω in the box.
+    #[arg(long, default_value_t = 8)]
+    pub support_harmonics: usize,
+    /// (qp) Largest order |k₁| + |k₂| of the diamond.
+    #[arg(long, default_value_t = 8)]
+    pub diamond_order: usize,
+    /// (qp) Points confirmed by a direct time integration started on the torus (the first
+    /// and both sides of the stability changes).
+    #[arg(long, default_value_t = 4)]
+    pub time_checks: usize,
+}
+
+/// The CSV header of `frc.csv` for `--method qp`.
+pub const HEADER: [&str; 25] = [
+    "segment",
+    "point",
+    "omega_bar",
+    "spin_bar",
+    "p2p_xA",
+    "p2p_yA",
+    "p2p_xB",
+    "p2p_yB",
+    "p2p_zA",
+    "stable",
+    "event",
+    "residual",
+    "fine_residual",
+    "harmonics",
+    "grid",
+    "iterations",
+    "harmonic_share",
+    "max_lyapunov",
+    "stability_source",
+    "time_check",
+    "time_check_rate",
+    "envelope_error",
+    "min_divisor",
+    "pivot_ratio",
+    "quality",
+];
+
+fn row(p: &TorusPoint, grid: (usize, usize), w1: f64, z0: f64) -> Vec<String> {
+    let mut r = vec![
+        p.segment.to_string(),
+        p.index.to_string(),
+        num(p.omega_rad_s / w1),
+        num(p.spin_rad_s / w1),
+    ];
+    r.extend(p.p2p_m.iter().map(|v| num(v / z0)));
+    r.push(p.stable.map_or(String::new(), |s| s.to_string()));
+    r.push(p.event.map_or(String::new(), |e| e.name().to_string()));
+    r.push(num(p.residual));
+    r.push(num(p.fine_residual));
+    r.push(p.harmonics.to_string());
+    r.push(format!("{}x{}", grid.0, grid.1));
+    r.push(p.iterations.to_string());
+    r.push(num(p.harmonic_share));
+    r.push(p.max_lyapunov.map_or(String::new(), num));
+    r.push(match p.stability_source {
+        None => String::new(),
+        Some(StabilitySource::Lyapunov) => "lyapunov".into(),
+        Some(StabilitySource::Inferred) => "inferred".into(),
+    });
+    r.push(p.time_check.as_ref().map_or(String::new(), |c| {
+        if p.stable == Some(c.stable) {
+            "agrees".into()
+        } else {
+            "disagrees".into()
+        }
+    }));
+    r.push(p.time_check.as_ref().map_or(String::new(), |c| num(c.rate)));
+    r.push(num(p.envelope_error_m / z0));
+    r.push(num(p.min_divisor_bar));
+    r.push(num(p.pivot_ratio));
+    r.push(p.quality.name().to_string());
+    r
+}
+
+/// Reads the qp options from the command line.
+///
+/// # Errors
+///
+/// A [`ConfigError`] naming the flag.
+pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Vec<f64>>)> {
+    let cfg = &ctx.loaded.config.sweep;
+    let q = &args.qp;
+    let truncation = match q.truncation.as_str() {
+        "box" => {
+            if q.support_harmonics == 0 || q.support_harmonics > 40 || q.spin_harmonics > 20 {
+                return Err(ConfigError(format!(
+                    "--support-harmonics/--spin-harmonics: need 1 ≤ support ≤ 40 and spin ≤ 20, got {} and {}",
+                    q.support_harmonics, q.spin_harmonics
+                ))
+                .into());
+            }
+            Truncation::Box {
+                h1: q.spin_harmonics,
+                h2: q.support_harmonics,
+            }
+        }
+        "diamond" => {
+            if !(1..=30).contains(&q.diamond_order) {
+                return Err(ConfigError(format!(
+                    "--diamond-order: must be between 1 and 30, got {}",
+                    q.diamond_order
+                ))
+                .into());
+            }
+            Truncation::Diamond { h: q.diamond_order }
+        }
+        other => {
+            return Err(ConfigError(format!(
+                "--truncation: `{other}` is not one of box, diamond"
+            ))
+            .into())
+        }
+    };
+    if !(3..=64).contains(&args.oversampling) {
+        return Err(ConfigError(format!(
+            "--oversampling: with --method qp must be between 3 and 64 (the Hertz law is not smooth), got {}",
+            args.oversampling
+        ))
+        .into());
+    }
+    if args.stability_stride == 0 {
+        return Err(ConfigError("--stability-stride: must be at least 1".into()).into());
+    }
+    let bars = match &q.omega_bars {
+        Some(list) => {
+            if args.from.is_some() || args.to.is_some() {
+                return Err(ConfigError(
+                    "--omega-bars: give either --omega-bars or --from/--to, not both".into(),
+                )
+                .into());
+            }
+            if list.is_empty() || list.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+                return Err(ConfigError(format!(
+                    "--omega-bars: need positive numbers, got {list:?}"
+                ))
+                .into());
+            }
+            Some(list.clone())
+        }
+        None => None,
+    };
+    let (from, to) = (
+        args.from.unwrap_or(cfg.omega_bar_from),
+        args.to.unwrap_or(cfg.omega_bar_to),
+    );
+    if bars.is_none() && !(from.is_finite() && to.is_finite() && from > 0.0 && to > from) {
+        return Err(
+            ConfigError(format!("--from/--to: need 0 < from < to, got {from}, {to}")).into(),
+        );
+    }
+    if ctx.system.spin() == 0.0 {
+        return Err(ConfigError(
+            "--method qp: the spin is zero, the response is periodic: use --method hbm".into(),
+        )
+        .into());
+    }
+    let opts = TorusOptions {
+        truncation,
+        oversampling: args.oversampling,
+        from_bar: from,
+        to_bar: to,
+        stability: !args.no_stability,
+        stability_stride: args.stability_stride,
+        time_checks: q.time_checks,
+        ..Default::default()
+    };
+    Ok((opts, bars))
+}
+
+/// Runs the continuation (or the explicit points) and writes `<stem>.csv` (rows as they are
+/// found, rewritten at the end with stability), `<stem>.json` and `<stem>_<coord>.svg/png`.
+pub fn execute(
+    ctx: &Context,
+    cli: &Cli,
+    opts: &TorusOptions,
+    omega_bars: Option<&[f64]>,
+    out: &Path,
+    stem: &str,
+) -> Result<TorusCurve> {
+    let s = &ctx.system;
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let path = out.join(format!("{stem}.csv"));
+    let mut file =
+        std::fs::File::create(&path).with_context(|| format!("cannot write {}", path.display()))?;
+    file.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
+    let bar = if cli.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new_spinner()
+    };
+    let mut io_error = None;
+    let clock = std::time::Instant::now();
+    let grid_guess = (0, 0);
+    let observer = |p: &TorusPoint| {
+        if let Err(e) = csv_row(&row(p, grid_guess, w1, z0))
+            .map_err(std::io::Error::other)
+            .and_then(|l| file.write_all(l.as_bytes()))
+        {
+            io_error.get_or_insert(e);
+        }
+        bar.set_message(format!(
+            "torus continuation: {} points, ω̄ = {:.4}",
+            p.index + 1,
+            p.omega_rad_s / w1
+        ));
+        bar.tick();
+    };
+    let curve = match omega_bars {
+        Some(list) => solve_torus_points(s, list, opts, observer),
+        None => continue_torus(s, opts, observer),
+    }
+    .map_err(|e| match e {
+        TorusError::Unsupported(m) | TorusError::InvalidOptions(m) => {
+            anyhow::Error::new(ConfigError(m))
+        }
+        other => anyhow::anyhow!("{other}"),
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = io_error {
+        return Err(e).with_context(|| format!("writing {}", path.display()));
+    }
+    let wall = clock.elapsed().as_secs_f64();
+    let rows: Vec<Vec<String>> = curve
+        .points
+        .iter()
+        .map(|p| row(p, curve.grid, w1, z0))
+        .collect();
+    write_atomic(&path, csv_string(&HEADER, &rows)?.as_bytes())?;
+    for c in [3usize, 0, 1, 2, 4] {
+        chart(&curve, c, w1, z0, s.preload().is_some())
+            .save(&out.join(format!("{stem}_{}", COORDS[c])), (1100, 650))?;
+    }
+    let count = |q: Quality| curve.points.iter().filter(|p| p.quality == q).count();
+    let checks: Vec<_> = curve
+        .points
+        .iter()
+        .filter_map(|p| {
+            p.time_check.as_ref().map(|c| {
+                json!({"point": p.index, "omega_bar": p.omega_rad_s / w1, "lyapunov_stable": p.stable,
+                       "time_stable": c.stable, "rate_per_s": c.rate, "max_lyapunov_per_s": p.max_lyapunov,
+                       "initial_distance_z0": c.initial_distance / z0, "final_distance_z0": c.final_distance / z0})
+            })
+        })
+        .collect();
+    let meta = json!({
+        "method": "qp",
+        "truncation": curve.truncation.to_string(),
+        "harmonics": curve.points.first().map_or(0, |p| p.harmonics),
+        "grid": [curve.grid.0, curve.grid.1],
+        "fine_grid": [2 * curve.grid.0, 2 * curve.grid.1],
+        "spin_bar": s.spin() / w1,
+        "points": curve.points.len(),
+        "stop": format!("{:?}", curve.stop),
+        "coverage": curve.coverage,
+        "gaps_omega_bar": curve.gaps.iter().map(|(a, b)| json!([a, b])).collect::<Vec<_>>(),
+        "stable_points": curve.points.iter().filter(|p| p.stable == Some(true)).count(),
+        "unstable_points": curve.points.iter().filter(|p| p.stable == Some(false)).count(),
+        "stability_changes": curve.stability_changes.iter().map(|(w, e)| json!({"omega_bar": w, "kind": e.name()})).collect::<Vec<_>>(),
+        "folds": curve.points.iter().filter(|p| p.event == Some(rotordyn::analysis::torus::TorusEvent::Fold)).map(|p| p.omega_rad_s / w1).collect::<Vec<_>>(),
+        "time_checks": checks,
+        "quality": {"ok": count(Quality::Ok), "truncated": count(Quality::Truncated), "aliased": count(Quality::Aliased),
+                    "ill_conditioned": count(Quality::IllConditioned), "not_converged": count(Quality::NotConverged)},
+        "max_harmonic_share": curve.points.iter().map(|p| p.harmonic_share).filter(|v| v.is_finite()).fold(0.0, f64::max),
+        "max_residual": curve.points.iter().map(|p| p.residual).filter(|v| v.is_finite()).fold(0.0, f64::max),
+        "max_fine_residual": curve.points.iter().map(|p| p.fine_residual).filter(|v| v.is_finite()).fold(0.0, f64::max),
+        "max_envelope_error_z0": curve.points.iter().map(|p| p.envelope_error_m / z0).filter(|v| v.is_finite()).fold(0.0, f64::max),
+        "wall_s": wall,
+        "reference_length_m": z0,
+        "omega1_rad_s": w1,
+    });
+    write_atomic(
+        &out.join(format!("{stem}.json")),
+        serde_json::to_string_pretty(&meta)?.as_bytes(),
+    )?;
+    Ok(curve)
+}
+
+/// The torus curve of coordinate `c`: stable solid, unstable dashed, events and flagged
+/// points marked.
+pub fn chart(curve: &TorusCurve, c: usize, w1: f64, z0: f64, ball: bool) -> Chart {
+    let mut chart = Chart {
+        title: format!(
+            "Quasi-periodic response of {} (torus envelope, {}, Ω/ω₁ = {:.3})",
+            COORDS[c],
+            curve.truncation,
+            curve.points.first().map_or(0.0, |p| p.spin_rad_s / w1)
+        ),
+        x_label: "support frequency ω/ω₁".into(),
+        y_label: format!(
+            "peak-to-peak {} / {}",
+            COORDS[c],
+            if ball { "z0" } else { "µm" }
+        ),
+        log_y: true,
+        ..Default::default()
+    };
+    let x = |p: &TorusPoint| p.omega_rad_s / w1;
+    let (mut stable, mut unstable, mut unknown) = (Vec::new(), Vec::new(), Vec::new());
+    for w in curve.points.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        if a.segment != b.segment || a.x.is_empty() || b.x.is_empty() {
+            continue;
+        }
+        let seg = [
+            (x(a), a.p2p_m[c] / z0),
+            (x(b), b.p2p_m[c] / z0),
+            (f64::NAN, f64::NAN),
+        ];
+        match (a.stable, b.stable) {
+            (Some(true), Some(true)) => stable.extend(seg),
+            (Some(false), _) | (_, Some(false)) => unstable.extend(seg),
+            _ => unknown.extend(seg),
+        }
+    }
+    for (label, points, style, color) in [
+        ("stable torus", stable, LineStyle::Solid, 0),
+        ("unstable torus", unstable, LineStyle::Dashed, 1),
+        ("stability not computed", unknown, LineStyle::Solid, 7),
+    ] {
+        if !points.is_empty() {
+            chart.series.push(Series {
+                label: label.into(),
+                points,
+                style,
+                color,
+            });
+        }
+    }
+    let events: Vec<(f64, f64)> = curve
+        .points
+        .iter()
+        .filter(|p| p.event.is_some() && !p.x.is_empty())
+        .map(|p| (x(p), p.p2p_m[c] / z0))
+        .collect();
+    if !events.is_empty() {
+        chart.series.push(Series {
+            label: "folds, stability changes, restarts".into(),
+            points: events,
+            style: LineStyle::Points,
+            color: 2,
+        });
+    }
+    let flagged: Vec<(f64, f64)> = curve
+        .points
+        .iter()
+        .filter(|p| p.quality != Quality::Ok && !p.x.is_empty())
+        .map(|p| (x(p), p.p2p_m[c] / z0))
+        .collect();
+    if !flagged.is_empty() {
+        chart.series.push(Series {
+            label: "flagged (harmonics too few / aliased / ill-conditioned)".into(),
+            points: flagged,
+            style: LineStyle::Points,
+            color: 4,
+        });
+    }
+    chart
+}
+
+/// `rotordyn frc --method qp`.
+pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
+    let ctx = setup(cli)?;
+    if args.lock_ratio.is_some() {
+        return Err(ConfigError(
+            "--lock-ratio: a locked ratio is periodic; use --method hbm with it".into(),
+        )
+        .into());
+    }
+    let (opts, bars) = options(&ctx, args)?;
+    let curve = execute(&ctx, cli, &opts, bars.as_deref(), &cli.out, "frc")?;
+    let w1 = ctx.system.omega1();
+    let z0 = ctx.system.reference_length_m();
+    match cli.format {
+        Format::Csv => print!("{}", std::fs::read_to_string(cli.out.join("frc.csv"))?),
+        Format::Json => print!("{}", std::fs::read_to_string(cli.out.join("frc.json"))?),
+        Format::Table => {
+            let count = |q: Quality| curve.points.iter().filter(|p| p.quality == q).count();
+            println!(
+                "Quasi-periodic harmonic balance, {} ({} harmonics, grid {}×{}): {} points, coverage {:.1} %, stop {:?}",
+                curve.truncation,
+                curve.points.first().map_or(0, |p| p.harmonics),
+                curve.grid.0,
+                curve.grid.1,
+                curve.points.len(),
+                100.0 * curve.coverage,
+                curve.stop
+            );
+            println!(
+                "  stable {}, unstable {}; quality: ok {}, truncated {}, aliased {}, ill-conditioned {}, not converged {}",
+                curve.points.iter().filter(|p| p.stable == Some(true)).count(),
+                curve.points.iter().filter(|p| p.stable == Some(false)).count(),
+                count(Quality::Ok),
+                count(Quality::Truncated),
+                count(Quality::Aliased),
+                count(Quality::IllConditioned),
+                count(Quality::NotConverged)
+            );
+            for (a, b) in &curve.gaps {
+                println!("  not continued: ω̄ {a:.4} … {b:.4}");
+            }
+            for (w, e) in &curve.stability_changes {
+                println!("  {:<16} at ω̄ ≈ {w:.4}", e.name());
+            }
+            if let Some(p) = curve
+                .points
+                .iter()
+                .filter(|p| p.p2p_m[3].is_finite())
+                .max_by(|a, b| a.p2p_m[3].total_cmp(&b.p2p_m[3]))
+            {
+                println!(
+                    "  largest p2p y_B = {:.4} z0 at ω̄ = {:.4}",
+                    p.p2p_m[3] / z0,
+                    p.omega_rad_s / w1
+                );
+            }
+            if !cli.quiet {
+                eprintln!(
+                    "wrote {}/frc.csv, frc.json, frc_<coord>.svg/png",
+                    cli.out.display()
+                );
+            }
+        }
+    }
+    Ok(())
+}

@@ -72,11 +72,21 @@ fn refine(set: &HarmonicSet, c: &[f64], start: [f64; 2], start_value: f64, sign:
     for _ in 0..10 {
         let (_, g, h) = value_gradient_hessian(set, c, theta);
         let det = h[0] * h[2] - h[1] * h[1];
-        if det == 0.0 || !det.is_finite() {
+        let size = (h[0].abs() + h[2].abs()).powi(2);
+        if !(det.is_finite() && size > 0.0) {
             break;
         }
-        let d0 = (h[2] * g[0] - h[1] * g[1]) / det;
-        let d1 = (h[0] * g[1] - h[1] * g[0]) / det;
+        let (d0, d1) = if det.abs() > 1e-10 * size {
+            (
+                (h[2] * g[0] - h[1] * g[1]) / det,
+                (h[0] * g[1] - h[1] * g[0]) / det,
+            )
+        } else {
+            // a function of one phase combination only (e.g. one excitation off): Newton along
+            // the directions that curve
+            let step = |g: f64, h: f64| if h.abs() > 1e-10 * size.sqrt() { g / h } else { 0.0 };
+            (step(g[0], h[0]), step(g[1], h[2]))
+        };
         let next = [theta[0] - d0, theta[1] - d1];
         if (next[0] - start[0]).abs() > cell || (next[1] - start[1]).abs() > cell {
             break;

@@ -1,0 +1,177 @@
+//! The rotor's torus under the joint excitation against independent references: the periodic
+//! HBM with one excitation switched off, a long DOP853 integration at an irrational ω/Ω, and
+//! the continuation straight through rational ratios with stability.
+
+use rotordyn::analysis::frc::{FrcSweep, RotorHbm};
+use rotordyn::analysis::torus::{
+    continue_torus, solve_torus_points, Quality, RotorQp, TorusOptions,
+};
+use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
+use rotordyn::numerics::hbm::HarmonicBalance;
+use rotordyn::numerics::integrate::{Control, Dop853, Dop853Options, FirstOrderForm};
+use rotordyn::numerics::qphbm::envelope::{envelope, state_at};
+use rotordyn::numerics::qphbm::{QuasiPeriodicBalance, Truncation};
+
+/// The torus at ω̄ from the linearised guess; on the grid `grid`, or 3× oversampled.
+fn torus(
+    system: &RotorBearingSystem,
+    t: Truncation,
+    omega_bar: f64,
+    grid: Option<(usize, usize)>,
+) -> (QuasiPeriodicBalance<RotorQp>, Vec<f64>) {
+    let w = omega_bar * system.omega1();
+    let rotor = RotorQp::new(system).unwrap();
+    let mut qb = match grid {
+        Some((n1, n2)) => QuasiPeriodicBalance::with_grid(rotor, t, n1, n2, system.spin()),
+        None => QuasiPeriodicBalance::new(rotor, t, 3, system.spin()),
+    };
+    qb.set_residual_scale(300.0);
+    let mut x = qb.linearized_guess(w).unwrap();
+    qb.solve(&mut x, w, 1e-11, 40).unwrap();
+    (qb, x)
+}
+
+#[test]
+fn one_excitation_switched_off_gives_the_periodic_hbm_result() {
+    let t = Truncation::Box { h1: 2, h2: 10 };
+    // support vibration only: harmonics (0, k₂) against the periodic HBM in ω
+    let mut spec = SystemSpec::paper_default();
+    spec.unbalance_eccentricity_m = 0.0;
+    let s = RotorBearingSystem::new(&spec).unwrap();
+    let z0 = s.reference_length_m();
+    for wb in [0.6, 3.0] {
+        let mut hb = HarmonicBalance::new(RotorHbm::new(&s, FrcSweep::Frequency).unwrap(), 10, 4);
+        // the same samples along θ₂ as the periodic AFT: the same aliasing of the Hertz law
+        let (qb, x) = torus(&s, t, wb, Some((8, hb.samples())));
+        let p2p = envelope(qb.set(), 5, &x, 1e-6).peak_to_peak();
+        hb.set_residual_scale(300.0);
+        let w = wb * s.omega1();
+        let mut xp = hb.linearized_guess(w).unwrap();
+        hb.solve(&mut xp, w, 1e-11, 40).unwrap();
+        let pp = hb.peak_to_peak(&xp);
+        for i in 0..5 {
+            assert!(
+                (p2p[i] - pp[i]).abs() < 1e-6 * pp.iter().copied().fold(0.0, f64::max) + 1e-9 * z0,
+                "ω̄ = {wb}, coordinate {i}: torus {} vs periodic {}",
+                p2p[i] / z0,
+                pp[i] / z0
+            );
+        }
+    }
+    // unbalance only: harmonics (k₁, 0) against the periodic HBM in Ω
+    let mut spec = SystemSpec::paper_default();
+    spec.support_acceleration_m_s2 = [0.0; 5];
+    let s = RotorBearingSystem::new(&spec).unwrap();
+    let mut hb = HarmonicBalance::new(RotorHbm::new(&s, FrcSweep::Spin).unwrap(), 2, 8);
+    let (qb, x) = torus(&s, t, 1.3, Some((hb.samples(), 24)));
+    let p2p = envelope(qb.set(), 5, &x, 1e-6).peak_to_peak();
+    hb.set_residual_scale(300.0);
+    let mut xp = hb.linearized_guess(s.spin()).unwrap();
+    hb.solve(&mut xp, s.spin(), 1e-11, 40).unwrap();
+    let pp = hb.peak_to_peak(&xp);
+    for i in 0..4 {
+        assert!(
+            (p2p[i] - pp[i]).abs() < 1e-6 * pp[i],
+            "unbalance only, coordinate {i}: torus {} vs periodic {}",
+            p2p[i],
+            pp[i]
+        );
+    }
+}
+
+#[test]
+fn the_envelope_matches_a_long_time_integration_at_an_irrational_ratio() {
+    // ω/Ω = √2 (ω̄ = 0.7071 at Ω̄ = 0.5), below the axial resonance, both excitations on
+    let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    let z0 = s.reference_length_m();
+    let wb = 0.5 * std::f64::consts::SQRT_2;
+    let (qb, x) = torus(&s, Truncation::Box { h1: 3, h2: 10 }, wb, None);
+    let env = envelope(qb.set(), 5, &x, 1e-5);
+    let p2p = env.peak_to_peak();
+    // the reference: DOP853 from rest; the slowest decay is ≈ 15 1/s, so 1.5 s of transient
+    // leave e^-20 of it, then 1.5 s of record (≈ 235 revolutions, the line covers the torus)
+    let mut sys = s.clone();
+    sys.set_support_frequency(wb * s.omega1());
+    sys.set_support_phase(0.0);
+    let mut form = FirstOrderForm::new(sys);
+    let mut y = vec![0.0; 10];
+    let mut solver = Dop853::new(10, Dop853Options { rtol: 1e-9, atol: 1e-13, ..Default::default() });
+    let (t_record, t_end) = (1.5, 3.0);
+    let (mut lo, mut hi) = ([f64::INFINITY; 5], [f64::NEG_INFINITY; 5]);
+    solver
+        .integrate(&mut form, 0.0, &mut y, t_end, |step| {
+            if step.t() > t_record {
+                for j in 0..8 {
+                    let t = step.t_old() + (step.t() - step.t_old()) * j as f64 / 8.0;
+                    for i in 0..5 {
+                        let q = step.eval_component(i, t);
+                        lo[i] = lo[i].min(q);
+                        hi[i] = hi[i].max(q);
+                    }
+                }
+            }
+            Control::Continue
+        })
+        .unwrap();
+    let omega = [s.spin(), wb * s.omega1()];
+    let on_torus = state_at(qb.set(), 5, &x, omega, 0.0, t_end);
+    for i in 0..5 {
+        let p2p_t = hi[i] - lo[i];
+        let rel = (p2p[i] - p2p_t).abs() / p2p[i];
+        println!("coordinate {i}: torus {:.6} z0, time {:.6} z0, {:.3} %", p2p[i] / z0, p2p_t / z0, 100.0 * rel);
+        assert!(
+            rel < 5e-3,
+            "coordinate {i}: torus envelope {} z0, time domain {} z0 ({:.2} %)",
+            p2p[i] / z0,
+            p2p_t / z0,
+            100.0 * rel
+        );
+        assert!(
+            (y[i] - on_torus[i]).abs() < 2e-3 * p2p[i],
+            "coordinate {i} at t = {t_end}: {} vs torus {}",
+            y[i] / z0,
+            on_torus[i] / z0
+        );
+    }
+}
+
+#[test]
+fn the_continuation_runs_straight_through_rational_ratios_and_the_torus_is_stable() {
+    let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    // ω/Ω = 1 at ω̄ = 0.5 and 3/2 at ω̄ = 0.75 lie inside the range
+    let opts = TorusOptions {
+        from_bar: 0.4,
+        to_bar: 0.8,
+        ds: (0.01, 1e-5, 0.02),
+        stability_stride: 3,
+        time_checks: 2,
+        ..Default::default()
+    };
+    let curve = continue_torus(&s, &opts, |_| {}).unwrap();
+    assert_eq!(curve.coverage, 1.0);
+    assert!(curve.gaps.is_empty());
+    let w1 = s.omega1();
+    let bars: Vec<f64> = curve.points.iter().map(|p| p.omega_rad_s / w1).collect();
+    assert!(bars.windows(2).all(|w| w[1] > w[0]), "monotone in ω̄ (no folds here)");
+    assert!(bars.iter().any(|b| (0.45..0.55).contains(b)) && bars.iter().any(|b| (0.7..0.8).contains(b)));
+    for p in &curve.points {
+        assert_eq!(p.quality, Quality::Ok, "point at ω̄ = {}", p.omega_rad_s / w1);
+        assert_eq!(p.stable, Some(true));
+    }
+    let checked: Vec<_> = curve.points.iter().filter_map(|p| p.time_check.as_ref()).collect();
+    assert!(!checked.is_empty() && checked.iter().all(|c| c.stable));
+    // exactly at the rational ratio ω = Ω the divisor of (1, −1) vanishes, and the point is
+    // still well conditioned (the stiffness carries that harmonic)
+    let at = solve_torus_points(&s, &[0.5], &TorusOptions { stability: false, ..opts.clone() }, |_| {}).unwrap();
+    let p = &at.points[0];
+    assert!(p.min_divisor_bar < 1e-12, "{}", p.min_divisor_bar);
+    assert_eq!(p.quality, Quality::Ok);
+    // and it lies on the continued curve: compare with the neighbours' interpolation
+    let k = bars.iter().position(|b| *b > 0.5).unwrap();
+    let (a, b) = (&curve.points[k - 1], &curve.points[k]);
+    let f = (0.5 * w1 - a.omega_rad_s) / (b.omega_rad_s - a.omega_rad_s);
+    for i in 0..5 {
+        let interp = a.p2p_m[i] + f * (b.p2p_m[i] - a.p2p_m[i]);
+        assert!((p.p2p_m[i] - interp).abs() < 1e-2 * interp, "coordinate {i}");
+    }
+}

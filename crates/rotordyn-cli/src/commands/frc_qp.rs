@@ -462,3 +462,130 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
     }
     Ok(())
 }
+
+/// The torus envelope of coordinate `c` beside the time-domain sweep (its points: steady up,
+/// steady down, not steady): the joint-excitation frequency response two ways.
+pub fn beside_sweep_chart(
+    curve: &TorusCurve,
+    sweep: &[rotordyn::analysis::sweep::SweepPoint],
+    c: usize,
+    w1: f64,
+    z0: f64,
+    ball: bool,
+) -> Chart {
+    use rotordyn::analysis::steady::Outcome;
+    use rotordyn::analysis::sweep::Direction;
+    let mut chart = chart(curve, c, w1, z0, ball);
+    chart.title = format!(
+        "Joint excitation: torus continuation (lines) and time-domain sweep (dots), {}",
+        COORDS[c]
+    );
+    let pick = |f: &dyn Fn(&rotordyn::analysis::sweep::SweepPoint) -> bool| -> Vec<(f64, f64)> {
+        sweep
+            .iter()
+            .filter(|p| f(p))
+            .map(|p| (p.result.omega_rad_s / w1, p.result.p2p_m[c] / z0))
+            .collect()
+    };
+    let up = pick(&|p| p.direction == Direction::Up && p.result.outcome == Outcome::Steady);
+    let down = pick(&|p| p.direction == Direction::Down && p.result.outcome == Outcome::Steady);
+    let irregular = pick(&|p| p.result.outcome == Outcome::NotSteady);
+    for (label, points, color) in [
+        ("sweep up (steady)", up, 5),
+        ("sweep down (steady)", down, 3),
+        ("sweep not steady", irregular, 6),
+    ] {
+        if !points.is_empty() {
+            chart.series.push(Series {
+                label: label.into(),
+                points,
+                style: LineStyle::Points,
+                color,
+            });
+        }
+    }
+    chart
+}
+
+/// The report's section: the configured joint excitation continued as a torus, written as
+/// `frc_qp.*` and `frc_qp_sweep_<coord>.svg/png`; returns the curve and the HTML of the
+/// section (None, with a note on the console, when it cannot run).
+pub fn report_section(
+    ctx: &Context,
+    cli: &Cli,
+    out: &Path,
+    sweep: &[rotordyn::analysis::sweep::SweepPoint],
+    from_bar: f64,
+    to_bar: f64,
+) -> Option<(TorusCurve, String)> {
+    let s = &ctx.system;
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let unbalance = s.unbalance_active();
+    let support = s.spec().support_acceleration_m_s2.iter().any(|a| *a != 0.0);
+    if !(unbalance && support) {
+        return None;
+    }
+    let opts = TorusOptions {
+        from_bar,
+        to_bar,
+        ..Default::default()
+    };
+    let curve = match execute(ctx, cli, &opts, None, out, "frc_qp") {
+        Ok(c) => c,
+        Err(e) => {
+            if !cli.quiet {
+                eprintln!("  quasi-periodic harmonic balance: {e:#}");
+            }
+            return None;
+        }
+    };
+    for c in [3usize, 4] {
+        if let Err(e) = beside_sweep_chart(&curve, sweep, c, w1, z0, s.preload().is_some())
+            .save(&out.join(format!("frc_qp_sweep_{}", COORDS[c])), (1100, 650))
+        {
+            if !cli.quiet {
+                eprintln!("  quasi-periodic plot: {e:#}");
+            }
+            return None;
+        }
+    }
+    let count = |q: Quality| curve.points.iter().filter(|p| p.quality == q).count();
+    let flagged = curve.points.len() - count(Quality::Ok);
+    let mut h = String::new();
+    h.push_str(&format!(
+        "<h3>The joint excitation as a torus (quasi-periodic harmonic balance)</h3>\n<p>With the unbalance at Ω and the support vibration at ω together the steady response is quasi-periodic: it lives on a 2-torus in the phases (Ωt, ωt). Here the torus itself is continued in ω̄ at Ω̄ = {:.3} ({}, {} harmonics, AFT grid {}×{}), straight through the rational ratios ω/Ω, so its peak-to-peak value is the envelope over the torus — defined at every ω̄ and independent of record length and relative phase — with stability by Lyapunov exponents of the map strobed at 2π/Ω (solid stable, dashed unstable). The dots are the time-domain sweep above. {} points, coverage of the range {:.1} %{}; {} points are flagged (the outer harmonics carry more than 1 %, or the residual on a grid twice as fine exceeds 0.1 % of the load): around the axial resonance the balls lose contact and the harmonic set is too small there, so the curve is shown but not trusted in that band.</p>\n",
+        s.spin() / w1,
+        curve.truncation,
+        curve.points.first().map_or(0, |p| p.harmonics),
+        curve.grid.0,
+        curve.grid.1,
+        curve.points.len(),
+        100.0 * curve.coverage,
+        if curve.gaps.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " (not continued: {})",
+                curve
+                    .gaps
+                    .iter()
+                    .map(|(a, b)| format!("ω̄ {a:.3}…{b:.3}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        },
+        flagged
+    ));
+    if !curve.stability_changes.is_empty() {
+        h.push_str(&format!(
+            "<p>Changes of stability: {}.</p>\n",
+            curve
+                .stability_changes
+                .iter()
+                .map(|(w, e)| format!("{} at ω̄ ≈ {w:.4}", e.name().replace('_', " ")))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ));
+    }
+    Some((curve, h))
+}

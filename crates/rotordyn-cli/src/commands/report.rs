@@ -56,7 +56,7 @@ pub fn run(cli: &Cli) -> Result<()> {
     let (w1, z0) = (s.omega1(), s.reference_length_m());
     let mut stage = Stage {
         quiet: cli.quiet,
-        total: 7,
+        total: 8,
         n: 0,
         clock: std::time::Instant::now(),
     };
@@ -173,6 +173,16 @@ pub fn run(cli: &Cli) -> Result<()> {
         }
     };
 
+    stage.next("quasi-periodic response by torus continuation (both excitations)");
+    let qp = super::frc_qp::report_section(
+        &ctx,
+        cli,
+        &out,
+        &run.points,
+        plan.grid[0] / w1,
+        plan.grid[plan.grid.len() - 1] / w1,
+    );
+
     stage.next("summary.json and index.html");
     let resonances: Vec<serde_json::Value> = found.iter().map(|f| resonance_json(f, z0)).collect();
     let summary_all = json!({
@@ -193,6 +203,16 @@ pub fn run(cli: &Cli) -> Result<()> {
             "bifurcations": f.points.iter().filter(|p| p.bifurcation.is_some()).count(),
             "files": ["frc.csv", "frc.json", "frc_yB.svg", "frc_yB.png"],
         })),
+        "quasi_periodic": qp.as_ref().map(|(c, _)| json!({
+            "case": "unbalance and support vibration together: the torus continued in ω̄ at the configured spin",
+            "truncation": c.truncation.to_string(),
+            "points": c.points.len(),
+            "coverage": c.coverage,
+            "gaps_omega_bar": c.gaps,
+            "unstable_points": c.points.iter().filter(|p| p.stable == Some(false)).count(),
+            "flagged_points": c.points.iter().filter(|p| p.quality != rotordyn::analysis::torus::Quality::Ok).count(),
+            "files": ["frc_qp.csv", "frc_qp.json", "frc_qp_yB.svg", "frc_qp_sweep_yB.svg"],
+        })),
         "paper_orbits": paper.iter().map(|(wb, j, fig, o)| json!({
             "omega_bar": wb, "figure": fig, "journal": if *j == 0 { "A" } else { "B" },
             "loops": o.as_ref().map(|o| o.loops[*j]),
@@ -212,6 +232,7 @@ pub fn run(cli: &Cli) -> Result<()> {
         &orbit_files,
         &paper,
         hbm.as_ref(),
+        qp.as_ref().map(|(_, h)| h.as_str()),
     )?;
     write_atomic(&out.join("index.html"), html.as_bytes())?;
     let wall = stage.clock.elapsed().as_secs_f64();
@@ -277,6 +298,7 @@ fn index_html(
     orbit_files: &[(String, String, String)],
     paper: &[(f64, usize, &str, Option<OrbitData>)],
     hbm: Option<&rotordyn::analysis::frc::Frc>,
+    qp: Option<&str>,
 ) -> Result<String> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
@@ -374,6 +396,11 @@ fn index_html(
             h.push_str(&inline_svg(out, "frc_yB.svg"));
         }
         None => h.push_str("<p class=\"note\">Harmonic balance was not run (no support vibration, or the continuation failed: see the console).</p>\n"),
+    }
+    if let Some(section) = qp {
+        h.push_str(section);
+        h.push_str(&inline_svg(out, "frc_qp_sweep_yB.svg"));
+        h.push_str(&inline_svg(out, "frc_qp_sweep_zA.svg"));
     }
     h.push_str("<h2>Resonances</h2>\n<p>Every distinct peak of the response, labelled as ω̄ₖ/n (mode k, n = 1 a main resonance, n ≥ 2 a super-resonance) or as a combination with the spin, (ω̄ₖ − mΩ̄)/n, by the nearest low-order candidate whose resonant tone is present in the orbit's spectrum and whose whirl matches. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω.</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th></tr>");
     for f in found {

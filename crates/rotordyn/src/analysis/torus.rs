@@ -172,8 +172,9 @@ pub enum TorusEvent {
     StabilityGain,
     /// The continuation failed before this point and restarted here (a gap in the curve).
     Restart,
-    /// The segment ended here: a step failed, the point budget ran out, or the branch ran
-    /// back more than [`TorusOptions::max_backtrack`] below the farthest ω̄ it had reached.
+    /// The segment ended here: a step failed, the point budget ran out, the branch ran back
+    /// more than [`TorusOptions::max_backtrack`] below the farthest ω̄ it had reached, or
+    /// [`TorusOptions::max_truncated_run`] consecutive points were truncated.
     SegmentEnd,
 }
 
@@ -210,6 +211,11 @@ pub struct TorusOptions {
     /// A segment that runs back more than this (in ω̄) below the farthest ω̄ it reached is
     /// ended (a spurious loop; real bistable bands of this rotor are narrower).
     pub max_backtrack: f64,
+    /// A segment is ended after this many consecutive points whose outer shell of harmonics
+    /// carries more than [`TorusOptions::shell_tolerance`]: the harmonic set cannot represent
+    /// the response there (contact loss, irregular motion), and the continuation restarts
+    /// beyond the band instead of wandering in it.
+    pub max_truncated_run: usize,
     /// Compute stability (Lyapunov exponents).
     pub stability: bool,
     /// Exponents on every N-th point, the last, the folds' neighbours and every point of an
@@ -217,6 +223,8 @@ pub struct TorusOptions {
     pub stability_stride: usize,
     /// Lyapunov settings.
     pub lyapunov: LyapunovOptions,
+    /// Threads for the Lyapunov exponents (default: the available cores).
+    pub threads: usize,
     /// Points confirmed by a direct time integration: the first evaluated point and both
     /// sides of the first stability changes, up to this number.
     pub time_checks: usize,
@@ -241,9 +249,11 @@ impl Default for TorusOptions {
             max_points: 600,
             restart_gap: 0.02,
             max_backtrack: 0.3,
+            max_truncated_run: 40,
             stability: true,
             stability_stride: 6,
             lyapunov: LyapunovOptions::default(),
+            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
             time_checks: 4,
             envelope_accuracy: 1e-3,
             shell_tolerance: 1e-2,
@@ -518,8 +528,46 @@ impl TorusSolver {
     }
 }
 
-/// Fills in stability (strided Lyapunov exponents, refined where the verdict changes), the
-/// located changes and the time checks.
+/// Lyapunov exponents at the points `idx`, on up to `threads` threads (each with its own copy
+/// of the balance).
+fn evaluate_batch(
+    solver: &TorusSolver,
+    points: &[TorusPoint],
+    idx: &[usize],
+) -> Vec<(usize, Option<LyapunovSpectrum>)> {
+    let threads = solver.opts.threads.max(1).min(idx.len().max(1));
+    let chunk = idx.len().div_ceil(threads).max(1);
+    let opts = solver.opts.lyapunov;
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = idx
+            .chunks(chunk)
+            .map(|part| {
+                let mut qb = solver.qb.clone();
+                scope.spawn(move || {
+                    part.iter()
+                        .map(|&i| {
+                            let p = &points[i];
+                            let sp = (!p.x.is_empty())
+                                .then(|| torus_lyapunov(&mut qb, &p.x, p.omega_rad_s, &opts).ok())
+                                .flatten();
+                            (i, sp)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("stability worker panicked"))
+            .collect()
+    })
+}
+
+/// Fills in stability: Lyapunov exponents on every `stability_stride`-th point, the last, and
+/// around folds and restarts; then, wherever two evaluated neighbours disagree, by bisection
+/// down to adjacent points (so every change is between two evaluated points); the others take
+/// the verdict of the evaluated point before them. Then the located changes and the time
+/// checks.
 fn stability_pass(
     solver: &mut TorusSolver,
     points: &mut [TorusPoint],
@@ -528,39 +576,31 @@ fn stability_pass(
     let n = points.len();
     let mut spectra: Vec<Option<LyapunovSpectrum>> = vec![None; n];
     let mut evaluated = vec![false; n];
-    let mut evaluate = |i: usize, s: &mut TorusSolver, sp: &mut Vec<Option<LyapunovSpectrum>>| {
-        if !evaluated[i] {
-            evaluated[i] = true;
-            sp[i] = s.lyapunov(&points[i]);
-        }
-    };
     let stride = solver.opts.stability_stride.max(1);
-    for i in (0..n).step_by(stride) {
-        evaluate(i, solver, &mut spectra);
-    }
+    let mut first: Vec<usize> = (0..n).step_by(stride).collect();
     if n > 0 {
-        evaluate(n - 1, solver, &mut spectra);
+        first.push(n - 1);
     }
     for i in 0..n {
-        let restart = points[i].event == Some(TorusEvent::Restart);
-        if folds[i] || restart {
-            for j in i.saturating_sub(1)..(i + 2).min(n) {
-                evaluate(j, solver, &mut spectra);
-            }
+        if folds[i] || points[i].event == Some(TorusEvent::Restart) {
+            first.extend(i.saturating_sub(1)..(i + 2).min(n));
         }
     }
+    first.sort_unstable();
+    first.dedup();
+    let mut batch = first;
     let verdict = |s: &Option<LyapunovSpectrum>| s.as_ref().map(|s| s.stable);
-    let mut i = 0;
-    while i < n {
-        let Some(j) = (i + 1..n).find(|&j| spectra[j].is_some()) else {
-            break;
-        };
-        if j > i + 1 && verdict(&spectra[i]) != verdict(&spectra[j]) {
-            for k in i + 1..j {
-                evaluate(k, solver, &mut spectra);
-            }
+    while !batch.is_empty() {
+        for (i, sp) in evaluate_batch(solver, points, &batch) {
+            evaluated[i] = true;
+            spectra[i] = sp;
         }
-        i = j;
+        let done: Vec<usize> = (0..n).filter(|&i| evaluated[i]).collect();
+        batch = done
+            .windows(2)
+            .filter(|w| w[1] > w[0] + 1 && verdict(&spectra[w[0]]) != verdict(&spectra[w[1]]))
+            .map(|w| (w[0] + w[1]) / 2)
+            .collect();
     }
     for (k, p) in points.iter_mut().enumerate() {
         if let Some(s) = &spectra[k] {
@@ -655,8 +695,14 @@ pub fn continue_torus(
             let mut seg_points: Vec<(Vec<f64>, f64, f64, usize, bool)> = Vec::new();
             let mut farthest = f64::NEG_INFINITY;
             let backtrack = opts.max_backtrack * w1;
-            let result = trace(&mut solver_ref.qb, &x0, &copts, |_, p| {
+            let mut flagged_run = 0;
+            let result = trace(&mut solver_ref.qb, &x0, &copts, |qb, p| {
                 farthest = farthest.max(p.lambda);
+                if qb.shell_share(&p.x) > opts.shell_tolerance {
+                    flagged_run += 1;
+                } else {
+                    flagged_run = 0;
+                }
                 seg_points.push((
                     p.x.clone(),
                     p.lambda,
@@ -666,7 +712,7 @@ pub fn continue_torus(
                 ));
                 // a branch running back far below where it came from is a spurious loop of
                 // an under-resolved torus (or an isola): end the segment there
-                if p.lambda < farthest - backtrack {
+                if p.lambda < farthest - backtrack || flagged_run >= opts.max_truncated_run {
                     ObserverControl::Stop
                 } else {
                     ObserverControl::Continue
@@ -778,8 +824,10 @@ pub fn solve_torus_points(
         points.push(p);
     }
     if o.stability {
-        for p in points.iter_mut() {
-            if let Some(s) = solver.lyapunov(p) {
+        let all: Vec<usize> = (0..points.len()).collect();
+        for (i, sp) in evaluate_batch(&solver, &points, &all) {
+            if let Some(s) = sp {
+                let p = &mut points[i];
                 p.stable = Some(s.stable);
                 p.max_lyapunov = Some(s.max);
                 p.stability_source = Some(StabilitySource::Lyapunov);

@@ -58,10 +58,10 @@ pub struct LyapunovOptions {
 impl Default for LyapunovOptions {
     fn default() -> Self {
         Self {
-            strobes: 30,
-            discard: 4,
-            rtol: 1e-7,
-            atol: 1e-9,
+            strobes: 20,
+            discard: 3,
+            rtol: 1e-6,
+            atol: 1e-8,
             phase2: 0.0,
             perturbation: 1e-3,
         }
@@ -123,6 +123,7 @@ struct Variational<S> {
     f: Vec<f64>,
     k: Vec<f64>,
     minv_k: Vec<f64>,
+    trig: [Vec<(f64, f64)>; 2],
     evaluations: usize,
 }
 
@@ -130,9 +131,18 @@ impl<S: SecondOrderSystem> Variational<S> {
     fn torus_displacement(&mut self, t: f64) {
         let n = self.n;
         let theta = [self.omega[0] * t, self.omega[1] * t + self.phase2];
+        // cos, sin of k·θ by the addition theorem from the multiples of each phase
+        for (d, table) in self.trig.iter_mut().enumerate() {
+            for (m, cs) in table.iter_mut().enumerate() {
+                *cs = (m as f64 * theta[d]).sin_cos();
+            }
+        }
         self.q.copy_from_slice(&self.x[..n]);
         for (j, k) in self.set.harmonics().iter().enumerate() {
-            let (s, c) = (k[0] as f64 * theta[0] + k[1] as f64 * theta[1]).sin_cos();
+            let (s1, c1) = self.trig[0][k[0].unsigned_abs() as usize];
+            let (s2, c2) = self.trig[1][k[1].unsigned_abs() as usize];
+            let (s1, s2) = (s1 * k[0].signum() as f64, s2 * k[1].signum() as f64);
+            let (s, c) = (s1 * c2 + c1 * s2, c1 * c2 - s1 * s2);
             for i in 0..n {
                 self.q[i] += self.x[cos_index(j) * n + i] * c + self.x[sin_index(j) * n + i] * s;
             }
@@ -230,6 +240,10 @@ pub fn torus_lyapunov<S: QuasiPeriodicallyForced + Clone>(
         f: vec![0.0; n],
         k: vec![0.0; n * n],
         minv_k: vec![0.0; n * n],
+        trig: {
+            let [e1, e2] = qb.set().truncation().extent();
+            [vec![(0.0, 1.0); e1 + 1], vec![(0.0, 1.0); e2 + 1]]
+        },
         evaluations: 0,
     };
     let dim = 2 * n;

@@ -19,7 +19,10 @@ const GOLDEN: f64 = 1.618_033_988_749_895;
 
 /// The solution at `w2`: Newton from the linearised response, or else continued from
 /// `w2 / 4` (where the response is nearly linear).
-fn solve<S: QuasiPeriodicallyForced + Clone>(qb: &mut QuasiPeriodicBalance<S>, w2: f64) -> Vec<f64> {
+fn solve<S: QuasiPeriodicallyForced + Clone>(
+    qb: &mut QuasiPeriodicBalance<S>,
+    w2: f64,
+) -> Vec<f64> {
     let mut x = qb.linearized_guess(w2).unwrap();
     if qb.solve(&mut x, w2, 1e-12, 40).is_ok() {
         return x;
@@ -66,7 +69,10 @@ fn one_excitation_switched_off_gives_the_periodic_hbm_result() {
             );
             compared += 1;
         } else {
-            assert!(c.abs() < 1e-12 && s.abs() < 1e-12, "harmonic {kk:?} should vanish");
+            assert!(
+                c.abs() < 1e-12 && s.abs() < 1e-12,
+                "harmonic {kk:?} should vanish"
+            );
         }
     }
     assert_eq!(compared, 9);
@@ -77,7 +83,10 @@ fn one_excitation_switched_off_gives_the_periodic_hbm_result() {
 fn a_linear_system_gives_the_superposition_of_the_two_exact_frfs() {
     let sys = QpLinear::example();
     let (w1, w2) = (0.9, 0.9 * GOLDEN);
-    for t in [Truncation::Diamond { h: 3 }, Truncation::Box { h1: 2, h2: 3 }] {
+    for t in [
+        Truncation::Diamond { h: 3 },
+        Truncation::Box { h1: 2, h2: 3 },
+    ] {
         let mut qb = QuasiPeriodicBalance::new(sys.clone(), t, 3, w1);
         let x = solve(&mut qb, w2);
         let (c1, s1) = sys.exact_response(w1, false);
@@ -130,25 +139,45 @@ fn the_analytic_jacobian_matches_finite_differences() {
         qb.residual(&xm, w2, &mut rm);
         for rr in 0..m {
             let fd = (rp[rr] - rm[rr]) / (2.0 * h);
-            assert!((fd - jx[rr * m + c]).abs() < 1e-7, "J[{rr}][{c}] = {} vs {fd}", jx[rr * m + c]);
+            assert!(
+                (fd - jx[rr * m + c]).abs() < 1e-7,
+                "J[{rr}][{c}] = {} vs {fd}",
+                jx[rr * m + c]
+            );
         }
     }
     qb.residual(&x, w2 + h, &mut rp);
     qb.residual(&x, w2 - h, &mut rm);
     for rr in 0..m {
         let fd = (rp[rr] - rm[rr]) / (2.0 * h);
-        assert!((fd - jw[rr]).abs() < 1e-7, "dR/dΩ₂[{rr}] = {} vs {fd}", jw[rr]);
+        assert!(
+            (fd - jw[rr]).abs() < 1e-7,
+            "dR/dΩ₂[{rr}] = {} vs {fd}",
+            jw[rr]
+        );
     }
 }
 
 /// Long DOP853 integration of the two-tone Duffing from rest: the state at `t_end` and the
 /// extremes of q over `[t_record, t_end]`.
-fn duffing_time_domain(sys: QpDuffing, w: [f64; 2], t_record: f64, t_end: f64) -> (Vec<f64>, f64, f64) {
+fn duffing_time_domain(
+    sys: QpDuffing,
+    w: [f64; 2],
+    t_record: f64,
+    t_end: f64,
+) -> (Vec<f64>, f64, f64) {
     let mut s = sys;
     s.set_frequencies(w);
     let mut form = FirstOrderForm::new(s);
     let mut y = vec![0.0, 0.0];
-    let mut solver = Dop853::new(2, Dop853Options { rtol: 1e-11, atol: 1e-13, ..Default::default() });
+    let mut solver = Dop853::new(
+        2,
+        Dop853Options {
+            rtol: 1e-11,
+            atol: 1e-13,
+            ..Default::default()
+        },
+    );
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     solver
         .integrate(&mut form, 0.0, &mut y, t_end, |step| {
@@ -180,14 +209,30 @@ fn two_tone_duffing_matches_long_time_integration() {
     let (y, lo, hi) = duffing_time_domain(sys, w, 600.0, t_end);
     // pointwise: the trajectory is the line θ = (Ω₁t, Ω₂t) on the torus
     let torus = state_at(qb.set(), 1, &x, w, 0.0, t_end);
-    assert!((y[0] - torus[0]).abs() < 1e-6, "q: {} vs torus {}", y[0], torus[0]);
-    assert!((y[1] - torus[1]).abs() < 2e-6, "q̇: {} vs torus {}", y[1], torus[1]);
+    assert!(
+        (y[0] - torus[0]).abs() < 1e-6,
+        "q: {} vs torus {}",
+        y[0],
+        torus[0]
+    );
+    assert!(
+        (y[1] - torus[1]).abs() < 2e-6,
+        "q̇: {} vs torus {}",
+        y[1],
+        torus[1]
+    );
     // envelope: the record approaches the torus extremes from inside
     let env = envelope(qb.set(), 1, &x, 1e-4);
     let p2p = env.peak_to_peak()[0];
     let p2p_t = hi - lo;
-    assert!(p2p_t <= p2p + 1e-6, "record p2p {p2p_t} exceeds the torus envelope {p2p}");
-    assert!((p2p - p2p_t).abs() < 5e-3 * p2p, "envelope {p2p} vs record {p2p_t}");
+    assert!(
+        p2p_t <= p2p + 1e-6,
+        "record p2p {p2p_t} exceeds the torus envelope {p2p}"
+    );
+    assert!(
+        (p2p - p2p_t).abs() < 5e-3 * p2p,
+        "envelope {p2p} vs record {p2p_t}"
+    );
     assert!(env.error_bound[0] < 1e-4 * p2p);
 }
 
@@ -207,7 +252,10 @@ fn the_envelope_converges_with_the_harmonic_set() {
         .collect();
     let diffs: Vec<f64> = p2p.windows(2).map(|v| (v[1] - v[0]).abs()).collect();
     for d in diffs.windows(2) {
-        assert!(d[1] < 0.5 * d[0], "no convergence: p2p {p2p:?}, differences {diffs:?}");
+        assert!(
+            d[1] < 0.5 * d[0],
+            "no convergence: p2p {p2p:?}, differences {diffs:?}"
+        );
     }
     assert!(diffs[diffs.len() - 1] < 2e-6 * p2p[5], "{p2p:?}");
 }
@@ -223,14 +271,21 @@ fn lyapunov_exponents_of_a_linear_oscillator_are_the_damping_rate() {
         1.1,
     );
     let x = solve(&mut qb, 1.1 * GOLDEN);
-    let opts = LyapunovOptions { strobes: 60, ..Default::default() };
+    let opts = LyapunovOptions {
+        strobes: 60,
+        confidence: f64::INFINITY,
+        ..Default::default()
+    };
     let sp = torus_lyapunov(&mut qb, &x, 1.1 * GOLDEN, &opts).unwrap();
     let want = -d / (2.0 * mu);
     // the sum of the exponents is the trace −d/μ exactly (Liouville)
     let sum: f64 = sp.exponents.iter().sum();
     assert!((sum + d / mu).abs() < 1e-6, "sum {sum}");
     for e in &sp.exponents {
-        assert!((e - want).abs() < 0.03 * want.abs() + 2.0 / (60.0 * 2.0 * PI / 1.1), "{e} vs {want}");
+        assert!(
+            (e - want).abs() < 0.03 * want.abs() + 2.0 / (60.0 * 2.0 * PI / 1.1),
+            "{e} vs {want}"
+        );
     }
     assert!(sp.stable);
 }
@@ -260,16 +315,26 @@ fn the_middle_branch_of_a_hardening_resonance_is_unstable_and_time_integration_a
         .map(|(i, _)| i)
         .collect();
     assert_eq!(folds.len(), 2, "expected two folds");
-    let opts = LyapunovOptions { strobes: 40, ..Default::default() };
-    let pick = [folds[0] / 2, (folds[0] + folds[1]) / 2, (folds[1] + branch.points.len()) / 2];
+    let opts = LyapunovOptions {
+        strobes: 40,
+        ..Default::default()
+    };
+    let pick = [
+        folds[0] / 2,
+        (folds[0] + folds[1]) / 2,
+        (folds[1] + branch.points.len()) / 2,
+    ];
     let mut verdicts = Vec::new();
     for &i in &pick {
         let p = &branch.points[i];
         let sp = torus_lyapunov(&mut qb, &p.x, p.lambda, &opts).unwrap();
         let tc = torus_time_check(&mut qb, &p.x, p.lambda, &opts).unwrap();
-        assert_eq!(sp.stable, tc.stable, "point {i} at Ω₂ = {}: Lyapunov {} vs time {}", p.lambda, sp.max, tc.rate);
+        assert_eq!(
+            sp.stable, tc.stable,
+            "point {i} at Ω₂ = {}: Lyapunov {} vs time {}",
+            p.lambda, sp.max, tc.rate
+        );
         verdicts.push(sp.stable);
     }
     assert_eq!(verdicts, vec![true, false, true]);
 }
-

@@ -95,7 +95,14 @@ fn the_envelope_matches_a_long_time_integration_at_an_irrational_ratio() {
     sys.set_support_phase(0.0);
     let mut form = FirstOrderForm::new(sys);
     let mut y = vec![0.0; 10];
-    let mut solver = Dop853::new(10, Dop853Options { rtol: 1e-9, atol: 1e-13, ..Default::default() });
+    let mut solver = Dop853::new(
+        10,
+        Dop853Options {
+            rtol: 1e-9,
+            atol: 1e-13,
+            ..Default::default()
+        },
+    );
     let (t_record, t_end) = (1.5, 3.0);
     let (mut lo, mut hi) = ([f64::INFINITY; 5], [f64::NEG_INFINITY; 5]);
     solver
@@ -118,7 +125,12 @@ fn the_envelope_matches_a_long_time_integration_at_an_irrational_ratio() {
     for i in 0..5 {
         let p2p_t = hi[i] - lo[i];
         let rel = (p2p[i] - p2p_t).abs() / p2p[i];
-        println!("coordinate {i}: torus {:.6} z0, time {:.6} z0, {:.3} %", p2p[i] / z0, p2p_t / z0, 100.0 * rel);
+        println!(
+            "coordinate {i}: torus {:.6} z0, time {:.6} z0, {:.3} %",
+            p2p[i] / z0,
+            p2p_t / z0,
+            100.0 * rel
+        );
         assert!(
             rel < 5e-3,
             "coordinate {i}: torus envelope {} z0, time domain {} z0 ({:.2} %)",
@@ -152,17 +164,41 @@ fn the_continuation_runs_straight_through_rational_ratios_and_the_torus_is_stabl
     assert!(curve.gaps.is_empty());
     let w1 = s.omega1();
     let bars: Vec<f64> = curve.points.iter().map(|p| p.omega_rad_s / w1).collect();
-    assert!(bars.windows(2).all(|w| w[1] > w[0]), "monotone in ω̄ (no folds here)");
-    assert!(bars.iter().any(|b| (0.45..0.55).contains(b)) && bars.iter().any(|b| (0.7..0.8).contains(b)));
+    assert!(
+        bars.windows(2).all(|w| w[1] > w[0]),
+        "monotone in ω̄ (no folds here)"
+    );
+    assert!(
+        bars.iter().any(|b| (0.45..0.55).contains(b))
+            && bars.iter().any(|b| (0.7..0.8).contains(b))
+    );
     for p in &curve.points {
-        assert_eq!(p.quality, Quality::Ok, "point at ω̄ = {}", p.omega_rad_s / w1);
+        assert_eq!(
+            p.quality,
+            Quality::Ok,
+            "point at ω̄ = {}",
+            p.omega_rad_s / w1
+        );
         assert_eq!(p.stable, Some(true));
     }
-    let checked: Vec<_> = curve.points.iter().filter_map(|p| p.time_check.as_ref()).collect();
+    let checked: Vec<_> = curve
+        .points
+        .iter()
+        .filter_map(|p| p.time_check.as_ref())
+        .collect();
     assert!(!checked.is_empty() && checked.iter().all(|c| c.stable));
     // exactly at the rational ratio ω = Ω the divisor of (1, −1) vanishes, and the point is
     // still well conditioned (the stiffness carries that harmonic)
-    let at = solve_torus_points(&s, &[0.5], &TorusOptions { stability: false, ..opts.clone() }, |_| {}).unwrap();
+    let at = solve_torus_points(
+        &s,
+        &[0.5],
+        &TorusOptions {
+            stability: false,
+            ..opts.clone()
+        },
+        |_| {},
+    )
+    .unwrap();
     let p = &at.points[0];
     assert!(p.min_divisor_bar < 1e-12, "{}", p.min_divisor_bar);
     assert_eq!(p.quality, Quality::Ok);
@@ -172,6 +208,9 @@ fn the_continuation_runs_straight_through_rational_ratios_and_the_torus_is_stabl
     let f = (0.5 * w1 - a.omega_rad_s) / (b.omega_rad_s - a.omega_rad_s);
     for i in 0..5 {
         let interp = a.p2p_m[i] + f * (b.p2p_m[i] - a.p2p_m[i]);
-        assert!((p.p2p_m[i] - interp).abs() < 1e-2 * interp, "coordinate {i}");
+        assert!(
+            (p.p2p_m[i] - interp).abs() < 1e-2 * interp,
+            "coordinate {i}"
+        );
     }
 }

@@ -540,9 +540,10 @@ pub fn report_section(
         }
     };
     for c in [3usize, 4] {
-        if let Err(e) = beside_sweep_chart(&curve, sweep, c, w1, z0, s.preload().is_some())
-            .save(&out.join(format!("frc_qp_sweep_{}", COORDS[c])), (1100, 650))
-        {
+        if let Err(e) = beside_sweep_chart(&curve, sweep, c, w1, z0, s.preload().is_some()).save(
+            &out.join(format!("frc_qp_sweep_{}", COORDS[c])),
+            (1100, 650),
+        ) {
             if !cli.quiet {
                 eprintln!("  quasi-periodic plot: {e:#}");
             }

@@ -321,10 +321,7 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
         "qp" => return super::orbit_qp::run(cli, args),
         "time" => {}
         other => {
-            return Err(ConfigError(format!(
-                "--method: `{other}` is not one of time, qp"
-            ))
-            .into())
+            return Err(ConfigError(format!("--method: `{other}` is not one of time, qp")).into())
         }
     }
     let ctx = setup(cli)?;

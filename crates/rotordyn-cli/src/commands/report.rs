@@ -290,6 +290,7 @@ fn esc(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
+#[allow(clippy::too_many_arguments)]
 fn index_html(
     ctx: &Context,
     out: &Path,

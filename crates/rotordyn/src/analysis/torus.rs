@@ -626,7 +626,11 @@ fn stability_pass(
             if sj.stable != sk.stable && points[j].segment == points[k].segment {
                 let (a, b) = (sj.max, sk.max);
                 let (wa, wb) = (points[j].omega_rad_s, points[k].omega_rad_s);
-                let at = if b != a { wa + (wb - wa) * (-a) / (b - a) } else { wb };
+                let at = if b != a {
+                    wa + (wb - wa) * (-a) / (b - a)
+                } else {
+                    wb
+                };
                 let ev = if sk.stable {
                     TorusEvent::StabilityGain
                 } else {

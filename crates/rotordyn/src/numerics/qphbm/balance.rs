@@ -117,7 +117,11 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
 
     /// The balance on an explicit `n1 × n2` grid.
     pub fn with_grid(system: S, truncation: Truncation, n1: usize, n2: usize, omega1: f64) -> Self {
-        Self::from_aft(system, Aft2::new(HarmonicSet::new(truncation), n1, n2), omega1)
+        Self::from_aft(
+            system,
+            Aft2::new(HarmonicSet::new(truncation), n1, n2),
+            omega1,
+        )
     }
 
     fn from_aft(system: S, aft: Aft2, omega1: f64) -> Self {
@@ -147,7 +151,10 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
 
     /// Divides residual and Jacobians by `scale > 0` (a typical force).
     pub fn set_residual_scale(&mut self, scale: f64) {
-        assert!(scale > 0.0 && scale.is_finite(), "residual scale must be > 0");
+        assert!(
+            scale > 0.0 && scale.is_finite(),
+            "residual scale must be > 0"
+        );
         self.residual_scale = scale;
     }
 
@@ -415,7 +422,6 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
             0.0
         }
     }
-
 }
 
 impl<S: QuasiPeriodicallyForced + Clone> QuasiPeriodicBalance<S> {

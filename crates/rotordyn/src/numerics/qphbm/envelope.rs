@@ -49,7 +49,11 @@ pub fn coordinate(set: &HarmonicSet, n: usize, x: &[f64], i: usize) -> Vec<f64> 
 }
 
 /// `(Q, ∇Q, ∇²Q)` of one coordinate at `theta`.
-fn value_gradient_hessian(set: &HarmonicSet, c: &[f64], theta: [f64; 2]) -> (f64, [f64; 2], [f64; 3]) {
+fn value_gradient_hessian(
+    set: &HarmonicSet,
+    c: &[f64],
+    theta: [f64; 2],
+) -> (f64, [f64; 2], [f64; 3]) {
     let (mut v, mut g, mut h) = (c[0], [0.0; 2], [0.0; 3]);
     for (j, k) in set.harmonics().iter().enumerate() {
         let (k1, k2) = (k[0] as f64, k[1] as f64);
@@ -67,7 +71,14 @@ fn value_gradient_hessian(set: &HarmonicSet, c: &[f64], theta: [f64; 2]) -> (f64
     (v, g, h)
 }
 
-fn refine(set: &HarmonicSet, c: &[f64], start: [f64; 2], start_value: f64, sign: f64, cell: f64) -> f64 {
+fn refine(
+    set: &HarmonicSet,
+    c: &[f64],
+    start: [f64; 2],
+    start_value: f64,
+    sign: f64,
+    cell: f64,
+) -> f64 {
     let (mut theta, mut best) = (start, start_value);
     for _ in 0..10 {
         let (_, g, h) = value_gradient_hessian(set, c, theta);
@@ -84,7 +95,13 @@ fn refine(set: &HarmonicSet, c: &[f64], start: [f64; 2], start_value: f64, sign:
         } else {
             // a function of one phase combination only (e.g. one excitation off): Newton along
             // the directions that curve
-            let step = |g: f64, h: f64| if h.abs() > 1e-10 * size.sqrt() { g / h } else { 0.0 };
+            let step = |g: f64, h: f64| {
+                if h.abs() > 1e-10 * size.sqrt() {
+                    g / h
+                } else {
+                    0.0
+                }
+            };
             (step(g[0], h[0]), step(g[1], h[2]))
         };
         let next = [theta[0] - d0, theta[1] - d1];
@@ -133,7 +150,9 @@ pub fn envelope(set: &HarmonicSet, n: usize, x: &[f64], relative_accuracy: f64) 
             aft.to_time(c, &mut samples);
             let (lo, hi) = samples
                 .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(*v), b.max(*v))
+                });
             if bound(m, i) > relative_accuracy * (hi - lo) {
                 ok = false;
                 break;
@@ -169,7 +188,14 @@ pub fn envelope(set: &HarmonicSet, n: usize, x: &[f64], relative_accuracy: f64) 
 }
 
 /// The state `[q, q̇]` (length `2n`) on the trajectory `θ = (Ω₁t, Ω₂t + φ₂)` at time `t`.
-pub fn state_at(set: &HarmonicSet, n: usize, x: &[f64], omega: [f64; 2], phase2: f64, t: f64) -> Vec<f64> {
+pub fn state_at(
+    set: &HarmonicSet,
+    n: usize,
+    x: &[f64],
+    omega: [f64; 2],
+    phase2: f64,
+    t: f64,
+) -> Vec<f64> {
     let theta = [omega[0] * t, omega[1] * t + phase2];
     let mut y = vec![0.0; 2 * n];
     y[..n].copy_from_slice(&x[..n]);

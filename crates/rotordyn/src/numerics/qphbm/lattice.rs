@@ -56,9 +56,7 @@ impl Truncation {
     /// convergence monitor's harmonics.
     pub fn on_shell(self, k: [i32; 2]) -> bool {
         match self {
-            Truncation::Diamond { h } => {
-                (k[0].unsigned_abs() + k[1].unsigned_abs()) as usize == h
-            }
+            Truncation::Diamond { h } => (k[0].unsigned_abs() + k[1].unsigned_abs()) as usize == h,
             Truncation::Box { h1, h2 } => {
                 (h1 > 0 && k[0].unsigned_abs() as usize == h1)
                     || (h2 > 0 && k[1].unsigned_abs() as usize == h2)
@@ -158,10 +156,7 @@ impl HarmonicSet {
             return Some((j, 1));
         }
         let m = [-k[0], -k[1]];
-        self.harmonics
-            .iter()
-            .position(|h| *h == m)
-            .map(|j| (j, -1))
+        self.harmonics.iter().position(|h| *h == m).map(|j| (j, -1))
     }
 }
 

@@ -40,8 +40,15 @@ use crate::numerics::system::SecondOrderSystem;
 /// Settings of [`torus_lyapunov`] and [`torus_time_check`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LyapunovOptions {
-    /// Strobe periods `T₁` over which the exponents are averaged.
+    /// Strobe periods `T₁` over which the exponents are averaged (at most).
     pub strobes: usize,
+    /// Early end: after at least `min_strobes` averaged strobes, stop once the largest
+    /// exponent times the averaging time exceeds `confidence` in magnitude (its sign is then
+    /// beyond the O(1) error of the log-growth of a not yet aligned basis). `confidence = ∞`
+    /// always averages `strobes` periods.
+    pub min_strobes: usize,
+    /// See [`LyapunovOptions::min_strobes`].
+    pub confidence: f64,
     /// Strobe periods discarded first (alignment of the basis with the dominant directions).
     pub discard: usize,
     /// DOP853 relative tolerance.
@@ -58,7 +65,9 @@ pub struct LyapunovOptions {
 impl Default for LyapunovOptions {
     fn default() -> Self {
         Self {
-            strobes: 20,
+            strobes: 24,
+            min_strobes: 8,
+            confidence: 2.0,
             discard: 3,
             rtol: 1e-6,
             atol: 1e-8,
@@ -261,6 +270,7 @@ pub fn torus_lyapunov<S: QuasiPeriodicallyForced + Clone>(
         },
     );
     let mut sums = vec![0.0; dim];
+    let mut averaged = 0usize;
     let mut h = None;
     for s in 0..opts.discard + opts.strobes {
         let t0 = s as f64 * period;
@@ -272,9 +282,14 @@ pub fn torus_lyapunov<S: QuasiPeriodicallyForced + Clone>(
         let logs = orthonormalise(&mut y, dim);
         if s >= opts.discard {
             sums.iter_mut().zip(&logs).for_each(|(a, b)| *a += b);
+            averaged += 1;
+            let largest = sums.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if averaged >= opts.min_strobes && largest.abs() >= opts.confidence {
+                break;
+            }
         }
     }
-    let total = opts.strobes.max(1) as f64 * period;
+    let total = averaged.max(1) as f64 * period;
     let mut exponents: Vec<f64> = sums.iter().map(|v| v / total).collect();
     exponents.sort_by(|a, b| b.total_cmp(a));
     let max = exponents[0];
@@ -282,7 +297,7 @@ pub fn torus_lyapunov<S: QuasiPeriodicallyForced + Clone>(
         exponents,
         max,
         stable: max < 0.0,
-        strobes: opts.strobes,
+        strobes: averaged,
         rhs_evaluations: var.evaluations,
     })
 }
@@ -339,7 +354,10 @@ pub fn torus_time_check<S: QuasiPeriodicallyForced + Clone>(
         omega,
         phase2: opts.phase2,
     });
-    let scale = x.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+    let scale = x
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
     let mut y = state_at(&set, n, x, omega, opts.phase2, 0.0);
     for (i, v) in y.iter_mut().take(n).enumerate() {
         *v += opts.perturbation * scale * if i % 2 == 0 { 1.0 } else { -1.0 };

@@ -113,11 +113,22 @@ impl QpLinear {
         let n = self.n;
         let f = if sine { &self.f2 } else { &self.f1 };
         let mut a: Vec<c64> = (0..n * n)
-            .map(|i| c64::new(self.stiffness[i] - w * w * self.mass[i], w * self.damping[i]))
+            .map(|i| {
+                c64::new(
+                    self.stiffness[i] - w * w * self.mass[i],
+                    w * self.damping[i],
+                )
+            })
             .collect();
         let mut b: Vec<c64> = f
             .iter()
-            .map(|v| if sine { c64::new(0.0, -v) } else { c64::new(*v, 0.0) })
+            .map(|v| {
+                if sine {
+                    c64::new(0.0, -v)
+                } else {
+                    c64::new(*v, 0.0)
+                }
+            })
             .collect();
         for c in 0..n {
             let p = (c..n)
@@ -145,7 +156,10 @@ impl QpLinear {
             }
             z[r] = s / a[r * n + r];
         }
-        (z.iter().map(|v| v.re).collect(), z.iter().map(|v| -v.im).collect())
+        (
+            z.iter().map(|v| v.re).collect(),
+            z.iter().map(|v| -v.im).collect(),
+        )
     }
 }
 

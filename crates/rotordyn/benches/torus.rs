@@ -1,0 +1,76 @@
+//! The quasi-periodic torus of the default case: the joint excitation (Ω̄ = 0.5, unbalance
+//! 5 µm, support vibration [0, 10, 0, 10, 5] m/s²) continued over ω̄ 0.2…7.0 with the default
+//! harmonic set (box |k₁| ≤ 2, |k₂| ≤ 8), conditioning and envelope at every point, and
+//! stability by Lyapunov exponents (strided, bisected where the verdict changes) with the time
+//! checks; and the smooth part 0.2…0.9 alone. Target: the default curve under 60 s on two
+//! cores.
+//!
+//! `cargo bench -p rotordyn --bench torus -- --sample-size 10` (the curve statistics are printed
+//! once to standard error).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rotordyn::analysis::torus::{continue_torus, Quality, StabilitySource, TorusOptions};
+use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.retain(|x| x.is_finite());
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v[v.len() / 2]
+    }
+}
+
+fn torus(c: &mut Criterion) {
+    let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    let opts = TorusOptions::default();
+    // statistics of the default curve, once
+    let curve = continue_torus(&system, &opts, |_| {}).unwrap();
+    let pts = &curve.points;
+    eprintln!(
+        "default QP curve: {} points, {} harmonics ({}), grid {:?}, coverage {:.4}, gaps {:?}, \
+         stop {:?}; Lyapunov evaluated at {} points, {} unstable; quality ok {}, truncated {}, \
+         aliased {}; residual median {:.2e} max {:.2e}; fine-grid residual median {:.2e} max \
+         {:.2e}; shell share median {:.2e} max {:.2e}; iterations median {}",
+        pts.len(),
+        pts[0].harmonics,
+        curve.truncation,
+        curve.grid,
+        curve.coverage,
+        curve.gaps,
+        curve.stop,
+        pts.iter()
+            .filter(|p| p.stability_source == Some(StabilitySource::Lyapunov))
+            .count(),
+        pts.iter().filter(|p| p.stable == Some(false)).count(),
+        pts.iter().filter(|p| p.quality == Quality::Ok).count(),
+        pts.iter()
+            .filter(|p| p.quality == Quality::Truncated)
+            .count(),
+        pts.iter().filter(|p| p.quality == Quality::Aliased).count(),
+        median(pts.iter().map(|p| p.residual).collect()),
+        pts.iter().map(|p| p.residual).fold(0.0, f64::max),
+        median(pts.iter().map(|p| p.fine_residual).collect()),
+        pts.iter().map(|p| p.fine_residual).fold(0.0, f64::max),
+        median(pts.iter().map(|p| p.harmonic_share).collect()),
+        pts.iter().map(|p| p.harmonic_share).fold(0.0, f64::max),
+        median(pts.iter().map(|p| p.iterations as f64).collect()),
+    );
+    let mut g = c.benchmark_group("torus");
+    g.sample_size(10);
+    g.bench_function("default_qp_curve", |b| {
+        b.iter(|| continue_torus(&system, &opts, |_| {}).unwrap())
+    });
+    let smooth = TorusOptions {
+        to_bar: 0.9,
+        ..opts.clone()
+    };
+    g.bench_function("qp_curve_0.2_to_0.9", |b| {
+        b.iter(|| continue_torus(&system, &smooth, |_| {}).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, torus);
+criterion_main!(benches);

@@ -677,14 +677,14 @@ pub fn continue_torus(
     let mut folds: Vec<bool> = Vec::new();
     let mut gaps = Vec::new();
     let mut start = opts.from_bar;
-    let mut guess: Option<Vec<f64>> = None;
+    let mut guess: Option<(Vec<f64>, f64)> = None;
     let mut stop = StopReason::ReachedEnd;
     let mut segment = 0;
     while start < opts.to_bar {
         // a starting point at `start`, from the last solution if there is one
         let first = solver.solve_at(start, None).or_else(|| {
-            let g = guess.clone()?;
-            solver.solve_at(start, Some((&g, start * w1)))
+            let (g, l) = guess.clone()?;
+            solver.solve_at(start, Some((&g, l)))
         });
         let Some((x0, _, _)) = first else {
             let next = (start + opts.restart_gap).min(opts.to_bar);
@@ -760,7 +760,7 @@ pub fn continue_torus(
             .fold(start, f64::max);
         let next = (reached + opts.restart_gap).min(opts.to_bar);
         gaps.push((reached, next));
-        guess = points.last().map(|p| p.x.clone());
+        guess = points.last().map(|p| (p.x.clone(), p.omega_rad_s));
         start = next;
         segment += 1;
     }

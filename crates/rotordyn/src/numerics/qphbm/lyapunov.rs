@@ -65,12 +65,12 @@ pub struct LyapunovOptions {
 impl Default for LyapunovOptions {
     fn default() -> Self {
         Self {
-            strobes: 24,
+            strobes: 30,
             min_strobes: 8,
-            confidence: 2.0,
+            confidence: f64::INFINITY,
             discard: 3,
-            rtol: 1e-6,
-            atol: 1e-8,
+            rtol: 1e-7,
+            atol: 1e-9,
             phase2: 0.0,
             perturbation: 1e-3,
         }
@@ -192,18 +192,25 @@ impl<S: SecondOrderSystem> OdeSystem for Variational<S> {
     }
 }
 
-/// Modified Gram–Schmidt on the `2n` columns of `y` (column-major) in place; returns
-/// `ln |R_ii|`.
-fn orthonormalise(y: &mut [f64], dim: usize) -> Vec<f64> {
+/// Modified Gram–Schmidt on the `2n` columns of `y` (column-major) in place, in the inner
+/// product with weights `w` (velocities scaled by a natural frequency, so that displacement
+/// and velocity count alike and the finite-time estimates are not dominated by the
+/// non-normal exchange between them); returns `ln |R_ii|`.
+fn orthonormalise(y: &mut [f64], dim: usize, w: &[f64]) -> Vec<f64> {
     let mut logs = Vec::with_capacity(dim);
     for c in 0..dim {
         for p in 0..c {
-            let d: f64 = (0..dim).map(|i| y[c * dim + i] * y[p * dim + i]).sum();
+            let d: f64 = (0..dim)
+                .map(|i| w[i] * y[c * dim + i] * y[p * dim + i])
+                .sum();
             for i in 0..dim {
                 y[c * dim + i] -= d * y[p * dim + i];
             }
         }
-        let norm = (0..dim).map(|i| y[c * dim + i].powi(2)).sum::<f64>().sqrt();
+        let norm = (0..dim)
+            .map(|i| w[i] * y[c * dim + i].powi(2))
+            .sum::<f64>()
+            .sqrt();
         logs.push(norm.ln());
         for i in 0..dim {
             y[c * dim + i] /= norm;
@@ -256,10 +263,29 @@ pub fn torus_lyapunov<S: QuasiPeriodicallyForced + Clone>(
         evaluations: 0,
     };
     let dim = 2 * n;
+    // weights: 1 for displacements, 1/ω_ref² for velocities, ω_ref² the largest diagonal entry
+    // of M⁻¹K at the torus mean
+    let mut weights = vec![1.0; dim];
+    {
+        let (q0, mut f0, mut k0) = (x[..n].to_vec(), vec![0.0; n], vec![0.0; n * n]);
+        var.system
+            .restoring_force_and_stiffness(0.0, &q0, &mut f0, &mut k0);
+        let w2 = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|l| var.mass_inverse[i * n + l] * k0[l * n + i])
+                    .sum::<f64>()
+            })
+            .fold(0.0f64, f64::max);
+        if w2.is_finite() && w2 > 0.0 {
+            weights[n..].iter_mut().for_each(|v| *v = 1.0 / w2);
+        }
+    }
     let mut y = vec![0.0; dim * dim];
     for c in 0..dim {
         y[c * dim + c] = 1.0;
     }
+    orthonormalise(&mut y, dim, &weights);
     let period = 2.0 * PI / omega[0];
     let mut solver = Dop853::new(
         dim * dim,
@@ -279,7 +305,7 @@ pub fn torus_lyapunov<S: QuasiPeriodicallyForced + Clone>(
             .integrate(&mut var, t0, &mut y, t0 + period, |_| Control::Continue)
             .map_err(|e| LyapunovError::Integration(e.to_string()))?;
         h = Some(stats.last_h.abs()).filter(|v| *v > 0.0);
-        let logs = orthonormalise(&mut y, dim);
+        let logs = orthonormalise(&mut y, dim, &weights);
         if s >= opts.discard {
             sums.iter_mut().zip(&logs).for_each(|(a, b)| *a += b);
             averaged += 1;

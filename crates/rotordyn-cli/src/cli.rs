@@ -84,6 +84,9 @@ pub enum Command {
 /// Options of `rotordyn orbit`.
 #[derive(Debug, clap::Args)]
 pub struct OrbitArgs {
+    /// Method: `time` (time integration) or `qp` (the torus by quasi-periodic harmonic balance).
+    #[arg(long, default_value = "time")]
+    pub method: String,
     /// Support frequency ω̄ = ω/ω₁.
     #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
     pub omega_bar: f64,
@@ -157,7 +160,8 @@ pub enum FrcSweepArg {
 /// Options of `rotordyn frc`.
 #[derive(Debug, clap::Args)]
 pub struct FrcArgs {
-    /// Method: `hbm` (periodic harmonic balance).
+    /// Method: `hbm` (periodic harmonic balance) or `qp` (quasi-periodic harmonic balance of
+    /// the joint excitation, the response as a 2-torus).
     #[arg(long, default_value = "hbm")]
     pub method: String,
     /// What is swept (ignored with --lock-ratio).
@@ -209,4 +213,7 @@ pub struct FrcArgs {
     /// Exit 0 even if part of the range is left uncovered (it is still reported on stderr).
     #[arg(long)]
     pub allow_partial: bool,
+    /// Options of `--method qp`.
+    #[command(flatten)]
+    pub qp: crate::commands::frc_qp::QpArgs,
 }

@@ -43,7 +43,7 @@ pub use homotopy::{solve_by_amplitude_homotopy, AmplitudeHomotopy, HomotopyOptio
 
 use crate::numerics::hbm::aft::{cos_index, sin_index, Aft};
 use crate::numerics::hbm::forced::PeriodicallyForced;
-use crate::numerics::linalg::{norm2, DenseLu};
+use crate::numerics::linalg::DenseLu;
 
 /// How [`HarmonicBalance::residual_and_jacobian`] computes `∂R/∂Ω`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -439,28 +439,22 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
         max_iter: usize,
     ) -> Result<usize, HbmError> {
         let m = self.unknowns();
-        let mut r = vec![0.0; m];
-        let mut jx = vec![0.0; m * m];
         let mut jw = vec![0.0; m];
-        for it in 0..=max_iter {
-            self.residual_and_jacobian(x, omega, &mut r, &mut jx, &mut jw);
-            let norm = norm2(&r);
-            if norm <= tol {
-                return Ok(it);
+        crate::numerics::linalg::newton(x, tol, max_iter, |x, r, jx| {
+            self.residual_and_jacobian(x, omega, r, jx, &mut jw)
+        })
+        .map_err(|f| match f {
+            crate::numerics::linalg::NewtonFailure::NotConverged {
+                iterations,
+                residual_norm,
+            } => HbmError::NotConverged {
+                iterations,
+                residual_norm,
+            },
+            crate::numerics::linalg::NewtonFailure::Singular => {
+                HbmError::SingularJacobian { omega }
             }
-            if it == max_iter {
-                return Err(HbmError::NotConverged {
-                    iterations: it,
-                    residual_norm: norm,
-                });
-            }
-            let lu = DenseLu::new(&jx, m);
-            if !lu.solve_in_place(&mut r) {
-                return Err(HbmError::SingularJacobian { omega });
-            }
-            x.iter_mut().zip(&r).for_each(|(xi, d)| *xi -= d);
-        }
-        unreachable!()
+        })
     }
 
     /// One Newton step from `X = 0`: the response of the system linearised about `q = 0`

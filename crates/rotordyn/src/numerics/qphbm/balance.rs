@@ -359,29 +359,23 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
         max_iter: usize,
     ) -> Result<usize, QpError> {
         let m = self.unknowns();
-        let mut r = vec![0.0; m];
-        let mut jx = vec![0.0; m * m];
         let mut jw = vec![0.0; m];
-        for it in 0..=max_iter {
-            self.residual_and_jacobian(x, omega2, &mut r, &mut jx, &mut jw);
-            let norm = norm2(&r);
-            if norm <= tol {
-                return Ok(it);
+        crate::numerics::linalg::newton(x, tol, max_iter, |x, r, jx| {
+            self.residual_and_jacobian(x, omega2, r, jx, &mut jw)
+        })
+        .map_err(|f| match f {
+            crate::numerics::linalg::NewtonFailure::NotConverged {
+                iterations,
+                residual_norm,
+            } => QpError::NotConverged {
+                omega2,
+                iterations,
+                residual_norm,
+            },
+            crate::numerics::linalg::NewtonFailure::Singular => {
+                QpError::SingularJacobian { omega2 }
             }
-            if it == max_iter || !norm.is_finite() {
-                return Err(QpError::NotConverged {
-                    omega2,
-                    iterations: it,
-                    residual_norm: norm,
-                });
-            }
-            let lu = DenseLu::new(&jx, m);
-            if !lu.solve_in_place(&mut r) {
-                return Err(QpError::SingularJacobian { omega2 });
-            }
-            x.iter_mut().zip(&r).for_each(|(xi, d)| *xi -= d);
-        }
-        unreachable!()
+        })
     }
 
     /// One Newton step from `X = 0`: the response of the system linearised about `q = 0`.

@@ -253,7 +253,7 @@ pub struct SteadyResult {
     pub rms_m: Vec5,
     /// How the point ended.
     pub outcome: Outcome,
-    /// Windows integrated.
+    /// Windows integrated (marching), or shooting iterations over all phases (shooting).
     pub windows: usize,
     /// Window length (s).
     pub window_s: f64,

@@ -4,6 +4,7 @@
 pub mod campbell;
 pub mod frc;
 pub mod modes;
+pub mod observe;
 pub mod orbit;
 pub mod resonance;
 pub mod steady;

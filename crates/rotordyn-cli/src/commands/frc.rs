@@ -5,8 +5,9 @@ use super::sweep::COORDS;
 use super::{setup, Context};
 use crate::cli::{Cli, FrcArgs, FrcSweepArg};
 use crate::config::ConfigError;
-use crate::output::{csv_row, csv_string, num, write_atomic, Format};
+use crate::output::{csv_row, csv_string, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Series};
+use crate::table::{Cell, Kind, Table};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::frc::{
     bifurcation_name, branch_end_name, continue_frc, Frc, FrcError, FrcOptions, FrcPoint, FrcSweep,
@@ -37,30 +38,64 @@ pub const HEADER: [&str; 17] = [
     "stability_source",
 ];
 
-fn row(p: &FrcPoint, w1: f64, z0: f64) -> Vec<String> {
+/// The type of each column of [`HEADER`].
+pub const KINDS: [Kind; 17] = [
+    Kind::Int,
+    Kind::Int,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::OptBool,
+    Kind::Text,
+    Kind::Float,
+    Kind::Int,
+    Kind::Int,
+    Kind::Float,
+    Kind::Float,
+    Kind::Text,
+];
+
+fn cells(p: &FrcPoint, w1: f64, z0: f64) -> Vec<Cell> {
     let mut r = vec![
-        p.branch.to_string(),
-        p.index.to_string(),
-        num(p.omega_rad_s / w1),
-        num(p.spin_rad_s / w1),
+        Cell::count(p.branch),
+        Cell::count(p.index),
+        Cell::num(p.omega_rad_s / w1),
+        Cell::num(p.spin_rad_s / w1),
     ];
-    r.extend(p.p2p_m.iter().map(|v| num(v / z0)));
-    r.push(p.stable.map_or(String::new(), |s| s.to_string()));
-    r.push(
-        p.bifurcation
-            .map_or(String::new(), |b| bifurcation_name(b).to_string()),
-    );
-    r.push(num(p.residual));
-    r.push(p.harmonics.to_string());
-    r.push(p.iterations.to_string());
-    r.push(num(p.harmonic_share));
-    r.push(p.max_real_exponent.map_or(String::new(), num));
-    r.push(match (p.stable, p.stability_inferred) {
-        (None, _) => String::new(),
-        (Some(_), false) => "computed".into(),
-        (Some(_), true) => "inferred".into(),
-    });
+    r.extend(p.p2p_m.iter().map(|v| Cell::num(v / z0)));
+    r.push(Cell::Bool(p.stable));
+    r.push(Cell::text(
+        p.bifurcation.map_or("", |b| bifurcation_name(b)),
+    ));
+    r.push(Cell::num(p.residual));
+    r.push(Cell::count(p.harmonics));
+    r.push(Cell::count(p.iterations));
+    r.push(Cell::num(p.harmonic_share));
+    r.push(Cell::Float(p.max_real_exponent));
+    r.push(Cell::text(match (p.stable, p.stability_inferred) {
+        (None, _) => "",
+        (Some(_), false) => "computed",
+        (Some(_), true) => "inferred",
+    }));
     r
+}
+
+/// `frc.csv` (`--method hbm`) of `points` as a table: the columns of [`HEADER`].
+pub fn table<'a>(points: impl IntoIterator<Item = &'a FrcPoint>, w1: f64, z0: f64) -> Table {
+    let mut t = Table::new(&HEADER, &KINDS);
+    for p in points {
+        t.push(cells(p, w1, z0));
+    }
+    t
+}
+
+/// One row of `frc.csv`, as streamed.
+fn row(p: &FrcPoint, w1: f64, z0: f64) -> Vec<String> {
+    table([p], w1, z0).row_text(0)
 }
 
 /// Parses `--lock-ratio` as `p/q` or a decimal (turned into the nearest fraction with q ≤ 12).
@@ -109,6 +144,14 @@ fn gcd(a: u32, b: u32) -> u32 {
         a
     } else {
         gcd(b, a % b)
+    }
+}
+
+/// An engine error of the continuation: a case it cannot take is the user's ([`ConfigError`]).
+pub fn error(e: FrcError) -> anyhow::Error {
+    match e {
+        FrcError::NotPeriodic(m) | FrcError::Unsupported(m) => anyhow::Error::new(ConfigError(m)),
+        other => anyhow::anyhow!("{other}"),
     }
 }
 
@@ -187,50 +230,62 @@ pub fn execute(
             eprintln!("{message}, {:.0} s", clock.elapsed().as_secs_f64());
         }
     })
-    .map_err(|e| match e {
-        FrcError::NotPeriodic(m) | FrcError::Unsupported(m) => anyhow::Error::new(ConfigError(m)),
-        other => anyhow::anyhow!("{other}"),
-    })?;
+    .map_err(error)?;
     bar.finish_and_clear();
     if let Some(e) = io_error {
         return Err(e).with_context(|| format!("writing {}", path.display()));
     }
     let wall = clock.elapsed().as_secs_f64();
     // the final file carries the bifurcations, which are known only at the end
-    let rows: Vec<Vec<String>> = frc.points.iter().map(|p| row(p, w1, z0)).collect();
+    let table = table(&frc.points, w1, z0);
     drop(file);
-    write_atomic(&path, csv_string(&HEADER, &rows)?.as_bytes())?;
+    write_atomic(&path, table.to_csv()?.as_bytes())?;
     crate::output::remove_output(&partial)?;
     let x_spin = matches!(sweep, FrcSweep::Spin);
     for c in [3usize, 0, 1, 2, 4] {
         frc_chart(&frc, c, w1, z0, x_spin, ctx.system.preload().is_some())
             .save(&out.join(format!("{stem}_{}", COORDS[c])), (1100, 650))?;
     }
+    let meta = meta(s, sweep, opts, &frc, wall);
+    write_atomic(
+        &out.join(format!("{stem}.json")),
+        serde_json::to_string_pretty(&meta)?.as_bytes(),
+    )?;
+    Ok(frc)
+}
+
+/// `frc.json` (`--method hbm`): the run's summary (harmonics, counts, bifurcations, coverage
+/// with every branch, timing).
+pub fn meta(
+    s: &rotordyn::model::system::RotorBearingSystem,
+    sweep: FrcSweep,
+    opts: &FrcOptions,
+    frc: &Frc,
+    wall: f64,
+) -> serde_json::Value {
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let x_spin = matches!(sweep, FrcSweep::Spin);
+    let var = if x_spin { "Ω̄" } else { "ω̄" };
     let range = (opts.from_bar, opts.to_bar);
-    let meta = json!({
+    json!({
         "sweep": match sweep { FrcSweep::Frequency => "frequency".to_string(), FrcSweep::Spin => "spin".into(), FrcSweep::Locked { p, q } => format!("locked {p}/{q}") },
         "swept_variable": if x_spin { "spin_bar" } else { "omega_bar" },
         "harmonics": opts.harmonics,
         "samples_per_period": frc.samples,
         "points": frc.points.len(),
         "complete": true,
-        "rows": rows.len(),
+        "rows": frc.points.len(),
         "stop": format!("{:?}", frc.stop),
         "stable_points": frc.points.iter().filter(|p| p.stable == Some(true)).count(),
         "unstable_points": frc.points.iter().filter(|p| p.stable == Some(false)).count(),
         "stability_method": if !opts.stability { "none" } else { match opts.stability_method { StabilityMethod::Monodromy => "monodromy", StabilityMethod::Hill => "hill" } },
         "bifurcations": frc.points.iter().filter_map(|p| p.bifurcation.map(|b| json!({"branch": p.branch, "point": p.index, "kind": bifurcation_name(b), "omega_bar": p.omega_rad_s / w1, "spin_bar": p.spin_rad_s / w1}))).collect::<Vec<_>>(),
-        "coverage": coverage_json(&frc, range, var),
+        "coverage": coverage_json(frc, range, var),
         "max_harmonic_share": frc.points.iter().map(|p| p.harmonic_share).fold(0.0, f64::max),
         "wall_s": wall,
         "reference_length_m": z0,
         "omega1_rad_s": w1,
-    });
-    write_atomic(
-        &out.join(format!("{stem}.json")),
-        serde_json::to_string_pretty(&meta)?.as_bytes(),
-    )?;
-    Ok(frc)
+    })
 }
 
 /// `coverage` of `frc.json`: the requested interval, the covered intervals, the gaps with
@@ -371,18 +426,13 @@ pub fn frc_chart(frc: &Frc, c: usize, w1: f64, z0: f64, x_spin: bool, ball: bool
     chart
 }
 
-pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
-    if args.method == "qp" {
-        return super::frc_qp::run(cli, args);
-    }
-    if args.method != "hbm" {
-        return Err(ConfigError(format!(
-            "--method: `{}` is not available; use hbm or qp (the time-domain response is `rotordyn sweep`)",
-            args.method
-        ))
-        .into());
-    }
-    let ctx = setup(cli)?;
+/// The sweep and the options of `--method hbm` from the command line (the range falls back on
+/// `sweep.omega_bar_from`/`to`).
+///
+/// # Errors
+///
+/// A [`ConfigError`] naming the flag.
+pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(FrcSweep, FrcOptions)> {
     let cfg = &ctx.loaded.config.sweep;
     let sweep = match (args.lock_ratio.as_deref(), args.sweep) {
         (Some(r), _) => {
@@ -434,7 +484,7 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
     if args.max_branches == 0 {
         return Err(ConfigError("--max-branches: must be at least 1".into()).into());
     }
-    let mut opts = FrcOptions {
+    let opts = FrcOptions {
         harmonics: args.harmonics,
         oversampling: args.oversampling,
         from_bar: from,
@@ -446,27 +496,70 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
         max_branches: args.max_branches,
         ..Default::default()
     };
-    // optional harmonic convergence: raise H until the share of the top harmonics is small
-    let mut frc = execute(&ctx, cli, sweep, &opts, &cli.out, "frc")?;
-    if let Some(tol) = args.harmonic_tolerance {
+    Ok((sweep, opts))
+}
+
+/// Harmonic convergence: while the largest share of the highest harmonics exceeds `tolerance`,
+/// raises H by 4 (up to `max_harmonics`) and runs again; `None` runs once. `on_raise` is told
+/// each new H.
+///
+/// # Errors
+///
+/// The first failing run's.
+pub fn converge_harmonics(
+    opts: &mut FrcOptions,
+    tolerance: Option<f64>,
+    max_harmonics: usize,
+    mut run: impl FnMut(&FrcOptions) -> Result<Frc>,
+    mut on_raise: impl FnMut(usize),
+) -> Result<Frc> {
+    let mut frc = run(opts)?;
+    if let Some(tol) = tolerance {
         while frc
             .points
             .iter()
             .map(|p| p.harmonic_share)
             .fold(0.0, f64::max)
             > tol
-            && opts.harmonics < args.max_harmonics
+            && opts.harmonics < max_harmonics
         {
-            opts.harmonics = (opts.harmonics + 4).min(args.max_harmonics);
-            if !cli.quiet {
-                eprintln!(
-                    "highest-harmonic share above {tol:e}: H = {}",
-                    opts.harmonics
-                );
-            }
-            frc = execute(&ctx, cli, sweep, &opts, &cli.out, "frc")?;
+            opts.harmonics = (opts.harmonics + 4).min(max_harmonics);
+            on_raise(opts.harmonics);
+            frc = run(opts)?;
         }
     }
+    Ok(frc)
+}
+
+pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
+    if args.method == "qp" {
+        return super::frc_qp::run(cli, args);
+    }
+    if args.method != "hbm" {
+        return Err(ConfigError(format!(
+            "--method: `{}` is not available; use hbm or qp (the time-domain response is `rotordyn sweep`)",
+            args.method
+        ))
+        .into());
+    }
+    let ctx = setup(cli)?;
+    let (sweep, mut opts) = options(&ctx, args)?;
+    let (from, to) = (opts.from_bar, opts.to_bar);
+    // optional harmonic convergence: raise H until the share of the top harmonics is small
+    let frc = converge_harmonics(
+        &mut opts,
+        args.harmonic_tolerance,
+        args.max_harmonics,
+        |o| execute(&ctx, cli, sweep, o, &cli.out, "frc"),
+        |h| {
+            if !cli.quiet {
+                eprintln!(
+                    "highest-harmonic share above {:e}: H = {h}",
+                    args.harmonic_tolerance.unwrap_or(0.0)
+                );
+            }
+        },
+    )?;
     let w1 = ctx.system.omega1();
     let z0 = ctx.system.reference_length_m();
     let var = if matches!(sweep, FrcSweep::Spin) {

@@ -6,8 +6,9 @@ use super::sweep::COORDS;
 use super::{setup, Context};
 use crate::cli::{Cli, FrcArgs};
 use crate::config::ConfigError;
-use crate::output::{csv_row, csv_string, num, write_atomic, Format};
+use crate::output::{csv_row, csv_string, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Series};
+use crate::table::{Cell, Kind, Table};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::torus::{
     continue_torus, solve_torus_points, Quality, StabilitySource, TorusCurve, TorusError,
@@ -73,41 +74,90 @@ pub const HEADER: [&str; 25] = [
     "quality",
 ];
 
-fn row(p: &TorusPoint, grid: (usize, usize), w1: f64, z0: f64) -> Vec<String> {
+/// The type of each column of [`HEADER`].
+pub const KINDS: [Kind; 25] = [
+    Kind::Int,
+    Kind::Int,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::OptBool,
+    Kind::Text,
+    Kind::Float,
+    Kind::Float,
+    Kind::Int,
+    Kind::Text,
+    Kind::Int,
+    Kind::Float,
+    Kind::Float,
+    Kind::Text,
+    Kind::Text,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Text,
+];
+
+fn cells(p: &TorusPoint, grid: (usize, usize), w1: f64, z0: f64) -> Vec<Cell> {
     let mut r = vec![
-        p.segment.to_string(),
-        p.index.to_string(),
-        num(p.omega_rad_s / w1),
-        num(p.spin_rad_s / w1),
+        Cell::count(p.segment),
+        Cell::count(p.index),
+        Cell::num(p.omega_rad_s / w1),
+        Cell::num(p.spin_rad_s / w1),
     ];
-    r.extend(p.p2p_m.iter().map(|v| num(v / z0)));
-    r.push(p.stable.map_or(String::new(), |s| s.to_string()));
-    r.push(p.event.map_or(String::new(), |e| e.name().to_string()));
-    r.push(num(p.residual));
-    r.push(num(p.fine_residual));
-    r.push(p.harmonics.to_string());
-    r.push(format!("{}x{}", grid.0, grid.1));
-    r.push(p.iterations.to_string());
-    r.push(num(p.harmonic_share));
-    r.push(p.max_lyapunov.map_or(String::new(), num));
-    r.push(match p.stability_source {
-        None => String::new(),
-        Some(StabilitySource::Lyapunov) => "lyapunov".into(),
-        Some(StabilitySource::Inferred) => "inferred".into(),
-    });
-    r.push(p.time_check.as_ref().map_or(String::new(), |c| {
-        if p.stable == Some(c.stable) {
-            "agrees".into()
-        } else {
-            "disagrees".into()
-        }
+    r.extend(p.p2p_m.iter().map(|v| Cell::num(v / z0)));
+    r.push(Cell::Bool(p.stable));
+    r.push(Cell::text(p.event.map_or("", |e| e.name())));
+    r.push(Cell::num(p.residual));
+    r.push(Cell::num(p.fine_residual));
+    r.push(Cell::count(p.harmonics));
+    r.push(Cell::text(format!("{}x{}", grid.0, grid.1)));
+    r.push(Cell::count(p.iterations));
+    r.push(Cell::num(p.harmonic_share));
+    r.push(Cell::Float(p.max_lyapunov));
+    r.push(Cell::text(match p.stability_source {
+        None => "",
+        Some(StabilitySource::Lyapunov) => "lyapunov",
+        Some(StabilitySource::Inferred) => "inferred",
     }));
-    r.push(p.time_check.as_ref().map_or(String::new(), |c| num(c.rate)));
-    r.push(num(p.envelope_error_m / z0));
-    r.push(num(p.min_divisor_bar));
-    r.push(num(p.pivot_ratio));
-    r.push(p.quality.name().to_string());
+    r.push(Cell::text(p.time_check.as_ref().map_or("", |c| {
+        if p.stable == Some(c.stable) {
+            "agrees"
+        } else {
+            "disagrees"
+        }
+    })));
+    r.push(Cell::Float(p.time_check.as_ref().map(|c| c.rate)));
+    r.push(Cell::num(p.envelope_error_m / z0));
+    r.push(Cell::num(p.min_divisor_bar));
+    r.push(Cell::num(p.pivot_ratio));
+    r.push(Cell::text(p.quality.name()));
     r
+}
+
+/// `frc.csv` (`--method qp`) of `points` as a table: the columns of [`HEADER`]; `grid` is the
+/// AFT grid N₁×N₂ of the curve.
+pub fn table<'a>(
+    points: impl IntoIterator<Item = &'a TorusPoint>,
+    grid: (usize, usize),
+    w1: f64,
+    z0: f64,
+) -> Table {
+    let mut t = Table::new(&HEADER, &KINDS);
+    for p in points {
+        t.push(cells(p, grid, w1, z0));
+    }
+    t
+}
+
+/// One row of `frc.csv`, as streamed (before the grid is known).
+fn row(p: &TorusPoint, grid: (usize, usize), w1: f64, z0: f64) -> Vec<String> {
+    table([p], grid, w1, z0).row_text(0)
 }
 
 /// Reads the qp options from the command line.
@@ -205,6 +255,17 @@ pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Ve
     Ok((opts, bars))
 }
 
+/// An engine error of the torus: a case or options it cannot take are the user's
+/// ([`ConfigError`]).
+pub fn error(e: TorusError) -> anyhow::Error {
+    match e {
+        TorusError::Unsupported(m) | TorusError::InvalidOptions(m) => {
+            anyhow::Error::new(ConfigError(m))
+        }
+        other => anyhow::anyhow!("{other}"),
+    }
+}
+
 /// Runs the continuation (or the explicit points) and writes `<stem>.csv` (rows as they are
 /// found, rewritten at the end with stability), `<stem>.json` and `<stem>_<coord>.svg/png`.
 pub fn execute(
@@ -248,27 +309,38 @@ pub fn execute(
         Some(list) => solve_torus_points(s, list, opts, observer),
         None => continue_torus(s, opts, observer),
     }
-    .map_err(|e| match e {
-        TorusError::Unsupported(m) | TorusError::InvalidOptions(m) => {
-            anyhow::Error::new(ConfigError(m))
-        }
-        other => anyhow::anyhow!("{other}"),
-    })?;
+    .map_err(error)?;
     bar.finish_and_clear();
     if let Some(e) = io_error {
         return Err(e).with_context(|| format!("writing {}", path.display()));
     }
     let wall = clock.elapsed().as_secs_f64();
-    let rows: Vec<Vec<String>> = curve
-        .points
-        .iter()
-        .map(|p| row(p, curve.grid, w1, z0))
-        .collect();
-    write_atomic(&path, csv_string(&HEADER, &rows)?.as_bytes())?;
+    write_atomic(
+        &path,
+        table(&curve.points, curve.grid, w1, z0)
+            .to_csv()?
+            .as_bytes(),
+    )?;
     for c in [3usize, 0, 1, 2, 4] {
         chart(&curve, c, w1, z0, s.preload().is_some())
             .save(&out.join(format!("{stem}_{}", COORDS[c])), (1100, 650))?;
     }
+    let meta = meta(s, &curve, wall);
+    write_atomic(
+        &out.join(format!("{stem}.json")),
+        serde_json::to_string_pretty(&meta)?.as_bytes(),
+    )?;
+    Ok(curve)
+}
+
+/// `frc.json` (`--method qp`): the curve's summary (truncation, grid, coverage and gaps,
+/// stability changes, folds, time checks, quality counts, largest residuals, timing).
+pub fn meta(
+    s: &rotordyn::model::system::RotorBearingSystem,
+    curve: &TorusCurve,
+    wall: f64,
+) -> serde_json::Value {
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
     let count = |q: Quality| curve.points.iter().filter(|p| p.quality == q).count();
     let checks: Vec<_> = curve
         .points
@@ -281,7 +353,7 @@ pub fn execute(
             })
         })
         .collect();
-    let meta = json!({
+    json!({
         "method": "qp",
         "truncation": curve.truncation.to_string(),
         "harmonics": curve.points.first().map_or(0, |p| p.harmonics),
@@ -306,12 +378,7 @@ pub fn execute(
         "wall_s": wall,
         "reference_length_m": z0,
         "omega1_rad_s": w1,
-    });
-    write_atomic(
-        &out.join(format!("{stem}.json")),
-        serde_json::to_string_pretty(&meta)?.as_bytes(),
-    )?;
-    Ok(curve)
+    })
 }
 
 /// The torus curve of coordinate `c`: stable solid, unstable dashed, events and flagged

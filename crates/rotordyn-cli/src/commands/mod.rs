@@ -1,15 +1,15 @@
 //! The subcommands.
 
 mod campbell;
-mod check;
-mod frc;
-pub(crate) mod frc_qp;
+pub mod check;
+pub mod frc;
+pub mod frc_qp;
 mod init;
-mod orbit;
+pub mod orbit;
 mod orbit_qp;
 mod report;
 mod resonances;
-mod sweep;
+pub mod sweep;
 mod sweep_control;
 
 use crate::cli::{Cli, Command};

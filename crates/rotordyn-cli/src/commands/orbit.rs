@@ -7,6 +7,7 @@ use crate::cli::{Cli, OrbitArgs};
 use crate::config::ConfigError;
 use crate::output::{csv_string, num, short, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Marker, Series};
+use crate::table::{Cell, Kind, Table};
 use anyhow::{anyhow, Result};
 use rotordyn::analysis::orbit::{
     combination_label, labelled_lines, loops, orbit_spectra, record_orbit, Orbit,
@@ -111,6 +112,33 @@ impl OrbitData {
     }
 }
 
+/// The columns of `orbit_X.csv`: time (s), τ = ω₁t, and the coordinates in z0 (µm for linear
+/// bearings).
+pub const HEADER: [&str; 7] = ["t_s", "tau", "xA", "yA", "xB", "yB", "zA"];
+
+/// The type of each column of [`HEADER`].
+pub const KINDS: [Kind; 7] = [
+    Kind::Float,
+    Kind::Float,
+    Kind::Short,
+    Kind::Short,
+    Kind::Short,
+    Kind::Short,
+    Kind::Short,
+];
+
+/// `orbit_X.csv`, the recorded time history, as a table: the columns of [`HEADER`].
+pub fn table(system: &RotorBearingSystem, d: &OrbitData) -> Table {
+    let (w1, z0) = (system.omega1(), system.reference_length_m());
+    let mut t = Table::new(&HEADER, &KINDS);
+    for (time, q) in d.orbit.t.iter().zip(&d.orbit.q) {
+        let mut r = vec![Cell::num(*time), Cell::num(time * w1)];
+        r.extend(q.iter().map(|v| Cell::num(v / z0)));
+        t.push(r);
+    }
+    t
+}
+
 /// Writes `<stem>.csv`, `<stem>.svg/png` (orbit of `journal`), `<stem>_spectrum.csv/svg/png`
 /// and `<stem>_lines.csv` into `out`; returns the file names.
 pub fn write_files(
@@ -128,18 +156,9 @@ pub fn write_files(
         "µm"
     };
     let o = &d.orbit;
-    let rows: Vec<Vec<String>> =
-        o.t.iter()
-            .zip(&o.q)
-            .map(|(t, q)| {
-                let mut r = vec![num(*t), num(t * w1)];
-                r.extend(q.iter().map(|v| short(v / z0)));
-                r
-            })
-            .collect();
     write_atomic(
         &out.join(format!("{stem}.csv")),
-        csv_string(&["t_s", "tau", "xA", "yA", "xB", "yB", "zA"], &rows)?.as_bytes(),
+        table(system, d).to_csv()?.as_bytes(),
     )?;
     let (ix, iy) = (2 * journal, 2 * journal + 1);
     let name = ["A", "B"][journal];
@@ -316,6 +335,34 @@ pub fn write_files(
         .collect())
 }
 
+/// The orbit's summary (`orbit --format json`): outcome and method, stability, phases, p2p,
+/// loops per period, the labelled spectral lines and the `files` written.
+pub fn info(s: &RotorBearingSystem, d: &OrbitData, files: &[String]) -> serde_json::Value {
+    let z0 = s.reference_length_m();
+    let st = &d.orbit.steady;
+    json!({
+        "omega_bar": d.omega_bar,
+        "spin_bar": s.spin() / s.omega1(),
+        "steady": st.outcome == Outcome::Steady,
+        "outcome": st.outcome.as_str(),
+        "method": st.diagnostics.method.as_str(),
+        "error_estimate": st.diagnostics.error_estimate,
+        "stable": st.diagnostics.stability.map(|x| x.stable),
+        "max_multiplier": st.diagnostics.stability.map(|x| x.max_multiplier),
+        "phases": st.diagnostics.phases,
+        "phase_spread": st.diagnostics.phase_spread,
+        "phase_resolution_deg": st.diagnostics.phase_resolution_deg,
+        "note": st.diagnostics.note,
+        "p2p": COORDS.iter().zip(st.p2p_m).map(|(c, v)| (c.to_string(), json!(v / z0))).collect::<serde_json::Map<_, _>>(),
+        "loops": {"A": d.loops[0], "B": d.loops[1]},
+        "lines": d.lines.iter().map(|l| json!({
+            "coordinate": COORDS[l.coordinate], "omega_over_omega1": l.omega_rad_s / s.omega1(), "amplitude": l.amplitude_m / z0,
+            "label": l.combination.map(|(m, n)| combination_label(m, n)),
+        })).collect::<Vec<_>>(),
+        "files": files,
+    })
+}
+
 pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
     match args.method.as_str() {
         "qp" => return super::orbit_qp::run(cli, args),
@@ -370,29 +417,9 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
     )?;
     let stem = format!("orbit_{:.4}", args.omega_bar);
     let files = write_files(s, &d, journal, &cli.out, &stem)?;
+    let info = info(s, &d, &files);
     let z0 = s.reference_length_m();
     let st = &d.orbit.steady;
-    let info = json!({
-        "omega_bar": args.omega_bar,
-        "spin_bar": s.spin() / s.omega1(),
-        "steady": st.outcome == Outcome::Steady,
-        "outcome": st.outcome.as_str(),
-        "method": st.diagnostics.method.as_str(),
-        "error_estimate": st.diagnostics.error_estimate,
-        "stable": st.diagnostics.stability.map(|x| x.stable),
-        "max_multiplier": st.diagnostics.stability.map(|x| x.max_multiplier),
-        "phases": st.diagnostics.phases,
-        "phase_spread": st.diagnostics.phase_spread,
-        "phase_resolution_deg": st.diagnostics.phase_resolution_deg,
-        "note": st.diagnostics.note,
-        "p2p": COORDS.iter().zip(st.p2p_m).map(|(c, v)| (c.to_string(), json!(v / z0))).collect::<serde_json::Map<_, _>>(),
-        "loops": {"A": d.loops[0], "B": d.loops[1]},
-        "lines": d.lines.iter().map(|l| json!({
-            "coordinate": COORDS[l.coordinate], "omega_over_omega1": l.omega_rad_s / s.omega1(), "amplitude": l.amplitude_m / z0,
-            "label": l.combination.map(|(m, n)| combination_label(m, n)),
-        })).collect::<Vec<_>>(),
-        "files": files,
-    });
     match cli.format {
         Format::Json => println!("{}", serde_json::to_string_pretty(&info)?),
         Format::Csv => print!(

@@ -5,8 +5,9 @@ use super::sweep_control::{check_outcomes, fingerprint, regime_warning, resume_p
 use super::{setup, Context as RunContext};
 use crate::cli::{Cli, SweepArgs};
 use crate::config::{ConfigError, DirectionCfg, StartCfg};
-use crate::output::{csv_row, csv_string, num, write_atomic, Format};
+use crate::output::{csv_row, csv_string, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Marker, Series};
+use crate::table::{Cell, Kind, Table};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rotordyn::analysis::modes::modal_analysis;
@@ -50,47 +51,85 @@ pub const HEADER: [&str; 25] = [
     "message",
 ];
 
-fn row(p: &SweepPoint, w1: f64, z0: f64) -> Vec<String> {
+/// The type of each column of [`HEADER`].
+pub const KINDS: [Kind; 25] = [
+    Kind::Text,
+    Kind::Int,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Bool,
+    Kind::Text,
+    Kind::Int,
+    Kind::Float,
+    Kind::Float,
+    Kind::Int,
+    Kind::Text,
+    Kind::Float,
+    Kind::OptBool,
+    Kind::Float,
+    Kind::Int,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Float,
+    Kind::Text,
+];
+
+fn cells(p: &SweepPoint, w1: f64, z0: f64) -> Vec<Cell> {
     let r = &p.result;
     let mut v = vec![
-        p.direction.as_str().to_string(),
-        p.index.to_string(),
-        num(r.omega_rad_s / w1),
-        num(r.omega_rad_s),
+        Cell::text(p.direction.as_str()),
+        Cell::count(p.index),
+        Cell::num(r.omega_rad_s / w1),
+        Cell::num(r.omega_rad_s),
     ];
     let failed = matches!(r.outcome, Outcome::Failed(_));
     v.extend(
         r.p2p_m
             .iter()
-            .map(|x| if failed { String::new() } else { num(x / z0) }),
+            .map(|x| Cell::Float((!failed).then_some(x / z0))),
     );
-    v.push((r.outcome == Outcome::Steady).to_string());
-    v.push(r.outcome.as_str().to_string());
-    v.push(r.windows.to_string());
-    v.push(num(r.window_s));
-    v.push(num(r.simulated_s));
-    v.push(r.rhs_evaluations.to_string());
+    v.push(Cell::flag(r.outcome == Outcome::Steady));
+    v.push(Cell::text(r.outcome.as_str()));
+    v.push(Cell::count(r.windows));
+    v.push(Cell::num(r.window_s));
+    v.push(Cell::num(r.simulated_s));
+    v.push(Cell::count(r.rhs_evaluations));
     let d = &r.diagnostics;
-    let opt = |x: Option<f64>| x.map_or(String::new(), num);
-    v.push(d.method.as_str().to_string());
-    v.push(if failed {
-        String::new()
-    } else {
-        num(d.error_estimate)
-    });
-    v.push(d.stability.map_or(String::new(), |s| s.stable.to_string()));
-    v.push(opt(d.stability.map(|s| s.max_multiplier)));
-    v.push(d.phases.to_string());
-    v.push(opt(d.phase_spread));
-    v.push(opt(d.phase_resolution_deg));
-    v.push(num(d.decay_rate_1_s));
-    v.push(num(d.min_time_s));
-    v.push(match (&r.outcome, &d.note) {
+    v.push(Cell::text(d.method.as_str()));
+    v.push(Cell::Float((!failed).then_some(d.error_estimate)));
+    v.push(Cell::Bool(d.stability.map(|s| s.stable)));
+    v.push(Cell::Float(d.stability.map(|s| s.max_multiplier)));
+    v.push(Cell::count(d.phases));
+    v.push(Cell::Float(d.phase_spread));
+    v.push(Cell::Float(d.phase_resolution_deg));
+    v.push(Cell::num(d.decay_rate_1_s));
+    v.push(Cell::num(d.min_time_s));
+    v.push(Cell::text(match (&r.outcome, &d.note) {
         (Outcome::Failed(m), _) => m.clone(),
         (_, Some(n)) => n.clone(),
         _ => String::new(),
-    });
+    }));
     v
+}
+
+/// `sweep.csv` of `points` (in the order given) as a table: the columns of [`HEADER`].
+pub fn table<'a>(points: impl IntoIterator<Item = &'a SweepPoint>, w1: f64, z0: f64) -> Table {
+    let mut t = Table::new(&HEADER, &KINDS);
+    for p in points {
+        t.push(cells(p, w1, z0));
+    }
+    t
+}
+
+/// One row of `sweep.csv`, as streamed and checkpointed.
+fn row(p: &SweepPoint, w1: f64, z0: f64) -> Vec<String> {
+    table([p], w1, z0).row_text(0)
 }
 
 /// Parses `--plot` names (`yB`, `all`, …) into coordinate indices.
@@ -358,13 +397,57 @@ pub fn execute_with(
         )
         .save(&out.join(format!("sweep_{}", COORDS[c])), (1100, 650))?;
     }
+    let info = RunInfo {
+        wall_s: wall,
+        threads,
+        complete,
+        resumed: control.resume,
+    };
+    let meta = meta(s, plan, &result, &modes, &info, coords);
+    write_atomic(
+        &out.join("sweep.json"),
+        serde_json::to_string_pretty(&meta)?.as_bytes(),
+    )?;
+    Ok(SweepRun {
+        points: result,
+        modes,
+        meta,
+        wall_s: wall,
+        interrupted: !complete,
+    })
+}
+
+/// How a sweep ran, for `sweep.json`.
+pub struct RunInfo {
+    /// Wall-clock time of the computed points (s).
+    pub wall_s: f64,
+    /// Worker threads available.
+    pub threads: usize,
+    /// Every point of the plan is done.
+    pub complete: bool,
+    /// Continued from a checkpoint.
+    pub resumed: bool,
+}
+
+/// `sweep.json`: the run's summary (counts by outcome and method, the steady-state test,
+/// timings, natural frequencies, the files with the plots of `coords`).
+pub fn meta(
+    s: &rotordyn::model::system::RotorBearingSystem,
+    plan: &SweepPlan,
+    result: &[SweepPoint],
+    modes: &rotordyn::analysis::modes::ModalResult,
+    info: &RunInfo,
+    coords: &[usize],
+) -> serde_json::Value {
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let (dirs, start, n, opts) = (&plan.dirs, plan.start, plan.grid.len(), plan.opts);
     let counts = |o: &str| {
         result
             .iter()
             .filter(|p| p.result.outcome.as_str() == o)
             .count()
     };
-    let meta = json!({
+    json!({
         "omega1_rad_s": w1,
         "spin_rad_s": s.spin(),
         "spin_bar": s.spin() / w1,
@@ -404,25 +487,14 @@ pub fn execute_with(
             "lock_max_denominator": opts.lock_max_denominator,
             "shooting": opts.shooting,
         },
-        "wall_s": wall,
-        "threads": threads,
+        "wall_s": info.wall_s,
+        "threads": info.threads,
         "point_wall_s": result.iter().map(|p| json!({"direction": p.direction.as_str(), "omega_bar": p.result.omega_rad_s / w1, "wall_s": p.wall_s})).collect::<Vec<_>>(),
         "natural_frequencies_omega_bar": modes.modes.iter().map(|m| json!({"mode": m.index, "omega_bar": m.omega_bar, "shape": m.shape.as_str(), "whirl": m.whirl.as_str()})).collect::<Vec<_>>(),
-        "complete": complete,
+        "complete": info.complete,
         "rows": result.len(),
-        "resumed": control.resume,
+        "resumed": info.resumed,
         "files": std::iter::once("sweep.csv".to_string()).chain(coords.iter().flat_map(|&c| [format!("sweep_{}.svg", COORDS[c]), format!("sweep_{}.png", COORDS[c])])).collect::<Vec<_>>(),
-    });
-    write_atomic(
-        &out.join("sweep.json"),
-        serde_json::to_string_pretty(&meta)?.as_bytes(),
-    )?;
-    Ok(SweepRun {
-        points: result,
-        modes,
-        meta,
-        wall_s: wall,
-        interrupted: !complete,
     })
 }
 
@@ -439,8 +511,7 @@ fn report_run(cli: &Cli, ctx: &RunContext, plan: &SweepPlan, run: &SweepRun) -> 
             .filter(|p| p.result.outcome.as_str() == o)
             .count()
     };
-    let rows: Vec<Vec<String>> = result.iter().map(|p| row(p, w1, z0)).collect();
-    let csv = csv_string(&HEADER, &rows)?;
+    let csv = table(result, w1, z0).to_csv()?;
     match cli.format {
         Format::Csv => print!("{csv}"),
         Format::Json => println!("{}", serde_json::to_string_pretty(meta)?),

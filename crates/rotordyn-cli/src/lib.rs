@@ -1,0 +1,51 @@
+//! The `rotordyn` command-line tool as a library: configuration loading, `--set` overrides and
+//! validation, the commands, and the tables and JSON summaries they write. The binary
+//! (`src/main.rs`) is [`main_entry`]; the Python bindings (`crates/rotordyn-py`) reuse the rest.
+
+pub mod checkpoint;
+pub mod cli;
+pub mod commands;
+pub mod config;
+pub mod interrupt;
+pub mod output;
+pub mod plot;
+pub mod summary;
+pub mod table;
+pub mod validate;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+/// Runs a parsed command line: the command's result, its output folder's manifest closed.
+///
+/// # Errors
+///
+/// The command's error; a [`config::ConfigError`] in its chain is the user's (exit code 2).
+pub fn run(cli: cli::Cli) -> anyhow::Result<()> {
+    interrupt::install();
+    let result = commands::run(cli);
+    if let Err(e) = output::finish_run(result.is_ok()) {
+        eprintln!("error: {e:#}");
+    }
+    result
+}
+
+/// The binary: parses the process's arguments, runs the command and maps its error to the exit
+/// status (0 success, 2 bad input, 130 interrupted, 1 any other failure).
+pub fn main_entry() -> ExitCode {
+    let cli = cli::Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            // `{:#}` prints the chain without the backtrace that RUST_BACKTRACE=1 would add.
+            eprintln!("error: {e:#}");
+            if e.downcast_ref::<config::ConfigError>().is_some() {
+                ExitCode::from(2)
+            } else if e.downcast_ref::<interrupt::Interrupted>().is_some() {
+                ExitCode::from(interrupt::EXIT_INTERRUPTED)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

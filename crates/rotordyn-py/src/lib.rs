@@ -1,6 +1,742 @@
-use pyo3::prelude::*;
+//! Python bindings of rotordyn: the module `rotordyn._rotordyn`, re-exported by the Python
+//! package `rotordyn` (`python/rotordyn/__init__.py`).
+//!
+//! A thin layer over the command-line tool's library (`rotordyn-cli`): the same configuration
+//! loading (embedded default, a TOML file laid over it, `--set` overrides), the same validation,
+//! the same engine calls and the same tables and JSON summaries as the CSV and JSON files, so
+//! that `pandas.DataFrame(system.sweep(...))` is `sweep.csv`. The GIL is released around every
+//! computation ([`Python::detach`]).
 
+use numpy::PyArray1;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyUserWarning, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use rotordyn_cli::cli::{Cli, Command, FrcArgs, FrcSweepArg, SweepArgs};
+use rotordyn_cli::commands::{self, frc, frc_qp, orbit, sweep, Context};
+use rotordyn_cli::config::{self, DirectionCfg, StartCfg};
+use rotordyn_cli::table::{Table, Values};
+use rotordyn_cli::validate;
+use std::ffi::CString;
+use std::path::PathBuf;
+use std::time::Instant;
+
+create_exception!(
+    rotordyn,
+    ConfigError,
+    PyValueError,
+    "A configuration error: an unknown or ill-typed key, a value out of range, an inconsistent \
+     combination, or a bad keyword argument. The message names the key (e.g. \
+     `bearing.ball_count`) or the argument (e.g. `omega_from`)."
+);
+create_exception!(
+    rotordyn,
+    RotordynError,
+    PyRuntimeError,
+    "A failure of a computation on a valid configuration (e.g. a continuation that leaves part \
+     of the range uncovered without allow_partial=True, or an orbit that cannot be recorded)."
+);
+
+/// A CLI error as a Python exception: a [`config::ConfigError`] anywhere in the chain is the
+/// user's ([`ConfigError`]), anything else a [`RotordynError`]. `flags` renames command-line
+/// flags in the message to the keyword arguments that stand for them.
+fn to_py_err(e: anyhow::Error, flags: &[(&str, &str)]) -> PyErr {
+    let message = rename_flags(&format!("{e:#}"), flags);
+    if e.downcast_ref::<config::ConfigError>().is_some() {
+        ConfigError::new_err(message)
+    } else {
+        RotordynError::new_err(message)
+    }
+}
+
+/// Replaces every `--flag` (a whole flag: not followed by a letter, digit or `-`) by its name.
+fn rename_flags(message: &str, flags: &[(&str, &str)]) -> String {
+    let mut out = message.to_string();
+    for (flag, name) in flags {
+        let mut result = String::with_capacity(out.len());
+        let mut rest = out.as_str();
+        while let Some(i) = rest.find(flag) {
+            let after = &rest[i + flag.len()..];
+            let whole = !after
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_alphanumeric() || c == '-');
+            result.push_str(&rest[..i]);
+            result.push_str(if whole { name } else { flag });
+            rest = after;
+        }
+        result.push_str(rest);
+        out = result;
+    }
+    out
+}
+
+fn config_err(message: impl Into<String>) -> PyErr {
+    ConfigError::new_err(message.into())
+}
+
+/// Checks a keyword argument with one of the CLI's value parsers (the same ranges as the flag).
+fn checked<T>(
+    name: &str,
+    value: impl std::fmt::Display,
+    parse: fn(&str) -> Result<T, String>,
+) -> PyResult<T> {
+    parse(&value.to_string()).map_err(|e| config_err(format!("{name}: {e}")))
+}
+
+/// A Python value as a TOML value (for `overrides`): bool, int, float, str, list/tuple, dict.
+fn to_toml(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    // bool first: a Python bool is also an int
+    if let Ok(b) = v.cast::<PyBool>() {
+        return Ok(toml::Value::Boolean(b.is_true()));
+    }
+    if v.is_instance_of::<PyInt>() {
+        let i: i64 = v
+            .extract()
+            .map_err(|_| config_err(format!("{key}: the integer {v} does not fit in 64 bits")))?;
+        return Ok(toml::Value::Integer(i));
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(v.extract()?));
+    }
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(toml::Value::String(s.extract::<String>()?));
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = v.try_iter()?.collect::<PyResult<_>>()?;
+        return Ok(toml::Value::Array(
+            items
+                .iter()
+                .map(|x| to_toml(key, x))
+                .collect::<PyResult<_>>()?,
+        ));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, x) in d.iter() {
+            let k: String = k
+                .extract()
+                .map_err(|_| config_err(format!("{key}: table keys must be strings")))?;
+            t.insert(k, to_toml(key, &x)?);
+        }
+        return Ok(toml::Value::Table(t));
+    }
+    // numpy scalars and other numbers: through float
+    if let Ok(x) = v.extract::<f64>() {
+        return Ok(toml::Value::Float(x));
+    }
+    Err(config_err(format!(
+        "{key}: cannot take a value of type {} (use bool, int, float, str, or a list of them)",
+        v.get_type().name()?
+    )))
+}
+
+/// A JSON value as Python objects (dict, list, float/int, str, bool, None).
+fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value as J;
+    Ok(match v {
+        J::Null => py.None().into_bound(py),
+        J::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
+        J::Number(n) => match (n.as_i64(), n.as_u64()) {
+            (Some(i), _) => i.into_pyobject(py)?.into_any(),
+            (None, Some(u)) => u.into_pyobject(py)?.into_any(),
+            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
+        },
+        J::String(s) => PyString::new(py, s).into_any(),
+        J::Array(a) => {
+            let list = PyList::empty(py);
+            for x in a {
+                list.append(json_to_py(py, x)?)?;
+            }
+            list.into_any()
+        }
+        J::Object(m) => {
+            let d = PyDict::new(py);
+            for (k, x) in m {
+                d.set_item(k, json_to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// A table as a dict of NumPy arrays keyed by the CSV column names (numbers float64 or int64,
+/// a missing number NaN; flags bool; optional flags and text object arrays, a missing flag
+/// None), with the summary under `"meta"` (without its `files`: nothing was written).
+fn result_dict<'py>(
+    py: Python<'py>,
+    table: &Table,
+    mut meta: serde_json::Value,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for c in table.columns() {
+        let array = match &c.values {
+            Values::Float(v) => {
+                let x: Vec<f64> = v.iter().map(|x| x.unwrap_or(f64::NAN)).collect();
+                PyArray1::from_vec(py, x).into_any()
+            }
+            Values::Int(v) => PyArray1::from_slice(py, v).into_any(),
+            Values::Bool(v) => PyArray1::from_slice(py, v).into_any(),
+            Values::OptBool(v) => {
+                let x: Vec<Py<PyAny>> = v
+                    .iter()
+                    .map(|b| match b {
+                        Some(b) => PyBool::new(py, *b).to_owned().into_any().unbind(),
+                        None => py.None(),
+                    })
+                    .collect();
+                PyArray1::from_vec(py, x).into_any()
+            }
+            Values::Text(v) => {
+                let x: Vec<Py<PyAny>> = v
+                    .iter()
+                    .map(|s| PyString::new(py, s).into_any().unbind())
+                    .collect();
+                PyArray1::from_vec(py, x).into_any()
+            }
+        };
+        d.set_item(&c.name, array)?;
+    }
+    if let Some(m) = meta.as_object_mut() {
+        m.remove("files");
+    }
+    d.set_item("meta", json_to_py(py, &meta)?)?;
+    Ok(d)
+}
+
+/// The global command line the CLI's functions read (`--config`, `--set`, `--threads`, quiet).
+fn base_cli(config: Option<PathBuf>, set: Vec<String>, threads: Option<usize>) -> Cli {
+    Cli {
+        config,
+        set,
+        out: PathBuf::from("rotordyn-out"),
+        format: rotordyn_cli::output::Format::Json,
+        quiet: true,
+        threads,
+        command: None,
+    }
+}
+
+/// Flags of `rotordyn sweep` and the keyword arguments of `System.sweep` that stand for them.
+const SWEEP_FLAGS: &[(&str, &str)] = &[
+    ("--from", "omega_from"),
+    ("--to", "omega_to"),
+    ("--points", "points"),
+    ("--omega-bars", "omega_bars"),
+    ("--direction", "direction"),
+    ("--start", "start"),
+    ("--threads", "threads"),
+];
+
+/// Flags of `rotordyn frc` and the keyword arguments of `System.frc`.
+const FRC_FLAGS: &[(&str, &str)] = &[
+    ("--method", "method"),
+    ("--sweep", "sweep"),
+    ("--lock-ratio", "lock_ratio"),
+    ("--from", "omega_from"),
+    ("--to", "omega_to"),
+    ("--harmonics", "harmonics"),
+    ("--oversampling", "oversampling"),
+    ("--no-stability", "stability"),
+    ("--stability-stride", "stability_stride"),
+    ("--stability-method", "stability_method"),
+    ("--harmonic-tolerance", "harmonic_tolerance"),
+    ("--max-harmonics", "max_harmonics"),
+    ("--max-points", "max_points"),
+    ("--max-branches", "max_branches"),
+    ("--allow-partial", "allow_partial"),
+    ("--omega-bars", "omega_bars"),
+    ("--truncation", "truncation"),
+    ("--spin-harmonics", "spin_harmonics"),
+    ("--support-harmonics", "support_harmonics"),
+    ("--diamond-order", "diamond_order"),
+    ("--time-checks", "time_checks"),
+];
+
+/// Flags of `rotordyn orbit` and the keyword arguments of `System.orbit`.
+const ORBIT_FLAGS: &[(&str, &str)] = &[
+    ("--omega-bar", "omega_bar"),
+    ("--approach-from", "approach_from"),
+    ("--approach-steps", "approach_steps"),
+    ("--samples", "samples"),
+    ("--plot-periods", "plot_periods"),
+];
+
+/// A rotor on two preloaded angular-contact ball bearings, as configured.
+///
+/// `System(config=None, overrides=None)`: `config` is a TOML file path laid over the embedded
+/// default (the seed paper's case; `None`: the default alone), `overrides` a dict
+/// `{"preload.force_n": 200, "bearing.model": "linear", ...}` applied after it with the
+/// semantics of `rotordyn --set key=value` (values of any TOML type: bool, int, float, str,
+/// lists). The whole configuration is validated and the system assembled at construction;
+/// errors raise `ConfigError` naming the key. Regime warnings (legal cases at the edge of the
+/// model) are issued as `UserWarning`.
+///
+/// Units are SI; peak-to-peak values are in units of z0 (the preload's axial approach; 1 µm for
+/// linear bearings), frequencies as ω̄ = ω/ω₁ (ω₁ the lowest undamped natural frequency at rest).
+/// Coordinates are `xA, yA, xB, yB, zA`: the journal centres at bearings A and B and the axial
+/// displacement.
+#[pyclass(module = "rotordyn", frozen)]
+struct System {
+    ctx: Context,
+    config: Option<PathBuf>,
+    set: Vec<String>,
+}
+
+impl System {
+    fn cli(&self, threads: Option<usize>, command: Option<Command>) -> Cli {
+        let mut cli = base_cli(self.config.clone(), self.set.clone(), threads);
+        cli.command = command;
+        cli
+    }
+}
+
+#[pymethods]
+impl System {
+    #[new]
+    #[pyo3(signature = (config=None, overrides=None))]
+    fn new(
+        py: Python<'_>,
+        config: Option<PathBuf>,
+        overrides: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let mut set = Vec::new();
+        if let Some(o) = overrides {
+            let d = o.cast::<PyDict>().map_err(|_| {
+                config_err(format!(
+                    "overrides: must be a dict {{\"key.path\": value}}, got {}",
+                    o.get_type().name().map_or("?".into(), |n| n.to_string())
+                ))
+            })?;
+            for (k, v) in d.iter() {
+                let key: String = k
+                    .extract()
+                    .map_err(|_| config_err(format!("overrides: keys must be strings, got {k}")))?;
+                if key.contains('=') {
+                    return Err(config_err(format!("overrides: `{key}` is not a key path")));
+                }
+                set.push(format!("{key}={}", to_toml(&key, &v)?));
+            }
+        }
+        let cli = base_cli(config.clone(), set.clone(), None);
+        let ctx = py
+            .detach(|| commands::setup(&cli))
+            .map_err(|e| to_py_err(e, &[]))?;
+        let system = System { ctx, config, set };
+        for w in commands::regime_warnings(&system.ctx.system) {
+            let message = CString::new(w).unwrap_or_default();
+            PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
+        }
+        Ok(system)
+    }
+
+    /// The derived quantities, as `rotordyn check --format json`: geometry (dm, A0, Pd, free
+    /// contact angle, Kn), the preload state (`preload.force_n`, `axial_approach_m`,
+    /// `contact_angle_deg`, `ball_load_n`, `max_contact_pressure_pa`), M, G₁, the linearised
+    /// stiffness `stiffness_n_per_m` (5×5, N/m), `omega1_rad_s`, `inputs` (the merged
+    /// configuration) and `modes`. Returns a dict.
+    fn check<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let s = &self.ctx.system;
+        let v = py
+            .detach(|| {
+                rotordyn::analysis::modes::modal_analysis(s, s.spin(), None).map(|modes| {
+                    rotordyn_cli::summary::summary_json(
+                        s,
+                        &modes,
+                        &self.ctx.loaded.source,
+                        &self.ctx.loaded.table,
+                    )
+                })
+            })
+            .map_err(|e| RotordynError::new_err(e.to_string()))?;
+        json_to_py(py, &v)
+    }
+
+    /// The natural frequencies at the configured spin, as `rotordyn modes --format json` (the
+    /// same object as `check()`): `modes` is a list sorted by frequency of dicts with `index`,
+    /// `omega_rad_s`, `freq_hz`, `omega_bar`, `damping_ratio`, `shape` (axial / cylindrical /
+    /// conical), `whirl` (forward / backward / none), ….
+    fn modes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.check(py)
+    }
+
+    /// The frequency response by time integration (`rotordyn sweep`): at each ω̄ the steady
+    /// response, up and/or down in ω̄.
+    ///
+    /// Either `omega_bars` (a list of ω̄) or a grid `omega_from`…`omega_to` with `points` per
+    /// direction (each defaulting to the configuration's `sweep.omega_bar_from`, `omega_bar_to`,
+    /// `points`); `direction` "up", "down" or "both"; `start` "continue" (from the previous
+    /// point's state) or "rest"; `threads` ≥ 2 runs the up and down sweeps at once (default: all
+    /// cores).
+    ///
+    /// Returns a dict of NumPy arrays keyed by the columns of `sweep.csv` (`direction`, `index`,
+    /// `omega_bar`, `omega_rad_s`, `p2p_xA` … `p2p_zA` in z0, `steady`, `outcome`, …, `message`;
+    /// a failed point's p2p is NaN), up sweep then down, with the summary of `sweep.json` under
+    /// `"meta"`.
+    #[pyo3(signature = (omega_bars=None, omega_from=None, omega_to=None, points=None, direction="both", start="continue", threads=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        omega_bars: Option<Vec<f64>>,
+        omega_from: Option<f64>,
+        omega_to: Option<f64>,
+        points: Option<i64>,
+        direction: &str,
+        start: &str,
+        threads: Option<i64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if omega_bars.is_some() && (omega_from.is_some() || omega_to.is_some() || points.is_some())
+        {
+            return Err(config_err(
+                "omega_bars: give either omega_bars or omega_from/omega_to/points, not both",
+            ));
+        }
+        let omega_bars = omega_bars
+            .map(|l| {
+                l.iter()
+                    .map(|w| checked("omega_bars", w, validate::omega_bar))
+                    .collect::<PyResult<Vec<f64>>>()
+            })
+            .transpose()?;
+        let args = SweepArgs {
+            from: omega_from
+                .map(|v| checked("omega_from", v, validate::omega_bar))
+                .transpose()?,
+            to: omega_to
+                .map(|v| checked("omega_to", v, validate::omega_bar))
+                .transpose()?,
+            points: points
+                .map(|v| checked("points", v, validate::count::<1, 100_000>))
+                .transpose()?,
+            omega_bars,
+            direction: Some(match direction {
+                "up" => DirectionCfg::Up,
+                "down" => DirectionCfg::Down,
+                "both" => DirectionCfg::Both,
+                other => {
+                    return Err(config_err(format!(
+                        "direction: `{other}` is not one of up, down, both"
+                    )))
+                }
+            }),
+            start: Some(match start {
+                "continue" => StartCfg::Continue,
+                "rest" => StartCfg::Rest,
+                other => {
+                    return Err(config_err(format!(
+                        "start: `{other}` is not one of continue, rest"
+                    )))
+                }
+            }),
+            ..Default::default()
+        };
+        let threads = threads
+            .map(|v| checked("threads", v, validate::ucount::<1, 1024>))
+            .transpose()?;
+        let cli = self.cli(threads, None);
+        let ctx = &self.ctx;
+        let (table, meta) = py
+            .detach(|| -> anyhow::Result<_> {
+                let plan = sweep::plan(ctx, &args)?;
+                let s = &ctx.system;
+                let threads = cli
+                    .threads
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()));
+                let clock = Instant::now();
+                // the CLI's call, without checkpoint or stop
+                let never = std::sync::atomic::AtomicBool::new(false);
+                let mut points = rotordyn::analysis::sweep::sweep_resumable(
+                    s,
+                    &plan.grid,
+                    &plan.dirs,
+                    plan.start,
+                    plan.opts,
+                    threads >= 2,
+                    &[],
+                    &never,
+                    &|_, _| {},
+                );
+                let wall = clock.elapsed().as_secs_f64();
+                points.sort_by_key(|p| (p.direction, p.index));
+                let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
+                let info = sweep::RunInfo {
+                    wall_s: wall,
+                    threads,
+                    complete: true,
+                    resumed: false,
+                };
+                let meta = sweep::meta(s, &plan, &points, &modes, &info, &[]);
+                Ok((
+                    sweep::table(&points, s.omega1(), s.reference_length_m()),
+                    meta,
+                ))
+            })
+            .map_err(|e| to_py_err(e, SWEEP_FLAGS))?;
+        result_dict(py, &table, meta)
+    }
+
+    /// Frequency-response curves by harmonic balance and continuation (`rotordyn frc`), with
+    /// stability, the keyword arguments standing for the CLI's options.
+    ///
+    /// `method="hbm"` (periodic): `sweep` "frequency" (support vibration only, in ω̄ at the
+    /// configured spin) or "spin" (unbalance only, in Ω̄), or `lock_ratio` "p/q" (both, ω = r·Ω);
+    /// `harmonics` H, `oversampling`, `stability` (False: skip), `stability_method`
+    /// "monodromy"/"hill", `stability_stride`, `harmonic_tolerance` with `max_harmonics` (raise H
+    /// by 4 until the share of the highest harmonics is below it), `max_points`, `max_branches`,
+    /// `allow_partial` (False: a range left partly uncovered raises `RotordynError`).
+    ///
+    /// `method="qp"` (the joint excitation as a 2-torus): `omega_bars` (solve exactly there) or
+    /// the range, `truncation` "box" (`spin_harmonics`, `support_harmonics`) or "diamond"
+    /// (`diamond_order`), `oversampling` (≥ 3; the CLI's default 4), `stability`,
+    /// `stability_stride`, `time_checks`.
+    ///
+    /// `omega_from`/`omega_to` default to the configuration's `sweep.omega_bar_from`/`to`.
+    /// Returns a dict of NumPy arrays keyed by the columns of `frc.csv` of that method, with
+    /// the summary of `frc.json` under `"meta"`.
+    #[pyo3(signature = (method="hbm", sweep="frequency", omega_from=None, omega_to=None, harmonics=15, *, lock_ratio=None, oversampling=4, stability=true, stability_method="monodromy", stability_stride=1, harmonic_tolerance=None, max_harmonics=31, max_points=20_000, max_branches=8, allow_partial=false, omega_bars=None, truncation="box", spin_harmonics=2, support_harmonics=8, diamond_order=8, time_checks=4))]
+    #[allow(clippy::too_many_arguments)]
+    fn frc<'py>(
+        &self,
+        py: Python<'py>,
+        method: &str,
+        sweep: &str,
+        omega_from: Option<f64>,
+        omega_to: Option<f64>,
+        harmonics: i64,
+        lock_ratio: Option<String>,
+        oversampling: i64,
+        stability: bool,
+        stability_method: &str,
+        stability_stride: i64,
+        harmonic_tolerance: Option<f64>,
+        max_harmonics: i64,
+        max_points: i64,
+        max_branches: i64,
+        allow_partial: bool,
+        omega_bars: Option<Vec<f64>>,
+        truncation: &str,
+        spin_harmonics: i64,
+        support_harmonics: i64,
+        diamond_order: i64,
+        time_checks: i64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let nonneg = |name: &str, v: i64| -> PyResult<usize> {
+            usize::try_from(v).map_err(|_| config_err(format!("{name}: must be ≥ 0, got {v}")))
+        };
+        let args = FrcArgs {
+            method: method.to_string(),
+            sweep: match sweep {
+                "frequency" => FrcSweepArg::Frequency,
+                "spin" => FrcSweepArg::Spin,
+                other => {
+                    return Err(config_err(format!(
+                        "sweep: `{other}` is not one of frequency, spin"
+                    )))
+                }
+            },
+            lock_ratio,
+            from: omega_from
+                .map(|v| checked("omega_from", v, validate::omega_bar))
+                .transpose()?,
+            to: omega_to
+                .map(|v| checked("omega_to", v, validate::omega_bar))
+                .transpose()?,
+            harmonics: checked("harmonics", harmonics, validate::ucount::<1, 60>)?,
+            oversampling: checked("oversampling", oversampling, validate::ucount::<2, 64>)?,
+            no_stability: !stability,
+            stability_stride: checked(
+                "stability_stride",
+                stability_stride,
+                validate::ucount::<1, 1_000_000>,
+            )?,
+            harmonic_tolerance: harmonic_tolerance
+                .map(|v| checked("harmonic_tolerance", v, validate::tolerance))
+                .transpose()?,
+            max_harmonics: checked("max_harmonics", max_harmonics, validate::ucount::<1, 60>)?,
+            stability_method: stability_method.to_string(),
+            max_points: checked("max_points", max_points, validate::ucount::<2, 10_000_000>)?,
+            max_branches: checked("max_branches", max_branches, validate::ucount::<1, 1000>)?,
+            allow_partial,
+            qp: frc_qp::QpArgs {
+                omega_bars,
+                truncation: truncation.to_string(),
+                spin_harmonics: nonneg("spin_harmonics", spin_harmonics)?,
+                support_harmonics: nonneg("support_harmonics", support_harmonics)?,
+                diamond_order: nonneg("diamond_order", diamond_order)?,
+                time_checks: nonneg("time_checks", time_checks)?,
+            },
+        };
+        let cli = self.cli(None, Some(Command::Frc(args)));
+        commands::check_options(&cli).map_err(|e| to_py_err(e.into(), FRC_FLAGS))?;
+        let Some(Command::Frc(args)) = &cli.command else {
+            unreachable!("built above")
+        };
+        let ctx = &self.ctx;
+        let (table, meta) = match args.method.as_str() {
+            "hbm" => py.detach(|| frc_hbm(ctx, args)),
+            "qp" => py.detach(|| frc_torus(ctx, args)),
+            other => Err(config::ConfigError(format!(
+                "--method: `{other}` is not available; use hbm or qp"
+            ))
+            .into()),
+        }
+        .map_err(|e| to_py_err(e, FRC_FLAGS))?;
+        result_dict(py, &table, meta)
+    }
+
+    /// A steady time history at ω̄ = `omega_bar` (`rotordyn orbit`): from rest, or approached
+    /// by a short up-sweep of `approach_steps` points from ω̄ = `approach_from` (to pick a
+    /// branch); `samples` samples over eight steady windows; `plot_periods` periods 2π/ω of the
+    /// support vibration for the loop count of the summary's plot.
+    ///
+    /// Returns a dict of NumPy arrays keyed by the columns of `orbit_X.csv`: `t_s` (s), `tau`
+    /// (ω₁t), `xA`, `yA`, `xB`, `yB`, `zA` (z0), with the summary of `orbit --format json`
+    /// (outcome, method, stability, p2p, loops per period, labelled spectral lines) under
+    /// `"meta"`.
+    #[pyo3(signature = (omega_bar, approach_from=None, approach_steps=10, samples=65536, plot_periods=4))]
+    fn orbit<'py>(
+        &self,
+        py: Python<'py>,
+        omega_bar: f64,
+        approach_from: Option<f64>,
+        approach_steps: i64,
+        samples: i64,
+        plot_periods: i64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let omega_bar = checked("omega_bar", omega_bar, validate::omega_bar)?;
+        let approach = approach_from
+            .map(|a| {
+                let a = checked("approach_from", a, validate::omega_bar)?;
+                let n = checked(
+                    "approach_steps",
+                    approach_steps,
+                    validate::ucount::<1, 10_000>,
+                )?;
+                Ok::<_, PyErr>((a, n))
+            })
+            .transpose()?;
+        let samples = checked("samples", samples, validate::ucount::<64, 4_000_000>)?;
+        let plot_periods = checked("plot_periods", plot_periods, validate::ucount::<1, 1000>)?;
+        let s = &self.ctx.system;
+        let opts = self
+            .ctx
+            .loaded
+            .config
+            .sweep
+            .steady_options(s.reference_length_m())
+            .map_err(|e| to_py_err(e.into(), ORBIT_FLAGS))?;
+        let (table, meta) = py
+            .detach(|| -> anyhow::Result<_> {
+                let d = orbit::compute(s, opts, omega_bar, approach, samples, plot_periods)?;
+                Ok((orbit::table(s, &d), orbit::info(s, &d, &[])))
+            })
+            .map_err(|e| to_py_err(e, ORBIT_FLAGS))?;
+        result_dict(py, &table, meta)
+    }
+
+    /// ω₁, the lowest undamped natural frequency at rest (rad/s): the unit of ω̄ and Ω̄.
+    #[getter]
+    fn omega1_rad_s(&self) -> f64 {
+        self.ctx.system.omega1()
+    }
+
+    /// z0, the unit of the peak-to-peak values and orbits (m): the preload's axial approach, or
+    /// 1 µm for linear bearings.
+    #[getter]
+    fn reference_length_m(&self) -> f64 {
+        self.ctx.system.reference_length_m()
+    }
+
+    /// Where the configuration came from (the file, or the embedded default, and the number of
+    /// overrides).
+    #[getter]
+    fn source(&self) -> String {
+        self.ctx.loaded.source.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.ctx.system;
+        format!(
+            "rotordyn.System({}; ω₁ = {:.6e} rad/s, Ω̄ = {:.4})",
+            self.ctx.loaded.source,
+            s.omega1(),
+            s.spin() / s.omega1()
+        )
+    }
+}
+
+/// `frc --method hbm` without files: the continuation (with harmonic convergence), its table
+/// and summary; a range left uncovered is an error unless `allow_partial`.
+fn frc_hbm(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json::Value)> {
+    let s = &ctx.system;
+    let (sweep, mut opts) = frc::options(ctx, args)?;
+    let clock = Instant::now();
+    let curve = frc::converge_harmonics(
+        &mut opts,
+        args.harmonic_tolerance,
+        args.max_harmonics,
+        |o| rotordyn::analysis::frc::continue_frc(s, sweep, o, |_| {}).map_err(frc::error),
+        |_| {},
+    )?;
+    let wall = clock.elapsed().as_secs_f64();
+    let var = if matches!(sweep, rotordyn::analysis::frc::FrcSweep::Spin) {
+        "Ω̄"
+    } else {
+        "ω̄"
+    };
+    if !args.allow_partial {
+        if let Some(message) = frc::uncovered(&curve, (opts.from_bar, opts.to_bar), var) {
+            anyhow::bail!("{message} (allow_partial=True accepts it)");
+        }
+    }
+    let table = frc::table(&curve.points, s.omega1(), s.reference_length_m());
+    Ok((table, frc::meta(s, sweep, &opts, &curve, wall)))
+}
+
+/// `frc --method qp` without files: the torus continued (or solved at `omega_bars`), its table
+/// and summary.
+fn frc_torus(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json::Value)> {
+    use rotordyn::analysis::torus::{continue_torus, solve_torus_points};
+    let s = &ctx.system;
+    if args.lock_ratio.is_some() {
+        return Err(config::ConfigError(
+            "--lock-ratio: a locked ratio is periodic; use --method hbm with it".into(),
+        )
+        .into());
+    }
+    let (opts, bars) = frc_qp::options(ctx, args)?;
+    let clock = Instant::now();
+    let curve = match bars {
+        Some(list) => solve_torus_points(s, &list, &opts, |_| {}),
+        None => continue_torus(s, &opts, |_| {}),
+    }
+    .map_err(frc_qp::error)?;
+    let wall = clock.elapsed().as_secs_f64();
+    let table = frc_qp::table(
+        &curve.points,
+        curve.grid,
+        s.omega1(),
+        s.reference_length_m(),
+    );
+    Ok((table, frc_qp::meta(s, &curve, wall)))
+}
+
+/// rotordyn: nonlinear dynamics of a rigid rotor on two axially preloaded angular-contact ball
+/// bearings, excited by disk unbalance (spin Ω) and support vibration (frequency ω).
+///
+/// `System(config=None, overrides=None)` loads and validates a configuration (the embedded
+/// default is the seed paper's case); its methods `check()`, `modes()`, `sweep()`, `frc()` and
+/// `orbit()` return what the command-line tool writes: dicts (the JSON summaries) and dicts of
+/// NumPy arrays keyed by the CSV column names (`pandas.DataFrame(result)` is the CSV) with the
+/// summary under `"meta"`. Configuration errors raise `ConfigError` (a `ValueError`) naming the
+/// key or argument, other failures `RotordynError` (a `RuntimeError`). The GIL is released
+/// while a computation runs.
 #[pymodule]
-fn _rotordyn(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+fn _rotordyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<System>()?;
+    m.add("ConfigError", m.py().get_type::<ConfigError>())?;
+    m.add("RotordynError", m.py().get_type::<RotordynError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -499,6 +499,27 @@ pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(FrcSweep, FrcOptions)> 
     Ok((sweep, opts))
 }
 
+/// What part of `range` (in the swept variable `var`) the continuation left uncovered, in
+/// words; `None` when it covered all of it.
+pub fn uncovered(frc: &Frc, range: (f64, f64), var: &str) -> Option<String> {
+    if frc.coverage.complete() {
+        return None;
+    }
+    let gaps: Vec<String> = frc
+        .coverage
+        .gaps
+        .iter()
+        .map(|g| format!("{var} {:.4}–{:.4} ({})", g.from_bar, g.to_bar, g.reason))
+        .collect();
+    Some(format!(
+        "the continuation covered {:.1} % of the requested range {var} {}–{}; not covered: {}",
+        100.0 * frc.coverage.fraction(),
+        range.0,
+        range.1,
+        gaps.join("; ")
+    ))
+}
+
 /// Harmonic convergence: while the largest share of the highest harmonics exceeds `tolerance`,
 /// raises H by 4 (up to `max_harmonics`) and runs again; `None` runs once. `on_raise` is told
 /// each new H.
@@ -604,18 +625,7 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
             }
         }
     }
-    if !frc.coverage.complete() {
-        let gaps: Vec<String> = frc
-            .coverage
-            .gaps
-            .iter()
-            .map(|g| format!("{var} {:.4}–{:.4} ({})", g.from_bar, g.to_bar, g.reason))
-            .collect();
-        let message = format!(
-            "the continuation covered {:.1} % of the requested range {var} {from}–{to}; not covered: {}",
-            100.0 * frc.coverage.fraction(),
-            gaps.join("; ")
-        );
+    if let Some(message) = uncovered(&frc, (from, to), var) {
         if args.allow_partial {
             if !cli.quiet {
                 eprintln!("warning: {message}");

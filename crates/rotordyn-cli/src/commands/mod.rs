@@ -131,7 +131,7 @@ pub fn regime_warnings(s: &RotorBearingSystem) -> Vec<String> {
 }
 
 /// Relations between options of one command that clap cannot express.
-fn check_options(cli: &Cli) -> Result<(), ConfigError> {
+pub fn check_options(cli: &Cli) -> Result<(), ConfigError> {
     if let Some(Command::Resonances(a)) = &cli.command {
         if a.resume {
             return Err(ConfigError(

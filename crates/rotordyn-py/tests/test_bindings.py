@@ -1,0 +1,351 @@
+"""The Python bindings against the command-line tool on the same cases.
+
+Each call is compared with the `rotordyn` binary run into a temporary folder: every column of
+its CSV (numbers to the CSV's precision: exactly for the full-precision columns, to 7
+significant digits for the time histories), and the JSON summary under "meta" (less the
+timings and the file list). The binary is `target/release/rotordyn` of this workspace (built by
+`cargo test --release` / `cargo build --release`), or $ROTORDYN_BIN.
+"""
+
+import csv
+import json
+import math
+import os
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rotordyn
+
+REPO = Path(__file__).resolve().parents[3]
+BIN = Path(os.environ.get("ROTORDYN_BIN", REPO / "target" / "release" / "rotordyn"))
+
+# what differs between two runs of the same computation
+VOLATILE = {"wall_s", "point_wall_s", "files"}
+
+
+def run_cli(out, *args, check=True):
+    if not BIN.exists():
+        pytest.fail(f"{BIN} is missing: build it with `cargo build --release` (or set ROTORDYN_BIN)")
+    p = subprocess.run(
+        [str(BIN), "--quiet", "--out", str(out), *args],
+        capture_output=True,
+        text=True,
+    )
+    if check and p.returncode != 0:
+        pytest.fail(f"rotordyn {' '.join(args)} failed ({p.returncode}): {p.stderr}")
+    return p
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def same_number(cell, value, short=False):
+    if cell == "":
+        return isinstance(value, float) and math.isnan(value)
+    x = float(cell)
+    if math.isnan(x):
+        return math.isnan(value)
+    if short:
+        # the CSV keeps 7 significant digits ({:.6e}); Python's rounding is the same
+        return float(f"{value:.6e}") == x
+    return float(value) == x
+
+
+def assert_matches_csv(result, path, short_columns=()):
+    """Every column of the CSV at `path` equals the array of the same name in `result`."""
+    header, rows = read_csv(path)
+    assert [k for k in result if k != "meta"] == header
+    for j, name in enumerate(header):
+        column = result[name]
+        assert len(column) == len(rows), name
+        for i, row in enumerate(rows):
+            cell, value = row[j], column[i]
+            kind = column.dtype.kind
+            if kind == "f":
+                ok = same_number(cell, float(value), short=name in short_columns)
+            elif kind == "i":
+                ok = int(cell) == int(value)
+            elif kind == "b":
+                ok = cell == ("true" if value else "false")
+            else:  # object: text, or an optional flag
+                if value is None:
+                    ok = cell == ""
+                elif isinstance(value, bool):
+                    ok = cell == ("true" if value else "false")
+                else:
+                    ok = cell == value
+            assert ok, f"{path.name} row {i} column {name}: CSV {cell!r}, Python {value!r}"
+
+
+def strip(meta):
+    return {k: v for k, v in meta.items() if k not in VOLATILE}
+
+
+@pytest.fixture(scope="module")
+def system():
+    return rotordyn.System()
+
+
+# --- check and modes ------------------------------------------------------------------------
+
+
+def test_check_is_the_cli_json(system, tmp_path):
+    cli = json.loads(run_cli(tmp_path, "--format", "json", "check").stdout)
+    assert system.check() == cli
+
+
+def test_modes_with_overrides_are_the_cli_json(tmp_path):
+    s = rotordyn.System(overrides={"preload.force_n": 200, "damping.coefficient_n_s_m": 300.0})
+    cli = json.loads(
+        run_cli(
+            tmp_path,
+            "--set",
+            "preload.force_n=200",
+            "--set",
+            "damping.coefficient_n_s_m=300.0",
+            "--format",
+            "json",
+            "modes",
+        ).stdout
+    )
+    py = s.modes()
+    assert py == cli
+    assert py["preload"]["force_n"] == pytest.approx(200.0)
+    assert [m["omega_bar"] for m in py["modes"]] == sorted(m["omega_bar"] for m in py["modes"])
+
+
+def test_config_file_and_list_and_string_overrides(tmp_path):
+    cfg = tmp_path / "case.toml"
+    cfg.write_text('[bearing]\nmodel = "linear"\nradial_stiffness_n_m = 3e7\naxial_stiffness_n_m = 6e7\n')
+    s = rotordyn.System(
+        config=str(cfg),
+        overrides={"excitation.support_acceleration_m_s2": [0, 5, 0, 5, 1], "bearing.tilt": False},
+    )
+    cli = json.loads(
+        run_cli(
+            tmp_path / "out",
+            "--config",
+            str(cfg),
+            "--set",
+            "excitation.support_acceleration_m_s2=[0, 5, 0, 5, 1]",
+            "--set",
+            "bearing.tilt=false",
+            "--format",
+            "json",
+            "check",
+        ).stdout
+    )
+    assert s.check() == cli
+    assert s.reference_length_m == pytest.approx(1e-6)  # linear bearings: µm
+
+
+# --- results as dicts of arrays ---------------------------------------------------------------
+
+
+def test_sweep_is_the_cli_csv_and_json(system, tmp_path):
+    run_cli(tmp_path, "sweep", "--omega-bars", "0.4,0.8,1.2", "--direction", "both")
+    r = system.sweep(omega_bars=[0.4, 0.8, 1.2])
+    assert_matches_csv(r, tmp_path / "sweep.csv")
+    cli = json.loads((tmp_path / "sweep.json").read_text())
+    assert strip(r["meta"]) == strip(cli)
+    assert r["p2p_yB"].dtype == np.float64 and r["steady"].dtype == np.bool_
+    assert r["index"].dtype == np.int64
+    assert list(r["direction"]) == ["up"] * 3 + ["down"] * 3
+
+
+def test_sweep_grid_from_rest(system, tmp_path):
+    run_cli(
+        tmp_path, "sweep", "--from", "0.3", "--to", "0.6", "--points", "3", "--direction", "up", "--start", "rest"
+    )
+    r = system.sweep(omega_from=0.3, omega_to=0.6, points=3, direction="up", start="rest", threads=1)
+    assert_matches_csv(r, tmp_path / "sweep.csv")
+    assert strip(r["meta"]) == strip(json.loads((tmp_path / "sweep.json").read_text())) | {"threads": 1}
+    assert r["omega_bar"] == pytest.approx([0.3, 0.45, 0.6])
+
+
+def test_frc_hbm_is_the_cli_csv_and_json(tmp_path):
+    sets = {"excitation.unbalance_eccentricity_m": 0}
+    s = rotordyn.System(overrides=sets)
+    run_cli(
+        tmp_path,
+        "--set",
+        "excitation.unbalance_eccentricity_m=0",
+        "frc",
+        "--from",
+        "0.2",
+        "--to",
+        "1.5",
+        "--harmonics",
+        "5",
+    )
+    r = s.frc(omega_from=0.2, omega_to=1.5, harmonics=5)
+    assert_matches_csv(r, tmp_path / "frc.csv")
+    assert strip(r["meta"]) == strip(json.loads((tmp_path / "frc.json").read_text()))
+    assert r["meta"]["coverage"]["complete"]
+    assert set(r["stable"]) <= {True, False}
+
+
+def test_frc_spin_sweep_with_hill_stability(tmp_path):
+    sets = ["excitation.support_acceleration_m_s2=[0,0,0,0,0]"]
+    s = rotordyn.System(overrides={"excitation.support_acceleration_m_s2": [0, 0, 0, 0, 0]})
+    run_cli(
+        tmp_path,
+        "--set",
+        sets[0],
+        "frc",
+        "--sweep",
+        "spin",
+        "--from",
+        "0.2",
+        "--to",
+        "1.0",
+        "--harmonics",
+        "5",
+        "--stability-method",
+        "hill",
+    )
+    r = s.frc(sweep="spin", omega_from=0.2, omega_to=1.0, harmonics=5, stability_method="hill")
+    assert_matches_csv(r, tmp_path / "frc.csv")
+    assert strip(r["meta"]) == strip(json.loads((tmp_path / "frc.json").read_text()))
+    assert r["meta"]["stability_method"] == "hill"
+
+
+def test_frc_qp_is_the_cli_csv_and_json(system, tmp_path):
+    run_cli(tmp_path, "frc", "--method", "qp", "--omega-bars", "0.3,0.5")
+    r = system.frc(method="qp", omega_bars=[0.3, 0.5])
+    assert_matches_csv(r, tmp_path / "frc.csv")
+    assert strip(r["meta"]) == strip(json.loads((tmp_path / "frc.json").read_text()))
+    n1, n2 = r["meta"]["grid"]
+    assert set(r["grid"]) == {f"{n1}x{n2}"}
+
+
+def test_orbit_is_the_cli_csv_and_json(system, tmp_path):
+    info = json.loads(run_cli(tmp_path, "--format", "json", "orbit", "--omega-bar", "0.5", "--samples", "1024").stdout)
+    r = system.orbit(0.5, samples=1024)
+    assert_matches_csv(r, tmp_path / "orbit_0.5000.csv", short_columns={"xA", "yA", "xB", "yB", "zA"})
+    assert strip(r["meta"]) == strip(info)
+    # the p2p of the summary is the record's own range (in z0)
+    assert r["meta"]["p2p"]["yB"] == pytest.approx(np.ptp(r["yB"]), rel=1e-2)
+
+
+def test_results_are_tables():
+    """Every column has one value per row: pandas.DataFrame({k: v for k != "meta"}) is the CSV."""
+    r = rotordyn.System().sweep(omega_bars=[0.5], direction="up")
+    lengths = {len(v) for k, v in r.items() if k != "meta"}
+    assert lengths == {1}
+    pd = pytest.importorskip("pandas")
+    df = pd.DataFrame({k: v for k, v in r.items() if k != "meta"})
+    assert list(df.columns)[:4] == ["direction", "index", "omega_bar", "omega_rad_s"]
+
+
+# --- errors -----------------------------------------------------------------------------------
+
+
+def cli_error(tmp_path, *args):
+    p = run_cli(tmp_path, *args, check=False)
+    assert p.returncode == 2, p.stderr
+    return p.stderr.strip().removeprefix("error: ")
+
+
+def test_unknown_key_names_it_like_the_cli(tmp_path):
+    with pytest.raises(rotordyn.ConfigError) as e:
+        rotordyn.System(overrides={"rotor.shaft_lenght_m": 1.0})
+    assert isinstance(e.value, ValueError)
+    assert "shaft_lenght_m" in str(e.value)
+    assert str(e.value) == cli_error(tmp_path, "--set", "rotor.shaft_lenght_m=1.0", "check")
+
+
+def test_bad_values_name_the_key(tmp_path):
+    with pytest.raises(rotordyn.ConfigError, match=r"^bearing\.ball_count") as e:
+        rotordyn.System(overrides={"bearing.ball_count": 2})
+    assert str(e.value) == cli_error(tmp_path, "--set", "bearing.ball_count=2", "check")
+    with pytest.raises(rotordyn.ConfigError, match=r"^bearing\.ball_count"):
+        rotordyn.System(overrides={"bearing.ball_count": "seven"})
+    with pytest.raises(rotordyn.ConfigError, match=r"^excitation\.support_acceleration_m_s2"):
+        rotordyn.System(overrides={"excitation.support_acceleration_m_s2": [1, 2]})
+    with pytest.raises(rotordyn.ConfigError, match="cannot read"):
+        rotordyn.System(config="/nonexistent/rotordyn.toml")
+    with pytest.raises(rotordyn.ConfigError, match="overrides"):
+        rotordyn.System(overrides=[("preload.force_n", 200)])
+
+
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda s: s.sweep(omega_from=-1.0), "omega_from"),
+        (lambda s: s.sweep(points=0), "points"),
+        (lambda s: s.sweep(direction="sideways"), "direction"),
+        (lambda s: s.sweep(start="cold"), "start"),
+        (lambda s: s.sweep(omega_bars=[0.5], points=3), "omega_bars"),
+        (lambda s: s.sweep(omega_from=0.8, omega_to=0.5, points=3), "omega_to"),
+        (lambda s: s.sweep(omega_bars=[0.5], threads=0), "threads"),
+        (lambda s: s.frc(method="fem"), "method"),
+        (lambda s: s.frc(sweep="amplitude"), "sweep"),
+        (lambda s: s.frc(harmonics=0), "harmonics"),
+        (lambda s: s.frc(omega_from=2.0, omega_to=1.0), "omega_to"),
+        (lambda s: s.frc(lock_ratio="x"), "lock_ratio"),
+        (lambda s: s.frc(stability_method="guess"), "stability_method"),
+        (lambda s: s.frc(harmonic_tolerance=0.01, harmonics=15, max_harmonics=7), "max_harmonics"),
+        (lambda s: s.frc(method="qp", truncation="circle"), "truncation"),
+        (lambda s: s.frc(method="qp", oversampling=2), "oversampling"),
+        (lambda s: s.orbit(0.0), "omega_bar"),
+        (lambda s: s.orbit(0.5, samples=10), "samples"),
+        (lambda s: s.orbit(0.5, approach_from=-2.0), "approach_from"),
+    ],
+)
+def test_bad_keyword_arguments_name_the_argument(system, call, name):
+    with pytest.raises(rotordyn.ConfigError) as e:
+        call(system)
+    assert str(e.value).startswith(name), str(e.value)
+    assert "--" not in str(e.value).split(":")[0]
+
+
+def test_other_failures_are_rotordyn_errors():
+    # the default case has both excitations: not periodic, a case harmonic balance cannot take
+    with pytest.raises(rotordyn.ConfigError, match="lock-ratio|locked"):
+        rotordyn.System().frc(harmonics=3)
+    # a continuation stopped after two points leaves the range uncovered: an error unless allowed
+    s = rotordyn.System(overrides={"excitation.unbalance_eccentricity_m": 0})
+    with pytest.raises(rotordyn.RotordynError, match="allow_partial") as e:
+        s.frc(omega_from=0.2, omega_to=1.5, harmonics=3, max_points=2)
+    assert isinstance(e.value, RuntimeError) and not isinstance(e.value, ValueError)
+    r = s.frc(omega_from=0.2, omega_to=1.5, harmonics=3, max_points=2, allow_partial=True)
+    assert len(r["omega_bar"]) == 2 and not r["meta"]["coverage"]["complete"]
+
+
+# --- the GIL ----------------------------------------------------------------------------------
+
+
+def test_the_gil_is_released_while_computing(system):
+    """A Python thread makes progress in the middle of a sweep: it could not if the call held
+    the GIL (no Python code runs between entering and leaving the Rust function)."""
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    try:
+        time.sleep(0.02)
+        start = time.perf_counter()
+        system.sweep(omega_bars=[0.3, 0.4, 0.5, 0.6, 0.7, 0.8], direction="up", threads=1)
+        end = time.perf_counter()
+    finally:
+        stop.set()
+        t.join()
+    span = end - start
+    assert span > 0.05, "the sweep is too short to tell"
+    inside = [x for x in ticks if start + 0.25 * span < x < start + 0.75 * span]
+    assert inside, f"no progress of the other thread during the {span:.2f} s sweep"

@@ -160,14 +160,15 @@ fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py
     })
 }
 
-/// A table as a dict of NumPy arrays keyed by the CSV column names (numbers float64 or int64,
-/// a missing number NaN; flags bool; optional flags and text object arrays, a missing flag
-/// None), with the summary under `"meta"` (without its `files`: nothing was written).
+/// A table as a `rotordyn.Result`: a dict of NumPy arrays keyed by the CSV column names
+/// (numbers float64 or int64, a missing number NaN; flags bool; optional flags and text object
+/// arrays, a missing flag None), with the summary as `.meta` and `["meta"]` (without its
+/// `files`: nothing was written).
 fn result_dict<'py>(
     py: Python<'py>,
     table: &Table,
     mut meta: serde_json::Value,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<Bound<'py, PyAny>> {
     let d = PyDict::new(py);
     for c in table.columns() {
         let array = match &c.values {
@@ -200,8 +201,11 @@ fn result_dict<'py>(
     if let Some(m) = meta.as_object_mut() {
         m.remove("files");
     }
-    d.set_item("meta", json_to_py(py, &meta)?)?;
-    Ok(d)
+    let result = py
+        .import("rotordyn._result")?
+        .getattr("Result")?
+        .call1((d, json_to_py(py, &meta)?))?;
+    Ok(result)
 }
 
 /// The global command line the CLI's functions read (`--config`, `--set`, `--threads`, quiet).
@@ -385,7 +389,7 @@ impl System {
         direction: &str,
         start: &str,
         threads: Option<i64>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<Bound<'py, PyAny>> {
         if omega_bars.is_some() && (omega_from.is_some() || omega_to.is_some() || points.is_some())
         {
             return Err(config_err(
@@ -520,7 +524,7 @@ impl System {
         support_harmonics: i64,
         diamond_order: i64,
         time_checks: i64,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<Bound<'py, PyAny>> {
         let nonneg = |name: &str, v: i64| -> PyResult<usize> {
             usize::try_from(v).map_err(|_| config_err(format!("{name}: must be ≥ 0, got {v}")))
         };
@@ -603,7 +607,7 @@ impl System {
         approach_steps: i64,
         samples: i64,
         plot_periods: i64,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<Bound<'py, PyAny>> {
         let omega_bar = checked("omega_bar", omega_bar, validate::omega_bar)?;
         let approach = approach_from
             .map(|a| {
@@ -729,9 +733,9 @@ fn frc_torus(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json
 /// default is the seed paper's case); its methods `check()`, `modes()`, `sweep()`, `frc()` and
 /// `orbit()` return what the command-line tool writes: dicts (the JSON summaries) and dicts of
 /// NumPy arrays keyed by the CSV column names (`pandas.DataFrame(result)` is the CSV) with the
-/// summary under `"meta"`. Configuration errors raise `ConfigError` (a `ValueError`) naming the
-/// key or argument, other failures `RotordynError` (a `RuntimeError`). The GIL is released
-/// while a computation runs.
+/// summary as `result.meta`, also `result["meta"]`. Configuration errors raise `ConfigError`
+/// (a `ValueError`) naming the key or argument, other failures `RotordynError` (a
+/// `RuntimeError`). The GIL is released while a computation runs.
 #[pymodule]
 fn _rotordyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<System>()?;

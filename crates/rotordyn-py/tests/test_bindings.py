@@ -11,6 +11,7 @@ import csv
 import json
 import math
 import os
+import pickle
 import subprocess
 import threading
 import time
@@ -62,7 +63,7 @@ def same_number(cell, value, short=False):
 def assert_matches_csv(result, path, short_columns=()):
     """Every column of the CSV at `path` equals the array of the same name in `result`."""
     header, rows = read_csv(path)
-    assert [k for k in result if k != "meta"] == header
+    assert list(result) == header  # "meta" is not a column
     for j, name in enumerate(header):
         column = result[name]
         assert len(column) == len(rows), name
@@ -236,14 +237,22 @@ def test_orbit_is_the_cli_csv_and_json(system, tmp_path):
     assert r["meta"]["p2p"]["yB"] == pytest.approx(np.ptp(r["yB"]), rel=1e-2)
 
 
-def test_results_are_tables():
-    """Every column has one value per row: pandas.DataFrame({k: v for k != "meta"}) is the CSV."""
-    r = rotordyn.System().sweep(omega_bars=[0.5], direction="up")
-    lengths = {len(v) for k, v in r.items() if k != "meta"}
-    assert lengths == {1}
+def test_results_are_tables(tmp_path):
+    """The keys are the CSV's columns, one value per row each, the summary is `.meta` (also
+    `["meta"]`): `pandas.DataFrame(result)` reads like the CSV."""
+    r = rotordyn.System().sweep(omega_bars=[0.5, 0.6], direction="up")
+    assert isinstance(r, rotordyn.Result) and isinstance(r, dict)
+    assert "meta" not in r and r["meta"] is r.meta and r.meta["rows"] == 2
+    assert {len(v) for v in r.values()} == {2}
+    assert pickle.loads(pickle.dumps(r)).meta == r.meta
     pd = pytest.importorskip("pandas")
-    df = pd.DataFrame({k: v for k, v in r.items() if k != "meta"})
-    assert list(df.columns)[:4] == ["direction", "index", "omega_bar", "omega_rad_s"]
+    run_cli(tmp_path, "sweep", "--omega-bars", "0.5,0.6", "--direction", "up")
+    df = pd.DataFrame(r)
+    csv = pd.read_csv(tmp_path / "sweep.csv", keep_default_na=False, na_values=[""])
+    assert list(df.columns) == list(csv.columns)
+    for name in ["omega_bar", "p2p_yB", "p2p_zA", "error_estimate", "windows"]:
+        assert (df[name] == csv[name]).all(), name
+    assert list(df["method"]) == list(csv["method"])
 
 
 # --- errors -----------------------------------------------------------------------------------

@@ -255,6 +255,23 @@ def test_results_are_tables(tmp_path):
     assert list(df["method"]) == list(csv["method"])
 
 
+def test_the_api_documents_itself():
+    assert "ConfigError" in rotordyn.__doc__ and "GIL" in rotordyn._rotordyn.__doc__
+    assert "TOML" in rotordyn.System.__doc__
+    for name, words in {
+        "sweep": ["omega_bars", "sweep.csv", "z0"],
+        "frc": ["hbm", "qp", "frc.csv", "harmonic_tolerance"],
+        "orbit": ["t_s", "orbit_X.csv", "z0"],
+        "check": ["stiffness_n_per_m"],
+        "modes": ["omega_bar", "whirl"],
+    }.items():
+        doc = getattr(rotordyn.System, name).__doc__
+        assert all(w in doc for w in words), (name, doc)
+    assert "omega_from=None" in rotordyn.System.sweep.__text_signature__
+    assert issubclass(rotordyn.ConfigError, ValueError)
+    assert issubclass(rotordyn.RotordynError, RuntimeError)
+
+
 # --- errors -----------------------------------------------------------------------------------
 
 

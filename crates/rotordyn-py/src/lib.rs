@@ -84,7 +84,8 @@ fn checked<T>(
     parse(&value.to_string()).map_err(|e| config_err(format!("{name}: {e}")))
 }
 
-/// A Python value as a TOML value (for `overrides`): bool, int, float, str, list/tuple, dict.
+/// A Python value as a TOML value (for `overrides`): bool, int, float, str, list/tuple, dict,
+/// and NumPy scalars and arrays (through `tolist()`).
 fn to_toml(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
     // bool first: a Python bool is also an int
     if let Ok(b) = v.cast::<PyBool>() {
@@ -121,7 +122,17 @@ fn to_toml(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
         }
         return Ok(toml::Value::Table(t));
     }
-    // numpy scalars and other numbers: through float
+    // NumPy arrays and scalars: as the Python values they stand for
+    if v.hasattr("tolist")? {
+        let plain = v.call_method0("tolist")?;
+        if !plain.is(v) && !plain.hasattr("tolist")? {
+            return to_toml(key, &plain);
+        }
+    }
+    // other integers (objects with __index__), then other numbers
+    if let Ok(i) = v.extract::<i64>() {
+        return Ok(toml::Value::Integer(i));
+    }
     if let Ok(x) = v.extract::<f64>() {
         return Ok(toml::Value::Float(x));
     }

@@ -146,6 +146,18 @@ def test_config_file_and_list_and_string_overrides(tmp_path):
     )
     assert s.check() == cli
     assert s.reference_length_m == pytest.approx(1e-6)  # linear bearings: µm
+    # NumPy values stand for the Python values they hold
+    t = rotordyn.System(
+        config=cfg,
+        overrides={
+            "excitation.support_acceleration_m_s2": np.array([0, 5, 0, 5, 1]),
+            "bearing.tilt": np.bool_(False),
+        },
+    )
+    assert t.check() == cli
+    u = rotordyn.System(overrides={"bearing.ball_count": np.int64(9), "preload.force_n": np.float32(150)})
+    assert u.check()["inputs"]["bearing"]["ball_count"] == 9
+    assert u.check()["preload"]["force_n"] == pytest.approx(150.0)
 
 
 # --- results as dicts of arrays ---------------------------------------------------------------

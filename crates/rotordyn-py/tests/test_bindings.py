@@ -15,6 +15,7 @@ import pickle
 import subprocess
 import threading
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -344,6 +345,21 @@ def test_bad_keyword_arguments_name_the_argument(system, call, name):
         call(system)
     assert str(e.value).startswith(name), str(e.value)
     assert "--" not in str(e.value).split(":")[0]
+
+
+def test_regime_warnings_are_user_warnings(tmp_path):
+    sets = {"excitation.support_acceleration_m_s2": [0, 2000, 0, 2000, 0]}
+    with pytest.warns(UserWarning) as w:
+        rotordyn.System(overrides=sets)
+    cli = subprocess.run(
+        [str(BIN), "--set", "excitation.support_acceleration_m_s2=[0, 2000, 0, 2000, 0]", "--out", str(tmp_path), "check"],
+        capture_output=True,
+        text=True,
+    ).stderr
+    assert [f"warning: {x.message}" for x in w] == [l for l in cli.splitlines() if l.startswith("warning:")]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rotordyn.System()  # the default case is inside the regime
 
 
 def test_other_failures_are_rotordyn_errors():

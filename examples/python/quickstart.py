@@ -1,6 +1,6 @@
 """rotordyn from Python: the seed paper's rotor, its modes, a small frequency sweep by time
 integration, a harmonic-balance curve and one orbit, each as the command-line tool would write
-it (dicts of NumPy arrays keyed by the CSV column names, the JSON summary under "meta").
+it (dicts of NumPy arrays keyed by the CSV column names, the JSON summary as `.meta`).
 
     pip install ./crates/rotordyn-py      # once, from the repository root
     python examples/python/quickstart.py  # a few seconds
@@ -24,12 +24,12 @@ for m in modes["modes"]:
 sweep = system.sweep(omega_bars=[0.4, 0.6, 0.8, 1.2], direction="up")
 for w, p, outcome in zip(sweep["omega_bar"], sweep["p2p_yB"], sweep["outcome"]):
     print(f"ω̄ = {w:.2f}: p2p y_B = {p:.4f} z0 ({outcome})")
-print("steady points:", sweep["meta"]["steady"], "of", len(sweep["omega_bar"]))
+print("steady points:", sweep.meta["steady"], "of", len(sweep["omega_bar"]))
 
 try:
     import pandas as pd
 
-    df = pd.DataFrame({k: v for k, v in sweep.items() if k != "meta"})
+    df = pd.DataFrame(sweep)  # the columns of sweep.csv
     print(df[["direction", "omega_bar", "p2p_yB", "p2p_zA", "method", "stable"]])
 except ImportError:
     pass

@@ -13,6 +13,7 @@ import math
 import os
 import pickle
 import subprocess
+import sys
 import threading
 import time
 import warnings
@@ -403,3 +404,10 @@ def test_the_gil_is_released_while_computing(system):
     assert span > 0.05, "the sweep is too short to tell"
     inside = [x for x in ticks if start + 0.25 * span < x < start + 0.75 * span]
     assert inside, f"no progress of the other thread during the {span:.2f} s sweep"
+
+
+def test_the_quickstart_example_runs():
+    example = REPO / "examples" / "python" / "quickstart.py"
+    p = subprocess.run([sys.executable, str(example)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert "steady points: 4 of 4" in p.stdout and "ConfigError: bearing.ball_count" in p.stdout

@@ -79,6 +79,12 @@ pub enum Command {
     /// The sweep, then every resonance identified: ω̄ₖ/n or a combination with Ω, soft/hard,
     /// orbit loops; writes resonances.csv beside the sweep files.
     Resonances(SweepArgs),
+    /// A parameter study: one analysis over a grid of configurations (a study file), each point
+    /// through the analysis's own command; study.csv, study.json, summaries and a map; or one
+    /// shard of it (--shard i/N).
+    Study(crate::commands::study::StudyArgs),
+    /// Merge the shard files of a study in DIR into the files of an unsharded run.
+    Merge(crate::commands::merge::MergeArgs),
 }
 
 /// Options of `rotordyn orbit`.

@@ -5,10 +5,12 @@ mod check;
 mod frc;
 pub(crate) mod frc_qp;
 mod init;
+pub(crate) mod merge;
 mod orbit;
 mod orbit_qp;
 mod report;
 mod resonances;
+pub(crate) mod study;
 mod sweep;
 mod sweep_control;
 
@@ -180,6 +182,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Frc(_)) => Some("frc"),
         Some(Command::Resonances(_)) => Some("resonances"),
         Some(Command::Init { .. } | Command::Check | Command::Modes) => None,
+        // the study keeps its folder's manifest itself (not a shard's: shards share a folder)
+        Some(Command::Study(_) | Command::Merge(_)) => None,
     };
     if let Some(name) = command {
         let keep: &[&str] = match &cli.command {
@@ -202,5 +206,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Orbit(args)) => orbit::run(&cli, args),
         Some(Command::Resonances(args)) => resonances::run(&cli, args),
         Some(Command::Frc(args)) => frc::run(&cli, args),
+        Some(Command::Study(args)) => study::run(&cli, args),
+        Some(Command::Merge(args)) => merge::run(&cli, args),
     }
 }

@@ -1,0 +1,200 @@
+//! `rotordyn merge DIR`: the shard files of one study (`shard-*-of-*.json`, written by
+//! `rotordyn study --shard i/N`) into the `study.csv`, `study_points.csv`, `study.json` and map
+//! an unsharded run writes — byte for byte, apart from the `wall_s` fields.
+//!
+//! Every shard of the study (the same configuration hash and N) must be there exactly once;
+//! otherwise the missing and the duplicated ones are listed and nothing is written (exit 2),
+//! and so is a shard of another study (another hash or N).
+
+use super::study::files::{finish, shard_name, shard_range, ShardFile, SHARD_KIND};
+use super::study::point::PointOutcome;
+use crate::cli::Cli;
+use crate::config::ConfigError;
+use crate::output::Format;
+use anyhow::{Context, Result};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Options of `rotordyn merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The folder the shards wrote into (their --out); the merged files are written there too.
+    pub dir: PathBuf,
+}
+
+fn user(msg: String) -> anyhow::Error {
+    ConfigError(msg).into()
+}
+
+/// Reads every shard file of `dir`, in name order.
+fn read_shards(dir: &Path) -> Result<Vec<(String, ShardFile)>> {
+    let entries = std::fs::read_dir(dir)
+        .map_err(|e| user(format!("{}: cannot read the folder: {e}", dir.display())))?;
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_type().map(|t| t.is_file()).unwrap_or(false))
+        .filter_map(|e| e.file_name().to_str().map(str::to_string))
+        .filter(|n| n.starts_with("shard-") && n.ends_with(".json"))
+        .collect();
+    names.sort();
+    if names.is_empty() {
+        return Err(user(format!(
+            "{}: no shard files (shard-*-of-*.json, written by `rotordyn study --shard i/N`)",
+            dir.display()
+        )));
+    }
+    names
+        .into_iter()
+        .map(|n| {
+            let path = dir.join(&n);
+            let text = std::fs::read_to_string(&path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let shard: ShardFile = serde_json::from_str(&text)
+                .map_err(|e| user(format!("{}: not a shard file: {e}", path.display())))?;
+            if shard.kind != SHARD_KIND {
+                return Err(user(format!(
+                    "{}: not a shard file (kind `{}`)",
+                    path.display(),
+                    shard.kind
+                )));
+            }
+            Ok((n, shard))
+        })
+        .collect()
+}
+
+/// `rotordyn merge DIR`.
+pub fn run(cli: &Cli, args: &MergeArgs) -> Result<()> {
+    let dir = &args.dir;
+    let shards = read_shards(dir)?;
+    // one study: the same hash and N in every shard
+    let mut studies: BTreeMap<(String, usize), Vec<&str>> = BTreeMap::new();
+    for (name, s) in &shards {
+        studies
+            .entry((s.hash.clone(), s.shards))
+            .or_default()
+            .push(name);
+    }
+    if studies.len() > 1 {
+        let list: Vec<String> = studies
+            .iter()
+            .map(|((h, n), files)| {
+                format!(
+                    "hash {} with N = {n}: {}",
+                    &h[..h.len().min(12)],
+                    files.join(", ")
+                )
+            })
+            .collect();
+        return Err(user(format!(
+            "{}: the shards belong to different studies (another configuration, study file, \
+             version or shard count); refusing to merge them: {}",
+            dir.display(),
+            list.join("; ")
+        )));
+    }
+    let n = shards[0].1.shards;
+    let plan = shards[0].1.plan.clone();
+    let mut by_index: BTreeMap<usize, Vec<&str>> = BTreeMap::new();
+    for (name, s) in &shards {
+        if s.plan != plan || s.plan.hash != s.hash {
+            return Err(user(format!(
+                "{name}: its study differs from {}'s although the hash is the same",
+                shards[0].0
+            )));
+        }
+        by_index.entry(s.shard).or_default().push(name);
+    }
+    let missing: Vec<String> = (1..=n)
+        .filter(|i| !by_index.contains_key(i))
+        .map(|i| format!("{i} ({})", shard_name(i, n)))
+        .collect();
+    let duplicates: Vec<String> = by_index
+        .iter()
+        .filter(|(_, f)| f.len() > 1)
+        .map(|(i, f)| format!("{i} ({})", f.join(", ")))
+        .collect();
+    let out_of_range: Vec<String> = by_index
+        .iter()
+        .filter(|(i, _)| **i == 0 || **i > n)
+        .map(|(i, f)| format!("{i} ({})", f.join(", ")))
+        .collect();
+    if !missing.is_empty() || !duplicates.is_empty() || !out_of_range.is_empty() {
+        let mut parts = Vec::new();
+        if !missing.is_empty() {
+            parts.push(format!("missing shard(s) of {n}: {}", missing.join(", ")));
+        }
+        if !duplicates.is_empty() {
+            parts.push(format!("duplicate shard(s): {}", duplicates.join("; ")));
+        }
+        if !out_of_range.is_empty() {
+            parts.push(format!(
+                "shard(s) outside 1…{n}: {}",
+                out_of_range.join("; ")
+            ));
+        }
+        return Err(user(format!(
+            "{}: cannot merge: {}; rerun the missing shards with `rotordyn study FILE --out {} \
+             --shard i/{n}` and remove the extra copies",
+            dir.display(),
+            parts.join("; "),
+            dir.display()
+        )));
+    }
+    // each shard whole: its block of the canonical order, every point once
+    let mut points = Vec::new();
+    for (name, s) in &shards {
+        let want = shard_range(s.shard, n, plan.points);
+        let got: Vec<usize> = s.points.iter().map(|p| p.study_index).collect();
+        if s.first != want.start || s.end != want.end || got != want.clone().collect::<Vec<_>>() {
+            return Err(user(format!(
+                "{name}: holds study points {:?}, shard {}/{n} is points {}…{}",
+                got,
+                s.shard,
+                want.start,
+                want.end.saturating_sub(1)
+            )));
+        }
+        points.extend(s.points.iter().cloned());
+    }
+    crate::output::start_run(dir, "study", &[]);
+    let meta = finish(dir, &plan, &points)?;
+    let failed: Vec<String> = points
+        .iter()
+        .filter(|p| p.outcome == PointOutcome::Failed)
+        .map(|p| p.study_index.to_string())
+        .collect();
+    match cli.format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&meta)?),
+        Format::Csv => print!("{}", std::fs::read_to_string(dir.join("study.csv"))?),
+        Format::Table => {
+            println!(
+                "Merged {n} shard(s) of study `{}` (hash {}): {} points, {} rows, {} failed",
+                plan.analysis,
+                &plan.hash[..12],
+                points.len(),
+                meta["rows"],
+                failed.len()
+            );
+            if !cli.quiet {
+                eprintln!(
+                    "wrote {}/study.csv, study_points.csv, study.json{}",
+                    dir.display(),
+                    if meta["map"].is_null() {
+                        ""
+                    } else {
+                        ", study_map.svg/png"
+                    }
+                );
+            }
+        }
+    }
+    if !failed.is_empty() {
+        anyhow::bail!(
+            "{} study point(s) failed: {}",
+            failed.len(),
+            failed.join(", ")
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,362 @@
+//! `rotordyn study FILE --out DIR [--shard i/N] [--resume]`: one analysis (`sweep`, `frc`,
+//! `orbit`, `modes`) over a grid of configurations given by a study file (see [`spec`]), each
+//! point through the analysis's own command ([`point`]), written as it goes; or one shard of
+//! the grid, merged later by `rotordyn merge DIR`.
+
+pub mod files;
+pub mod map;
+pub mod point;
+pub mod spec;
+pub mod summary;
+
+use crate::cli::Cli;
+use crate::config::{self, ConfigError};
+use crate::output::Format;
+use anyhow::{Context, Result};
+use files::{finish, shard_name, shard_range, Plan, PlanKey, ShardFile, Stream, SHARD_KIND};
+use indicatif::{ProgressBar, ProgressStyle};
+use point::{Invocation, PointOutcome, PointResult, Ran};
+use sha2::{Digest, Sha256};
+use spec::Study;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+
+/// Options of `rotordyn study`.
+#[derive(Debug, clap::Args)]
+pub struct StudyArgs {
+    /// The study file (TOML: [study] analysis, [study.options], [study.vary]).
+    pub file: PathBuf,
+    /// Run only block i of N (1-based, N explicit) of the canonical order and write the shard
+    /// file `shard-000i-of-000N.json` into --out, for `rotordyn merge`.
+    #[arg(long, value_name = "i/N")]
+    pub shard: Option<String>,
+    /// Keep the points already finished in --out by a run of the same study (same hash), run
+    /// the others.
+    #[arg(long)]
+    pub resume: bool,
+}
+
+/// Parses `i/N` (1 ≤ i ≤ N).
+pub fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
+    let bad = |why: &str| {
+        ConfigError(format!(
+            "--shard {s}: {why}; give i/N with 1 ≤ i ≤ N, e.g. 2/8"
+        ))
+    };
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| bad("not of the form i/N"))?;
+    let i: usize = i
+        .trim()
+        .parse()
+        .map_err(|_| bad("i is not a whole number"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| bad("N is not a whole number"))?;
+    if n == 0 || i == 0 || i > n {
+        return Err(bad("out of range"));
+    }
+    if n > 100_000 {
+        return Err(bad("N is above 100000"));
+    }
+    Ok((i, n))
+}
+
+/// The study's plan and hash: SHA-256 of the canonical JSON of the tool version, the study
+/// (analysis, options, command line, varied keys and values) and the merged configuration.
+pub fn plan(study: &Study, table: &toml::Table) -> Result<Plan> {
+    let config = serde_json::to_value(table)?;
+    let canonical = serde_json::to_string(&serde_json::json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "study": study.to_json(),
+        "config": config,
+    }))?;
+    let hash = format!("{:x}", Sha256::digest(canonical.as_bytes()));
+    Ok(Plan {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        hash,
+        analysis: study.analysis.as_str().to_string(),
+        command: std::iter::once(study.analysis.as_str().to_string())
+            .chain(study.option_args.iter().cloned())
+            .collect(),
+        options: study.to_json()["options"].clone(),
+        vary: study
+            .vary
+            .iter()
+            .map(|v| PlanKey {
+                key: v.key.clone(),
+                values: v.values.clone(),
+                integer: v.integer,
+            })
+            .collect(),
+        points: study.len(),
+        config,
+    })
+}
+
+/// `key = value, …` of point `index`, for messages.
+fn describe(study: &Study, index: usize) -> String {
+    let v: Vec<String> = study
+        .vary
+        .iter()
+        .zip(study.values(index))
+        .map(|(k, x)| format!("{} = {}", k.key, k.show(x)))
+        .collect();
+    if v.is_empty() {
+        format!("study point {index}")
+    } else {
+        format!("study point {index} ({})", v.join(", "))
+    }
+}
+
+/// Checks point `index` as its command would before running: the command line, the
+/// configuration with the point's values, the assembled system and the analysis's plan.
+fn preflight(
+    study: &Study,
+    table: &toml::Table,
+    inv: &Invocation,
+    out: &Path,
+    index: usize,
+) -> Result<()> {
+    let wrap = |e: String| ConfigError(format!("{}: {e}", describe(study, index)));
+    let mut argv = vec!["rotordyn".to_string()];
+    argv.extend(inv.args(study, table, index, out));
+    let pcli = <Cli as clap::Parser>::try_parse_from(&argv).map_err(|e| {
+        wrap(
+            e.to_string()
+                .lines()
+                .next()
+                .unwrap_or("")
+                .trim_start_matches("error: ")
+                .to_string(),
+        )
+    })?;
+    let msg = |e: anyhow::Error| wrap(format!("{e:#}"));
+    super::check_options(&pcli).map_err(|e| wrap(e.0))?;
+    let ctx = super::setup(&pcli).map_err(msg)?;
+    if let Some(crate::cli::Command::Sweep(a)) = &pcli.command {
+        super::sweep::plan(&ctx, a).map_err(msg)?;
+        super::sweep::plot_coordinates(&a.plot).map_err(|e| wrap(e.0))?;
+    }
+    Ok(())
+}
+
+/// `rotordyn study`.
+pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
+    let loaded = config::load(cli.config.as_deref(), &cli.set)?;
+    let study = spec::load(&args.file, &loaded.table)?;
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    let table = &loaded.table;
+    let mut global = Vec::new();
+    if let Some(c) = &cli.config {
+        global.extend(["--config".to_string(), c.display().to_string()]);
+    }
+    for s in &cli.set {
+        global.extend(["--set".to_string(), s.clone()]);
+    }
+    if let Some(t) = cli.threads {
+        global.extend(["--threads".to_string(), t.to_string()]);
+    }
+    let inv = Invocation { global };
+    let out = &cli.out;
+    let total = study.len();
+    // every point of the whole study, so that every shard of a bad study fails alike, at once
+    for index in 0..total {
+        preflight(&study, table, &inv, out, index)?;
+    }
+    let plan = plan(&study, table)?;
+    let range = shard.map_or(0..total, |(i, n)| shard_range(i, n, total));
+    if shard.is_none() {
+        // a shard shares its folder with the other shards running at the same time: only the
+        // unsharded run (and the merge) keeps the folder's manifest
+        crate::output::start_run(out, "study", &[]);
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    crate::interrupt::stoppable();
+    let stop = crate::interrupt::flag();
+
+    let terminal = std::io::stderr().is_terminal();
+    let bar = if cli.quiet || !terminal {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(range.len() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} study [{bar:30}] {pos}/{len} points, {elapsed} elapsed, eta {eta} {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    let mut stream = if shard.is_none() {
+        Some(Stream::create(out)?)
+    } else {
+        None
+    };
+    let mut done: Vec<PointResult> = Vec::new();
+    let mut interrupted = false;
+    let mut reused = 0;
+    for index in range.clone() {
+        if stop.load(Ordering::SeqCst) {
+            interrupted = true;
+            break;
+        }
+        let recorded = if args.resume {
+            point::recorded(out, index, &plan.hash)
+        } else {
+            None
+        };
+        let result = match recorded {
+            Some(r) => {
+                reused += 1;
+                r
+            }
+            None => match point::run(&study, table, &inv, out, index, &plan.hash)? {
+                Ran::Done(r) => *r,
+                Ran::Interrupted => {
+                    interrupted = true;
+                    break;
+                }
+            },
+        };
+        if let Some(s) = stream.as_mut() {
+            s.push(&plan, &result)?;
+        }
+        bar.set_message(describe(&study, index));
+        bar.inc(1);
+        if !cli.quiet && !terminal {
+            eprintln!(
+                "study: {} of {} done: {}: {}{}",
+                done.len() + 1,
+                range.len(),
+                describe(&study, index),
+                match result.outcome {
+                    PointOutcome::Ok => "ok".to_string(),
+                    PointOutcome::Failed => format!("failed ({})", result.message),
+                },
+                if result.wall_s > 0.0 {
+                    format!(", {:.1} s", result.wall_s)
+                } else {
+                    String::new()
+                }
+            );
+        }
+        done.push(result);
+    }
+    bar.finish_and_clear();
+    drop(stream);
+    let failed: Vec<usize> = done
+        .iter()
+        .filter(|p| p.outcome == PointOutcome::Failed)
+        .map(|p| p.study_index)
+        .collect();
+
+    let mut written = Vec::new();
+    match shard {
+        None => {
+            let meta = finish(out, &plan, &done)?;
+            written.push("study.csv, study_points.csv, study.json".to_string());
+            if !meta["map"].is_null() {
+                written.push("study_map.svg/png".into());
+            }
+            match cli.format {
+                Format::Json => println!("{}", serde_json::to_string_pretty(&meta)?),
+                Format::Csv => print!("{}", std::fs::read_to_string(out.join("study.csv"))?),
+                Format::Table => {}
+            }
+        }
+        Some((i, n)) if !interrupted => {
+            let file = ShardFile {
+                kind: SHARD_KIND.into(),
+                shard: i,
+                shards: n,
+                hash: plan.hash.clone(),
+                first: range.start,
+                end: range.end,
+                plan: plan.clone(),
+                points: done.clone(),
+            };
+            let path = out.join(shard_name(i, n));
+            crate::output::write_atomic(&path, serde_json::to_string(&file)?.as_bytes())?;
+            written.push(shard_name(i, n));
+        }
+        Some(_) => {}
+    }
+    if cli.format == Format::Table {
+        let which = match shard {
+            Some((i, n)) => format!(
+                "shard {i}/{n} (study points {}…{} of {total})",
+                range.start,
+                range.end.saturating_sub(1)
+            ),
+            None => format!("{total} points"),
+        };
+        println!(
+            "Study `{}` over {} key(s), {which}: {} done ({} kept from an earlier run), {} failed; hash {}",
+            plan.analysis,
+            plan.vary.len(),
+            done.len(),
+            reused,
+            failed.len(),
+            &plan.hash[..12]
+        );
+        if !cli.quiet && !written.is_empty() {
+            eprintln!("wrote {}/{}", out.display(), written.join(", "));
+        }
+    }
+    if interrupted {
+        return Err(crate::interrupt::Interrupted(format!(
+            "interrupted: {} of {} points done and kept in {}/points; continue with the same \
+             command and --resume",
+            done.len(),
+            range.len(),
+            out.display()
+        ))
+        .into());
+    }
+    if !failed.is_empty() {
+        anyhow::bail!(
+            "{} of {} study points failed: {} (see {}/points/<index>/stderr.txt)",
+            failed.len(),
+            done.len(),
+            failed
+                .iter()
+                .map(|i| i.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            out.display()
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_tile_the_order_contiguously() {
+        for total in 0..20 {
+            for n in 1..8 {
+                let mut next = 0;
+                for i in 1..=n {
+                    let r = shard_range(i, n, total);
+                    assert_eq!(r.start, next);
+                    assert!(r.len() <= total.div_ceil(n));
+                    next = r.end;
+                }
+                assert_eq!(next, total);
+            }
+        }
+    }
+
+    #[test]
+    fn shard_syntax() {
+        assert_eq!(parse_shard("2/3").unwrap(), (2, 3));
+        for bad in ["0/3", "4/3", "3", "a/3", "1/0", "-1/3"] {
+            assert!(parse_shard(bad).unwrap_err().0.contains("--shard"), "{bad}");
+        }
+    }
+}

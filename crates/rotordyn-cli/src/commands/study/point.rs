@@ -1,0 +1,217 @@
+//! One study point: the analysis's own command run on the point's configuration, in its own
+//! folder, and its rows read back — the rows of `study.csv` are the command's CSV rows.
+//!
+//! The point runs as a child process of the same binary (`rotordyn [--config C] [--set …]
+//! --set <varied>=<value> … --out DIR/points/NNNNNN --quiet --format csv <analysis>
+//! <options>`): the same code path as the command, isolated (a failing point does not take the
+//! study down), and a point folder that holds exactly what the command writes.
+
+use super::spec::{set_arg, Analysis, Study};
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+/// File in a point's folder that records its result once it is finished (the checkpoint
+/// `--resume` reads).
+pub const POINT_FILE: &str = "point.json";
+
+/// How a point ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PointOutcome {
+    /// The command exited with 0.
+    Ok,
+    /// The command exited with another status (its rows, if it wrote any, are kept).
+    Failed,
+}
+
+/// A finished point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointResult {
+    /// Position in the canonical order (0-based).
+    pub study_index: usize,
+    /// The varied values, in key order.
+    pub values: Vec<f64>,
+    /// How the command ended.
+    pub outcome: PointOutcome,
+    /// The command's exit status (`None`: killed by a signal).
+    pub exit_code: Option<i32>,
+    /// The command's error message (its last `error:` line) when it failed.
+    pub message: String,
+    /// The analysis's CSV header.
+    pub header: Vec<String>,
+    /// The analysis's CSV rows.
+    pub rows: Vec<Vec<String>>,
+    /// The command's JSON summary where the rows do not carry the p2p (`orbit`).
+    pub info: Option<serde_json::Value>,
+    /// Wall-clock time of the point (s): a timing field, not part of any comparison.
+    pub wall_s: f64,
+    /// The configuration hash of the study the point belongs to.
+    pub hash: String,
+}
+
+/// The point's folder under the study's `--out`.
+pub fn folder(out: &Path, index: usize) -> PathBuf {
+    out.join("points").join(format!("{index:06}"))
+}
+
+/// What the child process is given besides the point's folder and format.
+#[derive(Debug, Clone)]
+pub struct Invocation {
+    /// `--config`, the `--set`s and `--threads` of the study's command line.
+    pub global: Vec<String>,
+}
+
+impl Invocation {
+    /// The full argument list of point `index` (without the program name), up to `--out`.
+    pub fn args(&self, study: &Study, base: &toml::Table, index: usize, out: &Path) -> Vec<String> {
+        let mut a = self.global.clone();
+        for (v, x) in study.vary.iter().zip(study.values(index)) {
+            a.push("--set".into());
+            a.push(set_arg(v, x, base));
+        }
+        a.push("--out".into());
+        a.push(folder(out, index).display().to_string());
+        a.push("--quiet".into());
+        a.push("--format".into());
+        a.push(
+            match study.analysis {
+                Analysis::Orbit => "json",
+                _ => "csv",
+            }
+            .into(),
+        );
+        a.push(study.analysis.as_str().into());
+        a.extend(study.option_args.iter().cloned());
+        a
+    }
+}
+
+/// The outcome of running a point: finished, or stopped by a signal.
+pub enum Ran {
+    /// Finished (successfully or not).
+    Done(Box<PointResult>),
+    /// The command was interrupted (status 130 or a signal): nothing is recorded.
+    Interrupted,
+}
+
+/// Runs point `index` and records its result in its folder.
+pub fn run(
+    study: &Study,
+    base: &toml::Table,
+    inv: &Invocation,
+    out: &Path,
+    index: usize,
+    hash: &str,
+) -> Result<Ran> {
+    let dir = folder(out, index);
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let record = dir.join(POINT_FILE);
+    if record.is_file() {
+        std::fs::remove_file(&record)
+            .with_context(|| format!("cannot remove {}", record.display()))?;
+    }
+    let exe = std::env::current_exe().context("cannot find the rotordyn executable")?;
+    let args = inv.args(study, base, index, out);
+    let t0 = std::time::Instant::now();
+    let output = Command::new(&exe)
+        .args(&args)
+        .stdin(Stdio::null())
+        .output()
+        .with_context(|| format!("cannot run {}", exe.display()))?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+    if !stderr.is_empty() {
+        crate::output::write_atomic(&dir.join("stderr.txt"), stderr.as_bytes())?;
+    }
+    let code = output.status.code();
+    if code.is_none() || code == Some(crate::interrupt::EXIT_INTERRUPTED as i32) {
+        return Ok(Ran::Interrupted);
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout).to_string();
+    let (csv_text, info) = match study.analysis {
+        Analysis::Orbit => (
+            lines_csv(&dir)?,
+            serde_json::from_str::<serde_json::Value>(&stdout).ok(),
+        ),
+        _ => (stdout, None),
+    };
+    let (header, rows) = parse_csv(&csv_text)
+        .with_context(|| format!("reading the output of study point {index}"))?;
+    let ok = code == Some(0);
+    let message = if ok {
+        String::new()
+    } else {
+        stderr
+            .lines()
+            .rev()
+            .find_map(|l| l.strip_prefix("error: "))
+            .unwrap_or_else(|| stderr.lines().last().unwrap_or(""))
+            .trim()
+            .to_string()
+    };
+    let result = PointResult {
+        study_index: index,
+        values: study.values(index),
+        outcome: if ok {
+            PointOutcome::Ok
+        } else {
+            PointOutcome::Failed
+        },
+        exit_code: code,
+        message,
+        header,
+        rows,
+        info,
+        wall_s,
+        hash: hash.to_string(),
+    };
+    crate::output::write_atomic(&record, serde_json::to_string(&result)?.as_bytes())?;
+    Ok(Ran::Done(Box::new(result)))
+}
+
+/// The finished result of point `index` of the study `hash` recorded in its folder, if any and
+/// successful (what `--resume` keeps).
+pub fn recorded(out: &Path, index: usize, hash: &str) -> Option<PointResult> {
+    let text = std::fs::read_to_string(folder(out, index).join(POINT_FILE)).ok()?;
+    let r: PointResult = serde_json::from_str(&text).ok()?;
+    (r.hash == hash && r.study_index == index && r.outcome == PointOutcome::Ok).then_some(r)
+}
+
+/// The orbit's spectral lines (`orbit_X_lines.csv` or `orbit_X_qp_lines.csv`) in a point folder.
+fn lines_csv(dir: &Path) -> Result<String> {
+    let mut names: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read {}", dir.display()))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("orbit_") && n.ends_with("_lines.csv"))
+        })
+        .collect();
+    names.sort();
+    match names.first() {
+        Some(p) => {
+            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))
+        }
+        None => Ok(String::new()),
+    }
+}
+
+/// Header and rows of CSV text (empty text: no header, no rows).
+pub fn parse_csv(text: &str) -> Result<(Vec<String>, Vec<Vec<String>>)> {
+    if text.trim().is_empty() {
+        return Ok((Vec::new(), Vec::new()));
+    }
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_reader(text.as_bytes());
+    let header: Vec<String> = r.headers()?.iter().map(str::to_string).collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.map(|rec| rec.iter().map(str::to_string).collect()))
+        .collect::<Result<Vec<Vec<String>>, _>>()?;
+    Ok((header, rows))
+}

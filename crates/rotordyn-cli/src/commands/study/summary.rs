@@ -1,0 +1,147 @@
+//! What one study point amounts to, read from the analysis's own rows: the largest
+//! peak-to-peak response and where, the stability changes along the curve, the events the
+//! analysis marks (folds, bifurcations) and, for `modes`, the natural frequencies.
+
+use super::point::PointResult;
+use serde::Serialize;
+
+/// A stability change between two neighbouring rows of one curve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Change {
+    /// `loss` (stable → unstable) or `gain`.
+    pub kind: &'static str,
+    /// ω̄ (or the swept variable) of the row after the change.
+    pub omega_bar: f64,
+    /// The curve (`direction`, `branch` or `segment` value).
+    pub curve: String,
+}
+
+/// An event marked by the analysis (`bifurcation` / `event` column).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Event {
+    /// The analysis's name for it (`fold`, `period_doubling`, …).
+    pub kind: String,
+    /// Where.
+    pub omega_bar: f64,
+}
+
+/// The summary of one point.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct PointSummary {
+    /// The largest p2p over every `p2p_*` column and row (z0, or µm for linear bearings).
+    pub max_p2p: Option<f64>,
+    /// Its coordinate (`yB`, …).
+    pub max_p2p_coordinate: Option<String>,
+    /// Its ω̄.
+    pub max_p2p_omega_bar: Option<f64>,
+    /// Its curve (`up`/`down`, branch or segment number).
+    pub max_p2p_curve: Option<String>,
+    /// Rows with a stability verdict.
+    pub stability_rows: usize,
+    /// Rows found unstable.
+    pub unstable_rows: usize,
+    /// Changes of stability along each curve.
+    pub stability_changes: Vec<Change>,
+    /// Events the analysis marks.
+    pub events: Vec<Event>,
+    /// Natural frequencies ω̄ (`modes`).
+    pub natural_omega_bars: Vec<f64>,
+}
+
+impl PointSummary {
+    /// Whether the point has a stability verdict, and if so whether every row is stable.
+    pub fn all_stable(&self) -> Option<bool> {
+        (self.stability_rows > 0).then_some(self.unstable_rows == 0)
+    }
+}
+
+fn col(header: &[String], names: &[&str]) -> Option<usize> {
+    names
+        .iter()
+        .find_map(|n| header.iter().position(|h| h == n))
+}
+
+/// Summarises a point from its rows (and, for `orbit`, its JSON summary).
+pub fn summarize(p: &PointResult) -> PointSummary {
+    let h = &p.header;
+    let mut s = PointSummary::default();
+    let omega = col(h, &["omega_bar"]);
+    let curve = col(h, &["direction", "branch", "segment"]);
+    let stable = col(h, &["stable"]);
+    let event = col(h, &["bifurcation", "event"]);
+    let p2p: Vec<(usize, &str)> = h
+        .iter()
+        .enumerate()
+        .filter_map(|(i, n)| n.strip_prefix("p2p_").map(|c| (i, c)))
+        .collect();
+    let num = |r: &[String], i: Option<usize>| -> Option<f64> {
+        i.and_then(|i| r.get(i)).and_then(|v| v.parse::<f64>().ok())
+    };
+    let text = |r: &[String], i: Option<usize>| -> String {
+        i.and_then(|i| r.get(i)).cloned().unwrap_or_default()
+    };
+    let mut prev: Option<(String, bool)> = None;
+    for r in &p.rows {
+        for &(i, c) in &p2p {
+            if let Some(v) = r.get(i).and_then(|v| v.parse::<f64>().ok()) {
+                if v.is_finite() && s.max_p2p.is_none_or(|m| v > m) {
+                    s.max_p2p = Some(v);
+                    s.max_p2p_coordinate = Some(c.to_string());
+                    s.max_p2p_omega_bar = num(r, omega);
+                    s.max_p2p_curve = curve.map(|_| text(r, curve));
+                }
+            }
+        }
+        let verdict = match text(r, stable).as_str() {
+            "true" => Some(true),
+            "false" => Some(false),
+            _ => None,
+        };
+        let this_curve = text(r, curve);
+        if let Some(v) = verdict {
+            s.stability_rows += 1;
+            if !v {
+                s.unstable_rows += 1;
+            }
+            if let Some((c, pv)) = &prev {
+                if *c == this_curve && *pv != v {
+                    s.stability_changes.push(Change {
+                        kind: if v { "gain" } else { "loss" },
+                        omega_bar: num(r, omega).unwrap_or(f64::NAN),
+                        curve: this_curve.clone(),
+                    });
+                }
+            }
+            prev = Some((this_curve, v));
+        }
+        let e = text(r, event);
+        if !e.is_empty() {
+            s.events.push(Event {
+                kind: e,
+                omega_bar: num(r, omega).unwrap_or(f64::NAN),
+            });
+        }
+    }
+    if h.first().is_some_and(|c| c == "index") && h.iter().any(|c| c == "damping_ratio") {
+        s.natural_omega_bars = p.rows.iter().filter_map(|r| num(r, omega)).collect();
+    }
+    // the orbit's rows are its spectral lines: the p2p and the verdict are in its summary
+    if let Some(info) = &p.info {
+        if let Some(map) = info.get("p2p").and_then(|v| v.as_object()) {
+            for (c, v) in map {
+                if let Some(v) = v.as_f64() {
+                    if s.max_p2p.is_none_or(|m| v > m) {
+                        s.max_p2p = Some(v);
+                        s.max_p2p_coordinate = Some(c.clone());
+                        s.max_p2p_omega_bar = info.get("omega_bar").and_then(|w| w.as_f64());
+                    }
+                }
+            }
+        }
+        if let Some(v) = info.get("stable").and_then(|v| v.as_bool()) {
+            s.stability_rows += 1;
+            s.unstable_rows += usize::from(!v);
+        }
+    }
+    s
+}

@@ -325,7 +325,7 @@ fn draw_map(
         title: format!("Largest p2p of the {} over the study", plan.analysis),
         x_label: kx.key.clone(),
         y_label: ky.key.clone(),
-        value_label: "largest p2p".into(),
+        value_label: "largest p2p / z0 (µm: linear bearings)".into(),
         xs: kx.values.clone(),
         ys: ky.values.clone(),
         values,

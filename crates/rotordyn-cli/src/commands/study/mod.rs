@@ -123,16 +123,8 @@ fn preflight(
     let wrap = |e: String| ConfigError(format!("{}: {e}", describe(study, index)));
     let mut argv = vec!["rotordyn".to_string()];
     argv.extend(inv.args(study, table, index, out));
-    let pcli = <Cli as clap::Parser>::try_parse_from(&argv).map_err(|e| {
-        wrap(
-            e.to_string()
-                .lines()
-                .next()
-                .unwrap_or("")
-                .trim_start_matches("error: ")
-                .to_string(),
-        )
-    })?;
+    let pcli = <Cli as clap::Parser>::try_parse_from(&argv)
+        .map_err(|e| wrap(spec::clap_message(&e.to_string())))?;
     let msg = |e: anyhow::Error| wrap(format!("{e:#}"));
     super::check_options(&pcli).map_err(|e| wrap(e.0))?;
     let ctx = super::setup(&pcli).map_err(msg)?;
@@ -218,6 +210,10 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
                 Ran::Interrupted => {
                     interrupted = true;
                     break;
+                }
+                Ran::Refused(m) => {
+                    bar.finish_and_clear();
+                    return Err(ConfigError(format!("{}: {m}", describe(&study, index))).into());
                 }
             },
         };

@@ -94,6 +94,9 @@ pub enum Ran {
     Done(Box<PointResult>),
     /// The command was interrupted (status 130 or a signal): nothing is recorded.
     Interrupted,
+    /// The command refused its input (status 2: a check the study could not make before
+    /// running, such as an option relation inside the command): nothing is recorded.
+    Refused(String),
 }
 
 /// Runs point `index` and records its result in its folder.
@@ -151,6 +154,9 @@ pub fn run(
             .trim()
             .to_string()
     };
+    if code == Some(2) {
+        return Ok(Ran::Refused(message));
+    }
     let result = PointResult {
         study_index: index,
         values: study.values(index),

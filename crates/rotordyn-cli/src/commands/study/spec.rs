@@ -532,12 +532,7 @@ fn option_args(
     argv.extend(args.iter().cloned());
     if let Err(e) = <crate::cli::Cli as clap::Parser>::try_parse_from(&argv) {
         let msg = e.to_string();
-        let first = msg
-            .lines()
-            .map(|l| l.trim().trim_start_matches("error:").trim())
-            .find(|l| !l.is_empty())
-            .unwrap_or("invalid options")
-            .to_string();
+        let first = clap_message(&msg);
         let named = options
             .iter()
             .find(|(n, _)| msg.contains(&format!("--{}", n.replace('_', "-"))))
@@ -547,6 +542,16 @@ fn option_args(
         return Err(err(format!("{named}: {first}")));
     }
     Ok(args)
+}
+
+/// A clap error on one line, without its usage and help hints.
+pub fn clap_message(msg: &str) -> String {
+    msg.lines()
+        .map(|l| l.trim().trim_start_matches("error:").trim())
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 #[cfg(test)]

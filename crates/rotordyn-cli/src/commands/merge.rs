@@ -133,12 +133,19 @@ pub fn run(cli: &Cli, args: &MergeArgs) -> Result<()> {
                 out_of_range.join("; ")
             ));
         }
+        if !missing.is_empty() {
+            parts.push(format!(
+                "run each with `rotordyn study FILE --out {} --shard i/{n}`",
+                dir.display()
+            ));
+        }
+        if !duplicates.is_empty() || !out_of_range.is_empty() {
+            parts.push("remove the extra files".to_string());
+        }
         return Err(user(format!(
-            "{}: cannot merge: {}; rerun the missing shards with `rotordyn study FILE --out {} \
-             --shard i/{n}` and remove the extra copies",
+            "{}: cannot merge: {}",
             dir.display(),
-            parts.join("; "),
-            dir.display()
+            parts.join("; ")
         )));
     }
     // each shard whole: its block of the canonical order, every point once

@@ -1,0 +1,382 @@
+//! `rotordyn study` and `rotordyn merge` end to end, on small studies (cheap `modes`, a sweep
+//! of two ω̄ up).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn rotordyn(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run rotordyn")
+}
+
+fn ok(args: &[&str], dir: &Path) -> String {
+    let out = rotordyn(args, dir);
+    assert!(
+        out.status.success(),
+        "rotordyn {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Exit code and standard error of a run expected to fail.
+fn fails(args: &[&str], dir: &Path) -> (i32, String) {
+    let out = rotordyn(args, dir);
+    assert!(!out.status.success(), "rotordyn {args:?} succeeded");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+const SWEEP_STUDY: &str = r#"
+[study]
+analysis = "sweep"
+[study.options]
+omega_bars = [2.0, 2.9]
+direction = "up"
+[study.vary]
+"excitation.spin_bar" = [0.3, 0.5]
+"preload.force_n" = { from = 200.0, to = 300.0, points = 2 }
+"#;
+
+const MODES_STUDY: &str = r#"
+[study]
+analysis = "modes"
+[study.vary]
+"rotor.disk_mass_kg" = [8, 12]
+"excitation.spin_bar" = { from = 0.0, to = 1.0, points = 3 }
+"#;
+
+/// JSON without the timing fields (every key containing `wall_s`).
+fn without_timing(v: &serde_json::Value) -> serde_json::Value {
+    match v {
+        serde_json::Value::Object(m) => serde_json::Value::Object(
+            m.iter()
+                .filter(|(k, _)| !k.contains("wall_s"))
+                .map(|(k, v)| (k.clone(), without_timing(v)))
+                .collect(),
+        ),
+        serde_json::Value::Array(a) => {
+            serde_json::Value::Array(a.iter().map(without_timing).collect())
+        }
+        other => other.clone(),
+    }
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn shards_merged_equal_the_unsharded_run_and_rows_are_the_commands_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(p.join("s.toml"), SWEEP_STUDY).unwrap();
+    ok(&["study", "s.toml", "--out", "full", "--quiet"], p);
+    for i in 1..=3 {
+        let shard = format!("{i}/3");
+        ok(
+            &[
+                "study", "s.toml", "--out", "sh", "--shard", &shard, "--quiet",
+            ],
+            p,
+        );
+    }
+    // a shard writes its shard file only, not the study's files
+    assert!(p.join("sh/shard-0002-of-0003.json").is_file());
+    assert!(!p.join("sh/study.csv").exists());
+    ok(&["merge", "sh", "--quiet"], p);
+    for f in ["study.csv", "study_points.csv"] {
+        let a = std::fs::read(p.join("full").join(f)).unwrap();
+        let b = std::fs::read(p.join("sh").join(f)).unwrap();
+        assert!(a == b, "{f} of the merge differs from the unsharded run's");
+    }
+    let (a, b) = (
+        json(&p.join("full/study.json")),
+        json(&p.join("sh/study.json")),
+    );
+    assert_eq!(without_timing(&a), without_timing(&b));
+    assert_ne!(
+        a,
+        without_timing(&a),
+        "study.json has timing fields to leave out"
+    );
+    assert_eq!(a["complete"], true);
+    assert_eq!(a["points_total"], 4);
+    for f in ["study_map.svg", "study_map.png"] {
+        assert!(
+            p.join("full").join(f).is_file() && p.join("sh").join(f).is_file(),
+            "{f}"
+        );
+    }
+
+    // the rows of a point are those of its own command on its configuration
+    let csv = std::fs::read_to_string(p.join("full/study.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(header
+        .starts_with("study_index,excitation.spin_bar,preload.force_n,direction,index,omega_bar,"));
+    let point2: Vec<&str> = lines
+        .filter(|l| l.starts_with("2,"))
+        .map(|l| l.splitn(4, ',').nth(3).unwrap())
+        .collect();
+    assert!(
+        csv.contains("\n2,0.5,200,up,"),
+        "point 2 is spin 0.5, force 200"
+    );
+    let own = ok(
+        &[
+            "sweep",
+            "--omega-bars",
+            "2.0,2.9",
+            "--direction",
+            "up",
+            "--set",
+            "excitation.spin_bar=0.5",
+            "--set",
+            "preload.force_n=200.0",
+            "--out",
+            "own",
+            "--quiet",
+        ],
+        p,
+    );
+    let _ = own;
+    let own = std::fs::read_to_string(p.join("own/sweep.csv")).unwrap();
+    let own_rows: Vec<&str> = own.lines().skip(1).collect();
+    assert_eq!(point2, own_rows);
+    assert_eq!(own_rows.len(), 2);
+}
+
+#[test]
+fn the_grid_is_the_product_in_file_order_last_key_fastest() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
+    ok(&["study", "m.toml", "--out", "o", "--quiet"], p);
+    let pts = std::fs::read_to_string(p.join("o/study_points.csv")).unwrap();
+    let lead: Vec<String> = pts
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').take(3).collect::<Vec<_>>().join(","))
+        .collect();
+    assert_eq!(
+        lead,
+        ["0,8,0", "1,8,0.5", "2,8,1", "3,12,0", "4,12,0.5", "5,12,1"]
+    );
+    // and each point really ran on its values: point 4 is `modes` at disk mass 12, spin 0.5
+    let own = ok(
+        &[
+            "modes",
+            "--format",
+            "csv",
+            "--set",
+            "rotor.disk_mass_kg=12",
+            "--set",
+            "excitation.spin_bar=0.5",
+        ],
+        p,
+    );
+    let csv = std::fs::read_to_string(p.join("o/study.csv")).unwrap();
+    let rows4: Vec<&str> = csv
+        .lines()
+        .filter(|l| l.starts_with("4,"))
+        .map(|l| l.splitn(4, ',').nth(3).unwrap())
+        .collect();
+    assert_eq!(rows4, own.lines().skip(1).collect::<Vec<_>>());
+    let meta = json(&p.join("o/study.json"));
+    assert_eq!(meta["points"][4]["values"]["rotor.disk_mass_kg"], 12.0);
+    assert_eq!(meta["points"][4]["values"]["excitation.spin_bar"], 0.5);
+    assert!(meta["order"].as_str().unwrap().contains("last key fastest"));
+    assert_eq!(meta["hash"].as_str().unwrap().len(), 64);
+}
+
+#[test]
+fn missing_and_duplicate_shards_are_listed_and_nothing_is_merged() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
+    for i in [1, 3] {
+        let shard = format!("{i}/3");
+        ok(
+            &[
+                "study", "m.toml", "--out", "sh", "--shard", &shard, "--quiet",
+            ],
+            p,
+        );
+    }
+    let (code, err) = fails(&["merge", "sh"], p);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("missing") && err.contains("shard-0002-of-0003.json"),
+        "{err}"
+    );
+    assert!(!p.join("sh/study.csv").exists());
+    ok(
+        &[
+            "study", "m.toml", "--out", "sh", "--shard", "2/3", "--quiet",
+        ],
+        p,
+    );
+    std::fs::copy(
+        p.join("sh/shard-0001-of-0003.json"),
+        p.join("sh/shard-0001-copy.json"),
+    )
+    .unwrap();
+    let (code, err) = fails(&["merge", "sh"], p);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("duplicate")
+            && err.contains("shard-0001-copy.json")
+            && err.contains("shard-0001-of-0003.json"),
+        "{err}"
+    );
+    assert!(!err.contains("missing"), "{err}");
+    std::fs::remove_file(p.join("sh/shard-0001-copy.json")).unwrap();
+    ok(&["merge", "sh", "--quiet"], p);
+    assert!(p.join("sh/study.csv").is_file());
+}
+
+#[test]
+fn a_shard_of_another_study_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
+    ok(
+        &[
+            "study", "m.toml", "--out", "sh", "--shard", "1/2", "--quiet",
+        ],
+        p,
+    );
+    // the same study file on another fixed configuration: another hash
+    ok(
+        &[
+            "study",
+            "m.toml",
+            "--out",
+            "sh",
+            "--shard",
+            "2/2",
+            "--quiet",
+            "--set",
+            "damping.coefficient_n_s_m=400",
+        ],
+        p,
+    );
+    let (code, err) = fails(&["merge", "sh"], p);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("different studies"), "{err}");
+    assert!(
+        err.contains("shard-0001-of-0002.json") && err.contains("shard-0002-of-0002.json"),
+        "{err}"
+    );
+    // and another N of the same study too
+    let (a, b) = (
+        json(&p.join("sh/shard-0001-of-0002.json")),
+        json(&p.join("sh/shard-0002-of-0002.json")),
+    );
+    assert_ne!(a["hash"], b["hash"]);
+    assert!(!p.join("sh/study.csv").exists());
+}
+
+#[test]
+fn a_resumed_study_keeps_the_finished_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
+    ok(&["study", "m.toml", "--out", "o", "--quiet"], p);
+    let first = std::fs::read(p.join("o/study.csv")).unwrap();
+    // a lost point is run again, the others are kept
+    std::fs::remove_file(p.join("o/points/000003/point.json")).unwrap();
+    let out = ok(&["study", "m.toml", "--out", "o", "--quiet", "--resume"], p);
+    assert!(out.contains("6 done (5 kept"), "{out}");
+    assert_eq!(first, std::fs::read(p.join("o/study.csv")).unwrap());
+}
+
+#[test]
+fn a_failing_point_is_recorded_and_the_study_exits_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    // two continuation points cannot cover the range: `frc` exits 1 after writing its rows
+    std::fs::write(
+        p.join("f.toml"),
+        "[study]\nanalysis = \"frc\"\n[study.options]\nfrom = 0.5\nto = 0.6\nharmonics = 3\n\
+         max_points = 2\nno_stability = true\n[study.vary]\n\"damping.coefficient_n_s_m\" = [400, 500]\n",
+    )
+    .unwrap();
+    let (code, err) = fails(
+        &[
+            "study",
+            "f.toml",
+            "--out",
+            "o",
+            "--quiet",
+            "--set",
+            "excitation.unbalance_eccentricity_m=0",
+        ],
+        p,
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("2 of 2 study points failed"), "{err}");
+    let meta = json(&p.join("o/study.json"));
+    assert_eq!(meta["points_failed"], 2);
+    assert_eq!(meta["points"][0]["outcome"], "failed");
+    assert!(meta["points"][0]["message"]
+        .as_str()
+        .unwrap()
+        .contains("covered"));
+    // the command's rows are kept
+    assert_eq!(meta["points"][0]["rows"], 2);
+}
+
+#[test]
+fn study_file_errors_exit_2_naming_the_key_before_anything_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let cases: &[(&str, &str)] = &[
+        ("[study]\nanalysis = \"swep\"\n", "study.analysis"),
+        ("[study]\nanalysis = \"modes\"\nvaryy = 1\n", "study.varyy"),
+        ("[study]\nanalysis = \"sweep\"\n[study.options]\nomega_bar = 2\n", "study.options.omega_bar"),
+        ("[study]\nanalysis = \"sweep\"\n[study.options]\nomega_bars = \"fast\"\n", "study.options.omega_bars"),
+        ("[study]\nanalysis = \"sweep\"\n[study.options]\nout = \"x\"\n", "study.options.out"),
+        ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"excitation.spin\" = [1]\n", "study.vary.\"excitation.spin\""),
+        ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"excitation.spin_bar\" = []\n", "study.vary.\"excitation.spin_bar\""),
+        ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"excitation.spin_bar\" = [0.1, \"a\"]\n", "study.vary.\"excitation.spin_bar\"[1]"),
+        ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"excitation.spin_bar\" = \"fast\"\n", "study.vary.\"excitation.spin_bar\""),
+        ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"excitation.spin_bar\" = { from = 0, to = 1, points = 0 }\n", "study.vary.\"excitation.spin_bar\".points"),
+        ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"bearing.ball_count\" = [7, 7.5]\n", "study.vary.\"bearing.ball_count\""),
+        // the model refuses the last point: nothing has run when it says so
+        ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"rotor.disk_mass_kg\" = [10, 11]\n\"bearing.ball_count\" = [7, 40]\n", "bearing.ball_count"),
+        ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"excitation.spin_bar\" = [0.5, 200]\n", "excitation.spin_bar"),
+    ];
+    for (i, (text, key)) in cases.iter().enumerate() {
+        let file = format!("bad{i}.toml");
+        let out = format!("out{i}");
+        std::fs::write(p.join(&file), text).unwrap();
+        let (code, err) = fails(&["study", &file, "--out", &out], p);
+        assert_eq!(code, 2, "{text}: {err}");
+        assert!(
+            err.contains(key),
+            "{text}: the message does not name {key}: {err}"
+        );
+        assert!(!p.join(&out).exists(), "{text}: something ran");
+    }
+    // the model's refusal names the point and its values
+    let (_, err) = fails(&["study", "bad11.toml", "--out", "o"], p);
+    assert!(
+        err.contains("study point 1 (rotor.disk_mass_kg = 10, bearing.ball_count = 40)"),
+        "{err}"
+    );
+    std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
+    for bad in ["0/3", "4/3", "2", "x/3"] {
+        let (code, err) = fails(&["study", "m.toml", "--out", "o", "--shard", bad], p);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("--shard"), "{err}");
+    }
+    let (code, err) = fails(&["merge", "nowhere"], p);
+    assert_eq!(code, 2, "{err}");
+}

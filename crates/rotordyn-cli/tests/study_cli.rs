@@ -274,13 +274,29 @@ fn a_shard_of_another_study_is_refused() {
         err.contains("shard-0001-of-0002.json") && err.contains("shard-0002-of-0002.json"),
         "{err}"
     );
-    // and another N of the same study too
     let (a, b) = (
         json(&p.join("sh/shard-0001-of-0002.json")),
         json(&p.join("sh/shard-0002-of-0002.json")),
     );
     assert_ne!(a["hash"], b["hash"]);
     assert!(!p.join("sh/study.csv").exists());
+    // and the same study cut into another number of shards
+    ok(
+        &["study", "m.toml", "--out", "n", "--shard", "1/2", "--quiet"],
+        p,
+    );
+    ok(
+        &["study", "m.toml", "--out", "n", "--shard", "2/3", "--quiet"],
+        p,
+    );
+    ok(
+        &["study", "m.toml", "--out", "n", "--shard", "3/3", "--quiet"],
+        p,
+    );
+    let (code, err) = fails(&["merge", "n"], p);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("N = 2") && err.contains("N = 3"), "{err}");
+    assert!(!p.join("n/study.csv").exists());
 }
 
 #[test]
@@ -379,4 +395,90 @@ fn study_file_errors_exit_2_naming_the_key_before_anything_runs() {
     }
     let (code, err) = fails(&["merge", "nowhere"], p);
     assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn an_interrupted_study_keeps_its_points_and_resumes_to_the_same_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let text = SWEEP_STUDY.replace(
+        "\"excitation.spin_bar\" = [0.3, 0.5]",
+        "\"excitation.spin_bar\" = [0.3, 0.4, 0.5]",
+    );
+    std::fs::write(p.join("s.toml"), text).unwrap();
+    ok(&["study", "s.toml", "--out", "whole", "--quiet"], p);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        .args(["study", "s.toml", "--out", "cut", "--quiet"])
+        .current_dir(p)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // SIGINT to the study alone once its first point is finished: it lets the point in
+    // progress finish and starts no other
+    let first = p.join("cut/points/000000/point.json");
+    let t0 = std::time::Instant::now();
+    while !first.is_file() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let meta = json(&p.join("cut/study.json"));
+    assert_eq!(meta["complete"], false);
+    let done = meta["points_done"].as_u64().unwrap();
+    assert!((1..6).contains(&done), "{done} points done");
+    assert!(!p.join("cut/study.csv.partial").exists());
+    let out = ok(
+        &["study", "s.toml", "--out", "cut", "--quiet", "--resume"],
+        p,
+    );
+    assert!(out.contains(&format!("6 done ({done} kept")), "{out}");
+    for f in ["study.csv", "study_points.csv"] {
+        assert_eq!(
+            std::fs::read(p.join("whole").join(f)).unwrap(),
+            std::fs::read(p.join("cut").join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let (a, b) = (
+        json(&p.join("whole/study.json")),
+        json(&p.join("cut/study.json")),
+    );
+    assert_eq!(without_timing(&a), without_timing(&b));
+}
+
+#[test]
+fn an_orbit_study_has_the_spectral_lines_as_rows_and_the_p2p_in_its_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(
+        p.join("o.toml"),
+        "[study]\nanalysis = \"orbit\"\n[study.options]\nomega_bar = 2.9\nsamples = 4096\n\
+         [study.vary]\n\"excitation.spin_bar\" = [0.3, 0.5]\n",
+    )
+    .unwrap();
+    ok(&["study", "o.toml", "--out", "o", "--quiet"], p);
+    let lines = std::fs::read_to_string(p.join("o/points/000001/orbit_2.9000_lines.csv")).unwrap();
+    let csv = std::fs::read_to_string(p.join("o/study.csv")).unwrap();
+    let rows1: Vec<&str> = csv
+        .lines()
+        .filter(|l| l.starts_with("1,"))
+        .map(|l| l.splitn(3, ',').nth(2).unwrap())
+        .collect();
+    assert_eq!(rows1, lines.lines().skip(1).collect::<Vec<_>>());
+    let meta = json(&p.join("o/study.json"));
+    let info = &meta["points"][1]["info"];
+    let largest = ["xA", "yA", "xB", "yB", "zA"]
+        .iter()
+        .map(|c| info["p2p"][c].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert_eq!(
+        meta["points"][1]["summary"]["max_p2p"].as_f64().unwrap(),
+        largest
+    );
 }

@@ -575,7 +575,7 @@ mod tests {
         let all: Vec<Vec<f64>> = (0..6).map(|i| s.values(i)).collect();
         assert_eq!(all[0], vec![10.0, 0.1]);
         assert_eq!(all[1], vec![10.0, 0.2]);
-        assert_eq!(all[2], vec![10.0, 0.30000000000000004]);
+        assert_eq!(all[2], vec![10.0, 0.1 + (0.3 - 0.1) * 2.0 / 2.0]);
         assert_eq!(all[3], vec![11.0, 0.1]);
         assert_eq!(all[5][0], 11.0);
     }
@@ -592,7 +592,7 @@ mod tests {
         let set = set_arg(&s.vary[0], 2.5, &b);
         assert_eq!(
             set,
-            "excitation.support_acceleration_m_s2=[0, 2.5, 0, 10, 5]"
+            "excitation.support_acceleration_m_s2=[0.0, 2.5, 0.0, 10.0, 5.0]"
         );
     }
 }

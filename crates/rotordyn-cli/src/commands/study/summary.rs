@@ -145,3 +145,72 @@ pub fn summarize(p: &PointResult) -> PointSummary {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::commands::study::point::PointOutcome;
+
+    fn point(header: &[&str], rows: &[&[&str]]) -> PointResult {
+        PointResult {
+            study_index: 0,
+            values: vec![],
+            outcome: PointOutcome::Ok,
+            exit_code: Some(0),
+            message: String::new(),
+            header: header.iter().map(|s| s.to_string()).collect(),
+            rows: rows
+                .iter()
+                .map(|r| r.iter().map(|s| s.to_string()).collect())
+                .collect(),
+            info: None,
+            wall_s: 0.0,
+            hash: String::new(),
+        }
+    }
+
+    #[test]
+    fn stability_changes_are_counted_along_each_curve_only() {
+        let h = [
+            "branch",
+            "omega_bar",
+            "p2p_xA",
+            "p2p_yB",
+            "stable",
+            "bifurcation",
+        ];
+        let p = point(
+            &h,
+            &[
+                &["1", "1.0", "0.1", "0.2", "true", ""],
+                &["1", "1.1", "0.3", "0.9", "false", "fold"],
+                &["1", "1.2", "0.2", "0.4", "", ""],
+                &["1", "1.3", "0.2", "0.3", "true", ""],
+                // a new curve that starts unstable is no change
+                &["2", "1.3", "0.1", "0.1", "false", ""],
+                &["2", "1.4", "", "", "false", ""],
+            ],
+        );
+        let s = summarize(&p);
+        assert_eq!(s.max_p2p, Some(0.9));
+        assert_eq!(s.max_p2p_coordinate.as_deref(), Some("yB"));
+        assert_eq!(s.max_p2p_omega_bar, Some(1.1));
+        assert_eq!(s.max_p2p_curve.as_deref(), Some("1"));
+        assert_eq!((s.stability_rows, s.unstable_rows), (5, 3));
+        let kinds: Vec<(&str, f64)> = s
+            .stability_changes
+            .iter()
+            .map(|c| (c.kind, c.omega_bar))
+            .collect();
+        assert_eq!(kinds, [("loss", 1.1), ("gain", 1.3)]);
+        assert_eq!(
+            s.events,
+            [Event {
+                kind: "fold".into(),
+                omega_bar: 1.1
+            }]
+        );
+        assert_eq!(s.all_stable(), Some(false));
+        assert_eq!(summarize(&point(&h[..4], &[])).all_stable(), None);
+    }
+}

@@ -192,6 +192,10 @@ fn the_grid_is_the_product_in_file_order_last_key_fastest() {
     assert_eq!(meta["points"][4]["values"]["rotor.disk_mass_kg"], 12.0);
     assert_eq!(meta["points"][4]["values"]["excitation.spin_bar"], 0.5);
     assert!(meta["order"].as_str().unwrap().contains("last key fastest"));
+    let grid = meta["grid"].as_array().unwrap();
+    assert_eq!(grid.len(), 6);
+    assert_eq!(grid[4], serde_json::json!([12.0, 0.5]));
+    assert_eq!(grid[2], serde_json::json!([8.0, 1.0]));
     assert_eq!(meta["hash"].as_str().unwrap().len(), 64);
 }
 

@@ -269,6 +269,7 @@ pub fn finish(out: &Path, plan: &Plan, points: &[PointResult]) -> Result<serde_j
         "options": plan.options,
         "vary": plan.vary,
         "order": ORDER,
+        "grid": (0..plan.points).map(|i| grid_values(plan, i)).collect::<Vec<_>>(),
         "config": plan.config,
         "points_total": plan.points,
         "points_done": points.len(),
@@ -297,6 +298,17 @@ pub fn finish(out: &Path, plan: &Plan, points: &[PointResult]) -> Result<serde_j
         serde_json::to_string_pretty(&meta)?.as_bytes(),
     )?;
     Ok(meta)
+}
+
+/// The varied values of point `index` of the canonical order (last key fastest).
+fn grid_values(plan: &Plan, index: usize) -> Vec<f64> {
+    let mut rest = index;
+    let mut v = vec![0.0; plan.vary.len()];
+    for (k, key) in plan.vary.iter().enumerate().rev() {
+        v[k] = key.values[rest % key.values.len()];
+        rest /= key.values.len();
+    }
+    v
 }
 
 fn outcome_str(o: PointOutcome) -> &'static str {

@@ -176,8 +176,10 @@ impl HeatMap {
                     .map_err(e)?;
                 let centre = ((ex[px] + ex[px + 1]) / 2.0, (ey[py] + ey[py + 1]) / 2.0);
                 if self.stable[iy][ix] == Some(false) {
+                    // above the value printed below the centre
+                    let dot = (centre.0, centre.1 + 0.12 * (ey[py + 1] - ey[py]));
                     chart
-                        .draw_series(std::iter::once(Circle::new(centre, 4, WHITE.filled())))
+                        .draw_series(std::iter::once(Circle::new(dot, 4, WHITE.filled())))
                         .map_err(e)?;
                 }
                 if label {

@@ -372,6 +372,8 @@ fn study_file_errors_exit_2_naming_the_key_before_anything_runs() {
         // the model refuses the last point: nothing has run when it says so
         ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"rotor.disk_mass_kg\" = [10, 11]\n\"bearing.ball_count\" = [7, 40]\n", "bearing.ball_count"),
         ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"excitation.spin_bar\" = [0.5, 200]\n", "excitation.spin_bar"),
+        // two keys of one exclusive group: the second would replace the first at every point
+        ("[study]\nanalysis = \"modes\"\n[study.vary]\n\"preload.force_n\" = [200, 300]\n\"preload.contact_angle_deg\" = [15, 16]\n", "study.vary.\"preload.force_n\""),
     ];
     for (i, (text, key)) in cases.iter().enumerate() {
         let file = format!("bad{i}.toml");

@@ -128,6 +128,27 @@ fn preflight(
     let msg = |e: anyhow::Error| wrap(format!("{e:#}"));
     super::check_options(&pcli).map_err(|e| wrap(e.0))?;
     let ctx = super::setup(&pcli).map_err(msg)?;
+    // each varied key must hold its value in the point's configuration: a later key of the
+    // same exclusive group (preload.force_n after preload.contact_angle_deg) would replace it
+    for (v, x) in study.vary.iter().zip(study.values(index)) {
+        let got = spec::get(&ctx.loaded.table, &v.path).and_then(|val| match v.element {
+            None => Some(val.clone()),
+            Some(i) => val.as_array().and_then(|a| a.get(i)).cloned(),
+        });
+        let holds = match got {
+            Some(toml::Value::Float(g)) => g == x,
+            Some(toml::Value::Integer(g)) => g as f64 == x,
+            _ => false,
+        };
+        if !holds {
+            return Err(ConfigError(format!(
+                "{}: another varied key replaces it (give exactly one key of a group such as \
+                 preload.force_n / preload.axial_approach_m / preload.contact_angle_deg)",
+                spec::vary_key(&v.key)
+            ))
+            .into());
+        }
+    }
     if let Some(crate::cli::Command::Sweep(a)) = &pcli.command {
         super::sweep::plan(&ctx, a).map_err(msg)?;
         super::sweep::plot_coordinates(&a.plot).map_err(|e| wrap(e.0))?;

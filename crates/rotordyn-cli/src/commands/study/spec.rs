@@ -252,8 +252,6 @@ pub fn parse(text: &str, base: &toml::Table) -> Result<Study, ConfigError> {
         }
         vary.push(parse_vary(key, value, base)?);
     }
-    // two keys of one exclusive group (preload.force_n and preload.contact_angle_deg) would
-    // replace each other at every point: the config refuses that too
     Ok(Study {
         analysis,
         options: s.options.0,
@@ -403,7 +401,8 @@ fn parse_vary(key: &str, value: &Value, base: &toml::Table) -> Result<Vary, Conf
     })
 }
 
-fn get<'a>(t: &'a toml::Table, path: &str) -> Option<&'a Value> {
+/// The value at a dotted key path of a table.
+pub fn get<'a>(t: &'a toml::Table, path: &str) -> Option<&'a Value> {
     let mut parts = path.split('.');
     let mut v = t.get(parts.next()?)?;
     for p in parts {

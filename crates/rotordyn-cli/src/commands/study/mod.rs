@@ -3,6 +3,7 @@
 //! point through the analysis's own command ([`point`]), written as it goes; or one shard of
 //! the grid, merged later by `rotordyn merge DIR`.
 
+pub mod driver;
 pub mod files;
 pub mod map;
 pub mod point;
@@ -15,12 +16,12 @@ use crate::output::Format;
 use anyhow::{Context, Result};
 use files::{finish, shard_name, shard_range, Plan, PlanKey, ShardFile, Stream, SHARD_KIND};
 use indicatif::{ProgressBar, ProgressStyle};
-use point::{Invocation, PointOutcome, PointResult, Ran};
+use point::{Invocation, PointOutcome, PointResult};
+use rotordyn::analysis::observe::{Flow, Progress, StopOn};
 use sha2::{Digest, Sha256};
 use spec::Study;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
 
 /// Options of `rotordyn study`.
 #[derive(Debug, clap::Args)]
@@ -208,60 +209,59 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
     } else {
         None
     };
-    let mut done: Vec<PointResult> = Vec::new();
-    let mut interrupted = false;
-    let mut reused = 0;
-    for index in range.clone() {
-        if stop.load(Ordering::SeqCst) {
-            interrupted = true;
-            break;
-        }
-        let recorded = if args.resume {
-            point::recorded(out, index, &plan.hash)
-        } else {
-            None
-        };
-        let result = match recorded {
-            Some(r) => {
-                reused += 1;
-                r
-            }
-            None => match point::run(&study, table, &inv, out, index, &plan.hash)? {
-                Ran::Done(r) => *r,
-                Ran::Interrupted => {
-                    interrupted = true;
-                    break;
-                }
-                Ran::Refused(m) => {
-                    bar.finish_and_clear();
-                    return Err(ConfigError(format!("{}: {m}", describe(&study, index))).into());
-                }
-            },
-        };
+    let job = driver::Job {
+        study: &study,
+        table,
+        inv: &inv,
+        out,
+        hash: &plan.hash,
+        resume: args.resume,
+    };
+    let mut write_error: Option<anyhow::Error> = None;
+    let on_point = |r: &PointResult, progress: Progress<'_>| {
         if let Some(s) = stream.as_mut() {
-            s.push(&plan, &result)?;
+            if let Err(e) = s.push(&plan, r) {
+                write_error.get_or_insert(e);
+                return Flow::Stop;
+            }
         }
-        bar.set_message(describe(&study, index));
+        bar.set_message(describe(&study, r.study_index));
         bar.inc(1);
         if !cli.quiet && !terminal {
             eprintln!(
-                "study: {} of {} done: {}: {}{}",
-                done.len() + 1,
-                range.len(),
-                describe(&study, index),
-                match result.outcome {
+                "study: {} of {} done: {}: {}, {:.1} s",
+                progress.done,
+                progress.total.unwrap_or(0),
+                describe(&study, r.study_index),
+                match r.outcome {
                     PointOutcome::Ok => "ok".to_string(),
-                    PointOutcome::Failed => format!("failed ({})", result.message),
+                    PointOutcome::Failed => format!("failed ({})", r.message),
                 },
-                if result.wall_s > 0.0 {
-                    format!(", {:.1} s", result.wall_s)
-                } else {
-                    String::new()
-                }
+                r.wall_s
             );
         }
-        done.push(result);
+        Flow::Continue
+    };
+    let ran = driver::run_points(
+        &job,
+        range.clone(),
+        &mut StopOn {
+            flag: stop,
+            inner: on_point,
+        },
+    )?;
+    if let Some(e) = write_error {
+        return Err(e.context("writing study.csv.partial"));
     }
+    let (done, reused) = (ran.done, ran.reused);
+    let interrupted = match ran.end {
+        driver::End::Finished => false,
+        driver::End::Stopped | driver::End::Interrupted => true,
+        driver::End::Refused { index, message } => {
+            bar.finish_and_clear();
+            return Err(ConfigError(format!("{}: {message}", describe(&study, index))).into());
+        }
+    };
     bar.finish_and_clear();
     drop(stream);
     let failed: Vec<usize> = done

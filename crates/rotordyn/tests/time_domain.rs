@@ -5,7 +5,7 @@ use rotordyn::analysis::steady::{Outcome, RunState, SteadyOptions, SteadyStateRu
 use rotordyn::analysis::sweep::{sweep, Direction, Start};
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, Support, SystemSpec};
 use rotordyn::numerics::integrate::{Control, Dop853, Dop853Options, FirstOrderForm};
-use rotordyn::numerics::small::{mat_vec, Mat5};
+use rotordyn::numerics::linalg::{mat_vec, Mat5};
 use std::f64::consts::PI;
 
 fn kinetic(m: &Mat5, v: &[f64]) -> f64 {

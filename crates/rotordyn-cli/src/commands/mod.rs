@@ -101,7 +101,7 @@ fn derived_checks(s: &RotorBearingSystem) -> Result<(), ConfigError> {
 /// more than z0 the balls lose contact for much of each period (the response is then dominated
 /// by impacts), at more than 100 z0 the displacement bound of the sweep fails the points.
 pub fn regime_warnings(s: &RotorBearingSystem) -> Vec<String> {
-    use rotordyn::numerics::small::{mat_vec, solve5};
+    use rotordyn::numerics::linalg::{mat_vec, solve5};
     let mut out = Vec::new();
     if s.preload().is_none() {
         return out;

@@ -29,7 +29,7 @@ use crate::numerics::continuation::{
 };
 use crate::numerics::hbm::harmonic_balance::{solve_by_amplitude_homotopy, HomotopyOptions};
 use crate::numerics::hbm::{FrequencyDerivative, HarmonicBalance, PeriodicallyForced};
-use crate::numerics::small::Vec5;
+use crate::numerics::linalg::Vec5;
 use crate::numerics::stability::bifurcation::Bifurcation;
 use crate::numerics::stability::floquet::FloquetSpectrum;
 use crate::numerics::stability::hbm_floquet::{hbm_floquet, HbmFloquetOptions};

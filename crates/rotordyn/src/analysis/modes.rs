@@ -18,7 +18,7 @@
 //! distinct forward and backward branches.
 
 use crate::model::system::RotorBearingSystem;
-use crate::numerics::small::Mat5;
+use crate::numerics::linalg::Mat5;
 use faer::c64;
 use thiserror::Error;
 
@@ -343,7 +343,7 @@ fn build_mode(index: usize, lam: c64, v: &[c64; 5], omega1: f64) -> Mode {
 mod tests {
     use super::*;
     use crate::model::system::{BearingSpec, SystemSpec};
-    use crate::numerics::small::{generalized_symmetric_eigenvalues, mat_vec};
+    use crate::numerics::linalg::{generalized_symmetric_eigenvalues, mat_vec};
 
     #[test]
     fn undamped_non_spinning_frequencies_match_the_symmetric_pencil() {
@@ -378,9 +378,9 @@ mod tests {
                 for j in 0..5 {
                     res += (lam * lam * m[i][j] + lam * d[i][j] + k[i][j]) * v[j];
                 }
-                let size = lam.norm_sqr() * crate::numerics::small::max_abs(m)
-                    + lam.norm() * crate::numerics::small::max_abs(&d)
-                    + crate::numerics::small::max_abs(&k);
+                let size = lam.norm_sqr() * crate::numerics::linalg::max_abs(m)
+                    + lam.norm() * crate::numerics::linalg::max_abs(&d)
+                    + crate::numerics::linalg::max_abs(&k);
                 assert!(
                     res.norm() < 1e-7 * size,
                     "mode {}: residual {} of {size}",

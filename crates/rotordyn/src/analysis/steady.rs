@@ -48,8 +48,8 @@ use crate::model::system::RotorBearingSystem;
 use crate::numerics::integrate::{
     Control, DenseStep, Dop853, Dop853Options, IntegrateError, OdeSystem,
 };
+use crate::numerics::linalg::{Mat5, Vec5};
 use crate::numerics::shooting::{PeriodMap, PeriodicOrbit, ShootingOptions};
-use crate::numerics::small::{Mat5, Vec5};
 use std::f64::consts::PI;
 
 /// Settings of the steady-state computation.
@@ -478,7 +478,7 @@ impl RotorOde {
 
     fn refresh(&mut self) {
         let mut m = [0.0; 25];
-        crate::numerics::small::flatten_into(self.system.mass_matrix(), &mut m);
+        crate::numerics::linalg::flatten_into(self.system.mass_matrix(), &mut m);
         let inv =
             crate::numerics::linalg::inverse(&m, 5).expect("the mass matrix is positive definite");
         for (i, row) in self.mass_inverse.iter_mut().enumerate() {

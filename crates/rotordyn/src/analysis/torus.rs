@@ -15,12 +15,12 @@ use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
 use crate::numerics::continuation::{trace, ContinuationOptions, ObserverControl, StopReason};
 use crate::numerics::linalg::norm2;
+use crate::numerics::linalg::Vec5;
 use crate::numerics::qphbm::envelope::{envelope, state_at};
 use crate::numerics::qphbm::lyapunov::{
     torus_lyapunov, torus_time_check, LyapunovOptions, LyapunovSpectrum, TimeCheck,
 };
 use crate::numerics::qphbm::{QuasiPeriodicBalance, QuasiPeriodicallyForced, Truncation};
-use crate::numerics::small::Vec5;
 use crate::numerics::SecondOrderSystem;
 use thiserror::Error;
 

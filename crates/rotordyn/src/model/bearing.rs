@@ -36,7 +36,7 @@
 
 use super::error::{positive, ModelError};
 use super::hertz::{contact_ellipse, contact_modulus, series, solve_point_contact, ContactEllipse};
-use crate::numerics::small::{Mat5, Vec5, ZERO5};
+use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 use std::f64::consts::PI;
 
 /// Input data of one ball bearing (SI units).
@@ -567,7 +567,7 @@ fn dot(a: &Vec5, b: &Vec5) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::numerics::small::max_abs;
+    use crate::numerics::linalg::max_abs;
 
     fn bearing() -> BallBearing {
         BallBearing::new(BallBearingSpec::paper()).unwrap()
@@ -833,7 +833,7 @@ mod tests {
         for i in 0..5 {
             assert!((f0[i] - f1[i]).abs() < 1e-10 * fs);
         }
-        assert!(crate::numerics::small::max_abs_diff(&k0, &k1) < 1e-10 * max_abs(&k0));
+        assert!(crate::numerics::linalg::max_abs_diff(&k0, &k1) < 1e-10 * max_abs(&k0));
     }
 
     #[test]
@@ -939,7 +939,7 @@ mod proptests {
         fn stiffness_is_symmetric(x in -3e-5f64..3e-5, y in -3e-5f64..3e-5, z in -1e-5f64..5e-5, tx in -1e-3f64..1e-3, ty in -1e-3f64..1e-3) {
             let b = BallBearing::new(BallBearingSpec::paper()).unwrap();
             let (_, k) = b.reaction_and_stiffness(&[x, y, z, tx, ty], 0.0);
-            let s = crate::numerics::small::max_abs(&k).max(1.0);
+            let s = crate::numerics::linalg::max_abs(&k).max(1.0);
             for i in 0..5 { for j in 0..5 { prop_assert!((k[i][j] - k[j][i]).abs() <= 1e-12 * s); } }
         }
     }

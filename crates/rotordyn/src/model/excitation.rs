@@ -10,7 +10,7 @@
 //! - Gravity (optional): `Q_g = M · g [d_x, d_y, d_x, d_y, d_z]` for a uniform field of
 //!   magnitude `g` along the unit vector `d`: a rigid translation of the whole rotor.
 
-use crate::numerics::small::{mat_vec, Mat5, Vec5};
+use crate::numerics::linalg::{mat_vec, Mat5, Vec5};
 
 /// Amplitudes of the two periodic excitations and the constant gravity load.
 #[derive(Debug, Clone, PartialEq)]

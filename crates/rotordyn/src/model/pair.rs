@@ -23,7 +23,7 @@
 
 use super::bearing::{BallBearing, BallBearingSpec};
 use super::error::{finite, positive, ModelError};
-use crate::numerics::small::{Mat5, Vec5, ZERO5};
+use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 
 /// How the preload is given.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -503,7 +503,7 @@ impl LinearSupport {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::numerics::small::max_abs;
+    use crate::numerics::linalg::max_abs;
 
     fn pair(spec: &PairSpec) -> PreloadedPair {
         PreloadedPair::new(spec, 0.5).unwrap()

@@ -19,7 +19,7 @@
 //! - G. Genta, *Dynamics of Rotating Systems*, Springer 2005, §4.2 (gyroscopic moments).
 
 use super::error::{positive, ModelError};
-use crate::numerics::small::{Mat5, ZERO5};
+use crate::numerics::linalg::{Mat5, ZERO5};
 
 /// Geometry and inertia of the shaft and its disk (SI units).
 #[derive(Debug, Clone, PartialEq)]

@@ -11,7 +11,7 @@ use super::error::{finite, non_negative, ModelError};
 use super::excitation::Excitation;
 use super::pair::{LinearSupport, PairSpec, PreloadState, PreloadedPair};
 use super::rotor::{Rotor, RotorGeometry};
-use crate::numerics::small::{
+use crate::numerics::linalg::{
     generalized_symmetric_eigenvalues, mat_vec, solve5, Mat5, Vec5, ZERO5,
 };
 use crate::numerics::SecondOrderSystem;
@@ -396,10 +396,10 @@ impl SecondOrderSystem for RotorBearingSystem {
         5
     }
     fn mass(&self, out: &mut [f64]) {
-        crate::numerics::small::flatten_into(self.rotor.mass_matrix(), out);
+        crate::numerics::linalg::flatten_into(self.rotor.mass_matrix(), out);
     }
     fn velocity_matrix(&self, out: &mut [f64]) {
-        crate::numerics::small::flatten_into(&self.velocity_matrix_at(self.spin), out);
+        crate::numerics::linalg::flatten_into(&self.velocity_matrix_at(self.spin), out);
     }
     fn restoring_force(&self, t: f64, q: &[f64], f: &mut [f64]) {
         let q5: Vec5 = q.try_into().expect("rotor system has 5 coordinates");
@@ -409,7 +409,7 @@ impl SecondOrderSystem for RotorBearingSystem {
         let q5: Vec5 = q.try_into().expect("rotor system has 5 coordinates");
         let (f5, k5) = self.force_and_stiffness5(t, &q5);
         f.copy_from_slice(&f5);
-        crate::numerics::small::flatten_into(&k5, k);
+        crate::numerics::linalg::flatten_into(&k5, k);
     }
     fn excitation(&self, t: f64, p: &mut [f64]) {
         p.copy_from_slice(&self.excitation5(t));

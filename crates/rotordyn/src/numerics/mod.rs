@@ -1,19 +1,27 @@
-//! Numerical tools that know nothing of bearings: the second-order-system trait, time
-//! integration (DOP853), periodic harmonic balance, pseudo-arclength continuation, stability
-//! (Hill, monodromy), spectra, small dense linear algebra, elliptic integrals; and the reference
-//! problems (Duffing, linear oscillators) that tests, examples and benches share.
+//! Numerical tools that know nothing of bearings: the second-order-system trait ([`problem`]),
+//! time integration (DOP853), periodic and quasi-periodic harmonic balance, pseudo-arclength
+//! continuation, shooting, stability (Hill, monodromy, Lyapunov), spectra, small dense linear
+//! algebra ([`linalg`]), elliptic integrals; and the reference problems (Duffing, linear
+//! oscillators) that tests, examples and benches share.
 
 pub mod continuation;
 pub mod elliptic;
 pub mod hbm;
 pub mod integrate;
 pub mod linalg;
+pub mod problem;
 pub mod qphbm;
 pub mod reference;
 pub mod shooting;
-pub mod small;
 pub mod spectrum;
 pub mod stability;
-pub mod system;
 
-pub use system::SecondOrderSystem;
+pub use problem::SecondOrderSystem;
+
+/// The former home of the 5×5 helpers and the symmetric eigensolvers, now in [`linalg`]; kept
+/// so that existing `numerics::small::…` paths still resolve.
+#[doc(hidden)]
+pub mod small {
+    pub use super::linalg::eigen::{generalized_symmetric_eigenvalues, symmetric_eigen};
+    pub use super::linalg::mat5::*;
+}

@@ -20,7 +20,7 @@
 use faer::c64;
 
 use crate::numerics::hbm::forced::PeriodicallyForced;
-use crate::numerics::system::SecondOrderSystem;
+use crate::numerics::problem::SecondOrderSystem;
 
 /// Duffing oscillator `μ q̈ + d q̇ + κ q + γ q³ = P cos Ωt` (`n = 1`).
 #[derive(Debug, Clone, Copy, PartialEq)]

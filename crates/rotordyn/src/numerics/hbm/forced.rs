@@ -1,6 +1,6 @@
 //! Periodically forced systems: a [`SecondOrderSystem`] whose excitation frequency can be set.
 
-use crate::numerics::system::SecondOrderSystem;
+use crate::numerics::problem::SecondOrderSystem;
 
 /// A [`SecondOrderSystem`] driven at an adjustable excitation frequency `Ω` (rad per unit
 /// time, the unit of `t` being the system's).

@@ -1,7 +1,7 @@
 //! Systems driven at two frequencies: a [`SecondOrderSystem`] whose excitation is a function
 //! of the two phases `θ₁ = Ω₁t`, `θ₂ = Ω₂t`.
 
-use crate::numerics::system::SecondOrderSystem;
+use crate::numerics::problem::SecondOrderSystem;
 
 /// A [`SecondOrderSystem`] excited quasi-periodically at the frequencies `Ω₁`, `Ω₂` (rad per
 /// unit time).

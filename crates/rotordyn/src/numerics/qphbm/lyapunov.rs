@@ -35,7 +35,7 @@ use super::forced::QuasiPeriodicallyForced;
 use super::lattice::{cos_index, sin_index, HarmonicSet};
 use crate::numerics::integrate::{Control, Dop853, Dop853Options, FirstOrderForm, OdeSystem};
 use crate::numerics::linalg::inverse;
-use crate::numerics::system::SecondOrderSystem;
+use crate::numerics::problem::SecondOrderSystem;
 
 /// Settings of [`torus_lyapunov`] and [`torus_time_check`].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -8,7 +8,7 @@
 use faer::c64;
 
 use super::forced::QuasiPeriodicallyForced;
-use crate::numerics::system::SecondOrderSystem;
+use crate::numerics::problem::SecondOrderSystem;
 
 /// Duffing oscillator under two harmonic loads.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,7 +1,5 @@
-//! Small dense linear-algebra helpers on row-major slices, backed by faer.
-//!
-//! All matrices here are square, row-major (`a[i·m + j]` is row `i`, column `j`), the
-//! convention of [`crate::numerics::system::SecondOrderSystem`] and of the Jacobians of this crate.
+//! LU factorisation with partial pivoting of square row-major matrices, backed by faer, and the
+//! inverse built from it.
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef};
@@ -137,16 +135,6 @@ pub fn inverse(a: &[f64], n: usize) -> Option<Vec<f64>> {
     Some(inv)
 }
 
-/// Euclidean norm.
-pub fn norm2(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
-/// Dot product.
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -169,50 +157,4 @@ mod tests {
         let mut b = [1.0, 1.0];
         assert!(lu.det_sign() == 0.0 || !lu.solve_in_place(&mut b) || lu.pivot_ratio() < 1e-12);
     }
-}
-
-/// Why [`newton`] stopped without a solution.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum NewtonFailure {
-    /// `max_iter` iterations without `|R| ≤ tol`, or a non-finite residual.
-    NotConverged {
-        /// Iterations done.
-        iterations: usize,
-        /// `|R|` (2-norm) at the end.
-        residual_norm: f64,
-    },
-    /// The Jacobian could not be factorised.
-    Singular,
-}
-
-/// Newton's method on `R(x) = 0` (`m` unknowns, `x` updated in place) with full steps, for
-/// the harmonic-balance engines: `eval(x, r, j)` writes the residual and its row-major
-/// Jacobian. Returns the iterations used once `|R|₂ ≤ tol`.
-pub fn newton(
-    x: &mut [f64],
-    tol: f64,
-    max_iter: usize,
-    mut eval: impl FnMut(&[f64], &mut [f64], &mut [f64]),
-) -> Result<usize, NewtonFailure> {
-    let m = x.len();
-    let mut r = vec![0.0; m];
-    let mut jx = vec![0.0; m * m];
-    for it in 0..=max_iter {
-        eval(x, &mut r, &mut jx);
-        let norm = norm2(&r);
-        if norm <= tol {
-            return Ok(it);
-        }
-        if it == max_iter || !norm.is_finite() {
-            return Err(NewtonFailure::NotConverged {
-                iterations: it,
-                residual_norm: norm,
-            });
-        }
-        if !DenseLu::new(&jx, m).solve_in_place(&mut r) {
-            return Err(NewtonFailure::Singular);
-        }
-        x.iter_mut().zip(&r).for_each(|(xi, d)| *xi -= d);
-    }
-    unreachable!("the loop returns at it == max_iter")
 }

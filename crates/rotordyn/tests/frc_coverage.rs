@@ -6,6 +6,7 @@
 use rotordyn::analysis::frc::{
     continue_frc, BranchEnd, Frc, FrcOptions, FrcSweep, StabilityMethod, StartMethod,
 };
+use rotordyn::model::drive::{Drive, DrivenRotor};
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::linalg::DenseLu;
 
@@ -159,11 +160,16 @@ fn a_linear_frc_needs_few_points_and_resolves_its_peaks() {
     );
     assert!(f.points.iter().all(|p| p.stable == Some(true)));
     let exact = |spin: f64| -> [f64; 5] {
-        let mut sys = s.clone();
-        sys.set_spin(spin);
-        let k = sys.statics().stiffness_n_m;
-        let m = sys.mass_matrix();
-        let d = sys.velocity_matrix_at(spin);
+        let sys = DrivenRotor::new(
+            &s,
+            Drive {
+                spin_rad_s: spin,
+                ..Drive::configured(&s)
+            },
+        );
+        let k = s.statics().stiffness_n_m;
+        let m = s.mass_matrix();
+        let d = s.velocity_matrix_at(spin);
         let fc = sys.excitation5(0.0);
         let fs = sys.excitation5(0.5 * std::f64::consts::PI / spin);
         let mut a = vec![0.0; 100];

@@ -24,10 +24,7 @@ fn hbm_p2p(hb: &mut HarmonicBalance<RotorHbm>, base: f64) -> (Vec<f64>, Vec<f64>
 }
 
 fn time_p2p(system: &RotorBearingSystem, omega: f64, spin: Option<f64>) -> [f64; 5] {
-    let mut s = system.clone();
-    if let Some(w) = spin {
-        s.set_spin(w);
-    }
+    let s = system;
     // at a locked ratio: the one orbit of the family at the relative phase of the harmonic
     // balance (support phase 0 at t = 0), not the envelope over the phases
     let opts = SteadyOptions {
@@ -38,8 +35,8 @@ fn time_p2p(system: &RotorBearingSystem, omega: f64, spin: Option<f64>) -> [f64;
         phase_resolution_deg: 360.0,
         ..Default::default()
     };
-    let mut runner = SteadyStateRunner::new(&s, opts);
-    let r = runner.run(omega, &RunState::rest(&s));
+    let mut runner = SteadyStateRunner::with_spin(s, spin.unwrap_or(s.spin()), opts);
+    let r = runner.run(omega, &RunState::rest(s));
     assert_eq!(
         r.outcome,
         Outcome::Steady,

@@ -6,6 +6,7 @@ use rotordyn::analysis::frc::{FrcSweep, RotorHbm};
 use rotordyn::analysis::torus::{
     continue_torus, solve_torus_points, Quality, RotorQp, TorusOptions,
 };
+use rotordyn::model::drive::{Drive, DrivenRotor};
 use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::hbm::HarmonicBalance;
 use rotordyn::numerics::integrate::{Control, Dop853, Dop853Options, FirstOrderForm};
@@ -90,9 +91,13 @@ fn the_envelope_matches_a_long_time_integration_at_an_irrational_ratio() {
     let p2p = env.peak_to_peak();
     // the reference: DOP853 from rest; the slowest decay is ≈ 15 1/s, so 1.5 s of transient
     // leave e^-20 of it, then 1.5 s of record (≈ 235 revolutions, the line covers the torus)
-    let mut sys = s.clone();
-    sys.set_support_frequency(wb * s.omega1());
-    sys.set_support_phase(0.0);
+    let sys = DrivenRotor::new(
+        &s,
+        Drive {
+            support_frequency_rad_s: wb * s.omega1(),
+            ..Drive::configured(&s)
+        },
+    );
     let mut form = FirstOrderForm::new(sys);
     let mut y = vec![0.0; 10];
     let mut solver = Dop853::new(

@@ -7,6 +7,7 @@ use rotordyn::analysis::steady::{
     slowest_decay_rate, Method, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
 };
 use rotordyn::analysis::sweep::{sweep, Direction, Start};
+use rotordyn::model::drive::{Drive, DrivenRotor};
 use rotordyn::model::pair::Preload;
 use rotordyn::model::system::BearingSpec;
 use rotordyn::model::system::{RotorBearingSystem, Spin, SystemSpec};
@@ -40,9 +41,14 @@ fn long_integration(
     record: f64,
     samples: usize,
 ) -> [f64; 5] {
-    let mut sys = system.clone();
-    sys.set_support_frequency(omega);
-    sys.set_support_phase(phase);
+    let sys = DrivenRotor::new(
+        system,
+        Drive {
+            support_frequency_rad_s: omega,
+            support_phase_rad: phase,
+            ..Drive::configured(system)
+        },
+    );
     let sigma = slowest_decay_rate(&sys, 0.0, &[0.0; 5]);
     let t_settle = decay_times / sigma;
     let mut form = FirstOrderForm::new(sys);

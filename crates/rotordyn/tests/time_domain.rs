@@ -3,6 +3,7 @@
 
 use rotordyn::analysis::steady::{Outcome, RunState, SteadyOptions, SteadyStateRunner};
 use rotordyn::analysis::sweep::{sweep, Direction, Start};
+use rotordyn::model::drive::DrivenRotor;
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, Support, SystemSpec};
 use rotordyn::numerics::integrate::{Control, Dop853, Dop853Options, FirstOrderForm};
 use rotordyn::numerics::linalg::{mat_vec, Mat5};
@@ -52,7 +53,7 @@ fn energy_is_conserved_without_damping_and_forcing() {
     let mut drifts = Vec::new();
     for rtol in [1e-9, 1e-12] {
         let mut y = y_init;
-        let mut form = FirstOrderForm::new(system.clone());
+        let mut form = FirstOrderForm::new(DrivenRotor::configured(&system));
         let mut integrator = Dop853::new(
             10,
             Dop853Options {
@@ -199,9 +200,8 @@ fn linear_steady_state_equals_the_exact_frf() {
 /// envelope of the exact superpositions over the same phases.
 #[test]
 fn linear_joint_response_is_the_superposition_of_both_frfs() {
-    let mut system = RotorBearingSystem::new(&linear_spec(3000.0, 2e-5)).unwrap();
+    let system = RotorBearingSystem::new(&linear_spec(3000.0, 2e-5)).unwrap();
     let spin = system.spin();
-    system.set_spin(spin);
     let omega = 2.0 * spin;
     let g = system.rotor().geometry().clone();
     let s = g.disk_position_m / g.shaft_length_m;

@@ -22,6 +22,7 @@
 //! cage (the paper's model). Displacements are scaled by the reference length z0 and the
 //! parameter by ω₁ for the arclength.
 
+use crate::model::drive::DrivenRotor;
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
 use crate::numerics::continuation::{
@@ -81,7 +82,7 @@ pub enum FrcError {
 /// The rotor as a periodically forced system for the harmonic balance.
 #[derive(Debug, Clone)]
 pub struct RotorHbm {
-    system: RotorBearingSystem,
+    rotor: DrivenRotor,
     sweep: FrcSweep,
     base: f64,
 }
@@ -129,18 +130,21 @@ impl RotorHbm {
             }
             _ => {}
         }
-        let mut s = system.clone();
-        s.set_support_phase(0.0);
         Ok(RotorHbm {
-            system: s,
+            rotor: DrivenRotor::configured(system),
             sweep,
             base: 0.0,
         })
     }
 
-    /// The wrapped system at the current frequency.
+    /// The wrapped (immutable) model.
     pub fn system(&self) -> &RotorBearingSystem {
-        &self.system
+        self.rotor.system()
+    }
+
+    /// The model at the current frequency.
+    pub fn rotor(&self) -> &DrivenRotor {
+        &self.rotor
     }
 }
 
@@ -149,19 +153,19 @@ impl SecondOrderSystem for RotorHbm {
         5
     }
     fn mass(&self, out: &mut [f64]) {
-        self.system.mass(out)
+        self.rotor.mass(out)
     }
     fn velocity_matrix(&self, out: &mut [f64]) {
-        self.system.velocity_matrix(out)
+        self.rotor.velocity_matrix(out)
     }
     fn restoring_force(&self, t: f64, q: &[f64], f: &mut [f64]) {
-        self.system.restoring_force(t, q, f)
+        self.rotor.restoring_force(t, q, f)
     }
     fn restoring_force_and_stiffness(&self, t: f64, q: &[f64], f: &mut [f64], k: &mut [f64]) {
-        self.system.restoring_force_and_stiffness(t, q, f, k)
+        self.rotor.restoring_force_and_stiffness(t, q, f, k)
     }
     fn excitation(&self, t: f64, p: &mut [f64]) {
-        SecondOrderSystem::excitation(&self.system, t, p)
+        SecondOrderSystem::excitation(&self.rotor, t, p)
     }
 }
 
@@ -169,12 +173,14 @@ impl PeriodicallyForced for RotorHbm {
     fn set_frequency(&mut self, omega: f64) {
         self.base = omega;
         let (a, b) = self.sweep.multiples();
+        let mut drive = *self.rotor.drive();
         if a > 0.0 {
-            self.system.set_support_frequency(a * omega);
+            drive.support_frequency_rad_s = a * omega;
         }
         if b > 0.0 {
-            self.system.set_spin(b * omega);
+            drive.spin_rad_s = b * omega;
         }
+        self.rotor.set_drive(drive);
     }
     fn frequency(&self) -> f64 {
         self.base

@@ -44,6 +44,7 @@
 //! window. NaN/Inf, a step-size underflow or a displacement beyond `displacement_bound_m` fail
 //! the point (the sweep goes on from the last good state).
 
+use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::integrate::{
     Control, DenseStep, Dop853, Dop853Options, IntegrateError, OdeSystem,
@@ -458,14 +459,14 @@ fn velocity_zero(
 /// on slices for any [`crate::numerics::SecondOrderSystem`]).
 #[derive(Debug, Clone)]
 struct RotorOde {
-    system: RotorBearingSystem,
+    system: DrivenRotor,
     mass_inverse: Mat5,
     velocity: Mat5,
     evaluations: usize,
 }
 
 impl RotorOde {
-    fn new(system: RotorBearingSystem) -> Self {
+    fn new(system: DrivenRotor) -> Self {
         let mut ode = RotorOde {
             system,
             mass_inverse: [[0.0; 5]; 5],
@@ -478,13 +479,13 @@ impl RotorOde {
 
     fn refresh(&mut self) {
         let mut m = [0.0; 25];
-        crate::numerics::linalg::flatten_into(self.system.mass_matrix(), &mut m);
+        crate::numerics::linalg::flatten_into(self.system.system().mass_matrix(), &mut m);
         let inv =
             crate::numerics::linalg::inverse(&m, 5).expect("the mass matrix is positive definite");
         for (i, row) in self.mass_inverse.iter_mut().enumerate() {
             row.copy_from_slice(&inv[5 * i..5 * i + 5]);
         }
-        self.velocity = self.system.velocity_matrix_at(self.system.spin());
+        self.velocity = self.system.velocity_matrix5();
     }
 }
 
@@ -565,12 +566,13 @@ pub fn phase_gap_deg(omega: f64, spin: f64, n: usize) -> f64 {
 }
 
 /// The slowest decay rate σ (1/s) of `system` linearised at `q` (tangent stiffness there) at
-/// its spin: `min −Re s` over the roots of `M s² + D s + K = 0`.
-pub fn slowest_decay_rate(system: &RotorBearingSystem, t: f64, q: &Vec5) -> f64 {
-    let (_, k) = system.force_and_stiffness5(t, q);
+/// its drive's spin: `min −Re s` over the roots of `M s² + D s + K = 0`.
+pub fn slowest_decay_rate(rotor: &DrivenRotor, t: f64, q: &Vec5) -> f64 {
+    let (_, k) = rotor.force_and_stiffness5(t, q);
+    let system = rotor.system();
     let modes = crate::analysis::modes::modes_of_matrices(
         system.mass_matrix(),
-        &system.velocity_matrix_at(system.spin()),
+        &rotor.velocity_matrix5(),
         &k,
         system.omega1(),
     );
@@ -622,7 +624,7 @@ fn state_error(dy: &[f64], w: f64) -> Vec5 {
 pub struct SteadyStateRunner {
     form: RotorOde,
     integrator: Dop853,
-    map: PeriodMap<RotorBearingSystem>,
+    map: PeriodMap<DrivenRotor>,
     opts: SteadyOptions,
     last_h: Option<f64>,
 }
@@ -635,8 +637,17 @@ struct Shot {
 }
 
 impl SteadyStateRunner {
-    /// A runner for `system` (cloned) with `opts`.
+    /// A runner for `system` (cloned) at its configured spin, with `opts`.
     pub fn new(system: &RotorBearingSystem, opts: SteadyOptions) -> Self {
+        Self::with_spin(system, system.spin(), opts)
+    }
+
+    /// A runner for `system` (cloned) at spin `spin_rad_s` (rad/s), with `opts`.
+    pub fn with_spin(system: &RotorBearingSystem, spin_rad_s: f64, opts: SteadyOptions) -> Self {
+        let drive = Drive {
+            spin_rad_s,
+            ..Drive::configured(system)
+        };
         let integrator = Dop853::new(
             10,
             Dop853Options {
@@ -651,9 +662,9 @@ impl SteadyStateRunner {
             ..Default::default()
         };
         SteadyStateRunner {
-            form: RotorOde::new(system.clone()),
+            form: RotorOde::new(DrivenRotor::new(system, drive)),
             integrator,
-            map: PeriodMap::new(system.clone(), &shooting),
+            map: PeriodMap::new(DrivenRotor::new(system, drive), &shooting),
             opts,
             last_h: None,
         }
@@ -661,13 +672,17 @@ impl SteadyStateRunner {
 
     /// The system being integrated.
     pub fn system(&self) -> &RotorBearingSystem {
-        &self.form.system
+        self.form.system.system()
     }
 
     fn set_support(&mut self, omega: f64, phase: f64) {
         for sys in [&mut self.form.system, self.map.system_mut()] {
-            sys.set_support_frequency(omega);
-            sys.set_support_phase(phase);
+            let drive = Drive {
+                support_frequency_rad_s: omega,
+                support_phase_rad: phase,
+                ..*sys.drive()
+            };
+            sys.set_drive(drive);
         }
     }
 
@@ -684,7 +699,12 @@ impl SteadyStateRunner {
         let sys = &self.form.system;
         let spin = sys.spin();
         let unbalance = sys.unbalance_active();
-        let support = sys.excitation().support_force_n.iter().any(|f| *f != 0.0);
+        let support = sys
+            .system()
+            .excitation()
+            .support_force_n
+            .iter()
+            .any(|f| *f != 0.0);
         let tw = window_length(spin, omega, unbalance, &self.opts);
         let slow = (2.0 * PI / omega).max(if unbalance { 2.0 * PI / spin } else { 0.0 });
         let kind = if !unbalance {

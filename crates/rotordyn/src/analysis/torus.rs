@@ -11,6 +11,7 @@
 //! the arclength; residuals by the preload force. The fixed cage only (the restoring force
 //! must not depend on time).
 
+use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
 use crate::numerics::continuation::{trace, ContinuationOptions, ObserverControl, StopReason};
@@ -27,7 +28,7 @@ use thiserror::Error;
 /// The rotor as a quasi-periodically forced system.
 #[derive(Debug, Clone)]
 pub struct RotorQp {
-    system: RotorBearingSystem,
+    rotor: DrivenRotor,
     omega: [f64; 2],
 }
 
@@ -47,17 +48,21 @@ impl RotorQp {
                 ));
             }
         }
-        let mut s = system.clone();
-        s.set_support_phase(0.0);
+        let rotor = DrivenRotor::configured(system);
         Ok(Self {
-            omega: [s.spin(), s.support_frequency()],
-            system: s,
+            omega: [rotor.spin(), rotor.support_frequency()],
+            rotor,
         })
     }
 
-    /// The wrapped system at the current frequencies.
+    /// The wrapped (immutable) model.
     pub fn system(&self) -> &RotorBearingSystem {
-        &self.system
+        self.rotor.system()
+    }
+
+    /// The model at the current frequencies.
+    pub fn rotor(&self) -> &DrivenRotor {
+        &self.rotor
     }
 }
 
@@ -66,16 +71,16 @@ impl SecondOrderSystem for RotorQp {
         5
     }
     fn mass(&self, out: &mut [f64]) {
-        self.system.mass(out)
+        self.rotor.mass(out)
     }
     fn velocity_matrix(&self, out: &mut [f64]) {
-        self.system.velocity_matrix(out)
+        self.rotor.velocity_matrix(out)
     }
     fn restoring_force(&self, _t: f64, q: &[f64], f: &mut [f64]) {
-        self.system.restoring_force(0.0, q, f)
+        self.rotor.restoring_force(0.0, q, f)
     }
     fn restoring_force_and_stiffness(&self, _t: f64, q: &[f64], f: &mut [f64], k: &mut [f64]) {
-        self.system.restoring_force_and_stiffness(0.0, q, f, k)
+        self.rotor.restoring_force_and_stiffness(0.0, q, f, k)
     }
     fn excitation(&self, t: f64, p: &mut [f64]) {
         self.torus_excitation([self.omega[0] * t, self.omega[1] * t], p)
@@ -85,14 +90,17 @@ impl SecondOrderSystem for RotorQp {
 impl QuasiPeriodicallyForced for RotorQp {
     fn set_frequencies(&mut self, omega: [f64; 2]) {
         self.omega = omega;
-        self.system.set_spin(omega[0]);
-        self.system.set_support_frequency(omega[1]);
+        self.rotor.set_drive(Drive {
+            spin_rad_s: omega[0],
+            support_frequency_rad_s: omega[1],
+            support_phase_rad: 0.0,
+        });
     }
     fn frequencies(&self) -> [f64; 2] {
         self.omega
     }
     fn torus_excitation(&self, theta: [f64; 2], p: &mut [f64]) {
-        let e = self.system.excitation();
+        let e = self.rotor.system().excitation();
         let w2 = self.omega[0] * self.omega[0];
         let (s, c) = theta[0].sin_cos();
         let (ua, ub) = (e.unbalance_per_spin2[0] * w2, e.unbalance_per_spin2[1] * w2);

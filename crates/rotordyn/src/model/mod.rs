@@ -4,9 +4,11 @@
 //! - coordinates and inertia: [`rotor`];
 //! - one bearing's local frame, contact geometry and force law: [`bearing`];
 //! - how the shaft's coordinates load bearings A and B (back-to-back, mirrored frame): [`pair`];
-//! - excitation signs: [`excitation`].
+//! - excitation signs: [`excitation`];
+//! - the run state (spin, support frequency and phase) and the driven rotor: [`drive`].
 
 pub mod bearing;
+pub mod drive;
 pub mod error;
 pub mod excitation;
 pub mod hertz;

@@ -14,7 +14,6 @@ use super::rotor::{Rotor, RotorGeometry};
 use crate::numerics::linalg::{
     generalized_symmetric_eigenvalues, mat_vec, solve5, Mat5, Vec5, ZERO5,
 };
-use crate::numerics::SecondOrderSystem;
 
 /// How the bearings are modelled.
 #[derive(Debug, Clone, PartialEq)]
@@ -116,8 +115,6 @@ pub struct RotorBearingSystem {
     excitation: Excitation,
     damping: f64,
     spin: f64,
-    support_frequency: f64,
-    support_phase: f64,
     statics: StaticState,
     omega1: f64,
 }
@@ -176,8 +173,6 @@ impl RotorBearingSystem {
             excitation,
             damping,
             spin: 0.0,
-            support_frequency: 0.0,
-            support_phase: 0.0,
             statics: StaticState {
                 displacement_m: [0.0; 5],
                 stiffness_n_m: ZERO5,
@@ -243,31 +238,14 @@ impl RotorBearingSystem {
     pub fn damping(&self) -> f64 {
         self.damping
     }
-    /// Spin Ω (rad/s).
+    /// The spin Ω configured in the spec (rad/s): the spin of
+    /// [`Drive::configured`](super::drive::Drive::configured). Studies that vary Ω or ω hold
+    /// their own [`Drive`](super::drive::Drive).
     pub fn spin(&self) -> f64 {
         self.spin
     }
-    /// Sets the spin Ω (rad/s).
-    pub fn set_spin(&mut self, spin: f64) {
-        self.spin = spin;
-    }
-    /// Support-vibration frequency ω (rad/s).
-    pub fn support_frequency(&self) -> f64 {
-        self.support_frequency
-    }
-    /// Sets the support-vibration frequency ω (rad/s).
-    pub fn set_support_frequency(&mut self, omega: f64) {
-        self.support_frequency = omega;
-    }
-    /// Phase ψ of the support vibration `sin(ωt + ψ)` (rad).
-    pub fn support_phase(&self) -> f64 {
-        self.support_phase
-    }
-    /// Sets the phase ψ of the support vibration (rad).
-    pub fn set_support_phase(&mut self, phase: f64) {
-        self.support_phase = phase;
-    }
-    /// Whether the unbalance excites the rotor (non-zero eccentricity and spin).
+    /// Whether the unbalance excites the rotor at the configured spin (non-zero eccentricity and
+    /// spin).
     pub fn unbalance_active(&self) -> bool {
         self.spec.unbalance_eccentricity_m > 0.0 && self.spin != 0.0
     }
@@ -304,29 +282,29 @@ impl RotorBearingSystem {
         d
     }
 
-    /// Azimuth of ball 0 at time `t` (rad); 0 for linear supports.
+    /// Azimuth of ball 0 at time `t` (s) for spin `spin` (rad/s); 0 for linear supports.
     #[inline]
-    pub fn cage_angle(&self, t: f64) -> f64 {
+    pub fn cage_angle(&self, spin: f64, t: f64) -> f64 {
         match &self.support {
-            Support::Ball(p) => p.cage_angle(self.spin, t),
+            Support::Ball(p) => p.cage_angle(spin, t),
             Support::Linear(_) => 0.0,
         }
     }
 
-    /// Restoring force `K(q, t)` (N).
+    /// Restoring force `K(q)` (N) with ball 0 at azimuth `cage_angle` (rad).
     #[inline]
-    pub fn force5(&self, t: f64, q: &Vec5) -> Vec5 {
+    pub fn force_at_cage(&self, q: &Vec5, cage_angle: f64) -> Vec5 {
         match &self.support {
-            Support::Ball(p) => p.force(q, self.cage_angle(t)),
+            Support::Ball(p) => p.force(q, cage_angle),
             Support::Linear(s) => mat_vec(&s.stiffness(), q),
         }
     }
 
-    /// Restoring force and tangent stiffness (N, N/m).
+    /// Restoring force and tangent stiffness (N, N/m) with ball 0 at azimuth `cage_angle` (rad).
     #[inline]
-    pub fn force_and_stiffness5(&self, t: f64, q: &Vec5) -> (Vec5, Mat5) {
+    pub fn force_and_stiffness_at_cage(&self, q: &Vec5, cage_angle: f64) -> (Vec5, Mat5) {
         match &self.support {
-            Support::Ball(p) => p.force_and_stiffness(q, self.cage_angle(t)),
+            Support::Ball(p) => p.force_and_stiffness(q, cage_angle),
             Support::Linear(s) => {
                 let k = s.stiffness();
                 (mat_vec(&k, q), k)
@@ -334,19 +312,14 @@ impl RotorBearingSystem {
         }
     }
 
-    /// External force `Q(t)` (N) at the current Ω and ω.
-    #[inline]
-    pub fn excitation5(&self, t: f64) -> Vec5 {
-        self.excitation
-            .force(self.spin, self.support_frequency, self.support_phase, t)
-    }
-
     /// Newton on `K(q) = Q_g` with a backtracking line search on `|K(q) − Q_g|`.
     fn solve_static_equilibrium(&self) -> Result<StaticState, ModelError> {
         let target = self.excitation.gravity_force_n;
+        // the cage at t = 0, where its angle does not depend on the spin
+        let cage = self.cage_angle(0.0, 0.0);
         let mut q = [0.0; 5];
         let residual = |q: &Vec5| -> (Vec5, f64) {
-            let f = self.force5(0.0, q);
+            let f = self.force_at_cage(q, cage);
             let r: Vec5 = std::array::from_fn(|i| f[i] - target[i]);
             (r, r.iter().map(|v| v * v).sum::<f64>().sqrt())
         };
@@ -363,7 +336,7 @@ impl RotorBearingSystem {
                 });
             }
             iterations += 1;
-            let (_, k) = self.force_and_stiffness5(0.0, &q);
+            let (_, k) = self.force_and_stiffness_at_cage(&q, cage);
             let dq = solve5(&k, &r).ok_or(ModelError::NoConvergence {
                 what: "static equilibrium (singular stiffness)",
                 iterations,
@@ -382,37 +355,12 @@ impl RotorBearingSystem {
                 step *= 0.5;
             }
         }
-        let (_, stiffness) = self.force_and_stiffness5(0.0, &q);
+        let (_, stiffness) = self.force_and_stiffness_at_cage(&q, cage);
         Ok(StaticState {
             displacement_m: q,
             stiffness_n_m: stiffness,
             iterations,
         })
-    }
-}
-
-impl SecondOrderSystem for RotorBearingSystem {
-    fn dim(&self) -> usize {
-        5
-    }
-    fn mass(&self, out: &mut [f64]) {
-        crate::numerics::linalg::flatten_into(self.rotor.mass_matrix(), out);
-    }
-    fn velocity_matrix(&self, out: &mut [f64]) {
-        crate::numerics::linalg::flatten_into(&self.velocity_matrix_at(self.spin), out);
-    }
-    fn restoring_force(&self, t: f64, q: &[f64], f: &mut [f64]) {
-        let q5: Vec5 = q.try_into().expect("rotor system has 5 coordinates");
-        f.copy_from_slice(&self.force5(t, &q5));
-    }
-    fn restoring_force_and_stiffness(&self, t: f64, q: &[f64], f: &mut [f64], k: &mut [f64]) {
-        let q5: Vec5 = q.try_into().expect("rotor system has 5 coordinates");
-        let (f5, k5) = self.force_and_stiffness5(t, &q5);
-        f.copy_from_slice(&f5);
-        crate::numerics::linalg::flatten_into(&k5, k);
-    }
-    fn excitation(&self, t: f64, p: &mut [f64]) {
-        p.copy_from_slice(&self.excitation5(t));
     }
 }
 
@@ -446,7 +394,7 @@ mod tests {
         let q = s.statics().displacement_m;
         assert!(q[1] < 0.0 && q[3] < 0.0, "{q:?}");
         // the bearings carry the weight: vertical reactions add up to m g
-        let f = s.force5(0.0, &q);
+        let f = s.force_at_cage(&q, s.cage_angle(s.spin(), 0.0));
         let w = s.rotor().total_mass_kg() * 9.81;
         assert!(
             ((f[1] + f[3]) + w).abs() < 1e-8 * w,

@@ -13,7 +13,7 @@
 use crate::config::ConfigError;
 use anyhow::{Context, Result};
 use rotordyn::analysis::steady::{
-    Diagnostics, Method, OrbitStability, Outcome, RunState, SteadyResult,
+    Diagnostics, Failure, Method, OrbitStability, Outcome, RunState, SteadyResult,
 };
 use rotordyn::analysis::sweep::{Direction, Resume, SweepPoint};
 use serde_json::{json, Value};
@@ -132,7 +132,7 @@ fn encode_result(r: &SteadyResult) -> Value {
     let (kind, message) = match &r.outcome {
         Outcome::Steady => ("steady", String::new()),
         Outcome::NotSteady => ("not_steady", String::new()),
-        Outcome::Failed(m) => ("failed", m.clone()),
+        Outcome::Failed(m) => ("failed", m.to_string()),
     };
     json!({
         "omega_rad_s": hex(r.omega_rad_s),
@@ -156,7 +156,7 @@ fn decode_result(v: &Value) -> Option<SteadyResult> {
     let outcome = match v["outcome"].as_str()? {
         "steady" => Outcome::Steady,
         "not_steady" => Outcome::NotSteady,
-        "failed" => Outcome::Failed(v["message"].as_str()?.to_string()),
+        "failed" => Outcome::Failed(Failure::Recorded(v["message"].as_str()?.to_string())),
         _ => return None,
     };
     Some(SteadyResult {
@@ -379,7 +379,7 @@ mod tests {
             max_m: [0.2; 5],
             mean_m: [0.3; 5],
             rms_m: [0.4; 5],
-            outcome: Outcome::Failed("step size underflow at t = 1".into()),
+            outcome: Outcome::Failed(Failure::Recorded("step size underflow at t = 1".into())),
             windows: 7,
             window_s: 0.01,
             simulated_s: 0.07,

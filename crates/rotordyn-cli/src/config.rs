@@ -5,6 +5,7 @@ use rotordyn::model::bearing::BallBearingSpec;
 use rotordyn::model::pair::{Cage, PairSpec, Preload};
 use rotordyn::model::rotor::RotorGeometry;
 use rotordyn::model::system::{BearingSpec, Gravity, Spin, SystemSpec};
+use rotordyn::model::{Field, ModelError};
 use serde::Deserialize;
 use std::fmt;
 use std::path::Path;
@@ -34,6 +35,55 @@ impl fmt::Display for ConfigError {
 }
 
 impl std::error::Error for ConfigError {}
+
+/// The TOML key of an engine spec field.
+pub fn toml_key(field: Field) -> &'static str {
+    match field {
+        Field::ShaftLength => "rotor.shaft_length_m",
+        Field::ShaftDiameter => "rotor.shaft_diameter_m",
+        Field::ShaftDensity => "rotor.shaft_density_kg_m3",
+        Field::DiskMass => "rotor.disk_mass_kg",
+        Field::DiskPosition => "rotor.disk_position_m",
+        Field::DiskDiametralInertia => "rotor.disk_diametral_inertia_kg_m2",
+        Field::DiskPolarInertia => "rotor.disk_polar_inertia_kg_m2",
+        Field::Rotor => "rotor",
+        Field::Bearing => "bearing",
+        Field::InnerRaceRadius => "bearing.inner_race_radius_m",
+        Field::OuterRaceRadius => "bearing.outer_race_radius_m",
+        Field::GrooveRadius => "bearing.groove_radius_m",
+        Field::BallDiameter => "bearing.ball_diameter_m",
+        Field::BallCount => "bearing.ball_count",
+        Field::YoungsModulus => "bearing.youngs_modulus_pa",
+        Field::PoissonRatio => "bearing.poisson_ratio",
+        Field::FreeContactAngle => "bearing.free_contact_angle_deg",
+        Field::HertzConstant => "bearing.kn_n_per_m1_5",
+        Field::CagePhase => "bearing.cage_phase_deg",
+        Field::RadialStiffness => "bearing.radial_stiffness_n_m",
+        Field::AxialStiffness => "bearing.axial_stiffness_n_m",
+        Field::PreloadForce => "preload.force_n",
+        Field::PreloadApproach => "preload.axial_approach_m",
+        Field::PreloadContactAngle => "preload.contact_angle_deg",
+        Field::Damping => "damping.coefficient_n_s_m",
+        Field::UnbalanceEccentricity => "excitation.unbalance_eccentricity_m",
+        Field::SupportAcceleration => "excitation.support_acceleration_m_s2",
+        Field::SpinBar => "excitation.spin_bar",
+        Field::SpinRadPerS => "excitation.spin_rad_s",
+        Field::GravityAcceleration => "gravity.acceleration_m_s2",
+        Field::GravityDirection => "gravity.direction",
+        // a field added to the engine without a key here: its engine path
+        other => other.path(),
+    }
+}
+
+impl From<ModelError> for ConfigError {
+    /// The engine's message with the field named by its TOML key.
+    fn from(e: ModelError) -> Self {
+        match e.field() {
+            Some(field) => ConfigError(format!("{}: {}", toml_key(field), e.reason())),
+            None => ConfigError(e.to_string()),
+        }
+    }
+}
 
 fn err(msg: impl Into<String>) -> ConfigError {
     ConfigError(msg.into())

@@ -166,12 +166,16 @@ fn linear_bearings_give_the_exact_linear_frf_by_continuation() {
 fn non_periodic_cases_are_refused_with_a_pointer_to_the_lock_ratio() {
     let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
     match RotorHbm::new(&s, FrcSweep::Frequency) {
-        Err(FrcError::NotPeriodic(m)) => assert!(m.contains("--lock-ratio"), "{m}"),
-        other => panic!("expected NotPeriodic, got {other:?}"),
+        Err(e @ FrcError::JointExcitationNotLocked) => {
+            assert!(e.to_string().contains("--lock-ratio"), "{e}")
+        }
+        other => panic!("expected JointExcitationNotLocked, got {other:?}"),
     }
     match RotorHbm::new(&s, FrcSweep::Spin) {
-        Err(FrcError::NotPeriodic(m)) => assert!(m.contains("--lock-ratio"), "{m}"),
-        other => panic!("expected NotPeriodic, got {other:?}"),
+        Err(e @ FrcError::SpinSweepWithSupport) => {
+            assert!(e.to_string().contains("--lock-ratio"), "{e}")
+        }
+        other => panic!("expected SpinSweepWithSupport, got {other:?}"),
     }
     let mut spec = SystemSpec::paper_default();
     spec.unbalance_eccentricity_m = 0.0;
@@ -181,7 +185,7 @@ fn non_periodic_cases_are_refused_with_a_pointer_to_the_lock_ratio() {
     let s = RotorBearingSystem::new(&spec).unwrap();
     assert!(matches!(
         RotorHbm::new(&s, FrcSweep::Frequency),
-        Err(FrcError::Unsupported(_))
+        Err(FrcError::RotatingCage)
     ));
 }
 

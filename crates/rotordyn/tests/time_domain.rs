@@ -1,7 +1,7 @@
 //! Time integration on the rotor: energy, exact linear responses, sweeps.
 #![allow(clippy::needless_range_loop)]
 
-use rotordyn::analysis::steady::{Outcome, RunState, SteadyOptions, SteadyStateRunner};
+use rotordyn::analysis::steady::{Failure, Outcome, RunState, SteadyOptions, SteadyStateRunner};
 use rotordyn::analysis::sweep::{sweep, Direction, Start};
 use rotordyn::model::drive::DrivenRotor;
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, Support, SystemSpec};
@@ -315,7 +315,14 @@ fn sweeps_do_not_depend_on_threads_and_go_on_after_a_failure() {
     assert_eq!(c.len(), 3);
     for p in &c {
         match &p.result.outcome {
-            Outcome::Failed(m) => assert!(m.contains("beyond the bound"), "{m}"),
+            Outcome::Failed(
+                f @ Failure::BeyondBound {
+                    value_m, bound_m, ..
+                },
+            ) => {
+                assert!(value_m.abs() > *bound_m, "{f}");
+                assert!(f.to_string().contains("beyond the bound"), "{f}");
+            }
             o => panic!("expected a failure, got {o:?}"),
         }
     }

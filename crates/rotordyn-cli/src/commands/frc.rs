@@ -9,7 +9,7 @@ use crate::output::{csv_row, csv_string, num, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Series};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::frc::{
-    bifurcation_name, branch_end_name, continue_frc, Frc, FrcError, FrcOptions, FrcPoint, FrcSweep,
+    bifurcation_name, branch_end_name, continue_frc, Frc, FrcOptions, FrcPoint, FrcSweep,
     StabilityMethod, StartMethod,
 };
 use serde_json::json;
@@ -188,7 +188,7 @@ pub fn execute(
         }
     })
     .map_err(|e| match e {
-        FrcError::NotPeriodic(m) | FrcError::Unsupported(m) => anyhow::Error::new(ConfigError(m)),
+        e if e.is_input_error() => anyhow::Error::new(ConfigError(e.to_string())),
         other => anyhow::anyhow!("{other}"),
     })?;
     bar.finish_and_clear();

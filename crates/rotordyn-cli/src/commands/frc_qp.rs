@@ -10,8 +10,8 @@ use crate::output::{csv_row, csv_string, num, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Series};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::torus::{
-    continue_torus, solve_torus_points, Quality, StabilitySource, TorusCurve, TorusError,
-    TorusOptions, TorusPoint,
+    continue_torus, solve_torus_points, Quality, StabilitySource, TorusCurve, TorusOptions,
+    TorusPoint,
 };
 use rotordyn::numerics::qphbm::Truncation;
 use serde_json::json;
@@ -249,9 +249,7 @@ pub fn execute(
         None => continue_torus(s, opts, observer),
     }
     .map_err(|e| match e {
-        TorusError::Unsupported(m) | TorusError::InvalidOptions(m) => {
-            anyhow::Error::new(ConfigError(m))
-        }
+        e if e.is_input_error() => anyhow::Error::new(ConfigError(e.to_string())),
         other => anyhow::anyhow!("{other}"),
     })?;
     bar.finish_and_clear();

@@ -30,7 +30,7 @@ pub struct Context {
 pub fn setup(cli: &Cli) -> Result<Context> {
     let loaded = config::load(cli.config.as_deref(), &cli.set)?;
     let spec = loaded.config.to_spec()?;
-    let system = RotorBearingSystem::new(&spec).map_err(|e| ConfigError(e.to_string()))?;
+    let system = RotorBearingSystem::new(&spec).map_err(ConfigError::from)?;
     derived_checks(&system)?;
     loaded
         .config

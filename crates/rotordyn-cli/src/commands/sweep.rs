@@ -86,7 +86,7 @@ fn row(p: &SweepPoint, w1: f64, z0: f64) -> Vec<String> {
     v.push(num(d.decay_rate_1_s));
     v.push(num(d.min_time_s));
     v.push(match (&r.outcome, &d.note) {
-        (Outcome::Failed(m), _) => m.clone(),
+        (Outcome::Failed(m), _) => m.to_string(),
         (_, Some(n)) => n.clone(),
         _ => String::new(),
     });

@@ -65,18 +65,78 @@ impl FrcSweep {
     }
 }
 
-/// Failure of a continuation set-up or run.
+/// Failure of a continuation set-up or run. `Display` gives the message the command-line tool
+/// prints.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum FrcError {
-    /// The excitation is not periodic in the requested case.
-    #[error("{0}")]
-    NotPeriodic(String),
-    /// The model is outside what the harmonic balance handles.
-    #[error("{0}")]
-    Unsupported(String),
-    /// The continuation could not start or failed.
-    #[error("continuation failed: {0}")]
-    Continuation(String),
+    /// A rotating cage adds the incommensurate ball-pass excitation: not periodic.
+    #[error(
+        "harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds the incommensurate ball-pass excitation; use `rotordyn sweep` for it"
+    )]
+    RotatingCage,
+    /// A frequency sweep with both excitations on, not locked: quasi-periodic.
+    #[error(
+        "unbalance and support vibration together are not periodic unless their frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch one off (--set excitation.unbalance_eccentricity_m=0); the quasi-periodic case is computed by `rotordyn sweep`"
+    )]
+    JointExcitationNotLocked,
+    /// A spin sweep with support vibration, not locked: quasi-periodic.
+    #[error(
+        "a spin sweep with support vibration is not periodic unless the frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch the support vibration off (--set excitation.support_acceleration_m_s2=[0,0,0,0,0])"
+    )]
+    SpinSweepWithSupport,
+    /// A lock ratio `p/q` with a zero term.
+    #[error("--lock-ratio must be positive")]
+    LockRatioNotPositive {
+        /// Numerator (support harmonic).
+        p: u32,
+        /// Denominator (unbalance harmonic).
+        q: u32,
+    },
+    /// The lock ratio's harmonics exceed the truncation.
+    #[error(
+        "--lock-ratio {p}/{q}: the support vibration is harmonic {p} and the unbalance harmonic {q} of the base frequency Ω/{q}, so the harmonic balance needs --harmonics of at least {needed} (H = {harmonics})",
+        needed = (*p).max(*q)
+    )]
+    TooFewHarmonics {
+        /// Numerator (support harmonic).
+        p: u32,
+        /// Denominator (unbalance harmonic).
+        q: u32,
+        /// The truncation H.
+        harmonics: usize,
+    },
+    /// No branch could be started anywhere in the range.
+    #[error(
+        "continuation failed: no periodic solution could be started anywhere in {variable} = {from_bar}–{to_bar}: Newton from the linear response and the continuation in the excitation amplitude failed at {variable} = {}",
+        failed_at_bar.iter().map(|f| format!("{f:.4}")).collect::<Vec<_>>().join(", ")
+    )]
+    NoBranch {
+        /// The swept variable's symbol (`ω̄` or `Ω̄`).
+        variable: &'static str,
+        /// Start of the range (dimensionless).
+        from_bar: f64,
+        /// End of the range (dimensionless).
+        to_bar: f64,
+        /// Where starts were tried and failed (dimensionless).
+        failed_at_bar: Vec<f64>,
+    },
+    /// An option outside its range (the engine field is named).
+    #[error("{field}: {reason}")]
+    InvalidOption {
+        /// The field of the options struct.
+        field: &'static str,
+        /// Why, with the value.
+        reason: String,
+    },
+}
+
+impl FrcError {
+    /// Whether the error is about the case or the options (the user's input) rather than a
+    /// numerical failure.
+    pub fn is_input_error(&self) -> bool {
+        !matches!(self, FrcError::NoBranch { .. })
+    }
 }
 
 /// The rotor as a periodically forced system for the harmonic balance.
@@ -92,11 +152,7 @@ impl RotorHbm {
     pub fn new(system: &RotorBearingSystem, sweep: FrcSweep) -> Result<Self, FrcError> {
         if let Support::Ball(p) = system.support() {
             if p.cage() == Cage::Rotating {
-                return Err(FrcError::Unsupported(
-                    "harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds the \
-                     incommensurate ball-pass excitation; use `rotordyn sweep` for it"
-                        .into(),
-                ));
+                return Err(FrcError::RotatingCage);
             }
         }
         let unbalance = system.spec().unbalance_eccentricity_m > 0.0;
@@ -107,26 +163,11 @@ impl RotorHbm {
             .any(|a| *a != 0.0);
         match sweep {
             FrcSweep::Frequency if unbalance && system.spin() != 0.0 => {
-                return Err(FrcError::NotPeriodic(
-                    "unbalance and support vibration together are not periodic unless their \
-                     frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch one off \
-                     (--set excitation.unbalance_eccentricity_m=0); the quasi-periodic case is \
-                     computed by `rotordyn sweep`"
-                        .into(),
-                ))
+                return Err(FrcError::JointExcitationNotLocked)
             }
-            FrcSweep::Spin if support => {
-                return Err(FrcError::NotPeriodic(
-                    "a spin sweep with support vibration is not periodic unless the frequencies \
-                     are locked: give --lock-ratio r (ω = r·Ω), or switch the support vibration \
-                     off (--set excitation.support_acceleration_m_s2=[0,0,0,0,0])"
-                        .into(),
-                ))
-            }
+            FrcSweep::Spin if support => return Err(FrcError::SpinSweepWithSupport),
             FrcSweep::Locked { p, q } if p == 0 || q == 0 => {
-                return Err(FrcError::NotPeriodic(
-                    "--lock-ratio must be positive".into(),
-                ))
+                return Err(FrcError::LockRatioNotPositive { p, q })
             }
             _ => {}
         }
@@ -602,10 +643,7 @@ pub fn continue_frc(
     let h = opts.harmonics.max(1);
     if let FrcSweep::Locked { p, q } = sweep {
         if p.max(q) as usize > h {
-            return Err(FrcError::Unsupported(format!(
-                "--lock-ratio {p}/{q}: the support vibration is harmonic {p} and the unbalance harmonic {q} of the base frequency Ω/{q}, so the harmonic balance needs --harmonics of at least {} (H = {h})",
-                p.max(q)
-            )));
+            return Err(FrcError::TooFewHarmonics { p, q, harmonics: h });
         }
     }
     let mut hb = HarmonicBalance::new(rotor, h, opts.oversampling.max(2));
@@ -788,14 +826,12 @@ pub fn continue_frc(
         }
     }
     if branches.is_empty() {
-        return Err(FrcError::Continuation(format!(
-            "no periodic solution could be started anywhere in {var} = {lo_bar}–{hi_bar}: Newton from the linear response and the continuation in the excitation amplitude failed at {var} = {}",
-            failed
-                .iter()
-                .map(|f| format!("{f:.4}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )));
+        return Err(FrcError::NoBranch {
+            variable: var,
+            from_bar: lo_bar,
+            to_bar: hi_bar,
+            failed_at_bar: failed,
+        });
     }
     let covered = union(branches.iter().map(|b| b.span_bar).collect());
     let gaps = complement(lo_bar, hi_bar, &covered, tol)

@@ -34,7 +34,7 @@ pub fn record_orbit(
     let mut runner = SteadyStateRunner::new(system, opts);
     let steady = runner.run(omega, start);
     if let Outcome::Failed(m) = &steady.outcome {
-        return Err(m.clone());
+        return Err(format!("{m}"));
     }
     let duration = duration.unwrap_or(2.0 * steady.window_s);
     let dt = duration / samples as f64;

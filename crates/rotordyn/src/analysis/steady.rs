@@ -50,8 +50,9 @@ use crate::numerics::integrate::{
     Control, DenseStep, Dop853, Dop853Options, IntegrateError, OdeSystem,
 };
 use crate::numerics::linalg::{Mat5, Vec5};
-use crate::numerics::shooting::{PeriodMap, PeriodicOrbit, ShootingOptions};
+use crate::numerics::shooting::{PeriodMap, PeriodicOrbit, ShootingError, ShootingOptions};
 use std::f64::consts::PI;
+use thiserror::Error;
 
 /// Settings of the steady-state computation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -189,8 +190,62 @@ pub enum Outcome {
     Steady,
     /// `max_windows` reached without agreement; the last window is reported.
     NotSteady,
-    /// The integration failed; the message says why and where.
-    Failed(String),
+    /// The integration failed; the [`Failure`] says why and where.
+    Failed(Failure),
+}
+
+/// Why a steady-state run failed, with the numbers of where. `Display` gives the message of the
+/// outputs' `message` columns.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum Failure {
+    /// A displacement left the bound [`SteadyOptions::displacement_bound_m`].
+    #[error(
+        "displacement q[{coordinate}] = {value_m:.3e} m beyond the bound {bound_m:.3e} m at t = {t_s:.6} s"
+    )]
+    BeyondBound {
+        /// Index of the coordinate in `q = [x1, y1, x2, y2, z]`.
+        coordinate: usize,
+        /// Its value (m).
+        value_m: f64,
+        /// The bound (m).
+        bound_m: f64,
+        /// Time of the step end where it was seen (s).
+        t_s: f64,
+    },
+    /// The time integration failed.
+    #[error("integration failed: {0}")]
+    Integration(#[from] IntegrateError),
+    /// The shooting iteration failed.
+    #[error("shooting failed: {0}")]
+    Shooting(#[from] ShootingError),
+    /// The periodic orbit found by shooting is unstable (the run then marches instead).
+    #[error(
+        "the periodic orbit found by shooting is unstable (largest multiplier {max_multiplier:.4}); marched instead"
+    )]
+    UnstableOrbit {
+        /// The largest Floquet multiplier modulus.
+        max_multiplier: f64,
+    },
+    /// A failure at one relative phase of a family of locked orbits.
+    #[error("relative phase {phase} of {phases}: {source}")]
+    RelativePhase {
+        /// The relative phase index (0-based; 0 is the sweep's own phase).
+        phase: usize,
+        /// The number of relative phases.
+        phases: usize,
+        /// What failed there.
+        source: Box<Failure>,
+    },
+    /// A failure read back from a record (a checkpoint), known by its message only.
+    #[error("{0}")]
+    Recorded(String),
+}
+
+impl From<Failure> for String {
+    fn from(f: Failure) -> String {
+        f.to_string()
+    }
 }
 
 impl Outcome {
@@ -752,7 +807,7 @@ impl SteadyStateRunner {
                         }
                         return r;
                     }
-                    Err(why) => note = Some(why),
+                    Err(why) => note = Some(why.to_string()),
                 }
                 self.set_support(omega, phase);
                 let advance = (min_time.min(1e3 * period) / period).ceil().max(1.0) * period;
@@ -838,7 +893,7 @@ impl SteadyStateRunner {
         tw: f64,
         sigma: f64,
         min_time: f64,
-    ) -> Result<SteadyResult, String> {
+    ) -> Result<SteadyResult, Failure> {
         let phases = match lock {
             Some(q) => (360.0 / (q as f64 * self.opts.phase_resolution_deg))
                 .ceil()
@@ -853,10 +908,9 @@ impl SteadyStateRunner {
             max_multiplier: first.orbit.max_multiplier(),
         };
         if !stability.stable {
-            return Err(format!(
-                "the periodic orbit found by shooting is unstable (largest multiplier {:.4}); marched instead",
-                stability.max_multiplier
-            ));
+            return Err(Failure::UnstableOrbit {
+                max_multiplier: stability.max_multiplier,
+            });
         }
         let end_y: [f64; 10] = first.orbit.y0.as_slice().try_into().expect("state of 10");
         let end_h = self.map.step_hint();
@@ -875,7 +929,11 @@ impl SteadyStateRunner {
             self.set_support(omega, phase + j as f64 * dpsi);
             let shot = self
                 .shoot(start.t, period, &guess, Some(&chord), w_ref)
-                .map_err(|e| format!("relative phase {j} of {phases}: {e}"))?;
+                .map_err(|e| Failure::RelativePhase {
+                    phase: j,
+                    phases,
+                    source: Box::new(e),
+                })?;
             iterations += shot.orbit.iterations;
             ext = ext.union(&shot.ext);
             let p = shot.ext.p2p();
@@ -936,7 +994,7 @@ impl SteadyStateRunner {
         guess: &[f64],
         chord: Option<&[f64]>,
         w_ref: f64,
-    ) -> Result<Shot, String> {
+    ) -> Result<Shot, Failure> {
         let bound = self.opts.displacement_bound_m;
         let (tol, floor) = (self.opts.tolerance, self.opts.error_floor);
         let shooting = ShootingOptions {
@@ -946,33 +1004,30 @@ impl SteadyStateRunner {
         };
         let ext = std::cell::RefCell::new(Extrema::new(&guess[..5]));
         let mut accepted: Option<(Extrema, Vec5)> = None;
-        let orbit = self
-            .map
-            .solve(
-                t0,
-                period,
-                guess,
-                chord,
-                &shooting,
-                |y| *ext.borrow_mut() = Extrema::new(&y[..5]),
-                |step| {
-                    if step.y()[..5].iter().any(|q| q.abs() > bound) {
-                        return Control::Stop;
-                    }
-                    ext.borrow_mut().add_step(step);
-                    Control::Continue
-                },
-                |_, delta| {
-                    let e = ext.borrow();
-                    let err: Vec5 = state_error(delta, w_ref).map(|d| 2.0 * d);
-                    let ok = relative_error(&err, &e.p2p(), floor) <= 0.1 * tol;
-                    if ok {
-                        accepted = Some((*e, err));
-                    }
-                    ok
-                },
-            )
-            .map_err(|e| format!("shooting failed: {e}"))?;
+        let orbit = self.map.solve(
+            t0,
+            period,
+            guess,
+            chord,
+            &shooting,
+            |y| *ext.borrow_mut() = Extrema::new(&y[..5]),
+            |step| {
+                if step.y()[..5].iter().any(|q| q.abs() > bound) {
+                    return Control::Stop;
+                }
+                ext.borrow_mut().add_step(step);
+                Control::Continue
+            },
+            |_, delta| {
+                let e = ext.borrow();
+                let err: Vec5 = state_error(delta, w_ref).map(|d| 2.0 * d);
+                let ok = relative_error(&err, &e.p2p(), floor) <= 0.1 * tol;
+                if ok {
+                    accepted = Some((*e, err));
+                }
+                ok
+            },
+        )?;
         let (ext, error) = accepted.expect("an accepted orbit has its extremes");
         Ok(Shot { orbit, ext, error })
     }
@@ -1090,11 +1145,11 @@ impl SteadyStateRunner {
         y: &mut [f64; 10],
         duration: f64,
         mut f: impl FnMut(&DenseStep<'_>),
-    ) -> Result<(), String> {
+    ) -> Result<(), Failure> {
         self.integrate_span(t, y, duration, |s| f(s)).map(|_| ())
     }
 
-    fn window(&mut self, t: &mut f64, y: &mut [f64; 10], tw: f64) -> Result<Extrema, String> {
+    fn window(&mut self, t: &mut f64, y: &mut [f64; 10], tw: f64) -> Result<Extrema, Failure> {
         let mut ext = Extrema::new(&y[..5]);
         self.integrate_span(t, y, tw, |step| ext.add_step(step))?;
         Ok(ext)
@@ -1106,7 +1161,7 @@ impl SteadyStateRunner {
         y: &mut [f64; 10],
         duration: f64,
         mut on_step: impl FnMut(&DenseStep<'_>),
-    ) -> Result<(), String> {
+    ) -> Result<(), Failure> {
         let bound = self.opts.displacement_bound_m;
         let mut beyond: Option<(f64, usize, f64)> = None;
         self.integrator.options_mut().h_initial = self.last_h;
@@ -1125,9 +1180,12 @@ impl SteadyStateRunner {
         match result {
             Ok(stats) => {
                 if let Some((tb, i, v)) = beyond {
-                    return Err(format!(
-                        "displacement q[{i}] = {v:.3e} m beyond the bound {bound:.3e} m at t = {tb:.6} s"
-                    ));
+                    return Err(Failure::BeyondBound {
+                        coordinate: i,
+                        value_m: v,
+                        bound_m: bound,
+                        t_s: tb,
+                    });
                 }
                 if stats.last_h > 0.0 {
                     self.last_h = Some(stats.last_h);
@@ -1135,11 +1193,7 @@ impl SteadyStateRunner {
                 *t = t0 + duration;
                 Ok(())
             }
-            Err(e) => Err(describe(&e)),
+            Err(e) => Err(Failure::Integration(e)),
         }
     }
-}
-
-fn describe(e: &IntegrateError) -> String {
-    format!("integration failed: {e}")
 }

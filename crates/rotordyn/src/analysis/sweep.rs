@@ -5,8 +5,10 @@
 //! so that the excitation has no jump when ω changes.
 //!
 //! Up and down sweeps are independent and run on separate threads; each is sequential, so the
-//! result does not depend on the number of threads.
+//! result does not depend on the number of threads. Every finished point goes to an
+//! [`Observer`] with its carry ([`PointDone`]), which can stop the sweep and checkpoint it.
 
+use super::observe::{Flow, Observer, Progress, StopOn};
 use super::steady::{Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
 use crate::model::system::RotorBearingSystem;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -53,30 +55,20 @@ pub struct SweepPoint {
     pub wall_s: f64,
 }
 
-/// Runs one direction over `omegas` (rad/s, in computation order), calling `on_point` as each
-/// point is done.
-pub fn sweep_one(
-    system: &RotorBearingSystem,
-    omegas: &[f64],
-    direction: Direction,
-    start: Start,
-    opts: SteadyOptions,
-    mut on_point: impl FnMut(&SweepPoint),
-) -> Vec<SweepPoint> {
-    let never = AtomicBool::new(false);
-    let from = Resume {
-        direction,
-        next_index: 0,
-        state: RunState::rest(system),
-    };
-    sweep_one_from(system, omegas, start, opts, &from, &never, |p, _| {
-        on_point(p)
-    })
+/// A finished sweep point with its carry: the state the next point of its direction starts
+/// from (the last good state when the point failed). An observer that saves it restarts the
+/// sweep there bit for bit (the checkpoints of `sweep --resume`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointDone {
+    /// The point.
+    pub point: SweepPoint,
+    /// The state the next point starts from.
+    pub carry: RunState,
 }
 
 /// Where a direction of a sweep (re)starts: the index of the first point to compute and the
-/// state it starts from — the carry of the last finished point, as passed to the `on_point`
-/// of [`sweep_one_from`] (with [`Start::Rest`] only the index matters).
+/// state it starts from — the carry of the last finished point ([`PointDone::carry`]); with
+/// [`Start::Rest`] only the index matters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Resume {
     /// The direction.
@@ -87,19 +79,38 @@ pub struct Resume {
     pub state: RunState,
 }
 
-/// Runs the points `from.next_index..` of one direction over `omegas` (rad/s, the whole
-/// direction in computation order) from `from.state`, checking `stop` before each point (a
-/// stopped direction returns the points done). `on_point` gets each point and the carry after
-/// it: the state the next point starts from (the last good state when the point failed), which
-/// restarts the sweep there bit for bit.
-pub fn sweep_one_from(
+impl Resume {
+    /// The start of `direction` from rest: index 0.
+    pub fn rest(system: &RotorBearingSystem, direction: Direction) -> Self {
+        Resume {
+            direction,
+            next_index: 0,
+            state: RunState::rest(system),
+        }
+    }
+}
+
+impl Direction {
+    /// The stage name of its loop in [`Progress`]: `sweep up`, `sweep down`.
+    pub fn stage(self) -> &'static str {
+        match self {
+            Direction::Up => "sweep up",
+            Direction::Down => "sweep down",
+        }
+    }
+}
+
+/// Runs the points `resume.next_index..` of one direction over `omegas` (rad/s, the whole
+/// direction in computation order) from `resume.state`. Each finished point goes to `observer`
+/// with its carry; [`Flow::Stop`] ends the direction after that point. Returns the points
+/// computed.
+pub fn sweep_direction(
     system: &RotorBearingSystem,
     omegas: &[f64],
     start: Start,
     opts: SteadyOptions,
     resume: &Resume,
-    stop: &AtomicBool,
-    mut on_point: impl FnMut(&SweepPoint, &RunState),
+    observer: &mut (impl Observer<PointDone> + ?Sized),
 ) -> Vec<SweepPoint> {
     let mut runner = SteadyStateRunner::new(system, opts);
     let rest = RunState::rest(system);
@@ -107,9 +118,6 @@ pub fn sweep_one_from(
     let first = resume.next_index.min(omegas.len());
     let mut points = Vec::with_capacity(omegas.len() - first);
     for (index, &omega) in omegas.iter().enumerate().skip(first) {
-        if stop.load(Ordering::Relaxed) {
-            break;
-        }
         let from = match start {
             Start::Continue => state,
             Start::Rest => rest,
@@ -120,21 +128,190 @@ pub fn sweep_one_from(
         if !matches!(result.outcome, Outcome::Failed(_)) {
             state = result.end;
         }
-        let p = SweepPoint {
-            direction: resume.direction,
-            index,
-            result,
-            wall_s,
+        let done = PointDone {
+            point: SweepPoint {
+                direction: resume.direction,
+                index,
+                result,
+                wall_s,
+            },
+            carry: state,
         };
-        on_point(&p, &state);
-        points.push(p);
+        let progress = Progress {
+            stage: resume.direction.stage(),
+            done: index + 1,
+            total: Some(omegas.len()),
+        };
+        let flow = observer.item(&done, progress);
+        points.push(done.point);
+        if flow == Flow::Stop {
+            break;
+        }
     }
     points
 }
 
-/// Runs the requested directions over the ascending grid `omegas` (rad/s): `Up` in the given
-/// order, `Down` reversed; with `parallel` both run at once on two threads. `on_point` may be
-/// called from either thread. The result lists the up sweep, then the down sweep.
+/// The points of several directions, and whether the observer stopped them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Swept {
+    /// The points computed, up sweep then down sweep, each in its own order.
+    pub points: Vec<SweepPoint>,
+    /// The observer answered [`Flow::Stop`]: some directions may not have reached their end.
+    pub stopped: bool,
+}
+
+/// Runs `directions` over the ascending grid `omegas` (rad/s): `Up` in the given order, `Down`
+/// reversed, each from where `resume` says (index 0 at rest when not listed). With `parallel`
+/// the directions run at once on their own threads; `observer` is called on the caller's
+/// thread in the order the points finish, and a [`Flow::Stop`] stops every direction after the
+/// point it is computing (those points still reach the observer, whose answer is then ignored).
+/// Each direction is sequential, so the points do not depend on `parallel`.
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_observed(
+    system: &RotorBearingSystem,
+    omegas: &[f64],
+    directions: &[Direction],
+    start: Start,
+    opts: SteadyOptions,
+    parallel: bool,
+    resume: &[Resume],
+    observer: &mut (impl Observer<PointDone> + ?Sized),
+) -> Swept {
+    let grid = |d: Direction| -> Vec<f64> {
+        match d {
+            Direction::Up => omegas.to_vec(),
+            Direction::Down => omegas.iter().rev().copied().collect(),
+        }
+    };
+    let from = |d: Direction| -> Resume {
+        resume
+            .iter()
+            .find(|r| r.direction == d)
+            .copied()
+            .unwrap_or(Resume::rest(system, d))
+    };
+    let mut dirs = directions.to_vec();
+    dirs.sort();
+    dirs.dedup();
+    let mut stopped = false;
+    let mut all: Vec<SweepPoint> = if parallel && dirs.len() > 1 {
+        let stop = AtomicBool::new(false);
+        let (tx, rx) = std::sync::mpsc::channel::<(PointDone, usize)>();
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = dirs
+                .iter()
+                .map(|&d| {
+                    let (tx, stop, g, r) = (tx.clone(), &stop, grid(d), from(d));
+                    scope.spawn(move || {
+                        let mut relay = |p: &PointDone, progress: Progress<'_>| {
+                            // the receiver lives until every worker is joined
+                            let _ = tx.send((p.clone(), progress.total.unwrap_or(0)));
+                            if stop.load(Ordering::Relaxed) {
+                                Flow::Stop
+                            } else {
+                                Flow::Continue
+                            }
+                        };
+                        sweep_direction(system, &g, start, opts, &r, &mut relay)
+                    })
+                })
+                .collect();
+            drop(tx);
+            for (p, total) in rx {
+                let progress = Progress {
+                    stage: p.point.direction.stage(),
+                    done: p.point.index + 1,
+                    total: Some(total),
+                };
+                if observer.item(&p, progress) == Flow::Stop && !stopped {
+                    stopped = true;
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+            handles
+                .into_iter()
+                .flat_map(|h| h.join().expect("sweep thread panicked"))
+                .collect()
+        })
+    } else {
+        let mut all = Vec::new();
+        for &d in &dirs {
+            let mut watch = |p: &PointDone, progress: Progress<'_>| {
+                let flow = observer.item(p, progress);
+                stopped |= flow == Flow::Stop;
+                flow
+            };
+            all.extend(sweep_direction(
+                system,
+                &grid(d),
+                start,
+                opts,
+                &from(d),
+                &mut watch,
+            ));
+            if stopped {
+                break;
+            }
+        }
+        all
+    };
+    all.sort_by_key(|p| (p.direction, p.index));
+    Swept {
+        points: all,
+        stopped,
+    }
+}
+
+/// Runs one direction over `omegas` (rad/s, in computation order), calling `on_point` as each
+/// point is done: [`sweep_direction`] from rest with a closure that cannot stop.
+pub fn sweep_one(
+    system: &RotorBearingSystem,
+    omegas: &[f64],
+    direction: Direction,
+    start: Start,
+    opts: SteadyOptions,
+    mut on_point: impl FnMut(&SweepPoint),
+) -> Vec<SweepPoint> {
+    let mut watch = |p: &PointDone, _: Progress<'_>| {
+        on_point(&p.point);
+        Flow::Continue
+    };
+    sweep_direction(
+        system,
+        omegas,
+        start,
+        opts,
+        &Resume::rest(system, direction),
+        &mut watch,
+    )
+}
+
+/// [`sweep_direction`] in the earlier callback shape: `stop` checked after each point and
+/// `on_point` given each point and its carry. Kept for existing callers.
+pub fn sweep_one_from(
+    system: &RotorBearingSystem,
+    omegas: &[f64],
+    start: Start,
+    opts: SteadyOptions,
+    resume: &Resume,
+    stop: &AtomicBool,
+    mut on_point: impl FnMut(&SweepPoint, &RunState),
+) -> Vec<SweepPoint> {
+    if stop.load(Ordering::Relaxed) {
+        return Vec::new();
+    }
+    let mut watch = StopOn {
+        flag: stop,
+        inner: |p: &PointDone, _: Progress<'_>| {
+            on_point(&p.point, &p.carry);
+            Flow::Continue
+        },
+    };
+    sweep_direction(system, omegas, start, opts, resume, &mut watch)
+}
+
+/// [`sweep_observed`] from rest with a callback that cannot stop (`on_point` may be called
+/// from either thread). Kept for existing callers.
 pub fn sweep(
     system: &RotorBearingSystem,
     omegas: &[f64],
@@ -144,42 +321,25 @@ pub fn sweep(
     parallel: bool,
     on_point: &(dyn Fn(&SweepPoint) + Sync),
 ) -> Vec<SweepPoint> {
-    let grid = |d: Direction| -> Vec<f64> {
-        match d {
-            Direction::Up => omegas.to_vec(),
-            Direction::Down => omegas.iter().rev().copied().collect(),
-        }
+    let mut watch = |p: &PointDone, _: Progress<'_>| {
+        on_point(&p.point);
+        Flow::Continue
     };
-    let mut dirs = directions.to_vec();
-    dirs.sort();
-    dirs.dedup();
-    let mut all: Vec<SweepPoint> = if parallel && dirs.len() > 1 {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = dirs
-                .iter()
-                .map(|&d| {
-                    let g = grid(d);
-                    scope.spawn(move || sweep_one(system, &g, d, start, opts, on_point))
-                })
-                .collect();
-            handles
-                .into_iter()
-                .flat_map(|h| h.join().expect("sweep thread panicked"))
-                .collect()
-        })
-    } else {
-        dirs.iter()
-            .flat_map(|&d| sweep_one(system, &grid(d), d, start, opts, on_point))
-            .collect()
-    };
-    all.sort_by_key(|p| (p.direction, p.index));
-    all
+    sweep_observed(
+        system,
+        omegas,
+        directions,
+        start,
+        opts,
+        parallel,
+        &[],
+        &mut watch,
+    )
+    .points
 }
 
-/// [`sweep`] that can stop and resume: each direction starts where `resume` says (from index 0
-/// at rest when it is not listed), every direction checks `stop` before each point, and
-/// `on_point` gets each point with its carry (see [`sweep_one_from`]). The result lists the
-/// points computed by this call, up sweep then down sweep.
+/// [`sweep_observed`] in the earlier callback shape: `stop` checked after each point,
+/// `on_point` given each point with its carry. Kept for existing callers.
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_resumable(
     system: &RotorBearingSystem,
@@ -192,44 +352,20 @@ pub fn sweep_resumable(
     stop: &AtomicBool,
     on_point: &(dyn Fn(&SweepPoint, &RunState) + Sync),
 ) -> Vec<SweepPoint> {
-    let grid = |d: Direction| -> Vec<f64> {
-        match d {
-            Direction::Up => omegas.to_vec(),
-            Direction::Down => omegas.iter().rev().copied().collect(),
-        }
+    if stop.load(Ordering::Relaxed) {
+        return Vec::new();
+    }
+    let mut watch = StopOn {
+        flag: stop,
+        inner: |p: &PointDone, _: Progress<'_>| {
+            on_point(&p.point, &p.carry);
+            Flow::Continue
+        },
     };
-    let from = |d: Direction| -> Resume {
-        resume
-            .iter()
-            .find(|r| r.direction == d)
-            .copied()
-            .unwrap_or(Resume {
-                direction: d,
-                next_index: 0,
-                state: RunState::rest(system),
-            })
-    };
-    let mut dirs = directions.to_vec();
-    dirs.sort();
-    dirs.dedup();
-    let run = |d: Direction| {
-        sweep_one_from(system, &grid(d), start, opts, &from(d), stop, |p, c| {
-            on_point(p, c)
-        })
-    };
-    let mut all: Vec<SweepPoint> = if parallel && dirs.len() > 1 {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = dirs.iter().map(|&d| scope.spawn(move || run(d))).collect();
-            handles
-                .into_iter()
-                .flat_map(|h| h.join().expect("sweep thread panicked"))
-                .collect()
-        })
-    } else {
-        dirs.iter().flat_map(|&d| run(d)).collect()
-    };
-    all.sort_by_key(|p| (p.direction, p.index));
-    all
+    sweep_observed(
+        system, omegas, directions, start, opts, parallel, resume, &mut watch,
+    )
+    .points
 }
 
 #[cfg(test)]

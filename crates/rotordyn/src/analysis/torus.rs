@@ -14,7 +14,9 @@
 use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
-use crate::numerics::continuation::{trace, ContinuationOptions, ObserverControl, StopReason};
+use crate::numerics::continuation::{
+    trace, ContinuationError, ContinuationOptions, ObserverControl, StopReason,
+};
 use crate::numerics::linalg::norm2;
 use crate::numerics::linalg::Vec5;
 use crate::numerics::qphbm::envelope::{envelope, state_at};
@@ -37,15 +39,11 @@ impl RotorQp {
     ///
     /// # Errors
     ///
-    /// [`TorusError::Unsupported`] for a rotating cage.
+    /// [`TorusError::RotatingCage`] for a rotating cage.
     pub fn new(system: &RotorBearingSystem) -> Result<Self, TorusError> {
         if let Support::Ball(p) = system.support() {
             if p.cage() == Cage::Rotating {
-                return Err(TorusError::Unsupported(
-                    "quasi-periodic harmonic balance needs bearing.cage = \"fixed\": a rotating \
-                     cage adds a third, ball-pass frequency; use `rotordyn sweep` for it"
-                        .into(),
-                ));
+                return Err(TorusError::RotatingCage);
             }
         }
         let rotor = DrivenRotor::configured(system);
@@ -116,16 +114,43 @@ impl QuasiPeriodicallyForced for RotorQp {
 
 /// Failures of a torus computation.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum TorusError {
-    /// The model is outside what the method handles.
-    #[error("{0}")]
-    Unsupported(String),
-    /// Bad settings.
-    #[error("{0}")]
-    InvalidOptions(String),
-    /// No point could be computed at all.
+    /// A rotating cage adds a third, ball-pass frequency: not a 2-torus.
+    #[error(
+        "quasi-periodic harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds a third, ball-pass frequency; use `rotordyn sweep` for it"
+    )]
+    RotatingCage,
+    /// An option outside its range (the engine field is named).
+    #[error("{reason}")]
+    InvalidOption {
+        /// The field of [`TorusOptions`].
+        field: &'static str,
+        /// Why, with the value.
+        reason: String,
+    },
+    /// The continuation could not start.
     #[error("quasi-periodic continuation failed: {0}")]
-    Continuation(String),
+    Continuation(#[from] ContinuationError),
+    /// No point converged in the range.
+    #[error("quasi-periodic continuation failed: no point converged between ω̄ = {from_bar} and {to_bar}")]
+    NoPoint {
+        /// Start of the range (ω̄).
+        from_bar: f64,
+        /// End of the range (ω̄).
+        to_bar: f64,
+    },
+}
+
+impl TorusError {
+    /// Whether the error is about the case or the options (the user's input) rather than a
+    /// numerical failure.
+    pub fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            TorusError::RotatingCage | TorusError::InvalidOption { .. }
+        )
+    }
 }
 
 /// How trustworthy a point is (the worst indicator wins).
@@ -363,16 +388,19 @@ impl TorusSolver {
     /// [`TorusError`] for a rotating cage or bad options.
     pub fn new(system: &RotorBearingSystem, opts: &TorusOptions) -> Result<Self, TorusError> {
         if opts.oversampling < 3 {
-            return Err(TorusError::InvalidOptions(format!(
-                "oversampling must be at least 3 (the Hertz law is not smooth), got {}",
-                opts.oversampling
-            )));
+            return Err(TorusError::InvalidOption {
+                field: "oversampling",
+                reason: format!(
+                    "oversampling must be at least 3 (the Hertz law is not smooth), got {}",
+                    opts.oversampling
+                ),
+            });
         }
         if !(opts.from_bar > 0.0 && opts.to_bar > opts.from_bar && opts.to_bar.is_finite()) {
-            return Err(TorusError::InvalidOptions(format!(
-                "need 0 < from < to, got {}, {}",
-                opts.from_bar, opts.to_bar
-            )));
+            return Err(TorusError::InvalidOption {
+                field: "from_bar",
+                reason: format!("need 0 < from < to, got {}, {}", opts.from_bar, opts.to_bar),
+            });
         }
         let rotor = RotorQp::new(system)?;
         let w1 = system.omega1();
@@ -748,7 +776,7 @@ pub fn continue_torus(
         };
         stop = match branch {
             Ok(b) => b.stop,
-            Err(e) if points.is_empty() => return Err(TorusError::Continuation(e.to_string())),
+            Err(e) if points.is_empty() => return Err(TorusError::Continuation(e)),
             Err(_) => StopReason::StepTooSmall { at: start * w1 },
         };
         let finished = matches!(stop, StopReason::ReachedEnd)
@@ -773,10 +801,10 @@ pub fn continue_torus(
         segment += 1;
     }
     if points.is_empty() {
-        return Err(TorusError::Continuation(format!(
-            "no point converged between ω̄ = {} and {}",
-            opts.from_bar, opts.to_bar
-        )));
+        return Err(TorusError::NoPoint {
+            from_bar: opts.from_bar,
+            to_bar: opts.to_bar,
+        });
     }
     let stability_changes = if opts.stability {
         stability_pass(&mut solver, &mut points, &folds)

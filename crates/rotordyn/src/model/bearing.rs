@@ -34,7 +34,7 @@
 //! - J. M. de Mul, J. M. Vree, D. A. Maas, *Equilibrium and associated load distribution in ball
 //!   and roller bearings loaded in five degrees of freedom*, J. Tribology 111 (1989) 142–148.
 
-use super::error::{positive, ModelError};
+use super::error::{positive, Field, ModelError};
 use super::hertz::{contact_ellipse, contact_modulus, series, solve_point_contact, ContactEllipse};
 use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 use std::f64::consts::PI;
@@ -156,20 +156,20 @@ impl BallBearing {
     /// free contact angle until [`BallBearing::set_kn`] or the preload solver sets it at the
     /// loaded angle.
     pub fn new(spec: BallBearingSpec) -> Result<Self, ModelError> {
-        let r1 = positive("bearing.inner_race_radius_m", spec.inner_race_radius_m)?;
-        let rk = positive("bearing.groove_radius_m", spec.groove_radius_m)?;
-        let db = positive("bearing.ball_diameter_m", spec.ball_diameter_m)?;
-        positive("bearing.youngs_modulus_pa", spec.youngs_modulus_pa)?;
+        let r1 = positive(Field::InnerRaceRadius, spec.inner_race_radius_m)?;
+        let rk = positive(Field::GrooveRadius, spec.groove_radius_m)?;
+        let db = positive(Field::BallDiameter, spec.ball_diameter_m)?;
+        positive(Field::YoungsModulus, spec.youngs_modulus_pa)?;
         let nu = spec.poisson_ratio;
         if !nu.is_finite() || nu <= -1.0 || nu >= 0.5 {
             return Err(ModelError::invalid(
-                "bearing.poisson_ratio",
+                Field::PoissonRatio,
                 format!("must lie in (−1, 0.5), got {nu}"),
             ));
         }
         if spec.ball_count < 3 {
             return Err(ModelError::invalid(
-                "bearing.ball_count",
+                Field::BallCount,
                 format!(
                     "a bearing needs at least 3 balls to centre its rings, got {}",
                     spec.ball_count
@@ -178,7 +178,7 @@ impl BallBearing {
         }
         if rk <= db / 2.0 {
             return Err(ModelError::invalid(
-                "bearing.groove_radius_m",
+                Field::GrooveRadius,
                 format!(
                     "the groove radius RK = {rk} m must exceed the ball radius dB/2 = {} m",
                     db / 2.0
@@ -187,7 +187,7 @@ impl BallBearing {
         }
         if rk > super::limits::MAX_CONFORMITY * db {
             return Err(ModelError::invalid(
-                "bearing.groove_radius_m",
+                Field::GrooveRadius,
                 format!(
                     "the groove radius RK = {rk} m is {:.3} ball diameters; an angular-contact \
                      groove conforms to the ball (RK/dB between 0.5 and {}, in practice 0.515 … \
@@ -200,13 +200,13 @@ impl BallBearing {
         let a0 = 2.0 * rk - db;
         let (r2, interpretation) = match spec.free_contact_angle_deg {
             None => (
-                positive("bearing.outer_race_radius_m", spec.outer_race_radius_m)?,
+                positive(Field::OuterRaceRadius, spec.outer_race_radius_m)?,
                 ContactAngleInterpretation::FreeAngleFromGeometry,
             ),
             Some(deg) => {
                 if !deg.is_finite() || !(0.0..90.0).contains(&deg) {
                     return Err(ModelError::invalid(
-                        "bearing.free_contact_angle_deg",
+                        Field::FreeContactAngle,
                         format!("must lie in [0, 90) degrees, got {deg}"),
                     ));
                 }
@@ -220,7 +220,7 @@ impl BallBearing {
         let pd = 2.0 * (r2 - r1 - db);
         if pd < -1e-15 {
             return Err(ModelError::invalid(
-                "bearing.outer_race_radius_m",
+                Field::OuterRaceRadius,
                 format!(
                     "negative diametral clearance Pd = 2 (R2 − R1 − dB) = {pd:.4e} m: the balls do \
                      not fit between the races"
@@ -231,7 +231,7 @@ impl BallBearing {
         let cos_af = 1.0 - pd / (2.0 * a0);
         if cos_af <= 0.0 {
             return Err(ModelError::invalid(
-                "bearing.outer_race_radius_m",
+                Field::OuterRaceRadius,
                 format!(
                     "the clearance Pd = {pd:.4e} m exceeds 2·A0 = {:.4e} m: no contact angle \
                      below 90° exists",
@@ -247,7 +247,7 @@ impl BallBearing {
         let chord = dm * (PI / n as f64).sin();
         if chord.is_nan() || chord <= db {
             return Err(ModelError::invalid(
-                "bearing.ball_count",
+                Field::BallCount,
                 format!(
                     "{n} balls of dB = {db} m do not fit on the pitch circle dm = {dm:.6} m: the \
                      chord between neighbours dm·sin(π/N) = {chord:.4e} m must exceed dB \
@@ -275,7 +275,7 @@ impl BallBearing {
             spec,
         };
         if let Some(kn) = bearing.spec.kn_override_n_per_m1_5 {
-            bearing.kn = positive("bearing.kn_n_per_m1_5", kn)?;
+            bearing.kn = positive(Field::HertzConstant, kn)?;
         } else {
             bearing.kn = bearing.hertz_at(af).combined;
         }
@@ -688,11 +688,8 @@ mod tests {
             let r = BallBearing::new(s);
             assert_eq!(r.is_ok(), fits, "{n} balls");
             if let Err(e) = r {
-                let e = e.to_string();
-                assert!(
-                    e.starts_with("bearing.ball_count") && e.contains("at most 11"),
-                    "{e}"
-                );
+                assert_eq!(e.field(), Some(Field::BallCount), "{e}");
+                assert!(e.to_string().contains("at most 11"), "{e}");
             }
         }
         assert_eq!(max_balls(43.517e-3, 11.51e-3), 11);
@@ -711,7 +708,7 @@ mod tests {
             let r = BallBearing::new(s);
             assert_eq!(r.is_ok(), ok, "RK = {rk}: {r:?}");
             if let Err(e) = r {
-                assert!(e.to_string().starts_with("bearing.groove_radius_m"));
+                assert_eq!(e.field(), Some(Field::GrooveRadius), "{e}");
             }
         }
     }
@@ -879,29 +876,24 @@ mod tests {
 
     #[test]
     fn invalid_data_is_rejected_with_the_key() {
-        type Case = (fn(&mut BallBearingSpec), &'static str);
+        type Case = (fn(&mut BallBearingSpec), Field);
         let cases: Vec<Case> = vec![
-            (|s| s.ball_count = 2, "bearing.ball_count"),
-            (|s| s.groove_radius_m = 5.0e-3, "bearing.groove_radius_m"),
-            (
-                |s| s.outer_race_radius_m = 27.0e-3,
-                "bearing.outer_race_radius_m",
-            ),
-            (|s| s.poisson_ratio = 0.5, "bearing.poisson_ratio"),
-            (
-                |s| s.youngs_modulus_pa = f64::NAN,
-                "bearing.youngs_modulus_pa",
-            ),
+            (|s| s.ball_count = 2, Field::BallCount),
+            (|s| s.groove_radius_m = 5.0e-3, Field::GrooveRadius),
+            (|s| s.outer_race_radius_m = 27.0e-3, Field::OuterRaceRadius),
+            (|s| s.poisson_ratio = 0.5, Field::PoissonRatio),
+            (|s| s.youngs_modulus_pa = f64::NAN, Field::YoungsModulus),
             (
                 |s| s.kn_override_n_per_m1_5 = Some(-1.0),
-                "bearing.kn_n_per_m1_5",
+                Field::HertzConstant,
             ),
         ];
-        for (mutate, key) in cases {
+        for (mutate, field) in cases {
             let mut s = BallBearingSpec::paper();
             mutate(&mut s);
-            let err = BallBearing::new(s).unwrap_err().to_string();
-            assert!(err.starts_with(key), "{err}");
+            let err = BallBearing::new(s).unwrap_err();
+            assert_eq!(err.field(), Some(field), "{err}");
+            assert!(err.to_string().starts_with(field.path()), "{err}");
         }
     }
 

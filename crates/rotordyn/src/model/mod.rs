@@ -17,4 +17,4 @@ pub mod pair;
 pub mod rotor;
 pub mod system;
 
-pub use error::ModelError;
+pub use error::{Field, ModelError};

@@ -22,7 +22,7 @@
 //! `ω_c = Ω (1 − dB cos α0 / dm) / 2` (inner ring rotating, outer fixed, pure rolling).
 
 use super::bearing::{BallBearing, BallBearingSpec};
-use super::error::{finite, positive, ModelError};
+use super::error::{finite, positive, Field, ModelError};
 use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 
 /// How the preload is given.
@@ -107,7 +107,7 @@ impl PreloadedPair {
     /// Hertz constant is evaluated at the loaded contact angle α0) and balances `K(0) = 0`.
     pub fn new(spec: &PairSpec, span_m: f64) -> Result<Self, ModelError> {
         let mut bearing = BallBearing::new(spec.bearing.clone())?;
-        let phase = finite("bearing.cage_phase_deg", spec.cage_phase_deg)?.to_radians();
+        let phase = finite(Field::CagePhase, spec.cage_phase_deg)?.to_radians();
         let preload = resolve_preload(&mut bearing, spec.preload)?;
         let cage_speed_ratio = 0.5
             * (1.0
@@ -316,11 +316,11 @@ fn resolve_preload(
     let n = bearing.ball_count() as f64;
     let alpha = match preload {
         Preload::ContactAngleDeg(deg) => {
-            finite("preload.contact_angle_deg", deg)?;
+            finite(Field::PreloadContactAngle, deg)?;
             let a = deg.to_radians();
             if a <= af || deg >= 90.0 {
                 return Err(ModelError::invalid(
-                    "preload.contact_angle_deg",
+                    Field::PreloadContactAngle,
                     format!(
                         "a preload cannot reach {deg}°: the contact angle under preload must lie \
                          between the free contact angle {:.4}° and 90°",
@@ -331,11 +331,11 @@ fn resolve_preload(
             a
         }
         Preload::AxialApproachM(z0) => {
-            positive("preload.axial_approach_m", z0)?;
+            positive(Field::PreloadApproach, z0)?;
             bearing.thrust_contact_angle_rad(z0)
         }
         Preload::ForceN(fa) => {
-            positive("preload.force_n", fa)?;
+            positive(Field::PreloadForce, fa)?;
             // Fa(α) = N Kn(α) δ(α)^{3/2} sin α is increasing on (α_f, π/2); bisect on α.
             let thrust = |b: &BallBearing, a: f64| {
                 let kn = if b.kn_overridden() {
@@ -348,7 +348,7 @@ fn resolve_preload(
             let (mut lo, mut hi) = (af, std::f64::consts::FRAC_PI_2 - 1e-9);
             if thrust(bearing, hi) < fa {
                 return Err(ModelError::invalid(
-                    "preload.force_n",
+                    Field::PreloadForce,
                     format!("a preload of {fa} N cannot be reached below a 90° contact angle"),
                 ));
             }
@@ -382,11 +382,11 @@ fn resolve_preload(
 }
 
 /// The dotted configuration key of a preload.
-fn preload_key(preload: Preload) -> &'static str {
+fn preload_key(preload: Preload) -> Field {
     match preload {
-        Preload::ForceN(_) => "preload.force_n",
-        Preload::AxialApproachM(_) => "preload.axial_approach_m",
-        Preload::ContactAngleDeg(_) => "preload.contact_angle_deg",
+        Preload::ForceN(_) => Field::PreloadForce,
+        Preload::AxialApproachM(_) => Field::PreloadApproach,
+        Preload::ContactAngleDeg(_) => Field::PreloadContactAngle,
     }
 }
 
@@ -484,8 +484,8 @@ impl LinearSupport {
     /// Validates the stiffnesses.
     pub fn new(radial: f64, axial: f64) -> Result<Self, ModelError> {
         Ok(LinearSupport {
-            radial_stiffness_n_m: positive("bearing.radial_stiffness_n_m", radial)?,
-            axial_stiffness_n_m: positive("bearing.axial_stiffness_n_m", axial)?,
+            radial_stiffness_n_m: positive(Field::RadialStiffness, radial)?,
+            axial_stiffness_n_m: positive(Field::AxialStiffness, axial)?,
         })
     }
 
@@ -626,15 +626,15 @@ mod tests {
     #[test]
     fn unreachable_preloads_are_rejected() {
         for (p, key) in [
-            (Preload::ContactAngleDeg(10.0), "preload.contact_angle_deg"),
-            (Preload::ContactAngleDeg(90.0), "preload.contact_angle_deg"),
-            (Preload::ForceN(0.0), "preload.force_n"),
-            (Preload::AxialApproachM(-1e-6), "preload.axial_approach_m"),
+            (Preload::ContactAngleDeg(10.0), Field::PreloadContactAngle),
+            (Preload::ContactAngleDeg(90.0), Field::PreloadContactAngle),
+            (Preload::ForceN(0.0), Field::PreloadForce),
+            (Preload::AxialApproachM(-1e-6), Field::PreloadApproach),
         ] {
             let mut s = PairSpec::paper();
             s.preload = p;
-            let e = PreloadedPair::new(&s, 0.5).unwrap_err().to_string();
-            assert!(e.starts_with(key), "{e}");
+            let e = PreloadedPair::new(&s, 0.5).unwrap_err();
+            assert_eq!(e.field(), Some(key), "{e}");
         }
     }
 
@@ -682,14 +682,14 @@ mod tests {
         assert!(e.starts_with("preload.force_n") && e.contains("GPa"), "{e}");
         // the same state given as an approach or an angle is blamed on that key
         for (p, key) in [
-            (Preload::AxialApproachM(1.0), "preload.axial_approach_m"),
-            (Preload::AxialApproachM(1e300), "preload.axial_approach_m"),
-            (Preload::ContactAngleDeg(60.0), "preload.contact_angle_deg"),
-            (Preload::ForceN(1e9), "preload.force_n"),
+            (Preload::AxialApproachM(1.0), Field::PreloadApproach),
+            (Preload::AxialApproachM(1e300), Field::PreloadApproach),
+            (Preload::ContactAngleDeg(60.0), Field::PreloadContactAngle),
+            (Preload::ForceN(1e9), Field::PreloadForce),
         ] {
             s.preload = p;
-            let e = PreloadedPair::new(&s, 0.5).unwrap_err().to_string();
-            assert!(e.starts_with(key), "{e}");
+            let e = PreloadedPair::new(&s, 0.5).unwrap_err();
+            assert_eq!(e.field(), Some(key), "{e}");
         }
     }
 

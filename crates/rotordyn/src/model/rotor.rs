@@ -18,7 +18,7 @@
 //! - Seed paper, eqs. (1)–(3).
 //! - G. Genta, *Dynamics of Rotating Systems*, Springer 2005, §4.2 (gyroscopic moments).
 
-use super::error::{positive, ModelError};
+use super::error::{positive, Field, ModelError};
 use crate::numerics::linalg::{Mat5, ZERO5};
 
 /// Geometry and inertia of the shaft and its disk (SI units).
@@ -67,22 +67,19 @@ pub struct Rotor {
 impl Rotor {
     /// Validates the geometry and derives `M` and `G₁`.
     pub fn new(geometry: RotorGeometry) -> Result<Self, ModelError> {
-        let l = positive("rotor.shaft_length_m", geometry.shaft_length_m)?;
-        positive("rotor.shaft_diameter_m", geometry.shaft_diameter_m)?;
-        positive("rotor.shaft_density_kg_m3", geometry.shaft_density_kg_m3)?;
-        positive("rotor.disk_mass_kg", geometry.disk_mass_kg)?;
+        let l = positive(Field::ShaftLength, geometry.shaft_length_m)?;
+        positive(Field::ShaftDiameter, geometry.shaft_diameter_m)?;
+        positive(Field::ShaftDensity, geometry.shaft_density_kg_m3)?;
+        positive(Field::DiskMass, geometry.disk_mass_kg)?;
         positive(
-            "rotor.disk_diametral_inertia_kg_m2",
+            Field::DiskDiametralInertia,
             geometry.disk_diametral_inertia_kg_m2,
         )?;
-        positive(
-            "rotor.disk_polar_inertia_kg_m2",
-            geometry.disk_polar_inertia_kg_m2,
-        )?;
+        positive(Field::DiskPolarInertia, geometry.disk_polar_inertia_kg_m2)?;
         let zd = geometry.disk_position_m;
         if !zd.is_finite() || !(0.0..=l).contains(&zd) {
             return Err(ModelError::invalid(
-                "rotor.disk_position_m",
+                Field::DiskPosition,
                 format!("the disk must lie between the bearings, 0 ≤ ζ_D ≤ l = {l} m; got {zd} m"),
             ));
         }

@@ -7,7 +7,7 @@
 //! `Ω̄ = Ω/ω₁`. It implements [`SecondOrderSystem`] for the solvers.
 
 use super::bearing::BallBearing;
-use super::error::{finite, non_negative, ModelError};
+use super::error::{finite, non_negative, Field, ModelError};
 use super::excitation::Excitation;
 use super::pair::{LinearSupport, PairSpec, PreloadState, PreloadedPair};
 use super::rotor::{Rotor, RotorGeometry};
@@ -134,23 +134,20 @@ impl RotorBearingSystem {
                 *axial_stiffness_n_m,
             )?),
         };
-        let damping = non_negative("damping.coefficient_n_s_m", spec.damping_n_s_m)?;
-        let ecc = non_negative(
-            "excitation.unbalance_eccentricity_m",
-            spec.unbalance_eccentricity_m,
-        )?;
+        let damping = non_negative(Field::Damping, spec.damping_n_s_m)?;
+        let ecc = non_negative(Field::UnbalanceEccentricity, spec.unbalance_eccentricity_m)?;
         for a in spec.support_acceleration_m_s2 {
-            finite("excitation.support_acceleration_m_s2", a)?;
+            finite(Field::SupportAcceleration, a)?;
         }
         let gravity = match spec.gravity {
             None => None,
             Some(g) => {
-                let mag = non_negative("gravity.acceleration_m_s2", g.acceleration_m_s2)?;
+                let mag = non_negative(Field::GravityAcceleration, g.acceleration_m_s2)?;
                 let d = g.direction;
                 let norm = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
                 if !norm.is_finite() || norm == 0.0 {
                     return Err(ModelError::invalid(
-                        "gravity.direction",
+                        Field::GravityDirection,
                         format!("must be a non-zero finite vector, got {d:?}"),
                     ));
                 }
@@ -185,10 +182,12 @@ impl RotorBearingSystem {
             &system.statics.stiffness_n_m,
             system.rotor.mass_matrix(),
         )
-        .ok_or_else(|| ModelError::invalid("rotor", "the mass matrix is not positive definite"))?;
+        .ok_or_else(|| {
+            ModelError::invalid(Field::Rotor, "the mass matrix is not positive definite")
+        })?;
         if w2[0] <= 0.0 || !w2[0].is_finite() {
             return Err(ModelError::invalid(
-                "bearing",
+                Field::Bearing,
                 format!(
                     "the linearised system has no positive lowest stiffness eigenvalue \
                      (ω₁² = {:.4e}): the rotor is not held",
@@ -198,8 +197,8 @@ impl RotorBearingSystem {
         }
         system.omega1 = w2[0].sqrt();
         system.spin = match spec.spin {
-            Spin::Bar(b) => finite("excitation.spin_bar", b)? * system.omega1,
-            Spin::RadPerS(w) => finite("excitation.spin_rad_s", w)?,
+            Spin::Bar(b) => finite(Field::SpinBar, b)? * system.omega1,
+            Spin::RadPerS(w) => finite(Field::SpinRadPerS, w)?,
         };
         Ok(system)
     }

@@ -9,9 +9,10 @@ use crate::output::{csv_row, csv_string, num, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Series};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::frc::{
-    bifurcation_name, branch_end_name, continue_frc, Frc, FrcOptions, FrcPoint, FrcSweep,
-    StabilityMethod, StartMethod,
+    bifurcation_name, branch_end_name, continue_frc_observed, converge, Frc, FrcOptions, FrcPoint,
+    FrcStep, FrcSweep, HarmonicConvergence, StabilityMethod, StartMethod,
 };
+use rotordyn::analysis::observe::{Flow, Progress};
 use serde_json::json;
 use std::io::Write;
 use std::path::Path;
@@ -121,6 +122,20 @@ pub fn execute(
     out: &Path,
     stem: &str,
 ) -> Result<Frc> {
+    execute_converging(ctx, cli, sweep, opts, None, out, stem).map(|(frc, _)| frc)
+}
+
+/// [`execute`] with optional harmonic convergence ([`converge`]): each round streams its rows
+/// afresh, and the files are those of the last round. Returns the curve and its H.
+pub fn execute_converging(
+    ctx: &Context,
+    cli: &Cli,
+    sweep: FrcSweep,
+    opts: &FrcOptions,
+    convergence: Option<&HarmonicConvergence>,
+    out: &Path,
+    stem: &str,
+) -> Result<(Frc, usize)> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
     let path = out.join(format!("{stem}.csv"));
@@ -154,7 +169,13 @@ pub fn execute(
     let clock = std::time::Instant::now();
     let mut last_line = clock;
     let mut total = 0usize;
-    let frc = continue_frc(s, sweep, opts, |p| {
+    // `fresh`: the first point of a new round of harmonic convergence, whose rows replace the
+    // last round's (the partial file is created anew)
+    let mut on_point = |p: &FrcPoint, fresh: bool| {
+        if fresh {
+            file = None;
+            total = 0;
+        }
         if file.is_none() && io_error.is_none() {
             match open_partial() {
                 Ok(f) => file = Some(f),
@@ -186,11 +207,42 @@ pub fn execute(
             last_line = std::time::Instant::now();
             eprintln!("{message}, {:.0} s", clock.elapsed().as_secs_f64());
         }
-    })
-    .map_err(|e| match e {
+    };
+    let to_cli = |e: rotordyn::analysis::frc::FrcError| match e {
         e if e.is_input_error() => anyhow::Error::new(ConfigError(e.to_string())),
         other => anyhow::anyhow!("{other}"),
-    })?;
+    };
+    let (frc, harmonics) = match convergence {
+        None => {
+            let mut watch = |p: &FrcPoint, _: Progress<'_>| {
+                on_point(p, false);
+                Flow::Continue
+            };
+            let frc = continue_frc_observed(s, sweep, opts, &mut watch).map_err(to_cli)?;
+            (frc, opts.harmonics)
+        }
+        Some(c) => {
+            let mut restart = false;
+            let mut watch = |step: &FrcStep, _: Progress<'_>| {
+                match step {
+                    FrcStep::Point(p) => {
+                        on_point(p, restart);
+                        restart = false;
+                    }
+                    FrcStep::Raise { to, .. } => {
+                        restart = true;
+                        if !cli.quiet {
+                            eprintln!("highest-harmonic share above {:e}: H = {to}", c.tolerance);
+                        }
+                    }
+                    _ => {}
+                }
+                Flow::Continue
+            };
+            let done = converge(s, sweep, opts, c, &mut watch).map_err(to_cli)?;
+            (done.frc, done.harmonics)
+        }
+    };
     bar.finish_and_clear();
     if let Some(e) = io_error {
         return Err(e).with_context(|| format!("writing {}", path.display()));
@@ -210,7 +262,7 @@ pub fn execute(
     let meta = json!({
         "sweep": match sweep { FrcSweep::Frequency => "frequency".to_string(), FrcSweep::Spin => "spin".into(), FrcSweep::Locked { p, q } => format!("locked {p}/{q}") },
         "swept_variable": if x_spin { "spin_bar" } else { "omega_bar" },
-        "harmonics": opts.harmonics,
+        "harmonics": harmonics,
         "samples_per_period": frc.samples,
         "points": frc.points.len(),
         "complete": true,
@@ -230,7 +282,7 @@ pub fn execute(
         &out.join(format!("{stem}.json")),
         serde_json::to_string_pretty(&meta)?.as_bytes(),
     )?;
-    Ok(frc)
+    Ok((frc, harmonics))
 }
 
 /// `coverage` of `frc.json`: the requested interval, the covered intervals, the gaps with
@@ -447,26 +499,21 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
         ..Default::default()
     };
     // optional harmonic convergence: raise H until the share of the top harmonics is small
-    let mut frc = execute(&ctx, cli, sweep, &opts, &cli.out, "frc")?;
-    if let Some(tol) = args.harmonic_tolerance {
-        while frc
-            .points
-            .iter()
-            .map(|p| p.harmonic_share)
-            .fold(0.0, f64::max)
-            > tol
-            && opts.harmonics < args.max_harmonics
-        {
-            opts.harmonics = (opts.harmonics + 4).min(args.max_harmonics);
-            if !cli.quiet {
-                eprintln!(
-                    "highest-harmonic share above {tol:e}: H = {}",
-                    opts.harmonics
-                );
-            }
-            frc = execute(&ctx, cli, sweep, &opts, &cli.out, "frc")?;
-        }
-    }
+    let convergence = args.harmonic_tolerance.map(|tol| HarmonicConvergence {
+        tolerance: tol,
+        max_harmonics: args.max_harmonics,
+        increment: 4,
+    });
+    let (frc, harmonics) = execute_converging(
+        &ctx,
+        cli,
+        sweep,
+        &opts,
+        convergence.as_ref(),
+        &cli.out,
+        "frc",
+    )?;
+    opts.harmonics = harmonics;
     let w1 = ctx.system.omega1();
     let z0 = ctx.system.reference_length_m();
     let var = if matches!(sweep, FrcSweep::Spin) {

@@ -10,8 +10,9 @@ use crate::plot::{Chart, LineStyle, Marker, Series};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rotordyn::analysis::modes::modal_analysis;
+use rotordyn::analysis::observe::{Flow, Progress, StopOn};
 use rotordyn::analysis::steady::{Method, Outcome, RunState};
-use rotordyn::analysis::sweep::{sweep_resumable, Direction, Start, SweepPoint};
+use rotordyn::analysis::sweep::{run_sweep, Direction, PointDone, Start, SweepOptions, SweepPoint};
 use serde_json::json;
 use std::io::Write;
 use std::path::Path;
@@ -287,7 +288,8 @@ pub fn execute_with(
     );
     bar.set_position(restored.len() as u64);
     let write_error: Mutex<Option<std::io::Error>> = Mutex::new(None);
-    let on_point = |p: &SweepPoint, carry: &RunState| {
+    let on_point = |done: &PointDone, _: Progress<'_>| {
+        let (p, carry) = (&done.point, &done.carry);
         let r = row(p, w1, z0);
         let mut f = file.lock().expect("csv lock");
         let written = csv_row(&r)
@@ -304,21 +306,31 @@ pub fn execute_with(
             p.result.omega_rad_s / w1
         ));
         bar.inc(1);
+        Flow::Continue
     };
     let never = AtomicBool::new(false);
     let stop = control.stop.unwrap_or(&never);
-    let t0 = std::time::Instant::now();
-    let computed = sweep_resumable(
-        s,
-        grid,
-        dirs,
+    let study = SweepOptions {
+        omegas_rad_s: grid.clone(),
+        directions: dirs.clone(),
         start,
-        opts,
-        threads >= 2,
-        &resume,
-        stop,
-        &on_point,
-    );
+        steady: opts,
+        parallel: threads >= 2,
+        resume,
+    };
+    let t0 = std::time::Instant::now();
+    // a direction already stopped by a signal computes nothing more
+    let computed = if stop.load(std::sync::atomic::Ordering::Relaxed) {
+        Vec::new()
+    } else {
+        let mut observer = StopOn {
+            flag: stop,
+            inner: on_point,
+        };
+        run_sweep(s, &study, &mut observer)
+            .map_err(|e| ConfigError(e.to_string()))?
+            .points
+    };
     let wall = t0.elapsed().as_secs_f64();
     bar.finish_and_clear();
     drop(file);

@@ -22,6 +22,7 @@
 //! cage (the paper's model). Displacements are scaled by the reference length z0 and the
 //! parameter by ω₁ for the arclength.
 
+use super::observe::{Flow, Observer, Progress};
 use crate::model::drive::DrivenRotor;
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
@@ -495,6 +496,8 @@ pub struct Frc {
     pub branches: Vec<FrcBranch>,
     /// What they cover.
     pub coverage: Coverage,
+    /// The observer stopped the continuation (the branches are those finished before).
+    pub stopped: bool,
 }
 
 /// Merged, sorted union of intervals.
@@ -614,16 +617,41 @@ impl Traced {
 /// continuation in the excitation amplitude ([`solve_by_amplitude_homotopy`]). A branch
 /// that runs onto an earlier one stops there.
 ///
+/// [`continue_frc_observed`] with a closure that cannot stop.
+///
 /// # Errors
 ///
-/// [`FrcError::NotPeriodic`], [`FrcError::Unsupported`] for the case;
-/// [`FrcError::Continuation`] if no branch could be started anywhere in the range.
+/// As [`continue_frc_observed`].
 pub fn continue_frc(
     system: &RotorBearingSystem,
     sweep: FrcSweep,
     opts: &FrcOptions,
     mut observer: impl FnMut(&FrcPoint),
 ) -> Result<Frc, FrcError> {
+    let mut watch = |p: &FrcPoint, _: Progress<'_>| {
+        observer(p);
+        Flow::Continue
+    };
+    continue_frc_observed(system, sweep, opts, &mut watch)
+}
+
+/// The continuation of [`continue_frc`] with an [`Observer`] of the points as they are found
+/// (stage `frc`, `done` the points so far); [`Flow::Stop`] ends the branch being traced there
+/// and the run after it, with [`Frc::stopped`] set.
+///
+/// # Errors
+///
+/// [`FrcError::RotatingCage`], [`FrcError::JointExcitationNotLocked`],
+/// [`FrcError::SpinSweepWithSupport`], [`FrcError::LockRatioNotPositive`],
+/// [`FrcError::TooFewHarmonics`] for the case; [`FrcError::NoBranch`] if no branch could be
+/// started anywhere in the range.
+pub fn continue_frc_observed(
+    system: &RotorBearingSystem,
+    sweep: FrcSweep,
+    opts: &FrcOptions,
+    observer: &mut (impl Observer<FrcPoint> + ?Sized),
+) -> Result<Frc, FrcError> {
+    let mut stopped = false;
     let rotor = RotorHbm::new(system, sweep)?;
     let w1 = system.omega1();
     let (a, b) = sweep.multiples();
@@ -690,7 +718,7 @@ pub fn continue_frc(
     'cover: loop {
         let covered = union(branches.iter().map(|b| b.span_bar).collect());
         let gaps = complement(lo_bar, hi_bar, &covered, tol);
-        if gaps.is_empty() || branches.len() >= opts.max_branches || budget_hit {
+        if gaps.is_empty() || branches.len() >= opts.max_branches || budget_hit || stopped {
             break;
         }
         let Some(cand) = gaps
@@ -763,9 +791,19 @@ pub fn continue_frc(
                     harmonics: h,
                     harmonic_share: hb.harmonic_share(&point.x, top),
                 };
-                observer(&fp);
+                let progress = Progress {
+                    stage: "frc",
+                    done: points.len() + 1,
+                    total: None,
+                };
+                if observer.item(&fp, progress) == Flow::Stop {
+                    stopped = true;
+                }
                 points.push(fp);
                 count += 1;
+                if stopped {
+                    return ObserverControl::Stop;
+                }
                 let y = scaled(&point.x, point.lambda);
                 if count > 1 {
                     if let Some(k) = traced.hit(&y, &skip) {
@@ -796,6 +834,9 @@ pub fn continue_frc(
                 (StopReason::Closed, _) => BranchEnd::Closed,
                 (StopReason::StepTooSmall { at }, _) => {
                     BranchEnd::StepTooSmall { at_bar: to_bar(at) }
+                }
+                (StopReason::ObserverStopped, _) if stopped => {
+                    BranchEnd::MaxPoints { at_bar: last_bar }
                 }
                 (StopReason::MaxPoints | StopReason::ObserverStopped, _) => {
                     budget_hit = true;
@@ -842,7 +883,9 @@ pub fn continue_frc(
                 .filter(|f| **f >= from_bar - tol && **f <= to_bar + tol)
                 .map(|f| format!("{f:.4}"))
                 .collect();
-            let reason = if budget_hit {
+            let reason = if stopped {
+                "the run was stopped".to_string()
+            } else if budget_hit {
                 format!("the point limit ({}) was reached", opts.max_points)
             } else if branches.len() >= opts.max_branches {
                 format!("the branch limit ({}) was reached", opts.max_branches)
@@ -890,7 +933,156 @@ pub fn continue_frc(
         samples: hb.samples(),
         branches,
         coverage,
+        stopped,
     })
+}
+
+/// Harmonic convergence of a continuation: raise the truncation H until the largest share of
+/// the top harmonics ([`FrcPoint::harmonic_share`]) over the curve is at most `tolerance`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HarmonicConvergence {
+    /// Largest accepted share of the top harmonics (dimensionless, > 0).
+    pub tolerance: f64,
+    /// H is not raised beyond this.
+    pub max_harmonics: usize,
+    /// Harmonics added per round (≥ 1).
+    pub increment: usize,
+}
+
+impl Default for HarmonicConvergence {
+    fn default() -> Self {
+        HarmonicConvergence {
+            tolerance: 1e-3,
+            max_harmonics: 40,
+            increment: 4,
+        }
+    }
+}
+
+impl HarmonicConvergence {
+    /// Checks the ranges; the error names the field.
+    pub fn validate(&self) -> Result<(), FrcError> {
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(FrcError::InvalidOption {
+                field: "tolerance",
+                reason: format!("must be a positive finite number, got {}", self.tolerance),
+            });
+        }
+        if self.max_harmonics == 0 {
+            return Err(FrcError::InvalidOption {
+                field: "max_harmonics",
+                reason: "must be at least 1, got 0".into(),
+            });
+        }
+        if self.increment == 0 {
+            return Err(FrcError::InvalidOption {
+                field: "increment",
+                reason: "must be at least 1, got 0".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// What [`converge`] reports as it goes.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum FrcStep {
+    /// A point of the current round's continuation.
+    Point(FrcPoint),
+    /// The round at `from` harmonics ended with a top-harmonic share `share` above the
+    /// tolerance: the next round runs at `to`.
+    Raise {
+        /// H of the round that ended.
+        from: usize,
+        /// H of the next round.
+        to: usize,
+        /// Its largest top-harmonic share.
+        share: f64,
+    },
+}
+
+/// The result of [`converge`]: the last round's curve and how it was reached.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Converged {
+    /// The curve of the last round.
+    pub frc: Frc,
+    /// H of the last round.
+    pub harmonics: usize,
+    /// Rounds run (1 when the first H was enough).
+    pub rounds: usize,
+    /// The largest top-harmonic share of the last round.
+    pub share: f64,
+    /// The share is within the tolerance (otherwise `max_harmonics` was reached, or the run
+    /// was stopped).
+    pub converged: bool,
+}
+
+/// The continuation with harmonic convergence: [`continue_frc_observed`] at `opts.harmonics`,
+/// then again with `increment` more harmonics (up to `max_harmonics`) while the largest
+/// top-harmonic share exceeds `tolerance`. The observer sees every round's points
+/// ([`FrcStep::Point`]) and each raise ([`FrcStep::Raise`]); a stop ends the run with the
+/// round it interrupted.
+///
+/// # Errors
+///
+/// As [`continue_frc_observed`]; [`FrcError::InvalidOption`] for `convergence`.
+pub fn converge(
+    system: &RotorBearingSystem,
+    sweep: FrcSweep,
+    opts: &FrcOptions,
+    convergence: &HarmonicConvergence,
+    observer: &mut (impl Observer<FrcStep> + ?Sized),
+) -> Result<Converged, FrcError> {
+    convergence.validate()?;
+    let mut opts = opts.clone();
+    let mut rounds = 0;
+    loop {
+        rounds += 1;
+        let mut stage_stop = false;
+        let mut relay = |p: &FrcPoint, progress: Progress<'_>| {
+            let flow = observer.item(&FrcStep::Point(p.clone()), progress);
+            stage_stop |= flow == Flow::Stop;
+            flow
+        };
+        let frc = continue_frc_observed(system, sweep, &opts, &mut relay)?;
+        let share = frc
+            .points
+            .iter()
+            .map(|p| p.harmonic_share)
+            .fold(0.0, f64::max);
+        let within = share <= convergence.tolerance;
+        if within || opts.harmonics >= convergence.max_harmonics || stage_stop {
+            return Ok(Converged {
+                frc,
+                harmonics: opts.harmonics,
+                rounds,
+                share,
+                converged: within,
+            });
+        }
+        let to = (opts.harmonics + convergence.increment).min(convergence.max_harmonics);
+        let raise = FrcStep::Raise {
+            from: opts.harmonics,
+            to,
+            share,
+        };
+        let progress = Progress {
+            stage: "frc harmonics",
+            done: rounds,
+            total: None,
+        };
+        if observer.item(&raise, progress) == Flow::Stop {
+            return Ok(Converged {
+                frc,
+                harmonics: opts.harmonics,
+                rounds,
+                share,
+                converged: false,
+            });
+        }
+        opts.harmonics = to;
+    }
 }
 
 /// Stability of one point by the chosen method.

@@ -5,6 +5,7 @@ pub mod campbell;
 pub mod frc;
 pub mod modes;
 pub mod observe;
+pub mod options;
 pub mod orbit;
 pub mod resonance;
 pub mod steady;

@@ -44,6 +44,7 @@
 //! window. NaN/Inf, a step-size underflow or a displacement beyond `displacement_bound_m` fail
 //! the point (the sweep goes on from the last good state).
 
+use super::options::{non_negative, positive, InvalidOption};
 use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::integrate::{
@@ -67,7 +68,11 @@ pub struct SteadyOptions {
     /// period solved as a periodic orbit.
     pub max_window_periods: f64,
     /// Largest estimated error of a reported p2p, relative to
-    /// `max(p2p, error_floor · largest p2p)`, for a point to count as steady.
+    /// `max(p2p, error_floor · largest p2p)`, for a point to count as steady. Marching accepts
+    /// an estimate up to `tolerance` (a tenth of it when the observed decay between windows is
+    /// not below 1, where the first-order estimate is not to be trusted); a shooting orbit is
+    /// accepted at a tenth of it (the estimate is first order, the Newton iteration quadratic).
+    /// A point not within it after `max_windows` windows is [`Outcome::NotSteady`].
     pub tolerance: f64,
     /// Floor of the error reference, as a fraction of the largest coordinate's p2p (a
     /// coordinate that hardly moves is not held to a relative accuracy of its own).
@@ -88,6 +93,28 @@ pub struct SteadyOptions {
     pub max_windows: usize,
     /// A displacement beyond this (m) fails the point.
     pub displacement_bound_m: f64,
+}
+
+impl SteadyOptions {
+    /// Checks every field's range; the error names the field.
+    pub fn validate(&self) -> Result<(), InvalidOption> {
+        positive("rtol", self.rtol)?;
+        positive("atol", self.atol)?;
+        positive("window_periods", self.window_periods)?;
+        positive("max_window_periods", self.max_window_periods)?;
+        positive("tolerance", self.tolerance)?;
+        non_negative("error_floor", self.error_floor)?;
+        non_negative("min_decay_times", self.min_decay_times)?;
+        positive("phase_resolution_deg", self.phase_resolution_deg)?;
+        if self.max_windows == 0 {
+            return Err(InvalidOption::new(
+                "max_windows",
+                "must be at least 1, got 0",
+            ));
+        }
+        positive("displacement_bound_m", self.displacement_bound_m)?;
+        Ok(())
+    }
 }
 
 impl Default for SteadyOptions {

@@ -9,6 +9,7 @@
 //! [`Observer`] with its carry ([`PointDone`]), which can stop the sweep and checkpoint it.
 
 use super::observe::{Flow, Observer, Progress, StopOn};
+use super::options::InvalidOption;
 use super::steady::{Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
 use crate::model::system::RotorBearingSystem;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -260,6 +261,154 @@ pub fn sweep_observed(
         points: all,
         stopped,
     }
+}
+
+/// The sweep as a study: the grid, the directions, where points start, the steady-state
+/// settings, whether directions run in parallel, and where each direction resumes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    /// Support frequencies ω (rad/s), ascending: the up sweep's order.
+    pub omegas_rad_s: Vec<f64>,
+    /// Directions to run (each at most once).
+    pub directions: Vec<Direction>,
+    /// Where each point starts.
+    pub start: Start,
+    /// The steady-state computation at each point.
+    pub steady: SteadyOptions,
+    /// Run the directions at once on their own threads (the points do not change).
+    pub parallel: bool,
+    /// Where directions resume (a direction not listed starts at index 0 from rest).
+    pub resume: Vec<Resume>,
+}
+
+impl SweepOptions {
+    /// Both directions over `omega_bars` (ω̄ = ω/ω₁, sorted ascending here) with continuation
+    /// and the default steady-state settings, in parallel, from rest.
+    pub fn from_omega_bars(system: &RotorBearingSystem, omega_bars: &[f64]) -> Self {
+        let w1 = system.omega1();
+        let mut omegas: Vec<f64> = omega_bars.iter().map(|w| w * w1).collect();
+        omegas.sort_by(f64::total_cmp);
+        SweepOptions {
+            omegas_rad_s: omegas,
+            directions: vec![Direction::Up, Direction::Down],
+            start: Start::Continue,
+            steady: SteadyOptions::default(),
+            parallel: true,
+            resume: Vec::new(),
+        }
+    }
+
+    /// Checks the grid (non-empty, positive, finite, ascending), the directions (at least
+    /// one), the resume points (within the grid) and the steady options (`steady.…`).
+    pub fn validate(&self) -> Result<(), InvalidOption> {
+        if self.omegas_rad_s.is_empty() {
+            return Err(InvalidOption::new("omegas_rad_s", "the grid is empty"));
+        }
+        if let Some(w) = self
+            .omegas_rad_s
+            .iter()
+            .find(|w| !(w.is_finite() && **w > 0.0))
+        {
+            return Err(InvalidOption::new(
+                "omegas_rad_s",
+                format!("need positive finite frequencies, got {w}"),
+            ));
+        }
+        if self.omegas_rad_s.windows(2).any(|p| p[1] < p[0]) {
+            return Err(InvalidOption::new(
+                "omegas_rad_s",
+                "the grid must be ascending",
+            ));
+        }
+        if self.directions.is_empty() {
+            return Err(InvalidOption::new("directions", "no direction to run"));
+        }
+        if let Some(r) = self
+            .resume
+            .iter()
+            .find(|r| r.next_index > self.omegas_rad_s.len())
+        {
+            return Err(InvalidOption::new(
+                "resume",
+                format!(
+                    "{} resumes at point {} of a grid of {}",
+                    r.direction.as_str(),
+                    r.next_index,
+                    self.omegas_rad_s.len()
+                ),
+            ));
+        }
+        self.steady.validate().map_err(|e| InvalidOption {
+            field: steady_field(e.field),
+            reason: e.reason,
+        })
+    }
+
+    /// Points of a complete run: grid size × directions.
+    pub fn total_points(&self) -> usize {
+        let mut d = self.directions.clone();
+        d.sort();
+        d.dedup();
+        self.omegas_rad_s.len() * d.len()
+    }
+}
+
+/// `steady.<field>` for the fields of [`SteadyOptions`].
+fn steady_field(field: &'static str) -> &'static str {
+    match field {
+        "rtol" => "steady.rtol",
+        "atol" => "steady.atol",
+        "window_periods" => "steady.window_periods",
+        "max_window_periods" => "steady.max_window_periods",
+        "tolerance" => "steady.tolerance",
+        "error_floor" => "steady.error_floor",
+        "min_decay_times" => "steady.min_decay_times",
+        "phase_resolution_deg" => "steady.phase_resolution_deg",
+        "max_windows" => "steady.max_windows",
+        "displacement_bound_m" => "steady.displacement_bound_m",
+        other => other,
+    }
+}
+
+/// The sweep study: validates `opts`, then runs its directions ([`sweep_observed`]); every
+/// finished point goes to `observer` with its carry (progress, checkpoints, stop).
+///
+/// # Errors
+///
+/// [`InvalidOption`] naming the field of [`SweepOptions`] that is out of range.
+///
+/// ```
+/// use rotordyn::analysis::observe::Quiet;
+/// use rotordyn::analysis::sweep::{run_sweep, Direction, SweepOptions};
+/// use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
+///
+/// // linear springs, support vibration only: a quick periodic case
+/// let mut spec = SystemSpec::paper_default();
+/// spec.bearing = BearingSpec::Linear { radial_stiffness_n_m: 1e8, axial_stiffness_n_m: 1e7 };
+/// spec.unbalance_eccentricity_m = 0.0;
+/// let system = RotorBearingSystem::new(&spec).unwrap();
+/// let mut opts = SweepOptions::from_omega_bars(&system, &[0.5, 0.8]);
+/// opts.directions = vec![Direction::Up];
+/// let swept = run_sweep(&system, &opts, &mut Quiet).unwrap();
+/// assert_eq!(swept.points.len(), 2);
+/// assert!(!swept.stopped);
+/// ```
+pub fn run_sweep(
+    system: &RotorBearingSystem,
+    opts: &SweepOptions,
+    observer: &mut (impl Observer<PointDone> + ?Sized),
+) -> Result<Swept, InvalidOption> {
+    opts.validate()?;
+    Ok(sweep_observed(
+        system,
+        &opts.omegas_rad_s,
+        &opts.directions,
+        opts.start,
+        opts.steady,
+        opts.parallel,
+        &opts.resume,
+        observer,
+    ))
 }
 
 /// Runs one direction over `omegas` (rad/s, in computation order), calling `on_point` as each

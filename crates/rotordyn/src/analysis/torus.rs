@@ -11,6 +11,7 @@
 //! the arclength; residuals by the preload force. The fixed cage only (the restoring force
 //! must not depend on time).
 
+use super::observe::{Flow, Observer, Progress};
 use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
@@ -707,6 +708,26 @@ pub fn continue_torus(
     opts: &TorusOptions,
     mut observer: impl FnMut(&TorusPoint),
 ) -> Result<TorusCurve, TorusError> {
+    let mut watch = |p: &TorusPoint, _: Progress<'_>| {
+        observer(p);
+        Flow::Continue
+    };
+    continue_torus_observed(system, opts, &mut watch)
+}
+
+/// [`continue_torus`] with an [`Observer`] of the points (stage `torus`); [`Flow::Stop`] ends
+/// the run after the segment being reported, with [`TorusCurve::stop`] =
+/// [`StopReason::ObserverStopped`].
+///
+/// # Errors
+///
+/// As [`continue_torus`].
+pub fn continue_torus_observed(
+    system: &RotorBearingSystem,
+    opts: &TorusOptions,
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+) -> Result<TorusCurve, TorusError> {
+    let mut stopped = false;
     let mut solver = TorusSolver::new(system, opts)?;
     let w1 = solver.w1;
     let mut points: Vec<TorusPoint> = Vec::new();
@@ -768,13 +789,22 @@ pub fn continue_torus(
                 if points.len() == seg_start && segment > 0 {
                     tp.event = Some(TorusEvent::Restart);
                 }
-                observer(&tp);
+                let progress = Progress {
+                    stage: "torus",
+                    done: points.len() + 1,
+                    total: None,
+                };
+                stopped |= observer.item(&tp, progress) == Flow::Stop;
                 points.push(tp);
                 folds.push(fold);
             }
             result
         };
         stop = match branch {
+            _ if stopped && !points.is_empty() => {
+                stop = StopReason::ObserverStopped;
+                break;
+            }
             Ok(b) => b.stop,
             Err(e) if points.is_empty() => return Err(TorusError::Continuation(e)),
             Err(_) => StopReason::StepTooSmall { at: start * w1 },
@@ -836,6 +866,27 @@ pub fn solve_torus_points(
     opts: &TorusOptions,
     mut observer: impl FnMut(&TorusPoint),
 ) -> Result<TorusCurve, TorusError> {
+    let mut watch = |p: &TorusPoint, _: Progress<'_>| {
+        observer(p);
+        Flow::Continue
+    };
+    solve_torus_points_observed(system, omega_bars, opts, &mut watch)
+}
+
+/// [`solve_torus_points`] with an [`Observer`] of the points (stage `torus points`, of the
+/// list's length); [`Flow::Stop`] ends the list after that point, with [`TorusCurve::stop`] =
+/// [`StopReason::ObserverStopped`].
+///
+/// # Errors
+///
+/// As [`solve_torus_points`].
+pub fn solve_torus_points_observed(
+    system: &RotorBearingSystem,
+    omega_bars: &[f64],
+    opts: &TorusOptions,
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+) -> Result<TorusCurve, TorusError> {
+    let mut stop = StopReason::ReachedEnd;
     let lo = omega_bars.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = omega_bars.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mut o = opts.clone();
@@ -860,8 +911,17 @@ pub fn solve_torus_points(
             None => solver.failed_point(wb * w1),
         };
         p.index = i;
-        observer(&p);
+        let progress = Progress {
+            stage: "torus points",
+            done: i + 1,
+            total: Some(omega_bars.len()),
+        };
+        let flow = observer.item(&p, progress);
         points.push(p);
+        if flow == Flow::Stop {
+            stop = StopReason::ObserverStopped;
+            break;
+        }
     }
     if o.stability {
         let all: Vec<usize> = (0..points.len()).collect();
@@ -885,6 +945,6 @@ pub fn solve_torus_points(
         gaps: Vec::new(),
         stability_changes: Vec::new(),
         points,
-        stop: StopReason::ReachedEnd,
+        stop,
     })
 }

@@ -6,9 +6,12 @@
 //! labelled by the shape and whirl it has at the first spin of the range. Synchronous critical
 //! speeds are the spins where a track crosses `ω = Ω` (linear interpolation between points).
 
-use super::modes::{modal_analysis, ModalError, Mode, ModeShape, Whirl};
+use super::modes::{modal_analysis, ModalError, ModalResult, Mode, ModeShape, Whirl};
+use super::observe::{Flow, Observer, Progress, Quiet};
+use super::options::InvalidOption;
 use crate::model::system::RotorBearingSystem;
 use faer::c64;
+use thiserror::Error;
 
 /// One tracked branch of the diagram.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,11 +61,124 @@ fn mac(a: &[c64; 5], b: &[c64; 5]) -> f64 {
     ab.norm_sqr() / (aa * bb)
 }
 
+/// The Campbell diagram as a study: `points` spins evenly spaced over
+/// `spin_bar_from..=spin_bar_to` (Ω̄ = Ω/ω₁).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CampbellOptions {
+    /// First spin Ω̄ (≥ 0).
+    pub spin_bar_from: f64,
+    /// Last spin Ω̄ (> `spin_bar_from`).
+    pub spin_bar_to: f64,
+    /// Number of spins (≥ 2).
+    pub points: usize,
+}
+
+impl CampbellOptions {
+    /// Checks the ranges; the error names the field.
+    pub fn validate(&self) -> Result<(), InvalidOption> {
+        if !(self.spin_bar_from.is_finite() && self.spin_bar_from >= 0.0) {
+            return Err(InvalidOption::new(
+                "spin_bar_from",
+                format!("must be a finite number ≥ 0, got {}", self.spin_bar_from),
+            ));
+        }
+        if !(self.spin_bar_to.is_finite() && self.spin_bar_to > self.spin_bar_from) {
+            return Err(InvalidOption::new(
+                "spin_bar_to",
+                format!(
+                    "must be finite and above spin_bar_from = {}, got {}",
+                    self.spin_bar_from, self.spin_bar_to
+                ),
+            ));
+        }
+        if self.points < 2 {
+            return Err(InvalidOption::new(
+                "points",
+                format!("must be at least 2, got {}", self.points),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The spins (rad/s) for `system`'s ω₁.
+    pub fn spins_rad_s(&self, system: &RotorBearingSystem) -> Vec<f64> {
+        let (from, to, n) = (self.spin_bar_from, self.spin_bar_to, self.points);
+        let w1 = system.omega1();
+        (0..n)
+            .map(|i| (from + (to - from) * i as f64 / (n - 1) as f64) * w1)
+            .collect()
+    }
+}
+
+/// Failure of the Campbell study.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum CampbellError {
+    /// An option out of range.
+    #[error(transparent)]
+    InvalidOption(#[from] InvalidOption),
+    /// The modal analysis at one spin failed.
+    #[error(transparent)]
+    Modal(#[from] ModalError),
+}
+
+/// The Campbell study: validates `opts` and computes the diagram at its spins
+/// ([`campbell_observed`]).
+///
+/// ```
+/// use rotordyn::analysis::campbell::{campbell_study, CampbellOptions};
+/// use rotordyn::analysis::observe::Quiet;
+/// use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
+///
+/// let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+/// let opts = CampbellOptions { spin_bar_from: 0.0, spin_bar_to: 2.0, points: 5 };
+/// let diagram = campbell_study(&system, &opts, &mut Quiet).unwrap();
+/// assert_eq!(diagram.spins_rad_s.len(), 5);
+/// assert_eq!(diagram.tracks.len(), 5);
+/// ```
+///
+/// # Errors
+///
+/// [`CampbellError::InvalidOption`] naming the field; [`CampbellError::Modal`].
+pub fn campbell_study(
+    system: &RotorBearingSystem,
+    opts: &CampbellOptions,
+    observer: &mut (impl Observer<ModalResult> + ?Sized),
+) -> Result<Campbell, CampbellError> {
+    opts.validate()?;
+    Ok(campbell_observed(
+        system,
+        &opts.spins_rad_s(system),
+        observer,
+    )?)
+}
+
 /// Computes the diagram at the given spins (rad/s, in the order given).
 pub fn campbell(system: &RotorBearingSystem, spins_rad_s: &[f64]) -> Result<Campbell, ModalError> {
+    campbell_observed(system, spins_rad_s, &mut Quiet)
+}
+
+/// [`campbell`] with an [`Observer`] of the modal result at each spin (stage `campbell`);
+/// [`Flow::Stop`] ends the diagram at the spins done.
+pub fn campbell_observed(
+    system: &RotorBearingSystem,
+    spins_rad_s: &[f64],
+    observer: &mut (impl Observer<ModalResult> + ?Sized),
+) -> Result<Campbell, ModalError> {
     let mut tracks: Vec<Track> = Vec::new();
+    let mut done = spins_rad_s.len();
     for (step, &spin) in spins_rad_s.iter().enumerate() {
-        let modes = modal_analysis(system, spin, None)?.modes;
+        let modal = modal_analysis(system, spin, None)?;
+        let progress = Progress {
+            stage: "campbell",
+            done: step + 1,
+            total: Some(spins_rad_s.len()),
+        };
+        let stop = observer.item(&modal, progress) == Flow::Stop;
+        let modes = modal.modes;
+        if stop {
+            done = step + 1;
+        }
         if step == 0 {
             tracks = modes
                 .into_iter()
@@ -74,6 +190,9 @@ pub fn campbell(system: &RotorBearingSystem, spins_rad_s: &[f64]) -> Result<Camp
                     modes: vec![m],
                 })
                 .collect();
+            if stop {
+                break;
+            }
             continue;
         }
         let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
@@ -107,7 +226,11 @@ pub fn campbell(system: &RotorBearingSystem, spins_rad_s: &[f64]) -> Result<Camp
             };
             tracks[ti].modes.push(m);
         }
+        if stop {
+            break;
+        }
     }
+    let spins_rad_s = &spins_rad_s[..done];
     let omega1 = system.omega1();
     let mut critical_speeds = Vec::new();
     for t in &tracks {

@@ -17,6 +17,7 @@
 //! Hermitian whirl form above on the pair's span, so that a Campbell diagram starts with
 //! distinct forward and backward branches.
 
+use super::options::InvalidOption;
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::linalg::Mat5;
 use faer::c64;
@@ -106,13 +107,77 @@ pub struct ModalResult {
 
 /// Failure of the modal analysis.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum ModalError {
+    /// An option out of range.
+    #[error(transparent)]
+    InvalidOption(#[from] InvalidOption),
     /// The eigensolver did not converge.
     #[error("the eigenvalue solver did not converge")]
     NoConvergence,
     /// The mass matrix could not be inverted.
     #[error("the mass matrix is singular")]
     SingularMass,
+}
+
+/// The modal analysis as a study: the spin (the configured one by default) and the stiffness
+/// the system is linearised with (its static equilibrium's by default).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ModesOptions {
+    /// Spin Ω (rad/s); `None`: the system's configured spin.
+    pub spin_rad_s: Option<f64>,
+    /// Tangent stiffness (N/m); `None`: the static equilibrium's.
+    pub stiffness_n_m: Option<Mat5>,
+}
+
+impl ModesOptions {
+    /// Checks that the spin and the stiffness are finite; the error names the field.
+    pub fn validate(&self) -> Result<(), InvalidOption> {
+        if let Some(w) = self.spin_rad_s.filter(|w| !w.is_finite()) {
+            return Err(InvalidOption::new(
+                "spin_rad_s",
+                format!("must be a finite number, got {w}"),
+            ));
+        }
+        if self
+            .stiffness_n_m
+            .is_some_and(|k| k.iter().flatten().any(|v| !v.is_finite()))
+        {
+            return Err(InvalidOption::new(
+                "stiffness_n_m",
+                "must have finite entries",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The modal study: validates `opts`, then [`modal_analysis`] at its spin and stiffness.
+///
+/// ```
+/// use rotordyn::analysis::modes::{modes_study, ModesOptions};
+/// use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
+///
+/// let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+/// let at_rest = modes_study(&system, &ModesOptions { spin_rad_s: Some(0.0), ..Default::default() })
+///     .unwrap();
+/// // ω₁ is the lowest undamped natural frequency at rest: the first mode is near ω̄ = 1
+/// assert!((at_rest.modes[0].omega_bar - 1.0).abs() < 0.05);
+/// ```
+///
+/// # Errors
+///
+/// [`ModalError::InvalidOption`] naming the field; the eigensolver's failures.
+pub fn modes_study(
+    system: &RotorBearingSystem,
+    opts: &ModesOptions,
+) -> Result<ModalResult, ModalError> {
+    opts.validate()?;
+    modal_analysis(
+        system,
+        opts.spin_rad_s.unwrap_or(system.spin()),
+        opts.stiffness_n_m.as_ref(),
+    )
 }
 
 /// Modes of `system` at spin `spin` (rad/s), linearised at its static equilibrium, or with the

@@ -6,13 +6,22 @@
 //! (crate `rotordyn-cli`) is a thin layer over it.
 //!
 //! Three layers, each ignorant of the one above it:
-//! - [`model`] — the physics: rotor inertia ([`model::rotor`]), Hertz point contact
-//!   ([`model::hertz`]), one ball bearing ([`model::bearing`]), the preloaded back-to-back pair
-//!   ([`model::pair`]), excitation and the assembled system ([`model::system`]).
+//! - [`model`] — the physics, immutable once built: rotor inertia ([`model::rotor`]), Hertz
+//!   point contact ([`model::hertz`]), one ball bearing ([`model::bearing`]), the preloaded
+//!   back-to-back pair ([`model::pair`]), excitation ([`model::excitation`]) and the assembled
+//!   system ([`model::system`]); the run state — spin, support frequency and phase — is a
+//!   [`model::drive::Drive`] held by the runners.
 //! - [`numerics`] — generic numerical tools over the [`numerics::SecondOrderSystem`] trait
-//!   (`M q̈ + D q̇ + f(q, t) = p(t)`), small dense linear algebra, elliptic integrals.
-//! - [`analysis`] — the user's questions: preload state, static equilibrium, modes, Campbell
-//!   diagrams.
+//!   (`M q̈ + D q̇ + f(q, t) = p(t)`): DOP853, shooting, periodic and quasi-periodic harmonic
+//!   balance, pseudo-arclength continuation, stability, small dense linear algebra
+//!   ([`numerics::linalg`]), elliptic integrals.
+//! - [`analysis`] — the user's questions as studies, each one call with an options struct that
+//!   validates itself and a typed result: modes ([`analysis::modes::modes_study`]), Campbell
+//!   diagrams ([`analysis::campbell::campbell_study`]), time-domain sweeps
+//!   ([`analysis::sweep::run_sweep`]), harmonic-balance response curves with harmonic
+//!   convergence ([`analysis::frc::converge`]), quasi-periodic tori ([`analysis::torus`]),
+//!   resonances and orbits. Every long loop reports to one observer shape
+//!   ([`analysis::observe`]), which shows progress, checkpoints and stops it.
 //!
 //! Units are SI throughout (m, kg, s, N, rad). Generalised coordinates are
 //! `q = [x1, y1, x2, y2, z]`: the journal centres at bearing A (ζ = 0) and bearing B (ζ = l)
@@ -29,6 +38,17 @@
 //! // the lowest mode of the preloaded rotor at rest is the axial one
 //! assert!(modes.modes.iter().any(|m| m.shape == rotordyn::analysis::modes::ModeShape::Axial));
 //! ```
+//!
+//! # References
+//!
+//! The seed paper, cited elsewhere in this crate as "the seed paper": *Resonant oscillations
+//! of a rotor on axially preloaded ball bearings under the joint action of unbalance and
+//! vibration of supports* (Russian title: «Резонансные колебания ротора на шарикоподшипниках с
+//! осевым натягом при совместном действии дисбаланса и вибрации опор»; Ukrainian title:
+//! «Резонансні коливання ротора на шарикопідшипниках з осьовим натягом при спільній дії
+//! дисбалансу і вібрації опор»). The text available to this project names no authors, journal
+//! or year; its equations (numbered 1–6 as in the paper), data and figures are what the model
+//! follows and what `examples/paper_sweep.rs` computes.
 #![warn(missing_docs)]
 // Index loops mirror the equations (sums over i, j of small matrices) and read better here.
 #![allow(clippy::needless_range_loop)]

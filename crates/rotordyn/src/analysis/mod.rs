@@ -1,5 +1,15 @@
-//! The user's questions, answered by combining the model with the numerics: modal analysis and
-//! Campbell diagrams.
+//! The user's questions, answered by combining the model with the numerics, each a study: one
+//! call with an options struct that validates itself ([`options::InvalidOption`] names the
+//! field) and a typed result.
+//!
+//! - [`modes`] — linear modes at a spin; [`campbell`] — natural frequencies against spin;
+//! - [`steady`] — the steady response at one support frequency by time integration (shooting
+//!   or marching), [`sweep`] — up and down frequency sweeps of it (parallel directions,
+//!   resume, stop);
+//! - [`frc`] — periodic response curves by harmonic balance and continuation, with stability
+//!   and harmonic convergence; [`torus`] — the quasi-periodic joint response;
+//! - [`resonance`], [`orbit`] — resonances found in a sweep and their orbits;
+//! - [`observe`] — the observer every long loop reports to (progress, stop, checkpoints).
 
 pub mod campbell;
 pub mod frc;

@@ -4,7 +4,9 @@
 //! finds the static equilibrium (Newton with a backtracking line search; `q = 0` without
 //! gravity), linearises there, and takes the reference frequency `ω₁` — the lowest undamped
 //! natural frequency at Ω = 0, from the symmetric pencil `(K, M)` — to resolve a spin given as
-//! `Ω̄ = Ω/ω₁`. It implements [`SecondOrderSystem`] for the solvers.
+//! `Ω̄ = Ω/ω₁`. It is immutable: the solvers integrate it at a run state (spin, support
+//! frequency and phase) as a [`DrivenRotor`](super::drive::DrivenRotor), which implements
+//! [`SecondOrderSystem`](crate::numerics::SecondOrderSystem).
 
 use super::bearing::BallBearing;
 use super::error::{finite, non_negative, Field, ModelError};

@@ -1,6 +1,7 @@
 //! Small dense linear algebra: the stack-allocated 5×5 helpers of the rotor model ([`mat5`]),
 //! symmetric eigenproblems ([`eigen`]), LU factorisation on row-major slices backed by faer
-//! ([`lu`]), vector norms ([`vector`]) and the harmonic-balance engines' Newton loop ([`newton`]).
+//! ([`lu`]), vector norms ([`vector`]) and the harmonic-balance engines' Newton loop
+//! ([`newton()`]).
 //!
 //! All matrices here are square, row-major (`a[i·m + j]` is row `i`, column `j`), the
 //! convention of [`crate::numerics::SecondOrderSystem`] and of the Jacobians of this crate.

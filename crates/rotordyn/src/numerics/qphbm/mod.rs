@@ -14,7 +14,7 @@
 //! * [`lyapunov`] — stability of the torus: Lyapunov exponents of the variational equations
 //!   along the torus, strobed at `2π/Ω₁` with QR re-orthogonalisation, and the check by a
 //!   direct time integration started on the torus;
-//! * [`reference`] — reference problems (a linear 2-dof system, a Duffing oscillator under two
+//! * [`reference`](mod@reference) — reference problems (a linear 2-dof system, a Duffing oscillator under two
 //!   harmonic loads).
 //!
 //! # References

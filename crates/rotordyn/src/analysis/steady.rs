@@ -57,6 +57,7 @@ use thiserror::Error;
 
 /// Settings of the steady-state computation.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SteadyOptions {
     /// Relative tolerance of DOP853.
     pub rtol: f64,
@@ -138,6 +139,7 @@ impl Default for SteadyOptions {
 
 /// How the steady state of a point was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Method {
     /// A periodic orbit by Newton on the period map (several for a locked joint excitation).
     Shooting,
@@ -160,6 +162,7 @@ impl Method {
 
 /// Floquet stability of a periodic point.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OrbitStability {
     /// All multipliers inside the unit circle.
     pub stable: bool,
@@ -169,6 +172,7 @@ pub struct OrbitStability {
 
 /// How far a point's numbers can be trusted, and how they were obtained.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Diagnostics {
     /// The method that produced the point.
     pub method: Method,
@@ -212,6 +216,7 @@ impl Default for Diagnostics {
 
 /// How a point ended.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Outcome {
     /// The estimated error of every p2p is within the tolerance.
     Steady,
@@ -224,6 +229,7 @@ pub enum Outcome {
 /// Why a steady-state run failed, with the numbers of where. `Display` gives the message of the
 /// outputs' `message` columns.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Failure {
     /// A displacement left the bound [`SteadyOptions::displacement_bound_m`].
@@ -289,6 +295,7 @@ impl Outcome {
 /// The state of a run: time and first-order state `[q, q̇]`, with the support phase that keeps
 /// the excitation continuous across frequency changes.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RunState {
     /// Time (s).
     pub t: f64,
@@ -320,6 +327,7 @@ impl RunState {
 
 /// The result at one frequency.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SteadyResult {
     /// Support frequency ω (rad/s).
     pub omega_rad_s: f64,

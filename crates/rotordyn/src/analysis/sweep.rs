@@ -16,6 +16,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Direction of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Direction {
     /// Increasing ω.
     Up,
@@ -35,6 +36,7 @@ impl Direction {
 
 /// Where each point starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Start {
     /// From the previous point's final state (continuation).
     Continue,
@@ -44,6 +46,7 @@ pub enum Start {
 
 /// One computed point of a sweep.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SweepPoint {
     /// Direction of the sweep it belongs to.
     pub direction: Direction,
@@ -60,6 +63,7 @@ pub struct SweepPoint {
 /// from (the last good state when the point failed). An observer that saves it restarts the
 /// sweep there bit for bit (the checkpoints of `sweep --resume`).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PointDone {
     /// The point.
     pub point: SweepPoint,
@@ -71,6 +75,7 @@ pub struct PointDone {
 /// state it starts from — the carry of the last finished point ([`PointDone::carry`]); with
 /// [`Start::Rest`] only the index matters.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Resume {
     /// The direction.
     pub direction: Direction,
@@ -154,6 +159,7 @@ pub fn sweep_direction(
 
 /// The points of several directions, and whether the observer stopped them.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Swept {
     /// The points computed, up sweep then down sweep, each in its own order.
     pub points: Vec<SweepPoint>,
@@ -266,6 +272,7 @@ pub fn sweep_observed(
 /// The sweep as a study: the grid, the directions, where points start, the steady-state
 /// settings, whether directions run in parallel, and where each direction resumes.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SweepOptions {
     /// Support frequencies ω (rad/s), ascending: the up sweep's order.
     pub omegas_rad_s: Vec<f64>,

@@ -41,6 +41,7 @@ use std::f64::consts::PI;
 
 /// Input data of one ball bearing (SI units).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BallBearingSpec {
     /// Outer-race groove-bottom radius `R2` (m).
     pub outer_race_radius_m: f64,
@@ -85,6 +86,7 @@ impl BallBearingSpec {
 
 /// Which reading of the catalogue contact angle is in force.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ContactAngleInterpretation {
     /// A: the free angle follows from the race data; the catalogue angle is reached under preload.
     FreeAngleFromGeometry,

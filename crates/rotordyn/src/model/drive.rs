@@ -13,6 +13,7 @@ use crate::numerics::SecondOrderSystem;
 
 /// Spin, support frequency and support phase of one run (SI: rad/s, rad/s, rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Drive {
     /// Spin Ω (rad/s).
     pub spin_rad_s: f64,

@@ -27,6 +27,7 @@ use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 
 /// How the preload is given.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Preload {
     /// Axial force of each bearing `Fa0` (N).
     ForceN(f64),
@@ -38,6 +39,7 @@ pub enum Preload {
 
 /// Ball positions in time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Cage {
     /// Balls at fixed azimuths (the seed paper's model: `K` depends on `q` only).
     Fixed,
@@ -47,6 +49,7 @@ pub enum Cage {
 
 /// Data of the preloaded pair.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PairSpec {
     /// The bearing (both are identical).
     pub bearing: BallBearingSpec,
@@ -76,6 +79,7 @@ impl PairSpec {
 
 /// The preloaded state of each bearing of the pair (pure thrust, rings centred).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PreloadState {
     /// Axial force `Fa0` (N).
     pub force_n: f64,

@@ -19,6 +19,7 @@ use crate::numerics::linalg::{
 
 /// How the bearings are modelled.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum BearingSpec {
     /// The preloaded pair of ball bearings (the physics of this crate).
     Ball(PairSpec),
@@ -34,6 +35,7 @@ pub enum BearingSpec {
 
 /// The spin of the rotor.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Spin {
     /// Ω̄ = Ω/ω₁ (dimensionless).
     Bar(f64),
@@ -43,6 +45,7 @@ pub enum Spin {
 
 /// Gravity: magnitude and direction.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Gravity {
     /// Magnitude `g` (m/s²).
     pub acceleration_m_s2: f64,
@@ -52,6 +55,7 @@ pub struct Gravity {
 
 /// Everything that defines the system (SI units).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SystemSpec {
     /// Shaft and disk.
     pub rotor: RotorGeometry,

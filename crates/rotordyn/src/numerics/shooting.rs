@@ -68,6 +68,7 @@ impl Default for ShootingOptions {
 
 /// Failures of the shooting iteration.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum ShootingError {
     /// The time integration failed.

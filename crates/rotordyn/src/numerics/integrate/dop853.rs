@@ -238,6 +238,7 @@ pub struct Stats {
 
 /// Failures of [`Dop853::integrate`]. Times and step sizes are in the units of `t`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum IntegrateError {
     /// The step size became negligible relative to `t` (`0.1 |h| <= ε |t|`): a

@@ -6,7 +6,7 @@ use crate::config::ConfigError;
 use crate::output::{csv_string, num, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Marker, Series};
 use anyhow::Result;
-use rotordyn::analysis::campbell::campbell;
+use rotordyn::analysis::campbell::{campbell, CampbellOptions};
 use serde_json::json;
 
 pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -> Result<()> {
@@ -32,11 +32,13 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
         .into());
     }
     let s = &ctx.system;
-    let w1 = s.omega1();
     let n = points as usize;
-    let spins: Vec<f64> = (0..n)
-        .map(|i| (from + (to - from) * i as f64 / (n - 1) as f64) * w1)
-        .collect();
+    let study = CampbellOptions {
+        spin_bar_from: from,
+        spin_bar_to: to,
+        points: n,
+    };
+    let spins = study.spins_rad_s(s);
     let (diagram, csv) = write_campbell(s, &spins, &cli.out)?;
     print_campbell(cli, s, &diagram, &spins, &csv, (from, to, n), &cli.out)
 }

@@ -5,12 +5,12 @@ use crate::cli::Cli;
 use crate::output::{csv_string, num, Format};
 use crate::summary::{check_table, modes_table, summary_json};
 use anyhow::Result;
-use rotordyn::analysis::modes::modal_analysis;
+use rotordyn::analysis::modes::{modes_study, ModesOptions};
 
 pub fn run_check(cli: &Cli) -> Result<()> {
     let ctx = setup(cli)?;
     let s = &ctx.system;
-    let modes = modal_analysis(s, s.spin(), None)?;
+    let modes = modes_study(s, &ModesOptions::default())?;
     match cli.format {
         Format::Table => {
             print!("{}", check_table(s, &ctx.loaded.source));
@@ -71,7 +71,7 @@ fn flatten(prefix: &str, v: &serde_json::Value, rows: &mut Vec<Vec<String>>) {
 pub fn run_modes(cli: &Cli) -> Result<()> {
     let ctx = setup(cli)?;
     let s = &ctx.system;
-    let modes = modal_analysis(s, s.spin(), None)?;
+    let modes = modes_study(s, &ModesOptions::default())?;
     match cli.format {
         Format::Table => print!("{}", modes_table(s, &modes)),
         Format::Json => println!(

@@ -682,8 +682,9 @@ mod tests {
         s.preload = Preload::ForceN(lo * 0.99);
         assert!(PreloadedPair::new(&s, 0.5).is_ok());
         s.preload = Preload::ForceN(lo * 1.01);
-        let e = PreloadedPair::new(&s, 0.5).unwrap_err().to_string();
-        assert!(e.starts_with("preload.force_n") && e.contains("GPa"), "{e}");
+        let e = PreloadedPair::new(&s, 0.5).unwrap_err();
+        assert_eq!(e.field(), Some(Field::PreloadForce), "{e}");
+        assert!(e.to_string().contains("GPa"), "{e}");
         // the same state given as an approach or an angle is blamed on that key
         for (p, key) in [
             (Preload::AxialApproachM(1.0), Field::PreloadApproach),

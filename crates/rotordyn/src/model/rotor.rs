@@ -301,12 +301,9 @@ mod tests {
         let mut g = RotorGeometry::paper();
         g.disk_position_m = 0.6;
         let err = Rotor::new(g).unwrap_err();
-        assert!(err.to_string().contains("rotor.disk_position_m"));
+        assert_eq!(err.field(), Some(Field::DiskPosition), "{err}");
         let mut g = RotorGeometry::paper();
         g.disk_mass_kg = -1.0;
-        assert!(Rotor::new(g)
-            .unwrap_err()
-            .to_string()
-            .contains("rotor.disk_mass_kg"));
+        assert_eq!(Rotor::new(g).unwrap_err().field(), Some(Field::DiskMass));
     }
 }

@@ -687,13 +687,22 @@ fn frc_hbm(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json::
     let s = &ctx.system;
     let (sweep, mut opts) = frc::options(ctx, args)?;
     let clock = Instant::now();
-    let curve = frc::converge_harmonics(
-        &mut opts,
-        args.harmonic_tolerance,
-        args.max_harmonics,
-        |o| rotordyn::analysis::frc::continue_frc(s, sweep, o, |_| {}).map_err(frc::error),
-        |_| {},
-    )?;
+    let mut quiet = rotordyn::analysis::observe::Quiet;
+    let curve = match args.harmonic_tolerance {
+        None => rotordyn::analysis::frc::continue_frc_observed(s, sweep, &opts, &mut quiet)
+            .map_err(frc::error)?,
+        Some(tolerance) => {
+            let convergence = rotordyn::analysis::frc::HarmonicConvergence {
+                tolerance,
+                max_harmonics: args.max_harmonics,
+                increment: 4,
+            };
+            let done = rotordyn::analysis::frc::converge(s, sweep, &opts, &convergence, &mut quiet)
+                .map_err(frc::error)?;
+            opts.harmonics = done.harmonics;
+            done.frc
+        }
+    };
     let wall = clock.elapsed().as_secs_f64();
     let var = if matches!(sweep, rotordyn::analysis::frc::FrcSweep::Spin) {
         "Ω̄"

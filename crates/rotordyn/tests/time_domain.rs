@@ -1,11 +1,12 @@
 //! Time integration on the rotor: energy, exact linear responses, sweeps.
 #![allow(clippy::needless_range_loop)]
 
-use rotordyn::analysis::steady::{Outcome, RunState, SteadyOptions, SteadyStateRunner};
+use rotordyn::analysis::steady::{Failure, Outcome, RunState, SteadyOptions, SteadyStateRunner};
 use rotordyn::analysis::sweep::{sweep, Direction, Start};
+use rotordyn::model::drive::DrivenRotor;
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, Support, SystemSpec};
 use rotordyn::numerics::integrate::{Control, Dop853, Dop853Options, FirstOrderForm};
-use rotordyn::numerics::small::{mat_vec, Mat5};
+use rotordyn::numerics::linalg::{mat_vec, Mat5};
 use std::f64::consts::PI;
 
 fn kinetic(m: &Mat5, v: &[f64]) -> f64 {
@@ -52,7 +53,7 @@ fn energy_is_conserved_without_damping_and_forcing() {
     let mut drifts = Vec::new();
     for rtol in [1e-9, 1e-12] {
         let mut y = y_init;
-        let mut form = FirstOrderForm::new(system.clone());
+        let mut form = FirstOrderForm::new(DrivenRotor::configured(&system));
         let mut integrator = Dop853::new(
             10,
             Dop853Options {
@@ -199,9 +200,8 @@ fn linear_steady_state_equals_the_exact_frf() {
 /// envelope of the exact superpositions over the same phases.
 #[test]
 fn linear_joint_response_is_the_superposition_of_both_frfs() {
-    let mut system = RotorBearingSystem::new(&linear_spec(3000.0, 2e-5)).unwrap();
+    let system = RotorBearingSystem::new(&linear_spec(3000.0, 2e-5)).unwrap();
     let spin = system.spin();
-    system.set_spin(spin);
     let omega = 2.0 * spin;
     let g = system.rotor().geometry().clone();
     let s = g.disk_position_m / g.shaft_length_m;
@@ -315,7 +315,14 @@ fn sweeps_do_not_depend_on_threads_and_go_on_after_a_failure() {
     assert_eq!(c.len(), 3);
     for p in &c {
         match &p.result.outcome {
-            Outcome::Failed(m) => assert!(m.contains("beyond the bound"), "{m}"),
+            Outcome::Failed(
+                f @ Failure::BeyondBound {
+                    value_m, bound_m, ..
+                },
+            ) => {
+                assert!(value_m.abs() > *bound_m, "{f}");
+                assert!(f.to_string().contains("beyond the bound"), "{f}");
+            }
             o => panic!("expected a failure, got {o:?}"),
         }
     }

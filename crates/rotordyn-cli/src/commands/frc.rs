@@ -10,9 +10,10 @@ use crate::plot::{Chart, LineStyle, Series};
 use crate::table::{Cell, Kind, Table};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::frc::{
-    bifurcation_name, branch_end_name, continue_frc, Frc, FrcError, FrcOptions, FrcPoint, FrcSweep,
-    StabilityMethod, StartMethod,
+    bifurcation_name, branch_end_name, continue_frc_observed, converge, Frc, FrcError, FrcOptions,
+    FrcPoint, FrcStep, FrcSweep, HarmonicConvergence, StabilityMethod, StartMethod,
 };
+use rotordyn::analysis::observe::{Flow, Progress};
 use serde_json::json;
 use std::io::Write;
 use std::path::Path;
@@ -149,9 +150,10 @@ fn gcd(a: u32, b: u32) -> u32 {
 
 /// An engine error of the continuation: a case it cannot take is the user's ([`ConfigError`]).
 pub fn error(e: FrcError) -> anyhow::Error {
-    match e {
-        FrcError::NotPeriodic(m) | FrcError::Unsupported(m) => anyhow::Error::new(ConfigError(m)),
-        other => anyhow::anyhow!("{other}"),
+    if e.is_input_error() {
+        anyhow::Error::new(ConfigError(e.to_string()))
+    } else {
+        anyhow::anyhow!("{e}")
     }
 }
 
@@ -164,6 +166,20 @@ pub fn execute(
     out: &Path,
     stem: &str,
 ) -> Result<Frc> {
+    execute_converging(ctx, cli, sweep, opts, None, out, stem).map(|(frc, _)| frc)
+}
+
+/// [`execute`] with optional harmonic convergence ([`converge`]): each round streams its rows
+/// afresh, and the files are those of the last round. Returns the curve and its H.
+pub fn execute_converging(
+    ctx: &Context,
+    cli: &Cli,
+    sweep: FrcSweep,
+    opts: &FrcOptions,
+    convergence: Option<&HarmonicConvergence>,
+    out: &Path,
+    stem: &str,
+) -> Result<(Frc, usize)> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
     let path = out.join(format!("{stem}.csv"));
@@ -197,7 +213,13 @@ pub fn execute(
     let clock = std::time::Instant::now();
     let mut last_line = clock;
     let mut total = 0usize;
-    let frc = continue_frc(s, sweep, opts, |p| {
+    // `fresh`: the first point of a new round of harmonic convergence, whose rows replace the
+    // last round's (the partial file is created anew)
+    let mut on_point = |p: &FrcPoint, fresh: bool| {
+        if fresh {
+            file = None;
+            total = 0;
+        }
         if file.is_none() && io_error.is_none() {
             match open_partial() {
                 Ok(f) => file = Some(f),
@@ -229,8 +251,38 @@ pub fn execute(
             last_line = std::time::Instant::now();
             eprintln!("{message}, {:.0} s", clock.elapsed().as_secs_f64());
         }
-    })
-    .map_err(error)?;
+    };
+    let (frc, harmonics) = match convergence {
+        None => {
+            let mut watch = |p: &FrcPoint, _: Progress<'_>| {
+                on_point(p, false);
+                Flow::Continue
+            };
+            let frc = continue_frc_observed(s, sweep, opts, &mut watch).map_err(error)?;
+            (frc, opts.harmonics)
+        }
+        Some(c) => {
+            let mut restart = false;
+            let mut watch = |step: &FrcStep, _: Progress<'_>| {
+                match step {
+                    FrcStep::Point(p) => {
+                        on_point(p, restart);
+                        restart = false;
+                    }
+                    FrcStep::Raise { to, .. } => {
+                        restart = true;
+                        if !cli.quiet {
+                            eprintln!("highest-harmonic share above {:e}: H = {to}", c.tolerance);
+                        }
+                    }
+                    _ => {}
+                }
+                Flow::Continue
+            };
+            let done = converge(s, sweep, opts, c, &mut watch).map_err(error)?;
+            (done.frc, done.harmonics)
+        }
+    };
     bar.finish_and_clear();
     if let Some(e) = io_error {
         return Err(e).with_context(|| format!("writing {}", path.display()));
@@ -246,12 +298,16 @@ pub fn execute(
         frc_chart(&frc, c, w1, z0, x_spin, ctx.system.preload().is_some())
             .save(&out.join(format!("{stem}_{}", COORDS[c])), (1100, 650))?;
     }
-    let meta = meta(s, sweep, opts, &frc, wall);
+    let run_opts = FrcOptions {
+        harmonics,
+        ..opts.clone()
+    };
+    let meta = meta(s, sweep, &run_opts, &frc, wall);
     write_atomic(
         &out.join(format!("{stem}.json")),
         serde_json::to_string_pretty(&meta)?.as_bytes(),
     )?;
-    Ok(frc)
+    Ok((frc, harmonics))
 }
 
 /// `frc.json` (`--method hbm`): the run's summary (harmonics, counts, bifurcations, coverage
@@ -520,38 +576,6 @@ pub fn uncovered(frc: &Frc, range: (f64, f64), var: &str) -> Option<String> {
     ))
 }
 
-/// Harmonic convergence: while the largest share of the highest harmonics exceeds `tolerance`,
-/// raises H by 4 (up to `max_harmonics`) and runs again; `None` runs once. `on_raise` is told
-/// each new H.
-///
-/// # Errors
-///
-/// The first failing run's.
-pub fn converge_harmonics(
-    opts: &mut FrcOptions,
-    tolerance: Option<f64>,
-    max_harmonics: usize,
-    mut run: impl FnMut(&FrcOptions) -> Result<Frc>,
-    mut on_raise: impl FnMut(usize),
-) -> Result<Frc> {
-    let mut frc = run(opts)?;
-    if let Some(tol) = tolerance {
-        while frc
-            .points
-            .iter()
-            .map(|p| p.harmonic_share)
-            .fold(0.0, f64::max)
-            > tol
-            && opts.harmonics < max_harmonics
-        {
-            opts.harmonics = (opts.harmonics + 4).min(max_harmonics);
-            on_raise(opts.harmonics);
-            frc = run(opts)?;
-        }
-    }
-    Ok(frc)
-}
-
 pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
     if args.method == "qp" {
         return super::frc_qp::run(cli, args);
@@ -567,20 +591,21 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
     let (sweep, mut opts) = options(&ctx, args)?;
     let (from, to) = (opts.from_bar, opts.to_bar);
     // optional harmonic convergence: raise H until the share of the top harmonics is small
-    let frc = converge_harmonics(
-        &mut opts,
-        args.harmonic_tolerance,
-        args.max_harmonics,
-        |o| execute(&ctx, cli, sweep, o, &cli.out, "frc"),
-        |h| {
-            if !cli.quiet {
-                eprintln!(
-                    "highest-harmonic share above {:e}: H = {h}",
-                    args.harmonic_tolerance.unwrap_or(0.0)
-                );
-            }
-        },
+    let convergence = args.harmonic_tolerance.map(|tol| HarmonicConvergence {
+        tolerance: tol,
+        max_harmonics: args.max_harmonics,
+        increment: 4,
+    });
+    let (frc, harmonics) = execute_converging(
+        &ctx,
+        cli,
+        sweep,
+        &opts,
+        convergence.as_ref(),
+        &cli.out,
+        "frc",
     )?;
+    opts.harmonics = harmonics;
     let w1 = ctx.system.omega1();
     let z0 = ctx.system.reference_length_m();
     let var = if matches!(sweep, FrcSweep::Spin) {

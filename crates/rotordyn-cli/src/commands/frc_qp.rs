@@ -258,11 +258,10 @@ pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Ve
 /// An engine error of the torus: a case or options it cannot take are the user's
 /// ([`ConfigError`]).
 pub fn error(e: TorusError) -> anyhow::Error {
-    match e {
-        TorusError::Unsupported(m) | TorusError::InvalidOptions(m) => {
-            anyhow::Error::new(ConfigError(m))
-        }
-        other => anyhow::anyhow!("{other}"),
+    if e.is_input_error() {
+        anyhow::Error::new(ConfigError(e.to_string()))
+    } else {
+        anyhow::anyhow!("{e}")
     }
 }
 

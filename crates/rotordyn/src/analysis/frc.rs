@@ -22,6 +22,8 @@
 //! cage (the paper's model). Displacements are scaled by the reference length z0 and the
 //! parameter by ω₁ for the arclength.
 
+use super::observe::{Flow, Observer, Progress};
+use crate::model::drive::DrivenRotor;
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
 use crate::numerics::continuation::{
@@ -29,7 +31,7 @@ use crate::numerics::continuation::{
 };
 use crate::numerics::hbm::harmonic_balance::{solve_by_amplitude_homotopy, HomotopyOptions};
 use crate::numerics::hbm::{FrequencyDerivative, HarmonicBalance, PeriodicallyForced};
-use crate::numerics::small::Vec5;
+use crate::numerics::linalg::Vec5;
 use crate::numerics::stability::bifurcation::Bifurcation;
 use crate::numerics::stability::floquet::FloquetSpectrum;
 use crate::numerics::stability::hbm_floquet::{hbm_floquet, HbmFloquetOptions};
@@ -64,24 +66,84 @@ impl FrcSweep {
     }
 }
 
-/// Failure of a continuation set-up or run.
+/// Failure of a continuation set-up or run. `Display` gives the message the command-line tool
+/// prints.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum FrcError {
-    /// The excitation is not periodic in the requested case.
-    #[error("{0}")]
-    NotPeriodic(String),
-    /// The model is outside what the harmonic balance handles.
-    #[error("{0}")]
-    Unsupported(String),
-    /// The continuation could not start or failed.
-    #[error("continuation failed: {0}")]
-    Continuation(String),
+    /// A rotating cage adds the incommensurate ball-pass excitation: not periodic.
+    #[error(
+        "harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds the incommensurate ball-pass excitation; use `rotordyn sweep` for it"
+    )]
+    RotatingCage,
+    /// A frequency sweep with both excitations on, not locked: quasi-periodic.
+    #[error(
+        "unbalance and support vibration together are not periodic unless their frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch one off (--set excitation.unbalance_eccentricity_m=0); the quasi-periodic case is computed by `rotordyn sweep`"
+    )]
+    JointExcitationNotLocked,
+    /// A spin sweep with support vibration, not locked: quasi-periodic.
+    #[error(
+        "a spin sweep with support vibration is not periodic unless the frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch the support vibration off (--set excitation.support_acceleration_m_s2=[0,0,0,0,0])"
+    )]
+    SpinSweepWithSupport,
+    /// A lock ratio `p/q` with a zero term.
+    #[error("--lock-ratio must be positive")]
+    LockRatioNotPositive {
+        /// Numerator (support harmonic).
+        p: u32,
+        /// Denominator (unbalance harmonic).
+        q: u32,
+    },
+    /// The lock ratio's harmonics exceed the truncation.
+    #[error(
+        "--lock-ratio {p}/{q}: the support vibration is harmonic {p} and the unbalance harmonic {q} of the base frequency Ω/{q}, so the harmonic balance needs --harmonics of at least {needed} (H = {harmonics})",
+        needed = (*p).max(*q)
+    )]
+    TooFewHarmonics {
+        /// Numerator (support harmonic).
+        p: u32,
+        /// Denominator (unbalance harmonic).
+        q: u32,
+        /// The truncation H.
+        harmonics: usize,
+    },
+    /// No branch could be started anywhere in the range.
+    #[error(
+        "continuation failed: no periodic solution could be started anywhere in {variable} = {from_bar}–{to_bar}: Newton from the linear response and the continuation in the excitation amplitude failed at {variable} = {}",
+        failed_at_bar.iter().map(|f| format!("{f:.4}")).collect::<Vec<_>>().join(", ")
+    )]
+    NoBranch {
+        /// The swept variable's symbol (`ω̄` or `Ω̄`).
+        variable: &'static str,
+        /// Start of the range (dimensionless).
+        from_bar: f64,
+        /// End of the range (dimensionless).
+        to_bar: f64,
+        /// Where starts were tried and failed (dimensionless).
+        failed_at_bar: Vec<f64>,
+    },
+    /// An option outside its range (the engine field is named).
+    #[error("{field}: {reason}")]
+    InvalidOption {
+        /// The field of the options struct.
+        field: &'static str,
+        /// Why, with the value.
+        reason: String,
+    },
+}
+
+impl FrcError {
+    /// Whether the error is about the case or the options (the user's input) rather than a
+    /// numerical failure.
+    pub fn is_input_error(&self) -> bool {
+        !matches!(self, FrcError::NoBranch { .. })
+    }
 }
 
 /// The rotor as a periodically forced system for the harmonic balance.
 #[derive(Debug, Clone)]
 pub struct RotorHbm {
-    system: RotorBearingSystem,
+    rotor: DrivenRotor,
     sweep: FrcSweep,
     base: f64,
 }
@@ -91,11 +153,7 @@ impl RotorHbm {
     pub fn new(system: &RotorBearingSystem, sweep: FrcSweep) -> Result<Self, FrcError> {
         if let Support::Ball(p) = system.support() {
             if p.cage() == Cage::Rotating {
-                return Err(FrcError::Unsupported(
-                    "harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds the \
-                     incommensurate ball-pass excitation; use `rotordyn sweep` for it"
-                        .into(),
-                ));
+                return Err(FrcError::RotatingCage);
             }
         }
         let unbalance = system.spec().unbalance_eccentricity_m > 0.0;
@@ -106,41 +164,29 @@ impl RotorHbm {
             .any(|a| *a != 0.0);
         match sweep {
             FrcSweep::Frequency if unbalance && system.spin() != 0.0 => {
-                return Err(FrcError::NotPeriodic(
-                    "unbalance and support vibration together are not periodic unless their \
-                     frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch one off \
-                     (--set excitation.unbalance_eccentricity_m=0); the quasi-periodic case is \
-                     computed by `rotordyn sweep`"
-                        .into(),
-                ))
+                return Err(FrcError::JointExcitationNotLocked)
             }
-            FrcSweep::Spin if support => {
-                return Err(FrcError::NotPeriodic(
-                    "a spin sweep with support vibration is not periodic unless the frequencies \
-                     are locked: give --lock-ratio r (ω = r·Ω), or switch the support vibration \
-                     off (--set excitation.support_acceleration_m_s2=[0,0,0,0,0])"
-                        .into(),
-                ))
-            }
+            FrcSweep::Spin if support => return Err(FrcError::SpinSweepWithSupport),
             FrcSweep::Locked { p, q } if p == 0 || q == 0 => {
-                return Err(FrcError::NotPeriodic(
-                    "--lock-ratio must be positive".into(),
-                ))
+                return Err(FrcError::LockRatioNotPositive { p, q })
             }
             _ => {}
         }
-        let mut s = system.clone();
-        s.set_support_phase(0.0);
         Ok(RotorHbm {
-            system: s,
+            rotor: DrivenRotor::configured(system),
             sweep,
             base: 0.0,
         })
     }
 
-    /// The wrapped system at the current frequency.
+    /// The wrapped (immutable) model.
     pub fn system(&self) -> &RotorBearingSystem {
-        &self.system
+        self.rotor.system()
+    }
+
+    /// The model at the current frequency.
+    pub fn rotor(&self) -> &DrivenRotor {
+        &self.rotor
     }
 }
 
@@ -149,19 +195,19 @@ impl SecondOrderSystem for RotorHbm {
         5
     }
     fn mass(&self, out: &mut [f64]) {
-        self.system.mass(out)
+        self.rotor.mass(out)
     }
     fn velocity_matrix(&self, out: &mut [f64]) {
-        self.system.velocity_matrix(out)
+        self.rotor.velocity_matrix(out)
     }
     fn restoring_force(&self, t: f64, q: &[f64], f: &mut [f64]) {
-        self.system.restoring_force(t, q, f)
+        self.rotor.restoring_force(t, q, f)
     }
     fn restoring_force_and_stiffness(&self, t: f64, q: &[f64], f: &mut [f64], k: &mut [f64]) {
-        self.system.restoring_force_and_stiffness(t, q, f, k)
+        self.rotor.restoring_force_and_stiffness(t, q, f, k)
     }
     fn excitation(&self, t: f64, p: &mut [f64]) {
-        SecondOrderSystem::excitation(&self.system, t, p)
+        SecondOrderSystem::excitation(&self.rotor, t, p)
     }
 }
 
@@ -169,12 +215,14 @@ impl PeriodicallyForced for RotorHbm {
     fn set_frequency(&mut self, omega: f64) {
         self.base = omega;
         let (a, b) = self.sweep.multiples();
+        let mut drive = *self.rotor.drive();
         if a > 0.0 {
-            self.system.set_support_frequency(a * omega);
+            drive.support_frequency_rad_s = a * omega;
         }
         if b > 0.0 {
-            self.system.set_spin(b * omega);
+            drive.spin_rad_s = b * omega;
         }
+        self.rotor.set_drive(drive);
     }
     fn frequency(&self) -> f64 {
         self.base
@@ -448,6 +496,8 @@ pub struct Frc {
     pub branches: Vec<FrcBranch>,
     /// What they cover.
     pub coverage: Coverage,
+    /// The observer stopped the continuation (the branches are those finished before).
+    pub stopped: bool,
 }
 
 /// Merged, sorted union of intervals.
@@ -567,16 +617,41 @@ impl Traced {
 /// continuation in the excitation amplitude ([`solve_by_amplitude_homotopy`]). A branch
 /// that runs onto an earlier one stops there.
 ///
+/// [`continue_frc_observed`] with a closure that cannot stop.
+///
 /// # Errors
 ///
-/// [`FrcError::NotPeriodic`], [`FrcError::Unsupported`] for the case;
-/// [`FrcError::Continuation`] if no branch could be started anywhere in the range.
+/// As [`continue_frc_observed`].
 pub fn continue_frc(
     system: &RotorBearingSystem,
     sweep: FrcSweep,
     opts: &FrcOptions,
     mut observer: impl FnMut(&FrcPoint),
 ) -> Result<Frc, FrcError> {
+    let mut watch = |p: &FrcPoint, _: Progress<'_>| {
+        observer(p);
+        Flow::Continue
+    };
+    continue_frc_observed(system, sweep, opts, &mut watch)
+}
+
+/// The continuation of [`continue_frc`] with an [`Observer`] of the points as they are found
+/// (stage `frc`, `done` the points so far); [`Flow::Stop`] ends the branch being traced there
+/// and the run after it, with [`Frc::stopped`] set.
+///
+/// # Errors
+///
+/// [`FrcError::RotatingCage`], [`FrcError::JointExcitationNotLocked`],
+/// [`FrcError::SpinSweepWithSupport`], [`FrcError::LockRatioNotPositive`],
+/// [`FrcError::TooFewHarmonics`] for the case; [`FrcError::NoBranch`] if no branch could be
+/// started anywhere in the range.
+pub fn continue_frc_observed(
+    system: &RotorBearingSystem,
+    sweep: FrcSweep,
+    opts: &FrcOptions,
+    observer: &mut (impl Observer<FrcPoint> + ?Sized),
+) -> Result<Frc, FrcError> {
+    let mut stopped = false;
     let rotor = RotorHbm::new(system, sweep)?;
     let w1 = system.omega1();
     let (a, b) = sweep.multiples();
@@ -596,10 +671,7 @@ pub fn continue_frc(
     let h = opts.harmonics.max(1);
     if let FrcSweep::Locked { p, q } = sweep {
         if p.max(q) as usize > h {
-            return Err(FrcError::Unsupported(format!(
-                "--lock-ratio {p}/{q}: the support vibration is harmonic {p} and the unbalance harmonic {q} of the base frequency Ω/{q}, so the harmonic balance needs --harmonics of at least {} (H = {h})",
-                p.max(q)
-            )));
+            return Err(FrcError::TooFewHarmonics { p, q, harmonics: h });
         }
     }
     let mut hb = HarmonicBalance::new(rotor, h, opts.oversampling.max(2));
@@ -646,7 +718,7 @@ pub fn continue_frc(
     'cover: loop {
         let covered = union(branches.iter().map(|b| b.span_bar).collect());
         let gaps = complement(lo_bar, hi_bar, &covered, tol);
-        if gaps.is_empty() || branches.len() >= opts.max_branches || budget_hit {
+        if gaps.is_empty() || branches.len() >= opts.max_branches || budget_hit || stopped {
             break;
         }
         let Some(cand) = gaps
@@ -719,9 +791,19 @@ pub fn continue_frc(
                     harmonics: h,
                     harmonic_share: hb.harmonic_share(&point.x, top),
                 };
-                observer(&fp);
+                let progress = Progress {
+                    stage: "frc",
+                    done: points.len() + 1,
+                    total: None,
+                };
+                if observer.item(&fp, progress) == Flow::Stop {
+                    stopped = true;
+                }
                 points.push(fp);
                 count += 1;
+                if stopped {
+                    return ObserverControl::Stop;
+                }
                 let y = scaled(&point.x, point.lambda);
                 if count > 1 {
                     if let Some(k) = traced.hit(&y, &skip) {
@@ -753,6 +835,9 @@ pub fn continue_frc(
                 (StopReason::StepTooSmall { at }, _) => {
                     BranchEnd::StepTooSmall { at_bar: to_bar(at) }
                 }
+                (StopReason::ObserverStopped, _) if stopped => {
+                    BranchEnd::MaxPoints { at_bar: last_bar }
+                }
                 (StopReason::MaxPoints | StopReason::ObserverStopped, _) => {
                     budget_hit = true;
                     BranchEnd::MaxPoints { at_bar: last_bar }
@@ -782,14 +867,12 @@ pub fn continue_frc(
         }
     }
     if branches.is_empty() {
-        return Err(FrcError::Continuation(format!(
-            "no periodic solution could be started anywhere in {var} = {lo_bar}–{hi_bar}: Newton from the linear response and the continuation in the excitation amplitude failed at {var} = {}",
-            failed
-                .iter()
-                .map(|f| format!("{f:.4}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )));
+        return Err(FrcError::NoBranch {
+            variable: var,
+            from_bar: lo_bar,
+            to_bar: hi_bar,
+            failed_at_bar: failed,
+        });
     }
     let covered = union(branches.iter().map(|b| b.span_bar).collect());
     let gaps = complement(lo_bar, hi_bar, &covered, tol)
@@ -800,7 +883,9 @@ pub fn continue_frc(
                 .filter(|f| **f >= from_bar - tol && **f <= to_bar + tol)
                 .map(|f| format!("{f:.4}"))
                 .collect();
-            let reason = if budget_hit {
+            let reason = if stopped {
+                "the run was stopped".to_string()
+            } else if budget_hit {
                 format!("the point limit ({}) was reached", opts.max_points)
             } else if branches.len() >= opts.max_branches {
                 format!("the branch limit ({}) was reached", opts.max_branches)
@@ -848,7 +933,156 @@ pub fn continue_frc(
         samples: hb.samples(),
         branches,
         coverage,
+        stopped,
     })
+}
+
+/// Harmonic convergence of a continuation: raise the truncation H until the largest share of
+/// the top harmonics ([`FrcPoint::harmonic_share`]) over the curve is at most `tolerance`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HarmonicConvergence {
+    /// Largest accepted share of the top harmonics (dimensionless, > 0).
+    pub tolerance: f64,
+    /// H is not raised beyond this.
+    pub max_harmonics: usize,
+    /// Harmonics added per round (≥ 1).
+    pub increment: usize,
+}
+
+impl Default for HarmonicConvergence {
+    fn default() -> Self {
+        HarmonicConvergence {
+            tolerance: 1e-3,
+            max_harmonics: 40,
+            increment: 4,
+        }
+    }
+}
+
+impl HarmonicConvergence {
+    /// Checks the ranges; the error names the field.
+    pub fn validate(&self) -> Result<(), FrcError> {
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(FrcError::InvalidOption {
+                field: "tolerance",
+                reason: format!("must be a positive finite number, got {}", self.tolerance),
+            });
+        }
+        if self.max_harmonics == 0 {
+            return Err(FrcError::InvalidOption {
+                field: "max_harmonics",
+                reason: "must be at least 1, got 0".into(),
+            });
+        }
+        if self.increment == 0 {
+            return Err(FrcError::InvalidOption {
+                field: "increment",
+                reason: "must be at least 1, got 0".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// What [`converge`] reports as it goes.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum FrcStep {
+    /// A point of the current round's continuation.
+    Point(FrcPoint),
+    /// The round at `from` harmonics ended with a top-harmonic share `share` above the
+    /// tolerance: the next round runs at `to`.
+    Raise {
+        /// H of the round that ended.
+        from: usize,
+        /// H of the next round.
+        to: usize,
+        /// Its largest top-harmonic share.
+        share: f64,
+    },
+}
+
+/// The result of [`converge`]: the last round's curve and how it was reached.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Converged {
+    /// The curve of the last round.
+    pub frc: Frc,
+    /// H of the last round.
+    pub harmonics: usize,
+    /// Rounds run (1 when the first H was enough).
+    pub rounds: usize,
+    /// The largest top-harmonic share of the last round.
+    pub share: f64,
+    /// The share is within the tolerance (otherwise `max_harmonics` was reached, or the run
+    /// was stopped).
+    pub converged: bool,
+}
+
+/// The continuation with harmonic convergence: [`continue_frc_observed`] at `opts.harmonics`,
+/// then again with `increment` more harmonics (up to `max_harmonics`) while the largest
+/// top-harmonic share exceeds `tolerance`. The observer sees every round's points
+/// ([`FrcStep::Point`]) and each raise ([`FrcStep::Raise`]); a stop ends the run with the
+/// round it interrupted.
+///
+/// # Errors
+///
+/// As [`continue_frc_observed`]; [`FrcError::InvalidOption`] for `convergence`.
+pub fn converge(
+    system: &RotorBearingSystem,
+    sweep: FrcSweep,
+    opts: &FrcOptions,
+    convergence: &HarmonicConvergence,
+    observer: &mut (impl Observer<FrcStep> + ?Sized),
+) -> Result<Converged, FrcError> {
+    convergence.validate()?;
+    let mut opts = opts.clone();
+    let mut rounds = 0;
+    loop {
+        rounds += 1;
+        let mut stage_stop = false;
+        let mut relay = |p: &FrcPoint, progress: Progress<'_>| {
+            let flow = observer.item(&FrcStep::Point(p.clone()), progress);
+            stage_stop |= flow == Flow::Stop;
+            flow
+        };
+        let frc = continue_frc_observed(system, sweep, &opts, &mut relay)?;
+        let share = frc
+            .points
+            .iter()
+            .map(|p| p.harmonic_share)
+            .fold(0.0, f64::max);
+        let within = share <= convergence.tolerance;
+        if within || opts.harmonics >= convergence.max_harmonics || stage_stop {
+            return Ok(Converged {
+                frc,
+                harmonics: opts.harmonics,
+                rounds,
+                share,
+                converged: within,
+            });
+        }
+        let to = (opts.harmonics + convergence.increment).min(convergence.max_harmonics);
+        let raise = FrcStep::Raise {
+            from: opts.harmonics,
+            to,
+            share,
+        };
+        let progress = Progress {
+            stage: "frc harmonics",
+            done: rounds,
+            total: None,
+        };
+        if observer.item(&raise, progress) == Flow::Stop {
+            return Ok(Converged {
+                frc,
+                harmonics: opts.harmonics,
+                rounds,
+                share,
+                converged: false,
+            });
+        }
+        opts.harmonics = to;
+    }
 }
 
 /// Stability of one point by the chosen method.

@@ -44,16 +44,20 @@
 //! window. NaN/Inf, a step-size underflow or a displacement beyond `displacement_bound_m` fail
 //! the point (the sweep goes on from the last good state).
 
+use super::options::{non_negative, positive, InvalidOption};
+use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::integrate::{
     Control, DenseStep, Dop853, Dop853Options, IntegrateError, OdeSystem,
 };
-use crate::numerics::shooting::{PeriodMap, PeriodicOrbit, ShootingOptions};
-use crate::numerics::small::{Mat5, Vec5};
+use crate::numerics::linalg::{Mat5, Vec5};
+use crate::numerics::shooting::{PeriodMap, PeriodicOrbit, ShootingError, ShootingOptions};
 use std::f64::consts::PI;
+use thiserror::Error;
 
 /// Settings of the steady-state computation.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SteadyOptions {
     /// Relative tolerance of DOP853.
     pub rtol: f64,
@@ -65,7 +69,11 @@ pub struct SteadyOptions {
     /// period solved as a periodic orbit.
     pub max_window_periods: f64,
     /// Largest estimated error of a reported p2p, relative to
-    /// `max(p2p, error_floor · largest p2p)`, for a point to count as steady.
+    /// `max(p2p, error_floor · largest p2p)`, for a point to count as steady. Marching accepts
+    /// an estimate up to `tolerance` (a tenth of it when the observed decay between windows is
+    /// not below 1, where the first-order estimate is not to be trusted); a shooting orbit is
+    /// accepted at a tenth of it (the estimate is first order, the Newton iteration quadratic).
+    /// A point not within it after `max_windows` windows is [`Outcome::NotSteady`].
     pub tolerance: f64,
     /// Floor of the error reference, as a fraction of the largest coordinate's p2p (a
     /// coordinate that hardly moves is not held to a relative accuracy of its own).
@@ -86,6 +94,28 @@ pub struct SteadyOptions {
     pub max_windows: usize,
     /// A displacement beyond this (m) fails the point.
     pub displacement_bound_m: f64,
+}
+
+impl SteadyOptions {
+    /// Checks every field's range; the error names the field.
+    pub fn validate(&self) -> Result<(), InvalidOption> {
+        positive("rtol", self.rtol)?;
+        positive("atol", self.atol)?;
+        positive("window_periods", self.window_periods)?;
+        positive("max_window_periods", self.max_window_periods)?;
+        positive("tolerance", self.tolerance)?;
+        non_negative("error_floor", self.error_floor)?;
+        non_negative("min_decay_times", self.min_decay_times)?;
+        positive("phase_resolution_deg", self.phase_resolution_deg)?;
+        if self.max_windows == 0 {
+            return Err(InvalidOption::new(
+                "max_windows",
+                "must be at least 1, got 0",
+            ));
+        }
+        positive("displacement_bound_m", self.displacement_bound_m)?;
+        Ok(())
+    }
 }
 
 impl Default for SteadyOptions {
@@ -109,6 +139,7 @@ impl Default for SteadyOptions {
 
 /// How the steady state of a point was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Method {
     /// A periodic orbit by Newton on the period map (several for a locked joint excitation).
     Shooting,
@@ -131,6 +162,7 @@ impl Method {
 
 /// Floquet stability of a periodic point.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OrbitStability {
     /// All multipliers inside the unit circle.
     pub stable: bool,
@@ -140,6 +172,7 @@ pub struct OrbitStability {
 
 /// How far a point's numbers can be trusted, and how they were obtained.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Diagnostics {
     /// The method that produced the point.
     pub method: Method,
@@ -183,13 +216,69 @@ impl Default for Diagnostics {
 
 /// How a point ended.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Outcome {
     /// The estimated error of every p2p is within the tolerance.
     Steady,
     /// `max_windows` reached without agreement; the last window is reported.
     NotSteady,
-    /// The integration failed; the message says why and where.
-    Failed(String),
+    /// The integration failed; the [`Failure`] says why and where.
+    Failed(Failure),
+}
+
+/// Why a steady-state run failed, with the numbers of where. `Display` gives the message of the
+/// outputs' `message` columns.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Failure {
+    /// A displacement left the bound [`SteadyOptions::displacement_bound_m`].
+    #[error(
+        "displacement q[{coordinate}] = {value_m:.3e} m beyond the bound {bound_m:.3e} m at t = {t_s:.6} s"
+    )]
+    BeyondBound {
+        /// Index of the coordinate in `q = [x1, y1, x2, y2, z]`.
+        coordinate: usize,
+        /// Its value (m).
+        value_m: f64,
+        /// The bound (m).
+        bound_m: f64,
+        /// Time of the step end where it was seen (s).
+        t_s: f64,
+    },
+    /// The time integration failed.
+    #[error("integration failed: {0}")]
+    Integration(#[from] IntegrateError),
+    /// The shooting iteration failed.
+    #[error("shooting failed: {0}")]
+    Shooting(#[from] ShootingError),
+    /// The periodic orbit found by shooting is unstable (the run then marches instead).
+    #[error(
+        "the periodic orbit found by shooting is unstable (largest multiplier {max_multiplier:.4}); marched instead"
+    )]
+    UnstableOrbit {
+        /// The largest Floquet multiplier modulus.
+        max_multiplier: f64,
+    },
+    /// A failure at one relative phase of a family of locked orbits.
+    #[error("relative phase {phase} of {phases}: {source}")]
+    RelativePhase {
+        /// The relative phase index (0-based; 0 is the sweep's own phase).
+        phase: usize,
+        /// The number of relative phases.
+        phases: usize,
+        /// What failed there.
+        source: Box<Failure>,
+    },
+    /// A failure read back from a record (a checkpoint), known by its message only.
+    #[error("{0}")]
+    Recorded(String),
+}
+
+impl From<Failure> for String {
+    fn from(f: Failure) -> String {
+        f.to_string()
+    }
 }
 
 impl Outcome {
@@ -206,6 +295,7 @@ impl Outcome {
 /// The state of a run: time and first-order state `[q, q̇]`, with the support phase that keeps
 /// the excitation continuous across frequency changes.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RunState {
     /// Time (s).
     pub t: f64,
@@ -237,6 +327,7 @@ impl RunState {
 
 /// The result at one frequency.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SteadyResult {
     /// Support frequency ω (rad/s).
     pub omega_rad_s: f64,
@@ -458,14 +549,14 @@ fn velocity_zero(
 /// on slices for any [`crate::numerics::SecondOrderSystem`]).
 #[derive(Debug, Clone)]
 struct RotorOde {
-    system: RotorBearingSystem,
+    system: DrivenRotor,
     mass_inverse: Mat5,
     velocity: Mat5,
     evaluations: usize,
 }
 
 impl RotorOde {
-    fn new(system: RotorBearingSystem) -> Self {
+    fn new(system: DrivenRotor) -> Self {
         let mut ode = RotorOde {
             system,
             mass_inverse: [[0.0; 5]; 5],
@@ -478,13 +569,13 @@ impl RotorOde {
 
     fn refresh(&mut self) {
         let mut m = [0.0; 25];
-        crate::numerics::small::flatten_into(self.system.mass_matrix(), &mut m);
+        crate::numerics::linalg::flatten_into(self.system.system().mass_matrix(), &mut m);
         let inv =
             crate::numerics::linalg::inverse(&m, 5).expect("the mass matrix is positive definite");
         for (i, row) in self.mass_inverse.iter_mut().enumerate() {
             row.copy_from_slice(&inv[5 * i..5 * i + 5]);
         }
-        self.velocity = self.system.velocity_matrix_at(self.system.spin());
+        self.velocity = self.system.velocity_matrix5();
     }
 }
 
@@ -565,12 +656,13 @@ pub fn phase_gap_deg(omega: f64, spin: f64, n: usize) -> f64 {
 }
 
 /// The slowest decay rate σ (1/s) of `system` linearised at `q` (tangent stiffness there) at
-/// its spin: `min −Re s` over the roots of `M s² + D s + K = 0`.
-pub fn slowest_decay_rate(system: &RotorBearingSystem, t: f64, q: &Vec5) -> f64 {
-    let (_, k) = system.force_and_stiffness5(t, q);
+/// its drive's spin: `min −Re s` over the roots of `M s² + D s + K = 0`.
+pub fn slowest_decay_rate(rotor: &DrivenRotor, t: f64, q: &Vec5) -> f64 {
+    let (_, k) = rotor.force_and_stiffness5(t, q);
+    let system = rotor.system();
     let modes = crate::analysis::modes::modes_of_matrices(
         system.mass_matrix(),
-        &system.velocity_matrix_at(system.spin()),
+        &rotor.velocity_matrix5(),
         &k,
         system.omega1(),
     );
@@ -622,7 +714,7 @@ fn state_error(dy: &[f64], w: f64) -> Vec5 {
 pub struct SteadyStateRunner {
     form: RotorOde,
     integrator: Dop853,
-    map: PeriodMap<RotorBearingSystem>,
+    map: PeriodMap<DrivenRotor>,
     opts: SteadyOptions,
     last_h: Option<f64>,
 }
@@ -635,8 +727,17 @@ struct Shot {
 }
 
 impl SteadyStateRunner {
-    /// A runner for `system` (cloned) with `opts`.
+    /// A runner for `system` (cloned) at its configured spin, with `opts`.
     pub fn new(system: &RotorBearingSystem, opts: SteadyOptions) -> Self {
+        Self::with_spin(system, system.spin(), opts)
+    }
+
+    /// A runner for `system` (cloned) at spin `spin_rad_s` (rad/s), with `opts`.
+    pub fn with_spin(system: &RotorBearingSystem, spin_rad_s: f64, opts: SteadyOptions) -> Self {
+        let drive = Drive {
+            spin_rad_s,
+            ..Drive::configured(system)
+        };
         let integrator = Dop853::new(
             10,
             Dop853Options {
@@ -651,9 +752,9 @@ impl SteadyStateRunner {
             ..Default::default()
         };
         SteadyStateRunner {
-            form: RotorOde::new(system.clone()),
+            form: RotorOde::new(DrivenRotor::new(system, drive)),
             integrator,
-            map: PeriodMap::new(system.clone(), &shooting),
+            map: PeriodMap::new(DrivenRotor::new(system, drive), &shooting),
             opts,
             last_h: None,
         }
@@ -661,13 +762,17 @@ impl SteadyStateRunner {
 
     /// The system being integrated.
     pub fn system(&self) -> &RotorBearingSystem {
-        &self.form.system
+        self.form.system.system()
     }
 
     fn set_support(&mut self, omega: f64, phase: f64) {
         for sys in [&mut self.form.system, self.map.system_mut()] {
-            sys.set_support_frequency(omega);
-            sys.set_support_phase(phase);
+            let drive = Drive {
+                support_frequency_rad_s: omega,
+                support_phase_rad: phase,
+                ..*sys.drive()
+            };
+            sys.set_drive(drive);
         }
     }
 
@@ -684,7 +789,12 @@ impl SteadyStateRunner {
         let sys = &self.form.system;
         let spin = sys.spin();
         let unbalance = sys.unbalance_active();
-        let support = sys.excitation().support_force_n.iter().any(|f| *f != 0.0);
+        let support = sys
+            .system()
+            .excitation()
+            .support_force_n
+            .iter()
+            .any(|f| *f != 0.0);
         let tw = window_length(spin, omega, unbalance, &self.opts);
         let slow = (2.0 * PI / omega).max(if unbalance { 2.0 * PI / spin } else { 0.0 });
         let kind = if !unbalance {
@@ -732,7 +842,7 @@ impl SteadyStateRunner {
                         }
                         return r;
                     }
-                    Err(why) => note = Some(why),
+                    Err(why) => note = Some(why.to_string()),
                 }
                 self.set_support(omega, phase);
                 let advance = (min_time.min(1e3 * period) / period).ceil().max(1.0) * period;
@@ -818,7 +928,7 @@ impl SteadyStateRunner {
         tw: f64,
         sigma: f64,
         min_time: f64,
-    ) -> Result<SteadyResult, String> {
+    ) -> Result<SteadyResult, Failure> {
         let phases = match lock {
             Some(q) => (360.0 / (q as f64 * self.opts.phase_resolution_deg))
                 .ceil()
@@ -833,10 +943,9 @@ impl SteadyStateRunner {
             max_multiplier: first.orbit.max_multiplier(),
         };
         if !stability.stable {
-            return Err(format!(
-                "the periodic orbit found by shooting is unstable (largest multiplier {:.4}); marched instead",
-                stability.max_multiplier
-            ));
+            return Err(Failure::UnstableOrbit {
+                max_multiplier: stability.max_multiplier,
+            });
         }
         let end_y: [f64; 10] = first.orbit.y0.as_slice().try_into().expect("state of 10");
         let end_h = self.map.step_hint();
@@ -855,7 +964,11 @@ impl SteadyStateRunner {
             self.set_support(omega, phase + j as f64 * dpsi);
             let shot = self
                 .shoot(start.t, period, &guess, Some(&chord), w_ref)
-                .map_err(|e| format!("relative phase {j} of {phases}: {e}"))?;
+                .map_err(|e| Failure::RelativePhase {
+                    phase: j,
+                    phases,
+                    source: Box::new(e),
+                })?;
             iterations += shot.orbit.iterations;
             ext = ext.union(&shot.ext);
             let p = shot.ext.p2p();
@@ -916,7 +1029,7 @@ impl SteadyStateRunner {
         guess: &[f64],
         chord: Option<&[f64]>,
         w_ref: f64,
-    ) -> Result<Shot, String> {
+    ) -> Result<Shot, Failure> {
         let bound = self.opts.displacement_bound_m;
         let (tol, floor) = (self.opts.tolerance, self.opts.error_floor);
         let shooting = ShootingOptions {
@@ -926,33 +1039,30 @@ impl SteadyStateRunner {
         };
         let ext = std::cell::RefCell::new(Extrema::new(&guess[..5]));
         let mut accepted: Option<(Extrema, Vec5)> = None;
-        let orbit = self
-            .map
-            .solve(
-                t0,
-                period,
-                guess,
-                chord,
-                &shooting,
-                |y| *ext.borrow_mut() = Extrema::new(&y[..5]),
-                |step| {
-                    if step.y()[..5].iter().any(|q| q.abs() > bound) {
-                        return Control::Stop;
-                    }
-                    ext.borrow_mut().add_step(step);
-                    Control::Continue
-                },
-                |_, delta| {
-                    let e = ext.borrow();
-                    let err: Vec5 = state_error(delta, w_ref).map(|d| 2.0 * d);
-                    let ok = relative_error(&err, &e.p2p(), floor) <= 0.1 * tol;
-                    if ok {
-                        accepted = Some((*e, err));
-                    }
-                    ok
-                },
-            )
-            .map_err(|e| format!("shooting failed: {e}"))?;
+        let orbit = self.map.solve(
+            t0,
+            period,
+            guess,
+            chord,
+            &shooting,
+            |y| *ext.borrow_mut() = Extrema::new(&y[..5]),
+            |step| {
+                if step.y()[..5].iter().any(|q| q.abs() > bound) {
+                    return Control::Stop;
+                }
+                ext.borrow_mut().add_step(step);
+                Control::Continue
+            },
+            |_, delta| {
+                let e = ext.borrow();
+                let err: Vec5 = state_error(delta, w_ref).map(|d| 2.0 * d);
+                let ok = relative_error(&err, &e.p2p(), floor) <= 0.1 * tol;
+                if ok {
+                    accepted = Some((*e, err));
+                }
+                ok
+            },
+        )?;
         let (ext, error) = accepted.expect("an accepted orbit has its extremes");
         Ok(Shot { orbit, ext, error })
     }
@@ -1070,11 +1180,11 @@ impl SteadyStateRunner {
         y: &mut [f64; 10],
         duration: f64,
         mut f: impl FnMut(&DenseStep<'_>),
-    ) -> Result<(), String> {
+    ) -> Result<(), Failure> {
         self.integrate_span(t, y, duration, |s| f(s)).map(|_| ())
     }
 
-    fn window(&mut self, t: &mut f64, y: &mut [f64; 10], tw: f64) -> Result<Extrema, String> {
+    fn window(&mut self, t: &mut f64, y: &mut [f64; 10], tw: f64) -> Result<Extrema, Failure> {
         let mut ext = Extrema::new(&y[..5]);
         self.integrate_span(t, y, tw, |step| ext.add_step(step))?;
         Ok(ext)
@@ -1086,7 +1196,7 @@ impl SteadyStateRunner {
         y: &mut [f64; 10],
         duration: f64,
         mut on_step: impl FnMut(&DenseStep<'_>),
-    ) -> Result<(), String> {
+    ) -> Result<(), Failure> {
         let bound = self.opts.displacement_bound_m;
         let mut beyond: Option<(f64, usize, f64)> = None;
         self.integrator.options_mut().h_initial = self.last_h;
@@ -1105,9 +1215,12 @@ impl SteadyStateRunner {
         match result {
             Ok(stats) => {
                 if let Some((tb, i, v)) = beyond {
-                    return Err(format!(
-                        "displacement q[{i}] = {v:.3e} m beyond the bound {bound:.3e} m at t = {tb:.6} s"
-                    ));
+                    return Err(Failure::BeyondBound {
+                        coordinate: i,
+                        value_m: v,
+                        bound_m: bound,
+                        t_s: tb,
+                    });
                 }
                 if stats.last_h > 0.0 {
                     self.last_h = Some(stats.last_h);
@@ -1115,11 +1228,7 @@ impl SteadyStateRunner {
                 *t = t0 + duration;
                 Ok(())
             }
-            Err(e) => Err(describe(&e)),
+            Err(e) => Err(Failure::Integration(e)),
         }
     }
-}
-
-fn describe(e: &IntegrateError) -> String {
-    format!("integration failed: {e}")
 }

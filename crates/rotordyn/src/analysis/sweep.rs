@@ -5,14 +5,18 @@
 //! so that the excitation has no jump when ω changes.
 //!
 //! Up and down sweeps are independent and run on separate threads; each is sequential, so the
-//! result does not depend on the number of threads.
+//! result does not depend on the number of threads. Every finished point goes to an
+//! [`Observer`] with its carry ([`PointDone`]), which can stop the sweep and checkpoint it.
 
+use super::observe::{Flow, Observer, Progress, StopOn};
+use super::options::InvalidOption;
 use super::steady::{Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
 use crate::model::system::RotorBearingSystem;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Direction of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Direction {
     /// Increasing ω.
     Up,
@@ -32,6 +36,7 @@ impl Direction {
 
 /// Where each point starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Start {
     /// From the previous point's final state (continuation).
     Continue,
@@ -41,6 +46,7 @@ pub enum Start {
 
 /// One computed point of a sweep.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SweepPoint {
     /// Direction of the sweep it belongs to.
     pub direction: Direction,
@@ -53,31 +59,23 @@ pub struct SweepPoint {
     pub wall_s: f64,
 }
 
-/// Runs one direction over `omegas` (rad/s, in computation order), calling `on_point` as each
-/// point is done.
-pub fn sweep_one(
-    system: &RotorBearingSystem,
-    omegas: &[f64],
-    direction: Direction,
-    start: Start,
-    opts: SteadyOptions,
-    mut on_point: impl FnMut(&SweepPoint),
-) -> Vec<SweepPoint> {
-    let never = AtomicBool::new(false);
-    let from = Resume {
-        direction,
-        next_index: 0,
-        state: RunState::rest(system),
-    };
-    sweep_one_from(system, omegas, start, opts, &from, &never, |p, _| {
-        on_point(p)
-    })
+/// A finished sweep point with its carry: the state the next point of its direction starts
+/// from (the last good state when the point failed). An observer that saves it restarts the
+/// sweep there bit for bit (the checkpoints of `sweep --resume`).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PointDone {
+    /// The point.
+    pub point: SweepPoint,
+    /// The state the next point starts from.
+    pub carry: RunState,
 }
 
 /// Where a direction of a sweep (re)starts: the index of the first point to compute and the
-/// state it starts from — the carry of the last finished point, as passed to the `on_point`
-/// of [`sweep_one_from`] (with [`Start::Rest`] only the index matters).
+/// state it starts from — the carry of the last finished point ([`PointDone::carry`]); with
+/// [`Start::Rest`] only the index matters.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Resume {
     /// The direction.
     pub direction: Direction,
@@ -87,19 +85,38 @@ pub struct Resume {
     pub state: RunState,
 }
 
-/// Runs the points `from.next_index..` of one direction over `omegas` (rad/s, the whole
-/// direction in computation order) from `from.state`, checking `stop` before each point (a
-/// stopped direction returns the points done). `on_point` gets each point and the carry after
-/// it: the state the next point starts from (the last good state when the point failed), which
-/// restarts the sweep there bit for bit.
-pub fn sweep_one_from(
+impl Resume {
+    /// The start of `direction` from rest: index 0.
+    pub fn rest(system: &RotorBearingSystem, direction: Direction) -> Self {
+        Resume {
+            direction,
+            next_index: 0,
+            state: RunState::rest(system),
+        }
+    }
+}
+
+impl Direction {
+    /// The stage name of its loop in [`Progress`]: `sweep up`, `sweep down`.
+    pub fn stage(self) -> &'static str {
+        match self {
+            Direction::Up => "sweep up",
+            Direction::Down => "sweep down",
+        }
+    }
+}
+
+/// Runs the points `resume.next_index..` of one direction over `omegas` (rad/s, the whole
+/// direction in computation order) from `resume.state`. Each finished point goes to `observer`
+/// with its carry; [`Flow::Stop`] ends the direction after that point. Returns the points
+/// computed.
+pub fn sweep_direction(
     system: &RotorBearingSystem,
     omegas: &[f64],
     start: Start,
     opts: SteadyOptions,
     resume: &Resume,
-    stop: &AtomicBool,
-    mut on_point: impl FnMut(&SweepPoint, &RunState),
+    observer: &mut (impl Observer<PointDone> + ?Sized),
 ) -> Vec<SweepPoint> {
     let mut runner = SteadyStateRunner::new(system, opts);
     let rest = RunState::rest(system);
@@ -107,9 +124,6 @@ pub fn sweep_one_from(
     let first = resume.next_index.min(omegas.len());
     let mut points = Vec::with_capacity(omegas.len() - first);
     for (index, &omega) in omegas.iter().enumerate().skip(first) {
-        if stop.load(Ordering::Relaxed) {
-            break;
-        }
         let from = match start {
             Start::Continue => state,
             Start::Rest => rest,
@@ -120,21 +134,340 @@ pub fn sweep_one_from(
         if !matches!(result.outcome, Outcome::Failed(_)) {
             state = result.end;
         }
-        let p = SweepPoint {
-            direction: resume.direction,
-            index,
-            result,
-            wall_s,
+        let done = PointDone {
+            point: SweepPoint {
+                direction: resume.direction,
+                index,
+                result,
+                wall_s,
+            },
+            carry: state,
         };
-        on_point(&p, &state);
-        points.push(p);
+        let progress = Progress {
+            stage: resume.direction.stage(),
+            done: index + 1,
+            total: Some(omegas.len()),
+        };
+        let flow = observer.item(&done, progress);
+        points.push(done.point);
+        if flow == Flow::Stop {
+            break;
+        }
     }
     points
 }
 
-/// Runs the requested directions over the ascending grid `omegas` (rad/s): `Up` in the given
-/// order, `Down` reversed; with `parallel` both run at once on two threads. `on_point` may be
-/// called from either thread. The result lists the up sweep, then the down sweep.
+/// The points of several directions, and whether the observer stopped them.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Swept {
+    /// The points computed, up sweep then down sweep, each in its own order.
+    pub points: Vec<SweepPoint>,
+    /// The observer answered [`Flow::Stop`]: some directions may not have reached their end.
+    pub stopped: bool,
+}
+
+/// Runs `directions` over the ascending grid `omegas` (rad/s): `Up` in the given order, `Down`
+/// reversed, each from where `resume` says (index 0 at rest when not listed). With `parallel`
+/// the directions run at once on their own threads; `observer` is called on the caller's
+/// thread in the order the points finish, and a [`Flow::Stop`] stops every direction after the
+/// point it is computing (those points still reach the observer, whose answer is then ignored).
+/// Each direction is sequential, so the points do not depend on `parallel`.
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_observed(
+    system: &RotorBearingSystem,
+    omegas: &[f64],
+    directions: &[Direction],
+    start: Start,
+    opts: SteadyOptions,
+    parallel: bool,
+    resume: &[Resume],
+    observer: &mut (impl Observer<PointDone> + ?Sized),
+) -> Swept {
+    let grid = |d: Direction| -> Vec<f64> {
+        match d {
+            Direction::Up => omegas.to_vec(),
+            Direction::Down => omegas.iter().rev().copied().collect(),
+        }
+    };
+    let from = |d: Direction| -> Resume {
+        resume
+            .iter()
+            .find(|r| r.direction == d)
+            .copied()
+            .unwrap_or(Resume::rest(system, d))
+    };
+    let mut dirs = directions.to_vec();
+    dirs.sort();
+    dirs.dedup();
+    let mut stopped = false;
+    let mut all: Vec<SweepPoint> = if parallel && dirs.len() > 1 {
+        let stop = AtomicBool::new(false);
+        let (tx, rx) = std::sync::mpsc::channel::<(PointDone, usize)>();
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = dirs
+                .iter()
+                .map(|&d| {
+                    let (tx, stop, g, r) = (tx.clone(), &stop, grid(d), from(d));
+                    scope.spawn(move || {
+                        let mut relay = |p: &PointDone, progress: Progress<'_>| {
+                            // the receiver lives until every worker is joined
+                            let _ = tx.send((p.clone(), progress.total.unwrap_or(0)));
+                            if stop.load(Ordering::Relaxed) {
+                                Flow::Stop
+                            } else {
+                                Flow::Continue
+                            }
+                        };
+                        sweep_direction(system, &g, start, opts, &r, &mut relay)
+                    })
+                })
+                .collect();
+            drop(tx);
+            for (p, total) in rx {
+                let progress = Progress {
+                    stage: p.point.direction.stage(),
+                    done: p.point.index + 1,
+                    total: Some(total),
+                };
+                if observer.item(&p, progress) == Flow::Stop && !stopped {
+                    stopped = true;
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+            handles
+                .into_iter()
+                .flat_map(|h| h.join().expect("sweep thread panicked"))
+                .collect()
+        })
+    } else {
+        let mut all = Vec::new();
+        for &d in &dirs {
+            let mut watch = |p: &PointDone, progress: Progress<'_>| {
+                let flow = observer.item(p, progress);
+                stopped |= flow == Flow::Stop;
+                flow
+            };
+            all.extend(sweep_direction(
+                system,
+                &grid(d),
+                start,
+                opts,
+                &from(d),
+                &mut watch,
+            ));
+            if stopped {
+                break;
+            }
+        }
+        all
+    };
+    all.sort_by_key(|p| (p.direction, p.index));
+    Swept {
+        points: all,
+        stopped,
+    }
+}
+
+/// The sweep as a study: the grid, the directions, where points start, the steady-state
+/// settings, whether directions run in parallel, and where each direction resumes.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SweepOptions {
+    /// Support frequencies ω (rad/s), ascending: the up sweep's order.
+    pub omegas_rad_s: Vec<f64>,
+    /// Directions to run (each at most once).
+    pub directions: Vec<Direction>,
+    /// Where each point starts.
+    pub start: Start,
+    /// The steady-state computation at each point.
+    pub steady: SteadyOptions,
+    /// Run the directions at once on their own threads (the points do not change).
+    pub parallel: bool,
+    /// Where directions resume (a direction not listed starts at index 0 from rest).
+    pub resume: Vec<Resume>,
+}
+
+impl SweepOptions {
+    /// Both directions over `omega_bars` (ω̄ = ω/ω₁, sorted ascending here) with continuation
+    /// and the default steady-state settings, in parallel, from rest.
+    pub fn from_omega_bars(system: &RotorBearingSystem, omega_bars: &[f64]) -> Self {
+        let w1 = system.omega1();
+        let mut omegas: Vec<f64> = omega_bars.iter().map(|w| w * w1).collect();
+        omegas.sort_by(f64::total_cmp);
+        SweepOptions {
+            omegas_rad_s: omegas,
+            directions: vec![Direction::Up, Direction::Down],
+            start: Start::Continue,
+            steady: SteadyOptions::default(),
+            parallel: true,
+            resume: Vec::new(),
+        }
+    }
+
+    /// Checks the grid (non-empty, positive, finite, ascending), the directions (at least
+    /// one), the resume points (within the grid) and the steady options (`steady.…`).
+    pub fn validate(&self) -> Result<(), InvalidOption> {
+        if self.omegas_rad_s.is_empty() {
+            return Err(InvalidOption::new("omegas_rad_s", "the grid is empty"));
+        }
+        if let Some(w) = self
+            .omegas_rad_s
+            .iter()
+            .find(|w| !(w.is_finite() && **w > 0.0))
+        {
+            return Err(InvalidOption::new(
+                "omegas_rad_s",
+                format!("need positive finite frequencies, got {w}"),
+            ));
+        }
+        if self.omegas_rad_s.windows(2).any(|p| p[1] < p[0]) {
+            return Err(InvalidOption::new(
+                "omegas_rad_s",
+                "the grid must be ascending",
+            ));
+        }
+        if self.directions.is_empty() {
+            return Err(InvalidOption::new("directions", "no direction to run"));
+        }
+        if let Some(r) = self
+            .resume
+            .iter()
+            .find(|r| r.next_index > self.omegas_rad_s.len())
+        {
+            return Err(InvalidOption::new(
+                "resume",
+                format!(
+                    "{} resumes at point {} of a grid of {}",
+                    r.direction.as_str(),
+                    r.next_index,
+                    self.omegas_rad_s.len()
+                ),
+            ));
+        }
+        self.steady.validate().map_err(|e| InvalidOption {
+            field: steady_field(e.field),
+            reason: e.reason,
+        })
+    }
+
+    /// Points of a complete run: grid size × directions.
+    pub fn total_points(&self) -> usize {
+        let mut d = self.directions.clone();
+        d.sort();
+        d.dedup();
+        self.omegas_rad_s.len() * d.len()
+    }
+}
+
+/// `steady.<field>` for the fields of [`SteadyOptions`].
+fn steady_field(field: &'static str) -> &'static str {
+    match field {
+        "rtol" => "steady.rtol",
+        "atol" => "steady.atol",
+        "window_periods" => "steady.window_periods",
+        "max_window_periods" => "steady.max_window_periods",
+        "tolerance" => "steady.tolerance",
+        "error_floor" => "steady.error_floor",
+        "min_decay_times" => "steady.min_decay_times",
+        "phase_resolution_deg" => "steady.phase_resolution_deg",
+        "max_windows" => "steady.max_windows",
+        "displacement_bound_m" => "steady.displacement_bound_m",
+        other => other,
+    }
+}
+
+/// The sweep study: validates `opts`, then runs its directions ([`sweep_observed`]); every
+/// finished point goes to `observer` with its carry (progress, checkpoints, stop).
+///
+/// # Errors
+///
+/// [`InvalidOption`] naming the field of [`SweepOptions`] that is out of range.
+///
+/// ```
+/// use rotordyn::analysis::observe::Quiet;
+/// use rotordyn::analysis::sweep::{run_sweep, Direction, SweepOptions};
+/// use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
+///
+/// // linear springs, support vibration only: a quick periodic case
+/// let mut spec = SystemSpec::paper_default();
+/// spec.bearing = BearingSpec::Linear { radial_stiffness_n_m: 1e8, axial_stiffness_n_m: 1e7 };
+/// spec.unbalance_eccentricity_m = 0.0;
+/// let system = RotorBearingSystem::new(&spec).unwrap();
+/// let mut opts = SweepOptions::from_omega_bars(&system, &[0.5, 0.8]);
+/// opts.directions = vec![Direction::Up];
+/// let swept = run_sweep(&system, &opts, &mut Quiet).unwrap();
+/// assert_eq!(swept.points.len(), 2);
+/// assert!(!swept.stopped);
+/// ```
+pub fn run_sweep(
+    system: &RotorBearingSystem,
+    opts: &SweepOptions,
+    observer: &mut (impl Observer<PointDone> + ?Sized),
+) -> Result<Swept, InvalidOption> {
+    opts.validate()?;
+    Ok(sweep_observed(
+        system,
+        &opts.omegas_rad_s,
+        &opts.directions,
+        opts.start,
+        opts.steady,
+        opts.parallel,
+        &opts.resume,
+        observer,
+    ))
+}
+
+/// Runs one direction over `omegas` (rad/s, in computation order), calling `on_point` as each
+/// point is done: [`sweep_direction`] from rest with a closure that cannot stop.
+pub fn sweep_one(
+    system: &RotorBearingSystem,
+    omegas: &[f64],
+    direction: Direction,
+    start: Start,
+    opts: SteadyOptions,
+    mut on_point: impl FnMut(&SweepPoint),
+) -> Vec<SweepPoint> {
+    let mut watch = |p: &PointDone, _: Progress<'_>| {
+        on_point(&p.point);
+        Flow::Continue
+    };
+    sweep_direction(
+        system,
+        omegas,
+        start,
+        opts,
+        &Resume::rest(system, direction),
+        &mut watch,
+    )
+}
+
+/// [`sweep_direction`] in the earlier callback shape: `stop` checked after each point and
+/// `on_point` given each point and its carry. Kept for existing callers.
+pub fn sweep_one_from(
+    system: &RotorBearingSystem,
+    omegas: &[f64],
+    start: Start,
+    opts: SteadyOptions,
+    resume: &Resume,
+    stop: &AtomicBool,
+    mut on_point: impl FnMut(&SweepPoint, &RunState),
+) -> Vec<SweepPoint> {
+    if stop.load(Ordering::Relaxed) {
+        return Vec::new();
+    }
+    let mut watch = StopOn {
+        flag: stop,
+        inner: |p: &PointDone, _: Progress<'_>| {
+            on_point(&p.point, &p.carry);
+            Flow::Continue
+        },
+    };
+    sweep_direction(system, omegas, start, opts, resume, &mut watch)
+}
+
+/// [`sweep_observed`] from rest with a callback that cannot stop (`on_point` may be called
+/// from either thread). Kept for existing callers.
 pub fn sweep(
     system: &RotorBearingSystem,
     omegas: &[f64],
@@ -144,42 +477,25 @@ pub fn sweep(
     parallel: bool,
     on_point: &(dyn Fn(&SweepPoint) + Sync),
 ) -> Vec<SweepPoint> {
-    let grid = |d: Direction| -> Vec<f64> {
-        match d {
-            Direction::Up => omegas.to_vec(),
-            Direction::Down => omegas.iter().rev().copied().collect(),
-        }
+    let mut watch = |p: &PointDone, _: Progress<'_>| {
+        on_point(&p.point);
+        Flow::Continue
     };
-    let mut dirs = directions.to_vec();
-    dirs.sort();
-    dirs.dedup();
-    let mut all: Vec<SweepPoint> = if parallel && dirs.len() > 1 {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = dirs
-                .iter()
-                .map(|&d| {
-                    let g = grid(d);
-                    scope.spawn(move || sweep_one(system, &g, d, start, opts, on_point))
-                })
-                .collect();
-            handles
-                .into_iter()
-                .flat_map(|h| h.join().expect("sweep thread panicked"))
-                .collect()
-        })
-    } else {
-        dirs.iter()
-            .flat_map(|&d| sweep_one(system, &grid(d), d, start, opts, on_point))
-            .collect()
-    };
-    all.sort_by_key(|p| (p.direction, p.index));
-    all
+    sweep_observed(
+        system,
+        omegas,
+        directions,
+        start,
+        opts,
+        parallel,
+        &[],
+        &mut watch,
+    )
+    .points
 }
 
-/// [`sweep`] that can stop and resume: each direction starts where `resume` says (from index 0
-/// at rest when it is not listed), every direction checks `stop` before each point, and
-/// `on_point` gets each point with its carry (see [`sweep_one_from`]). The result lists the
-/// points computed by this call, up sweep then down sweep.
+/// [`sweep_observed`] in the earlier callback shape: `stop` checked after each point,
+/// `on_point` given each point with its carry. Kept for existing callers.
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_resumable(
     system: &RotorBearingSystem,
@@ -192,44 +508,20 @@ pub fn sweep_resumable(
     stop: &AtomicBool,
     on_point: &(dyn Fn(&SweepPoint, &RunState) + Sync),
 ) -> Vec<SweepPoint> {
-    let grid = |d: Direction| -> Vec<f64> {
-        match d {
-            Direction::Up => omegas.to_vec(),
-            Direction::Down => omegas.iter().rev().copied().collect(),
-        }
+    if stop.load(Ordering::Relaxed) {
+        return Vec::new();
+    }
+    let mut watch = StopOn {
+        flag: stop,
+        inner: |p: &PointDone, _: Progress<'_>| {
+            on_point(&p.point, &p.carry);
+            Flow::Continue
+        },
     };
-    let from = |d: Direction| -> Resume {
-        resume
-            .iter()
-            .find(|r| r.direction == d)
-            .copied()
-            .unwrap_or(Resume {
-                direction: d,
-                next_index: 0,
-                state: RunState::rest(system),
-            })
-    };
-    let mut dirs = directions.to_vec();
-    dirs.sort();
-    dirs.dedup();
-    let run = |d: Direction| {
-        sweep_one_from(system, &grid(d), start, opts, &from(d), stop, |p, c| {
-            on_point(p, c)
-        })
-    };
-    let mut all: Vec<SweepPoint> = if parallel && dirs.len() > 1 {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = dirs.iter().map(|&d| scope.spawn(move || run(d))).collect();
-            handles
-                .into_iter()
-                .flat_map(|h| h.join().expect("sweep thread panicked"))
-                .collect()
-        })
-    } else {
-        dirs.iter().flat_map(|&d| run(d)).collect()
-    };
-    all.sort_by_key(|p| (p.direction, p.index));
-    all
+    sweep_observed(
+        system, omegas, directions, start, opts, parallel, resume, &mut watch,
+    )
+    .points
 }
 
 #[cfg(test)]

@@ -11,23 +11,27 @@
 //! the arclength; residuals by the preload force. The fixed cage only (the restoring force
 //! must not depend on time).
 
+use super::observe::{Flow, Observer, Progress};
+use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
-use crate::numerics::continuation::{trace, ContinuationOptions, ObserverControl, StopReason};
+use crate::numerics::continuation::{
+    trace, ContinuationError, ContinuationOptions, ObserverControl, StopReason,
+};
 use crate::numerics::linalg::norm2;
+use crate::numerics::linalg::Vec5;
 use crate::numerics::qphbm::envelope::{envelope, state_at};
 use crate::numerics::qphbm::lyapunov::{
     torus_lyapunov, torus_time_check, LyapunovOptions, LyapunovSpectrum, TimeCheck,
 };
 use crate::numerics::qphbm::{QuasiPeriodicBalance, QuasiPeriodicallyForced, Truncation};
-use crate::numerics::small::Vec5;
 use crate::numerics::SecondOrderSystem;
 use thiserror::Error;
 
 /// The rotor as a quasi-periodically forced system.
 #[derive(Debug, Clone)]
 pub struct RotorQp {
-    system: RotorBearingSystem,
+    rotor: DrivenRotor,
     omega: [f64; 2],
 }
 
@@ -36,28 +40,28 @@ impl RotorQp {
     ///
     /// # Errors
     ///
-    /// [`TorusError::Unsupported`] for a rotating cage.
+    /// [`TorusError::RotatingCage`] for a rotating cage.
     pub fn new(system: &RotorBearingSystem) -> Result<Self, TorusError> {
         if let Support::Ball(p) = system.support() {
             if p.cage() == Cage::Rotating {
-                return Err(TorusError::Unsupported(
-                    "quasi-periodic harmonic balance needs bearing.cage = \"fixed\": a rotating \
-                     cage adds a third, ball-pass frequency; use `rotordyn sweep` for it"
-                        .into(),
-                ));
+                return Err(TorusError::RotatingCage);
             }
         }
-        let mut s = system.clone();
-        s.set_support_phase(0.0);
+        let rotor = DrivenRotor::configured(system);
         Ok(Self {
-            omega: [s.spin(), s.support_frequency()],
-            system: s,
+            omega: [rotor.spin(), rotor.support_frequency()],
+            rotor,
         })
     }
 
-    /// The wrapped system at the current frequencies.
+    /// The wrapped (immutable) model.
     pub fn system(&self) -> &RotorBearingSystem {
-        &self.system
+        self.rotor.system()
+    }
+
+    /// The model at the current frequencies.
+    pub fn rotor(&self) -> &DrivenRotor {
+        &self.rotor
     }
 }
 
@@ -66,16 +70,16 @@ impl SecondOrderSystem for RotorQp {
         5
     }
     fn mass(&self, out: &mut [f64]) {
-        self.system.mass(out)
+        self.rotor.mass(out)
     }
     fn velocity_matrix(&self, out: &mut [f64]) {
-        self.system.velocity_matrix(out)
+        self.rotor.velocity_matrix(out)
     }
     fn restoring_force(&self, _t: f64, q: &[f64], f: &mut [f64]) {
-        self.system.restoring_force(0.0, q, f)
+        self.rotor.restoring_force(0.0, q, f)
     }
     fn restoring_force_and_stiffness(&self, _t: f64, q: &[f64], f: &mut [f64], k: &mut [f64]) {
-        self.system.restoring_force_and_stiffness(0.0, q, f, k)
+        self.rotor.restoring_force_and_stiffness(0.0, q, f, k)
     }
     fn excitation(&self, t: f64, p: &mut [f64]) {
         self.torus_excitation([self.omega[0] * t, self.omega[1] * t], p)
@@ -85,14 +89,17 @@ impl SecondOrderSystem for RotorQp {
 impl QuasiPeriodicallyForced for RotorQp {
     fn set_frequencies(&mut self, omega: [f64; 2]) {
         self.omega = omega;
-        self.system.set_spin(omega[0]);
-        self.system.set_support_frequency(omega[1]);
+        self.rotor.set_drive(Drive {
+            spin_rad_s: omega[0],
+            support_frequency_rad_s: omega[1],
+            support_phase_rad: 0.0,
+        });
     }
     fn frequencies(&self) -> [f64; 2] {
         self.omega
     }
     fn torus_excitation(&self, theta: [f64; 2], p: &mut [f64]) {
-        let e = self.system.excitation();
+        let e = self.rotor.system().excitation();
         let w2 = self.omega[0] * self.omega[0];
         let (s, c) = theta[0].sin_cos();
         let (ua, ub) = (e.unbalance_per_spin2[0] * w2, e.unbalance_per_spin2[1] * w2);
@@ -108,16 +115,43 @@ impl QuasiPeriodicallyForced for RotorQp {
 
 /// Failures of a torus computation.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum TorusError {
-    /// The model is outside what the method handles.
-    #[error("{0}")]
-    Unsupported(String),
-    /// Bad settings.
-    #[error("{0}")]
-    InvalidOptions(String),
-    /// No point could be computed at all.
+    /// A rotating cage adds a third, ball-pass frequency: not a 2-torus.
+    #[error(
+        "quasi-periodic harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds a third, ball-pass frequency; use `rotordyn sweep` for it"
+    )]
+    RotatingCage,
+    /// An option outside its range (the engine field is named).
+    #[error("{reason}")]
+    InvalidOption {
+        /// The field of [`TorusOptions`].
+        field: &'static str,
+        /// Why, with the value.
+        reason: String,
+    },
+    /// The continuation could not start.
     #[error("quasi-periodic continuation failed: {0}")]
-    Continuation(String),
+    Continuation(#[from] ContinuationError),
+    /// No point converged in the range.
+    #[error("quasi-periodic continuation failed: no point converged between ω̄ = {from_bar} and {to_bar}")]
+    NoPoint {
+        /// Start of the range (ω̄).
+        from_bar: f64,
+        /// End of the range (ω̄).
+        to_bar: f64,
+    },
+}
+
+impl TorusError {
+    /// Whether the error is about the case or the options (the user's input) rather than a
+    /// numerical failure.
+    pub fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            TorusError::RotatingCage | TorusError::InvalidOption { .. }
+        )
+    }
 }
 
 /// How trustworthy a point is (the worst indicator wins).
@@ -355,16 +389,19 @@ impl TorusSolver {
     /// [`TorusError`] for a rotating cage or bad options.
     pub fn new(system: &RotorBearingSystem, opts: &TorusOptions) -> Result<Self, TorusError> {
         if opts.oversampling < 3 {
-            return Err(TorusError::InvalidOptions(format!(
-                "oversampling must be at least 3 (the Hertz law is not smooth), got {}",
-                opts.oversampling
-            )));
+            return Err(TorusError::InvalidOption {
+                field: "oversampling",
+                reason: format!(
+                    "oversampling must be at least 3 (the Hertz law is not smooth), got {}",
+                    opts.oversampling
+                ),
+            });
         }
         if !(opts.from_bar > 0.0 && opts.to_bar > opts.from_bar && opts.to_bar.is_finite()) {
-            return Err(TorusError::InvalidOptions(format!(
-                "need 0 < from < to, got {}, {}",
-                opts.from_bar, opts.to_bar
-            )));
+            return Err(TorusError::InvalidOption {
+                field: "from_bar",
+                reason: format!("need 0 < from < to, got {}, {}", opts.from_bar, opts.to_bar),
+            });
         }
         let rotor = RotorQp::new(system)?;
         let w1 = system.omega1();
@@ -671,6 +708,26 @@ pub fn continue_torus(
     opts: &TorusOptions,
     mut observer: impl FnMut(&TorusPoint),
 ) -> Result<TorusCurve, TorusError> {
+    let mut watch = |p: &TorusPoint, _: Progress<'_>| {
+        observer(p);
+        Flow::Continue
+    };
+    continue_torus_observed(system, opts, &mut watch)
+}
+
+/// [`continue_torus`] with an [`Observer`] of the points (stage `torus`); [`Flow::Stop`] ends
+/// the run after the segment being reported, with [`TorusCurve::stop`] =
+/// [`StopReason::ObserverStopped`].
+///
+/// # Errors
+///
+/// As [`continue_torus`].
+pub fn continue_torus_observed(
+    system: &RotorBearingSystem,
+    opts: &TorusOptions,
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+) -> Result<TorusCurve, TorusError> {
+    let mut stopped = false;
     let mut solver = TorusSolver::new(system, opts)?;
     let w1 = solver.w1;
     let mut points: Vec<TorusPoint> = Vec::new();
@@ -732,15 +789,24 @@ pub fn continue_torus(
                 if points.len() == seg_start && segment > 0 {
                     tp.event = Some(TorusEvent::Restart);
                 }
-                observer(&tp);
+                let progress = Progress {
+                    stage: "torus",
+                    done: points.len() + 1,
+                    total: None,
+                };
+                stopped |= observer.item(&tp, progress) == Flow::Stop;
                 points.push(tp);
                 folds.push(fold);
             }
             result
         };
         stop = match branch {
+            _ if stopped && !points.is_empty() => {
+                stop = StopReason::ObserverStopped;
+                break;
+            }
             Ok(b) => b.stop,
-            Err(e) if points.is_empty() => return Err(TorusError::Continuation(e.to_string())),
+            Err(e) if points.is_empty() => return Err(TorusError::Continuation(e)),
             Err(_) => StopReason::StepTooSmall { at: start * w1 },
         };
         let finished = matches!(stop, StopReason::ReachedEnd)
@@ -765,10 +831,10 @@ pub fn continue_torus(
         segment += 1;
     }
     if points.is_empty() {
-        return Err(TorusError::Continuation(format!(
-            "no point converged between ω̄ = {} and {}",
-            opts.from_bar, opts.to_bar
-        )));
+        return Err(TorusError::NoPoint {
+            from_bar: opts.from_bar,
+            to_bar: opts.to_bar,
+        });
     }
     let stability_changes = if opts.stability {
         stability_pass(&mut solver, &mut points, &folds)
@@ -800,6 +866,27 @@ pub fn solve_torus_points(
     opts: &TorusOptions,
     mut observer: impl FnMut(&TorusPoint),
 ) -> Result<TorusCurve, TorusError> {
+    let mut watch = |p: &TorusPoint, _: Progress<'_>| {
+        observer(p);
+        Flow::Continue
+    };
+    solve_torus_points_observed(system, omega_bars, opts, &mut watch)
+}
+
+/// [`solve_torus_points`] with an [`Observer`] of the points (stage `torus points`, of the
+/// list's length); [`Flow::Stop`] ends the list after that point, with [`TorusCurve::stop`] =
+/// [`StopReason::ObserverStopped`].
+///
+/// # Errors
+///
+/// As [`solve_torus_points`].
+pub fn solve_torus_points_observed(
+    system: &RotorBearingSystem,
+    omega_bars: &[f64],
+    opts: &TorusOptions,
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+) -> Result<TorusCurve, TorusError> {
+    let mut stop = StopReason::ReachedEnd;
     let lo = omega_bars.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = omega_bars.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mut o = opts.clone();
@@ -824,8 +911,17 @@ pub fn solve_torus_points(
             None => solver.failed_point(wb * w1),
         };
         p.index = i;
-        observer(&p);
+        let progress = Progress {
+            stage: "torus points",
+            done: i + 1,
+            total: Some(omega_bars.len()),
+        };
+        let flow = observer.item(&p, progress);
         points.push(p);
+        if flow == Flow::Stop {
+            stop = StopReason::ObserverStopped;
+            break;
+        }
     }
     if o.stability {
         let all: Vec<usize> = (0..points.len()).collect();
@@ -849,6 +945,6 @@ pub fn solve_torus_points(
         gaps: Vec::new(),
         stability_changes: Vec::new(),
         points,
-        stop: StopReason::ReachedEnd,
+        stop,
     })
 }

@@ -7,126 +7,62 @@ use crate::cli::{Cli, OrbitArgs};
 use crate::config::ConfigError;
 use crate::output::{csv_string, num, short, write_atomic, Format};
 use crate::plot::{Chart, LineStyle, Marker, Series};
-use anyhow::{anyhow, Result};
+use anyhow::Result;
+use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::orbit::{
-    combination_label, labelled_lines, loops, orbit_spectra, record_orbit, Orbit,
+    combination_label, compute, orbit_spectra, OrbitData, OrbitError, OrbitOptions,
 };
-use rotordyn::analysis::steady::{Outcome, RunState, SteadyOptions};
-use rotordyn::analysis::sweep::{sweep_one, Direction, Start};
+use rotordyn::analysis::steady::Outcome;
 use rotordyn::model::system::RotorBearingSystem;
 use serde_json::json;
 use std::path::Path;
 
-/// Everything computed for one orbit, for the command and the report.
-pub struct OrbitData {
-    pub omega_bar: f64,
-    /// Periods 2π/ω shown in the orbit plot, and the samples they span.
-    pub plot_periods: usize,
-    pub plot_samples: usize,
-    pub orbit: Orbit,
-    pub loops: [usize; 2],
-    pub lines: Vec<rotordyn::analysis::orbit::Line>,
-}
-
-/// Computes the orbit at `omega_bar`, approached by a short sweep from `approach` (ω̄) when given.
-pub fn compute(
-    system: &RotorBearingSystem,
-    opts: SteadyOptions,
-    omega_bar: f64,
-    approach: Option<(f64, usize)>,
-    samples: usize,
-    plot_periods: usize,
-) -> Result<OrbitData> {
-    let w1 = system.omega1();
-    let start = match approach {
-        None => RunState::rest(system),
-        Some((from, steps)) => {
-            let grid: Vec<f64> = (0..steps)
-                .map(|i| (from + (omega_bar - from) * i as f64 / steps as f64) * w1)
-                .collect();
-            let pts = sweep_one(system, &grid, Direction::Up, Start::Continue, opts, |_| {});
-            pts.iter()
-                .rev()
-                .find(|p| !matches!(p.result.outcome, Outcome::Failed(_)))
-                .map_or(RunState::rest(system), |p| p.result.end)
-        }
-    };
-    compute_from(system, opts, omega_bar, &start, samples, plot_periods)
-}
-
-/// Computes the orbit at `omega_bar` starting from `start` (e.g. a sweep point's end state, to
-/// stay on its branch).
-pub fn compute_from(
-    system: &RotorBearingSystem,
-    opts: SteadyOptions,
-    omega_bar: f64,
-    start: &RunState,
-    samples: usize,
-    plot_periods: usize,
-) -> Result<OrbitData> {
-    let w1 = system.omega1();
-    // a long record for a fine spectrum: 8 steady windows (the orbit plot shows a few periods)
-    let omega = omega_bar * w1;
-    let tw = rotordyn::analysis::steady::window_length(
-        system.spin(),
-        omega,
-        system.unbalance_active(),
-        &opts,
-    );
-    let orbit = record_orbit(system, omega, start, opts, Some(8.0 * tw), samples)
-        .map_err(|m| anyhow!("orbit at ω̄ = {omega_bar}: {m}"))?;
-    // loops per period of the swept excitation 2π/ω (the seed paper's count: n loops at ω̄ₖ/n)
-    let period = 2.0 * std::f64::consts::PI / omega;
-    let n_period = ((period / orbit.dt).round() as usize).clamp(3, orbit.q.len());
-    let loops_of = |ix: usize, iy: usize| {
-        loops(
-            &orbit.q[..n_period]
-                .iter()
-                .map(|q| (q[ix], q[iy]))
-                .collect::<Vec<_>>(),
-        )
-    };
-    let lines = labelled_lines(&orbit, system.spin(), omega, 1e-3, 6);
-    let plot_samples =
-        ((plot_periods as f64 * period / orbit.dt).round() as usize + 1).clamp(3, orbit.q.len());
-    Ok(OrbitData {
-        omega_bar,
-        plot_periods,
-        plot_samples,
-        loops: [loops_of(0, 1), loops_of(2, 3)],
-        lines,
-        orbit,
-    })
-}
-
-impl OrbitData {
-    /// The journal (0 = A, 1 = B) with the larger radial peak-to-peak motion.
-    pub fn dominant_journal(&self) -> usize {
-        let p = &self.orbit.steady.p2p_m;
-        if p[0].hypot(p[1]) >= p[2].hypot(p[3]) {
-            0
-        } else {
-            1
-        }
-    }
-}
-
-/// Writes `<stem>.csv`, `<stem>.svg/png` (orbit of `journal`), `<stem>_spectrum.csv/svg/png`
-/// and `<stem>_lines.csv` into `out`; returns the file names.
+/// Writes `<stem>.csv` (unless `light`: the time history is the largest file), `<stem>.svg/png`
+/// (orbit of `journal`), `<stem>_spectrum.csv/svg/png` and `<stem>_lines.csv` into `out`;
+/// returns the file names.
 pub fn write_files(
     system: &RotorBearingSystem,
     d: &OrbitData,
     journal: usize,
     out: &Path,
     stem: &str,
+    light: bool,
 ) -> Result<Vec<String>> {
-    let z0 = system.reference_length_m();
-    let w1 = system.omega1();
-    let unit = if system.preload().is_some() {
+    let mut files = Vec::new();
+    if !light {
+        write_history(system, d, out, stem)?;
+        files.push(format!("{stem}.csv"));
+    }
+    write_orbit_plot(system, d, journal, out, stem)?;
+    write_spectrum(system, d, out, stem)?;
+    write_lines(system, d, out, stem)?;
+    files.extend(
+        [
+            ".svg",
+            ".png",
+            "_spectrum.csv",
+            "_spectrum.svg",
+            "_spectrum.png",
+            "_lines.csv",
+        ]
+        .iter()
+        .map(|e| format!("{stem}{e}")),
+    );
+    Ok(files)
+}
+
+/// The unit of the plots: z0, or µm for linear bearings.
+fn unit(system: &RotorBearingSystem) -> &'static str {
+    if system.preload().is_some() {
         "z0"
     } else {
         "µm"
-    };
+    }
+}
+
+/// `<stem>.csv`: t_s, tau and the five coordinates in units of z0.
+fn write_history(system: &RotorBearingSystem, d: &OrbitData, out: &Path, stem: &str) -> Result<()> {
+    let (z0, w1) = (system.reference_length_m(), system.omega1());
     let o = &d.orbit;
     let rows: Vec<Vec<String>> =
         o.t.iter()
@@ -140,7 +76,20 @@ pub fn write_files(
     write_atomic(
         &out.join(format!("{stem}.csv")),
         csv_string(&["t_s", "tau", "xA", "yA", "xB", "yB", "zA"], &rows)?.as_bytes(),
-    )?;
+    )
+}
+
+/// `<stem>.svg/png`: the orbit of `journal` over the plot periods.
+fn write_orbit_plot(
+    system: &RotorBearingSystem,
+    d: &OrbitData,
+    journal: usize,
+    out: &Path,
+    stem: &str,
+) -> Result<()> {
+    let z0 = system.reference_length_m();
+    let unit = unit(system);
+    let o = &d.orbit;
     let (ix, iy) = (2 * journal, 2 * journal + 1);
     let name = ["A", "B"][journal];
     let chart = Chart {
@@ -165,7 +114,20 @@ pub fn write_files(
         ..Default::default()
     };
     chart.save(&out.join(stem), (720, 720))?;
+    Ok(())
+}
 
+/// `<stem>_spectrum.csv/svg/png`: the amplitude spectra of all coordinates, the strongest
+/// lines named.
+fn write_spectrum(
+    system: &RotorBearingSystem,
+    d: &OrbitData,
+    out: &Path,
+    stem: &str,
+) -> Result<()> {
+    let (z0, w1) = (system.reference_length_m(), system.omega1());
+    let unit = unit(system);
+    let o = &d.orbit;
     let (freqs, amps) = orbit_spectra(o);
     // the spectrum is kept up to three times the highest natural frequency (above is noise)
     let f_keep = 3.0
@@ -268,6 +230,12 @@ pub fn write_files(
         }
     }
     spectrum.save(&out.join(format!("{stem}_spectrum")), (1000, 600))?;
+    Ok(())
+}
+
+/// `<stem>_lines.csv`: the labelled lines.
+fn write_lines(system: &RotorBearingSystem, d: &OrbitData, out: &Path, stem: &str) -> Result<()> {
+    let (z0, w1) = (system.reference_length_m(), system.omega1());
     let line_rows: Vec<Vec<String>> = d
         .lines
         .iter()
@@ -300,20 +268,7 @@ pub fn write_files(
         )?
         .as_bytes(),
     )?;
-    Ok(["csv", "svg", "png"]
-        .iter()
-        .map(|e| format!("{stem}.{e}"))
-        .chain(
-            [
-                "_spectrum.csv",
-                "_spectrum.svg",
-                "_spectrum.png",
-                "_lines.csv",
-            ]
-            .iter()
-            .map(|e| format!("{stem}{e}")),
-        )
-        .collect())
+    Ok(())
 }
 
 pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
@@ -360,16 +315,21 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
         "B" => 1,
         other => return Err(ConfigError(format!("--journal: must be A or B, got {other}")).into()),
     };
-    let d = compute(
-        s,
-        opts,
-        args.omega_bar,
-        approach,
-        args.samples,
-        args.plot_periods.max(1),
-    )?;
+    let orbit_opts = OrbitOptions {
+        steady: opts,
+        samples: args.samples,
+        plot_periods: args.plot_periods.max(1),
+        ..OrbitOptions::default()
+    };
+    let d = compute(s, args.omega_bar, approach, &orbit_opts, &mut Quiet).map_err(|e| match e {
+        OrbitError::Invalid { field, reason } => anyhow::Error::from(ConfigError(format!(
+            "--{}: {reason}",
+            field.replace('_', "-")
+        ))),
+        other => anyhow::Error::from(other),
+    })?;
     let stem = format!("orbit_{:.4}", args.omega_bar);
-    let files = write_files(s, &d, journal, &cli.out, &stem)?;
+    let files = write_files(s, &d, journal, &cli.out, &stem, false)?;
     let z0 = s.reference_length_m();
     let st = &d.orbit.steady;
     let info = json!({
@@ -387,6 +347,8 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
         "note": st.diagnostics.note,
         "p2p": COORDS.iter().zip(st.p2p_m).map(|(c, v)| (c.to_string(), json!(v / z0))).collect::<serde_json::Map<_, _>>(),
         "loops": {"A": d.loops[0], "B": d.loops[1]},
+        "winding_per_period": {"A": d.winding[0].per_period, "B": d.winding[1].per_period},
+        "tangent_turns_per_period": {"A": d.winding[0].tangent_per_period, "B": d.winding[1].tangent_per_period},
         "lines": d.lines.iter().map(|l| json!({
             "coordinate": COORDS[l.coordinate], "omega_over_omega1": l.omega_rad_s / s.omega1(), "amplitude": l.amplitude_m / z0,
             "label": l.combination.map(|(m, n)| combination_label(m, n)),

@@ -4,8 +4,8 @@
 //! and at the paper's own ω̄, `summary.json` and a self-contained `index.html`.
 
 use super::campbell::write_campbell;
-use super::orbit::{compute_from, write_files, OrbitData};
-use super::resonances::{find, resonance_json, state_near, table, write_table, Found};
+use super::orbit::write_files;
+use super::resonances::{find, resonance_json, study_options, table, write_table};
 use super::sweep::{execute, plan};
 use super::{setup, Context};
 use crate::cli::{Cli, SweepArgs};
@@ -13,7 +13,8 @@ use crate::output::{write_atomic, Format};
 use crate::summary::{modes_table, summary_json};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::modes::modal_analysis;
-use rotordyn::analysis::resonance::Resonance;
+use rotordyn::analysis::orbit::{compute_from, state_near, OrbitData, OrbitOptions};
+use rotordyn::analysis::resonance::{Resonance, ResonanceStudy};
 use rotordyn::analysis::steady::RunState;
 use serde_json::json;
 use std::path::Path;
@@ -87,13 +88,13 @@ pub fn run(cli: &Cli) -> Result<()> {
     let run = execute(&ctx, cli, &plan, &[0, 1, 2, 3, 4], false, &out)?;
 
     stage.next("resonances and their orbits");
-    let found = find(&ctx, &run, plan.opts, |_, _| {});
+    let found = find(&ctx, &run, &study_options(cli, plan.opts))?;
     write_table(&found, z0, &out)?;
     let mut orbit_files: Vec<(String, String, String)> = Vec::new(); // (title, orbit svg, spectrum svg)
-    for f in &found {
+    for f in &found.resonances {
         if let Some(o) = &f.orbit {
             let stem = format!("resonance_{:.4}", f.resonance.omega_bar);
-            write_files(s, o, o.dominant_journal(), &out, &stem)?;
+            write_files(s, o, o.dominant_journal(), &out, &stem, false)?;
             orbit_files.push((
                 resonance_title(&f.resonance),
                 format!("{stem}.svg"),
@@ -112,10 +113,14 @@ pub fn run(cli: &Cli) -> Result<()> {
             w1,
         )
         .unwrap_or_else(|| RunState::rest(s));
-        match compute_from(s, plan.opts, wb, &start, 16384, 4) {
+        let orbit_opts = OrbitOptions {
+            steady: plan.opts,
+            ..OrbitOptions::default()
+        };
+        match compute_from(s, wb, &start, &orbit_opts) {
             Ok(o) => {
                 let stem = format!("orbit_{wb:.4}");
-                write_files(s, &o, journal, &out, &stem)?;
+                write_files(s, &o, journal, &out, &stem, false)?;
                 paper.push((wb, journal, fig, Some(o)));
             }
             Err(e) => {
@@ -184,7 +189,16 @@ pub fn run(cli: &Cli) -> Result<()> {
     );
 
     stage.next("summary.json and index.html");
-    let resonances: Vec<serde_json::Value> = found.iter().map(|f| resonance_json(f, z0)).collect();
+    let resonances: Vec<serde_json::Value> = found
+        .resonances
+        .iter()
+        .map(|f| resonance_json(f, z0))
+        .collect();
+    let unexplained: Vec<serde_json::Value> = found
+        .unexplained
+        .iter()
+        .map(|f| resonance_json(f, z0))
+        .collect();
     let summary_all = json!({
         "tool": format!("rotordyn {}", env!("CARGO_PKG_VERSION")),
         "config": ctx.loaded.source,
@@ -193,6 +207,7 @@ pub fn run(cli: &Cli) -> Result<()> {
         "sweep": run.meta,
         "critical_speeds": campbell.critical_speeds.iter().map(|c| json!({"mode": c.track, "spin_bar": c.spin_bar, "spin_rad_s": c.spin_rad_s})).collect::<Vec<_>>(),
         "resonances": resonances,
+        "unexplained": unexplained,
         "harmonic_balance": hbm.as_ref().map(|f| json!({
             "case": "support vibration only (unbalance off), swept in ω̄ at the configured spin",
             "harmonics": f.points.first().map(|p| p.harmonics),
@@ -267,7 +282,7 @@ fn resonance_title(r: &Resonance) -> String {
             "{} at ω̄ = {:.4}: {} {} {}, {}",
             l.text(),
             r.omega_bar,
-            l.kind(),
+            l.kind().as_str(),
             l.shape.as_str(),
             l.whirl.as_str(),
             r.character.as_str()
@@ -297,7 +312,7 @@ fn index_html(
     ctx: &Context,
     out: &Path,
     modes: &rotordyn::analysis::modes::ModalResult,
-    found: &[Found],
+    found: &ResonanceStudy,
     orbit_files: &[(String, String, String)],
     paper: &[(f64, usize, &str, Option<OrbitData>)],
     hbm: Option<&rotordyn::analysis::frc::Frc>,
@@ -439,7 +454,7 @@ fn index_html(
         h.push_str(&inline_svg(out, "frc_qp_sweep_zA.svg"));
     }
     h.push_str("<h2>Resonances</h2>\n<p>Every distinct peak of the response, labelled as ω̄ₖ/n (mode k, n = 1 a main resonance, n ≥ 2 a super-resonance) or as a combination with the spin, (ω̄ₖ − mΩ̄)/n, by the nearest low-order candidate whose resonant tone is present in the orbit's spectrum and whose whirl matches. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω.</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th></tr>");
-    for f in found {
+    for f in &found.resonances {
         let c = super::resonances::cells(f, z0);
         let left = [
             false, true, true, false, true, true, true, false, true, false,
@@ -455,7 +470,7 @@ fn index_html(
         h.push_str("</tr>");
     }
     h.push_str("</table>\n");
-    if found.is_empty() {
+    if found.resonances.is_empty() {
         h.push_str("<p class=\"note\">No peak passed the prominence threshold.</p>\n");
     }
     h.push_str("<h3>Orbits and spectra at the resonances</h3>\n<p>Each orbit is the steady motion of the journal that moves most, over four periods of the support vibration, starting from the sweep's state at that frequency; beside it the spectra of all coordinates with their lines named as combinations mΩ + nω.</p>\n");

@@ -1,7 +1,15 @@
-//! Steady time histories (orbits) at one support frequency, their spectra, and the labelling
-//! of spectral lines as combination frequencies `mΩ + nω`.
+//! Steady time histories (orbits) at one support frequency, their spectra, the labelling
+//! of spectral lines as combination frequencies `mΩ + nω`, and the loops of a journal orbit.
+//!
+//! [`compute`] is the study `rotordyn orbit` runs: the steady state at ω̄ (approached by a short
+//! sweep, or started from a given state to stay on a branch), a record of it long enough for a
+//! fine spectrum, the labelled lines and the loops of both journals.
 
-use super::steady::{Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
+use super::observe::{Observer, Progress};
+use super::steady::{
+    window_length, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
+};
+use super::sweep::{sweep_one, Direction, Start, SweepPoint};
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::small::Vec5;
 use crate::numerics::spectrum::{amplitude_spectrum, peaks};
@@ -34,7 +42,7 @@ pub fn record_orbit(
     let mut runner = SteadyStateRunner::new(system, opts);
     let steady = runner.run(omega, start);
     if let Outcome::Failed(m) = &steady.outcome {
-        return Err(m.clone());
+        return Err(format!("{m}"));
     }
     let duration = duration.unwrap_or(2.0 * steady.window_s);
     let dt = duration / samples as f64;
@@ -45,18 +53,20 @@ pub fn record_orbit(
     let mut q = Vec::with_capacity(samples);
     let mut next = 0usize;
     let mut buf = [0.0; 10];
-    runner.integrate_observed(&mut t, &mut y, duration, |step| {
-        while next < samples {
-            let ts = t0 + next as f64 * dt;
-            if ts > step.t() {
-                break;
+    runner
+        .integrate_observed(&mut t, &mut y, duration, |step| {
+            while next < samples {
+                let ts = t0 + next as f64 * dt;
+                if ts > step.t() {
+                    break;
+                }
+                step.eval(ts, &mut buf);
+                times.push(ts);
+                q.push(std::array::from_fn(|i| buf[i]));
+                next += 1;
             }
-            step.eval(ts, &mut buf);
-            times.push(ts);
-            q.push(std::array::from_fn(|i| buf[i]));
-            next += 1;
-        }
-    })?;
+        })
+        .map_err(|e| format!("{e}"))?;
     Ok(Orbit {
         steady,
         dt,
@@ -191,6 +201,344 @@ pub fn loops(xy: &[(f64, f64)]) -> usize {
         prev = Some(a);
     }
     (turn.abs() / (2.0 * std::f64::consts::PI)).round() as usize
+}
+
+/// How a journal orbit turns, over a record of several periods 2π/ω.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Winding {
+    /// Turns of the orbit about its centre (the mean position over the record) per period
+    /// 2π/ω, signed: positive with the spin (counter-clockwise in the x–y plane). Loops that do
+    /// not enclose the centre do not count, so small wiggles and noise cannot add loops.
+    pub per_period: f64,
+    /// Turns of the direction of motion (the tangent) per period, unsigned: every loop counts,
+    /// also a small inner one; 0 for a figure eight.
+    pub tangent_per_period: f64,
+    /// Smallest distance of the orbit from its centre relative to its RMS radius: near 0 the
+    /// orbit passes through its centre and the winding about it is ill-defined.
+    pub clearance: f64,
+}
+
+impl Winding {
+    /// Loops per period: the winding about the centre, rounded.
+    pub fn loops(&self) -> usize {
+        self.per_period.abs().round() as usize
+    }
+}
+
+/// The winding of the orbit `xy` (samples uniformly spaced in time over `periods` periods of
+/// the swept excitation) about its mean position, and the rotation of its tangent; see
+/// [`Winding`]. The angle increments between samples are taken in (−π, π], so the samples must
+/// resolve the motion (several per turn).
+pub fn winding(xy: &[(f64, f64)], periods: f64) -> Winding {
+    let n = xy.len().max(1) as f64;
+    let (cx, cy) = xy
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
+    let rms = (xy
+        .iter()
+        .map(|p| (p.0 - cx).powi(2) + (p.1 - cy).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    let closest = xy
+        .iter()
+        .map(|p| (p.0 - cx).hypot(p.1 - cy))
+        .fold(f64::INFINITY, f64::min);
+    let wrap = |mut d: f64| {
+        while d > std::f64::consts::PI {
+            d -= 2.0 * std::f64::consts::PI;
+        }
+        while d < -std::f64::consts::PI {
+            d += 2.0 * std::f64::consts::PI;
+        }
+        d
+    };
+    let mut about = 0.0;
+    for w in xy.windows(2) {
+        let a0 = (w[0].1 - cy).atan2(w[0].0 - cx);
+        let a1 = (w[1].1 - cy).atan2(w[1].0 - cx);
+        about += wrap(a1 - a0);
+    }
+    let turns = 2.0 * std::f64::consts::PI * periods.max(1e-300);
+    Winding {
+        per_period: about / turns,
+        tangent_per_period: tangent_turns(xy) / turns,
+        clearance: if rms > 0.0 { closest / rms } else { 0.0 },
+    }
+}
+
+/// Total rotation (rad, unsigned) of the tangent of `xy`.
+fn tangent_turns(xy: &[(f64, f64)]) -> f64 {
+    let mut turn = 0.0;
+    let mut prev: Option<f64> = None;
+    for w in xy.windows(2) {
+        let (dx, dy) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+        if dx == 0.0 && dy == 0.0 {
+            continue;
+        }
+        let a = dy.atan2(dx);
+        if let Some(p) = prev {
+            let mut d = a - p;
+            while d > std::f64::consts::PI {
+                d -= 2.0 * std::f64::consts::PI;
+            }
+            while d < -std::f64::consts::PI {
+                d += 2.0 * std::f64::consts::PI;
+            }
+            turn += d;
+        }
+        prev = Some(a);
+    }
+    turn.abs()
+}
+
+/// Settings of [`compute`]; [`OrbitOptions::validate`] checks them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitOptions {
+    /// The steady-state computation.
+    pub steady: SteadyOptions,
+    /// Samples of the record (64 ≤ samples ≤ 4 000 000).
+    pub samples: usize,
+    /// Record length in steady-state windows (≥ 1): the spectrum's resolution is
+    /// 2π/(windows · window length).
+    pub windows: f64,
+    /// Periods 2π/ω shown in an orbit plot (≥ 1).
+    pub plot_periods: usize,
+    /// Lines below this fraction of the strongest line are not labelled.
+    pub line_threshold: f64,
+    /// Largest |m|, |n| of a label `mΩ + nω`.
+    pub line_order: i32,
+}
+
+impl Default for OrbitOptions {
+    fn default() -> Self {
+        OrbitOptions {
+            steady: SteadyOptions::default(),
+            samples: 16384,
+            windows: 8.0,
+            plot_periods: 4,
+            line_threshold: 1e-3,
+            line_order: 6,
+        }
+    }
+}
+
+/// Why an orbit could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OrbitError {
+    /// An option out of its range (the field named as in [`OrbitOptions`]).
+    #[error("{field}: {reason}")]
+    Invalid {
+        /// The field of the options (or `omega_bar`, `approach_from`).
+        field: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The steady-state computation or the recording failed.
+    #[error("orbit at ω̄ = {omega_bar}: {message}")]
+    Steady {
+        /// ω/ω₁ of the orbit.
+        omega_bar: f64,
+        /// The runner's message.
+        message: String,
+    },
+}
+
+impl OrbitOptions {
+    /// Checks the ranges of the options.
+    pub fn validate(&self) -> Result<(), OrbitError> {
+        let bad = |field, reason: String| Err(OrbitError::Invalid { field, reason });
+        if !(64..=4_000_000).contains(&self.samples) {
+            return bad(
+                "samples",
+                format!("must be between 64 and 4000000, got {}", self.samples),
+            );
+        }
+        if !(self.windows.is_finite() && self.windows >= 1.0) {
+            return bad(
+                "windows",
+                format!("must be at least 1, got {}", self.windows),
+            );
+        }
+        if self.plot_periods == 0 {
+            return bad("plot_periods", "must be at least 1".into());
+        }
+        if !(self.line_threshold > 0.0 && self.line_threshold < 1.0) {
+            return bad(
+                "line_threshold",
+                format!("must be in (0, 1), got {}", self.line_threshold),
+            );
+        }
+        if !(1..=20).contains(&self.line_order) {
+            return bad(
+                "line_order",
+                format!("must be between 1 and 20, got {}", self.line_order),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// An orbit with what is read from it: the study result of [`compute`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrbitData {
+    /// ω/ω₁.
+    pub omega_bar: f64,
+    /// Periods 2π/ω shown in the orbit plot.
+    pub plot_periods: usize,
+    /// Samples spanning those periods.
+    pub plot_samples: usize,
+    /// The steady state and its record.
+    pub orbit: Orbit,
+    /// Loops per period 2π/ω of journals A and B: the winding about the centre, rounded
+    /// ([`Winding::loops`]).
+    pub loops: [usize; 2],
+    /// The winding of each journal's orbit over the whole record.
+    pub winding: [Winding; 2],
+    /// The labelled spectral lines.
+    pub lines: Vec<Line>,
+}
+
+impl OrbitData {
+    /// The journal (0 = A, 1 = B) with the larger radial peak-to-peak motion.
+    pub fn dominant_journal(&self) -> usize {
+        let p = &self.orbit.steady.p2p_m;
+        if p[0].hypot(p[1]) >= p[2].hypot(p[3]) {
+            0
+        } else {
+            1
+        }
+    }
+}
+
+/// The end state of the computed point of `direction` nearest to `omega_bar` (so that an orbit
+/// started there stays on the sweep's branch).
+pub fn state_near(
+    points: &[SweepPoint],
+    direction: Direction,
+    omega_bar: f64,
+    omega1: f64,
+) -> Option<RunState> {
+    points
+        .iter()
+        .filter(|p| p.direction == direction && !matches!(p.result.outcome, Outcome::Failed(_)))
+        .min_by(|a, b| {
+            let da = (a.result.omega_rad_s / omega1 - omega_bar).abs();
+            let db = (b.result.omega_rad_s / omega1 - omega_bar).abs();
+            da.total_cmp(&db)
+        })
+        .map(|p| p.result.end)
+}
+
+/// The orbit at `omega_bar`, from rest or approached by a short up sweep of `steps` points from
+/// `approach_from` (ω̄) when given; the sweep's points go to `observer`.
+pub fn compute(
+    system: &RotorBearingSystem,
+    omega_bar: f64,
+    approach: Option<(f64, usize)>,
+    opts: &OrbitOptions,
+    observer: &mut impl Observer<SweepPoint>,
+) -> Result<OrbitData, OrbitError> {
+    opts.validate()?;
+    let w1 = system.omega1();
+    let start = match approach {
+        None => RunState::rest(system),
+        Some((from, _)) if !(from.is_finite() && from > 0.0) => {
+            return Err(OrbitError::Invalid {
+                field: "approach_from",
+                reason: format!("must be a positive number, got {from}"),
+            })
+        }
+        Some((from, steps)) => {
+            let steps = steps.max(1);
+            let grid: Vec<f64> = (0..steps)
+                .map(|i| (from + (omega_bar - from) * i as f64 / steps as f64) * w1)
+                .collect();
+            let mut done = 0;
+            let pts = sweep_one(
+                system,
+                &grid,
+                Direction::Up,
+                Start::Continue,
+                opts.steady,
+                |p| {
+                    done += 1;
+                    let progress = Progress {
+                        stage: "orbit approach",
+                        done,
+                        total: Some(steps),
+                    };
+                    let _ = observer.item(p, progress);
+                },
+            );
+            pts.iter()
+                .rev()
+                .find(|p| !matches!(p.result.outcome, Outcome::Failed(_)))
+                .map_or(RunState::rest(system), |p| p.result.end)
+        }
+    };
+    compute_from(system, omega_bar, &start, opts)
+}
+
+/// The orbit at `omega_bar` starting from `start` (e.g. a sweep point's end state, to stay on
+/// its branch): the steady state, a record of `opts.windows` steady windows, its lines and the
+/// loops of both journals per period 2π/ω (the seed paper's count: n loops at ω̄ₖ/n).
+pub fn compute_from(
+    system: &RotorBearingSystem,
+    omega_bar: f64,
+    start: &RunState,
+    opts: &OrbitOptions,
+) -> Result<OrbitData, OrbitError> {
+    opts.validate()?;
+    if !(omega_bar.is_finite() && omega_bar > 0.0) {
+        return Err(OrbitError::Invalid {
+            field: "omega_bar",
+            reason: format!("must be a positive number, got {omega_bar}"),
+        });
+    }
+    let w1 = system.omega1();
+    let omega = omega_bar * w1;
+    let tw = window_length(
+        system.spin(),
+        omega,
+        system.unbalance_active(),
+        &opts.steady,
+    );
+    let orbit = record_orbit(
+        system,
+        omega,
+        start,
+        opts.steady,
+        Some(opts.windows * tw),
+        opts.samples,
+    )
+    .map_err(|message| OrbitError::Steady { omega_bar, message })?;
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let periods = orbit.q.len() as f64 * orbit.dt / period;
+    let journal = |j: usize| {
+        let xy: Vec<(f64, f64)> = orbit.q.iter().map(|q| (q[2 * j], q[2 * j + 1])).collect();
+        winding(&xy, periods)
+    };
+    let winding = [journal(0), journal(1)];
+    let lines = labelled_lines(
+        &orbit,
+        system.spin(),
+        omega,
+        opts.line_threshold,
+        opts.line_order,
+    );
+    let plot_samples = ((opts.plot_periods as f64 * period / orbit.dt).round() as usize + 1)
+        .clamp(3, orbit.q.len());
+    Ok(OrbitData {
+        omega_bar,
+        plot_periods: opts.plot_periods,
+        plot_samples,
+        loops: [winding[0].loops(), winding[1].loops()],
+        winding,
+        lines,
+        orbit,
+    })
 }
 
 #[cfg(test)]

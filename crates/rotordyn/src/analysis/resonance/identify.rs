@@ -1,0 +1,271 @@
+//! Naming a peak by the tone that grows there: a candidate peak at ω̄ is a resonance of mode k
+//! when the tone `(n/q)ω + mΩ` carrying the growth of the response at the peak lies within mode
+//! k's band and the growing part of that tone has mode k's shape.
+//!
+//! - **Growth.** In the coordinate that peaks, the amplitude of each tone at the peak minus the
+//!   mean of its amplitudes at the two neighbouring sweep points (same direction, same branch).
+//!   Its *share* is that growth over the summed positive growth of all tones.
+//! - **Band.** `|f − ω_k| ≤ (band_damping · ζ_k + s_k + n·h/(2q·ω̄_k)) · ω_k`: the damping width,
+//!   the nonlinear shift `s_k` of mode k's main resonance seen on the sweep (the relative
+//!   distance of its largest peak from ω̄_k), and the tone's uncertainty from the grid step `h`.
+//! - **Shape.** The growing part of the tone (its phasor at the peak minus the neighbours',
+//!   each turned to the peak's phase, since the points have their own time origins) is
+//!   correlated with the linearised mode vectors: `MAC = |φᴴg|² / (|φ|²|g|²)` with each mode,
+//!   and the projection on the span of all modes in band (a planar excitation drives a pair
+//!   of forward and backward whirl modes together, each with MAC ≈ ½). The gate is the span's
+//!   correlation; the label takes the in-band mode of the larger MAC.
+//!
+//! Tones are tried in order of growth, among those with at least `min_share` of it; the first
+//! that passes band and shape names the resonance. Without one the candidate is unexplained.
+
+use super::tones::{Tone, ToneSpectrum};
+use super::{Label, ResonanceOptions};
+use crate::analysis::modes::{Mode, ModeShape, Whirl};
+use faer::c64;
+
+/// What the identification needs of a mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModeBand {
+    /// Mode number (1-based).
+    pub index: usize,
+    /// Linear natural frequency ω̄ₖ.
+    pub omega_bar: f64,
+    /// Damping ratio ζₖ.
+    pub damping_ratio: f64,
+    /// Shape class.
+    pub shape: ModeShape,
+    /// Whirl.
+    pub whirl: Whirl,
+    /// Displacement part of the mode vector.
+    pub vector: [c64; 5],
+    /// Nonlinear shift of the main resonance seen on the sweep, relative to ω̄ₖ.
+    pub shift: f64,
+}
+
+impl ModeBand {
+    /// A mode with the shift `shift`.
+    pub fn new(m: &Mode, shift: f64) -> Self {
+        ModeBand {
+            index: m.index,
+            omega_bar: m.omega_bar,
+            damping_ratio: m.damping_ratio,
+            shape: m.shape,
+            whirl: m.whirl,
+            vector: m.shape_vector,
+            shift,
+        }
+    }
+}
+
+/// The evidence of one tone at a candidate peak.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ToneEvidence {
+    /// The tone.
+    pub tone: Tone,
+    /// Its frequency over ω₁ at the peak.
+    pub tone_omega_bar: f64,
+    /// Its amplitude at the peak in the peak's coordinate (m).
+    pub amplitude_m: f64,
+    /// Its growth at the peak over the neighbours' mean (m).
+    pub growth_m: f64,
+    /// Its share of the summed positive growth of all tones.
+    pub share: f64,
+    /// The nearest mode (by relative detuning).
+    pub mode: Option<usize>,
+    /// `(f − ω_k)/ω_k` to that mode.
+    pub detuning: f64,
+    /// The band allowed around that mode (relative).
+    pub band: f64,
+    /// Correlation of the growing part with the span of the modes in band (0 when none is).
+    pub shape_correlation: f64,
+    /// MAC of the growing part with the nearest mode (or the labelled one).
+    pub mode_correlation: f64,
+}
+
+/// The outcome of [`explain`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Explanation {
+    /// The growing tones examined, largest growth first (at most 4).
+    pub tones: Vec<ToneEvidence>,
+    /// The label and the index in `tones` of the tone that carries it.
+    pub label: Option<(Label, usize)>,
+}
+
+fn dot(a: &[c64; 5], b: &[c64; 5]) -> c64 {
+    a.iter().zip(b).map(|(x, y)| x.conj() * y).sum()
+}
+
+fn norm2(a: &[c64; 5]) -> f64 {
+    a.iter().map(|x| x.norm_sqr()).sum()
+}
+
+/// `|φᴴg|² / (|φ|²|g|²)`.
+pub fn mac(phi: &[c64; 5], g: &[c64; 5]) -> f64 {
+    let d = norm2(phi) * norm2(g);
+    if d > 0.0 {
+        dot(phi, g).norm_sqr() / d
+    } else {
+        0.0
+    }
+}
+
+/// `|P g|² / |g|²`, `P` the orthogonal projector on the span of `basis`.
+pub fn span_correlation(basis: &[[c64; 5]], g: &[c64; 5]) -> f64 {
+    let mut ortho: Vec<[c64; 5]> = Vec::new();
+    for b in basis {
+        let mut v = *b;
+        for o in &ortho {
+            let c = dot(o, &v);
+            for i in 0..5 {
+                v[i] -= o[i] * c;
+            }
+        }
+        let n = norm2(&v).sqrt();
+        if n > 1e-9 * norm2(b).sqrt().max(1e-300) {
+            ortho.push(v.map(|x| x / n));
+        }
+    }
+    let g2 = norm2(g);
+    if g2 == 0.0 {
+        return 0.0;
+    }
+    ortho.iter().map(|o| dot(o, g).norm_sqr()).sum::<f64>() / g2
+}
+
+/// `z` turned by the phase that best aligns it with `reference`.
+fn aligned(z: &[c64; 5], reference: &[c64; 5]) -> [c64; 5] {
+    let d = dot(z, reference);
+    if d.norm() == 0.0 {
+        return *z;
+    }
+    let r = d / d.norm();
+    z.map(|x| x * r)
+}
+
+/// Names the peak whose tones are `peak`, with the neighbours' tones `left`, `right` (either
+/// may be missing at the ends of a sweep), in coordinate `coordinate` (q index); `spin_bar` is
+/// Ω/ω₁, `omega1` ω₁ (rad/s) and `grid_step` the sweep's step in ω̄ near the peak. See the
+/// module documentation.
+#[allow(clippy::too_many_arguments)]
+pub fn explain(
+    peak: &ToneSpectrum,
+    left: Option<&ToneSpectrum>,
+    right: Option<&ToneSpectrum>,
+    coordinate: usize,
+    modes: &[ModeBand],
+    spin_bar: f64,
+    omega1: f64,
+    grid_step: f64,
+    opts: &ResonanceOptions,
+) -> Explanation {
+    let neighbours: Vec<&ToneSpectrum> = [left, right].into_iter().flatten().collect();
+    let mut ev: Vec<(ToneEvidence, [c64; 5])> = Vec::new();
+    for t in &peak.tones {
+        let others: Vec<[c64; 5]> = neighbours
+            .iter()
+            .filter_map(|s| s.get(&t.tone))
+            .map(|o| aligned(&o.z, &t.z))
+            .collect();
+        let (base_amp, base) = if others.is_empty() {
+            (0.0, [c64::new(0.0, 0.0); 5])
+        } else {
+            let k = others.len() as f64;
+            let amp = others.iter().map(|z| z[coordinate].norm()).sum::<f64>() / k;
+            let mut mean = [c64::new(0.0, 0.0); 5];
+            for z in &others {
+                for i in 0..5 {
+                    mean[i] += z[i] / k;
+                }
+            }
+            (amp, mean)
+        };
+        let growth = t.amplitude(coordinate) - base_amp;
+        let mut g = t.z;
+        for i in 0..5 {
+            g[i] -= base[i];
+        }
+        let f_bar = t.omega_rad_s / omega1;
+        let nearest = modes.iter().min_by(|a, b| {
+            let da = (f_bar - a.omega_bar).abs() / a.omega_bar;
+            let db = (f_bar - b.omega_bar).abs() / b.omega_bar;
+            da.total_cmp(&db)
+        });
+        let band_of = |m: &ModeBand| {
+            opts.band_damping * m.damping_ratio
+                + m.shift
+                + t.tone.n as f64 * grid_step / (2.0 * t.tone.q as f64 * m.omega_bar)
+        };
+        let in_band: Vec<&ModeBand> = modes
+            .iter()
+            .filter(|m| (f_bar - m.omega_bar).abs() <= band_of(m) * m.omega_bar)
+            .collect();
+        let basis: Vec<[c64; 5]> = in_band.iter().map(|m| m.vector).collect();
+        ev.push((
+            ToneEvidence {
+                tone: t.tone,
+                tone_omega_bar: f_bar,
+                amplitude_m: t.amplitude(coordinate),
+                growth_m: growth,
+                share: 0.0,
+                mode: nearest.map(|m| m.index),
+                detuning: nearest.map_or(f64::NAN, |m| (f_bar - m.omega_bar) / m.omega_bar),
+                band: nearest.map_or(f64::NAN, band_of),
+                shape_correlation: span_correlation(&basis, &g),
+                mode_correlation: nearest.map_or(0.0, |m| mac(&m.vector, &g)),
+            },
+            g,
+        ));
+    }
+    let total: f64 = ev.iter().map(|(e, _)| e.growth_m.max(0.0)).sum();
+    for (e, _) in &mut ev {
+        e.share = if total > 0.0 {
+            e.growth_m.max(0.0) / total
+        } else {
+            0.0
+        };
+    }
+    ev.sort_by(|a, b| b.0.growth_m.total_cmp(&a.0.growth_m));
+    ev.truncate(4);
+    let mut label = None;
+    for (i, (e, g)) in ev.iter_mut().enumerate() {
+        if e.share < opts.min_share || e.shape_correlation < opts.min_correlation {
+            continue;
+        }
+        let f = e.tone_omega_bar;
+        let best = modes
+            .iter()
+            .filter(|m| {
+                let band = opts.band_damping * m.damping_ratio
+                    + m.shift
+                    + e.tone.n as f64 * grid_step / (2.0 * e.tone.q as f64 * m.omega_bar);
+                (f - m.omega_bar).abs() <= band * m.omega_bar
+            })
+            .max_by(|a, b| mac(&a.vector, g).total_cmp(&mac(&b.vector, g)));
+        if let Some(m) = best {
+            let t = e.tone;
+            e.mode = Some(m.index);
+            e.detuning = (f - m.omega_bar) / m.omega_bar;
+            e.band = opts.band_damping * m.damping_ratio
+                + m.shift
+                + t.n as f64 * grid_step / (2.0 * t.q as f64 * m.omega_bar);
+            e.mode_correlation = mac(&m.vector, g);
+            label = Some((
+                Label {
+                    mode: m.index,
+                    n: t.n,
+                    q: t.q,
+                    m: t.m,
+                    omega_bar: t.q as f64 * (m.omega_bar - t.m as f64 * spin_bar) / t.n as f64,
+                    shape: m.shape,
+                    whirl: m.whirl,
+                },
+                i,
+            ));
+            break;
+        }
+    }
+    Explanation {
+        tones: ev.into_iter().map(|(e, _)| e).collect(),
+        label,
+    }
+}

@@ -1,0 +1,226 @@
+//! Candidate peaks of a sweep: local maxima of any coordinate's p2p on either direction, with
+//! their prominence, grouped by sweep point; the hysteresis near a peak; the nonlinear shift of
+//! each mode's main resonance seen on the sweep.
+
+use super::ResonanceOptions;
+use crate::analysis::modes::Mode;
+use crate::analysis::steady::Outcome;
+use crate::analysis::sweep::{Direction, SweepPoint};
+
+/// A candidate peak at one sweep point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// Direction of the sweep point.
+    pub direction: Direction,
+    /// Index of the peak's point in the sweep's point list.
+    pub point: usize,
+    /// Indices of the neighbouring points of the same direction (lower and higher ω̄).
+    pub neighbours: [Option<usize>; 2],
+    /// ω̄ of the point.
+    pub omega_bar: f64,
+    /// The most prominent coordinate (q index).
+    pub coordinate: usize,
+    /// Its p2p (m).
+    pub p2p_m: f64,
+    /// Its prominence.
+    pub prominence: f64,
+    /// Every coordinate that peaks at the point, with its prominence.
+    pub coordinates: Vec<(usize, f64)>,
+    /// Both directions are on the same branch here and peak together.
+    pub both_directions: bool,
+}
+
+/// The non-failed points of direction `d` in ascending ω̄: `(ω̄, index into points)`.
+pub fn ordered(points: &[SweepPoint], d: Direction, omega1: f64) -> Vec<(f64, usize)> {
+    let mut s: Vec<(f64, usize)> = points
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.direction == d && !matches!(p.result.outcome, Outcome::Failed(_)))
+        .map(|(i, p)| (p.result.omega_rad_s / omega1, i))
+        .collect();
+    s.sort_by(|a, b| a.0.total_cmp(&b.0));
+    s
+}
+
+/// Local maxima of `v` with their prominence (≥ `min_prominence`, height ≥ `min_relative_height`
+/// of the largest value): `(position, prominence)`.
+pub fn local_peaks(v: &[f64], min_prominence: f64, min_relative_height: f64) -> Vec<(usize, f64)> {
+    let top = v.iter().copied().fold(0.0, f64::max);
+    let mut out = Vec::new();
+    for i in 1..v.len().saturating_sub(1) {
+        let x = v[i];
+        if !(x >= v[i - 1] && x > v[i + 1]) || x < min_relative_height * top {
+            continue;
+        }
+        let mut left = x;
+        let mut j = i;
+        while j > 0 && v[j - 1] <= x {
+            j -= 1;
+            left = left.min(v[j]);
+        }
+        let mut right = x;
+        let mut j = i;
+        while j + 1 < v.len() && v[j + 1] <= x {
+            j += 1;
+            right = right.min(v[j]);
+        }
+        let prominence = x / left.max(right).max(1e-300);
+        if prominence >= min_prominence {
+            out.push((i, prominence));
+        }
+    }
+    out
+}
+
+/// The candidates of a sweep, in ascending ω̄ (see the module documentation of
+/// [`super`]).
+pub fn find_candidates(
+    points: &[SweepPoint],
+    omega1: f64,
+    opts: &ResonanceOptions,
+) -> Vec<Candidate> {
+    let mut out: Vec<Candidate> = Vec::new();
+    for d in [Direction::Up, Direction::Down] {
+        let s = ordered(points, d, omega1);
+        for c in 0..5 {
+            let v: Vec<f64> = s.iter().map(|&(_, i)| points[i].result.p2p_m[c]).collect();
+            for (k, prominence) in local_peaks(&v, opts.min_prominence, opts.min_relative_height) {
+                let point = s[k].1;
+                match out.iter_mut().find(|x| x.point == point) {
+                    Some(x) => {
+                        x.coordinates.push((c, prominence));
+                        if prominence > x.prominence {
+                            x.coordinate = c;
+                            x.prominence = prominence;
+                            x.p2p_m = v[k];
+                        }
+                    }
+                    None => out.push(Candidate {
+                        direction: d,
+                        point,
+                        neighbours: [k.checked_sub(1).map(|j| s[j].1), s.get(k + 1).map(|x| x.1)],
+                        omega_bar: s[k].0,
+                        coordinate: c,
+                        p2p_m: v[k],
+                        prominence,
+                        coordinates: vec![(c, prominence)],
+                        both_directions: false,
+                    }),
+                }
+            }
+        }
+    }
+    // the down sweep's candidate at an ω̄ where the up sweep has one on the same branch (the
+    // three points agree within 2 % in every coordinate) is the same candidate
+    let same = |a: usize, b: usize| {
+        let (pa, pb) = (&points[a].result.p2p_m, &points[b].result.p2p_m);
+        let top = pa.iter().chain(pb).copied().fold(0.0, f64::max);
+        pa.iter()
+            .zip(pb)
+            .all(|(x, y)| (x - y).abs() <= 0.02 * x.max(*y).max(0.05 * top))
+    };
+    let mut merged: Vec<Candidate> = Vec::new();
+    for c in out {
+        let twin = merged.iter_mut().find(|m| {
+            m.direction != c.direction
+                && (m.omega_bar - c.omega_bar).abs() <= 1e-9 * c.omega_bar
+                && same(m.point, c.point)
+                && match (m.neighbours, c.neighbours) {
+                    ([Some(a), Some(b)], [Some(x), Some(y)]) => {
+                        (same(a, x) && same(b, y)) || (same(a, y) && same(b, x))
+                    }
+                    _ => false,
+                }
+        });
+        match twin {
+            Some(m) => {
+                m.both_directions = true;
+                for (k, p) in c.coordinates {
+                    if !m.coordinates.iter().any(|(j, _)| *j == k) {
+                        m.coordinates.push((k, p));
+                    }
+                }
+            }
+            None => merged.push(c),
+        }
+    }
+    merged.sort_by(|a, b| a.omega_bar.total_cmp(&b.omega_bar));
+    merged
+}
+
+/// `(largest relative up/down difference, Σ(down − up) where they differ by more than 5 %)` of
+/// coordinate `c` within 8 % of `omega_bar`.
+pub fn hysteresis(points: &[SweepPoint], c: usize, omega_bar: f64, omega1: f64) -> (f64, f64) {
+    let su = ordered(points, Direction::Up, omega1);
+    let sd = ordered(points, Direction::Down, omega1);
+    let mut hysteresis: f64 = 0.0;
+    let mut lean = 0.0;
+    for &(x, iu) in &su {
+        if (x - omega_bar).abs() > 0.08 * omega_bar {
+            continue;
+        }
+        if let Some(&(_, id)) = sd
+            .iter()
+            .find(|(xd, _)| (xd - x).abs() < 1e-9 * x.abs().max(1.0))
+        {
+            let (vu, vd) = (points[iu].result.p2p_m[c], points[id].result.p2p_m[c]);
+            let rel = (vu - vd).abs() / vu.max(vd).max(1e-300);
+            hysteresis = hysteresis.max(rel);
+            if rel > 0.05 {
+                lean += vd - vu;
+            }
+        }
+    }
+    (hysteresis, lean)
+}
+
+/// Where coordinate `c` of direction `d` peaks within `[lo, hi]` (ω̄).
+pub fn peak_in(
+    points: &[SweepPoint],
+    d: Direction,
+    c: usize,
+    lo: f64,
+    hi: f64,
+    omega1: f64,
+) -> Option<f64> {
+    ordered(points, d, omega1)
+        .into_iter()
+        .filter(|(x, _)| *x >= lo && *x <= hi)
+        .max_by(|a, b| points[a.1].result.p2p_m[c].total_cmp(&points[b.1].result.p2p_m[c]))
+        .map(|(x, _)| x)
+}
+
+/// The nonlinear shift of mode `m`'s main resonance seen on the sweep: the relative distance
+/// from ω̄ₖ of the largest p2p of the mode's dominant coordinate within `max_shift` of ω̄ₖ,
+/// when that largest value is an interior local maximum (0 otherwise).
+pub fn mode_shift(points: &[SweepPoint], m: &Mode, omega1: f64, max_shift: f64) -> f64 {
+    let c = (0..5)
+        .max_by(|&a, &b| {
+            m.shape_vector[a]
+                .norm()
+                .total_cmp(&m.shape_vector[b].norm())
+        })
+        .unwrap_or(0);
+    let (lo, hi) = (
+        m.omega_bar * (1.0 - max_shift),
+        m.omega_bar * (1.0 + max_shift),
+    );
+    let mut shift: f64 = 0.0;
+    for d in [Direction::Up, Direction::Down] {
+        let s: Vec<(f64, f64)> = ordered(points, d, omega1)
+            .into_iter()
+            .map(|(x, i)| (x, points[i].result.p2p_m[c]))
+            .collect();
+        let inside: Vec<usize> = (0..s.len())
+            .filter(|&i| s[i].0 >= lo && s[i].0 <= hi)
+            .collect();
+        if let Some(&best) = inside.iter().max_by(|&&a, &&b| s[a].1.total_cmp(&s[b].1)) {
+            let interior = best > 0 && best + 1 < s.len() && s[best - 1].1 <= s[best].1;
+            let edge = Some(&best) == inside.first() || Some(&best) == inside.last();
+            if interior && !edge {
+                shift = shift.max((s[best].0 - m.omega_bar).abs() / m.omega_bar);
+            }
+        }
+    }
+    shift
+}

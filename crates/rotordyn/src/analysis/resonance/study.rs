@@ -1,0 +1,390 @@
+//! The resonance study: a sweep's candidate peaks, the steady states recomputed at each and its
+//! neighbours, the tones that grow, the labels, the merged resonances with their orbits, and the
+//! candidates nothing explains. One call, [`study`], with its options and a typed result.
+
+use super::identify::{explain, ModeBand};
+use super::peaks::{find_candidates, hysteresis, mode_shift, peak_in, Candidate};
+use super::tones::{project, tone_set, ToneSpectrum};
+use super::{character_of, hysteretic_character, Character, InvalidOption, Kind, Resonance};
+use super::{Label, ResonanceOptions};
+use crate::analysis::modes::Mode;
+use crate::analysis::observe::{Flow, Observer, Progress};
+use crate::analysis::orbit::{compute_from, OrbitData, OrbitError, OrbitOptions};
+use crate::analysis::sweep::{Direction, SweepPoint};
+use crate::model::system::RotorBearingSystem;
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// Settings of [`study`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StudyOptions {
+    /// The identification.
+    pub resonance: ResonanceOptions,
+    /// The orbits recomputed at the candidates and their neighbours.
+    pub orbit: OrbitOptions,
+    /// Threads for the recomputed steady states (≥ 1).
+    pub threads: usize,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        StudyOptions {
+            resonance: ResonanceOptions::default(),
+            orbit: OrbitOptions::default(),
+            threads: 1,
+        }
+    }
+}
+
+impl StudyOptions {
+    /// Checks the ranges of all options.
+    pub fn validate(&self) -> Result<(), InvalidOption> {
+        self.resonance.validate()?;
+        self.orbit.validate().map_err(|e| match e {
+            OrbitError::Invalid { field, reason } => InvalidOption { field, reason },
+            other => InvalidOption {
+                field: "orbit",
+                reason: other.to_string(),
+            },
+        })?;
+        if !(1..=1024).contains(&self.threads) {
+            return Err(InvalidOption {
+                field: "threads",
+                reason: format!("must be between 1 and 1024, got {}", self.threads),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A resonance with the orbit at its peak.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Found {
+    /// The resonance and its evidence.
+    pub resonance: Resonance,
+    /// The steady state at the peak, recorded (absent when it failed).
+    pub orbit: Option<OrbitData>,
+}
+
+/// One recomputed steady state, as reported to the observer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Probe {
+    /// Its ω̄.
+    pub omega_bar: f64,
+    /// The sweep direction whose state it started from.
+    pub direction: Direction,
+    /// Whether the steady state and its record succeeded.
+    pub ok: bool,
+}
+
+/// The result of [`study`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResonanceStudy {
+    /// The named resonances, in ascending ω̄.
+    pub resonances: Vec<Found>,
+    /// Candidates that no growing tone explains (or whose steady state failed), in ascending ω̄.
+    pub unexplained: Vec<Found>,
+    /// Candidate peaks examined.
+    pub candidates: usize,
+    /// Steady states recomputed.
+    pub probes: usize,
+    /// The observer stopped the study: candidates not reached are unexplained.
+    pub stopped: bool,
+}
+
+/// The resonances of the sweep `points` of `system` (whose modes at the sweep's spin are
+/// `modes`): see the module documentation of [`super`]. The observer sees every recomputed
+/// steady state and may stop the study.
+pub fn study(
+    system: &RotorBearingSystem,
+    points: &[SweepPoint],
+    modes: &[Mode],
+    opts: &StudyOptions,
+    observer: &mut impl Observer<Probe>,
+) -> Result<ResonanceStudy, InvalidOption> {
+    opts.validate()?;
+    let w1 = system.omega1();
+    let spin = system.spin();
+    let ro = &opts.resonance;
+    let candidates = find_candidates(points, w1, ro);
+    let bands: Vec<ModeBand> = modes
+        .iter()
+        .map(|m| ModeBand::new(m, mode_shift(points, m, w1, ro.max_shift)))
+        .collect();
+
+    // the points to recompute: every candidate and its neighbours
+    let mut wanted: Vec<usize> = candidates
+        .iter()
+        .flat_map(|c| std::iter::once(Some(c.point)).chain(c.neighbours))
+        .flatten()
+        .collect();
+    wanted.sort_unstable();
+    wanted.dedup();
+    let peaks: Vec<usize> = candidates.iter().map(|c| c.point).collect();
+    let tones = tone_set(ro.max_n, ro.max_m);
+    let results: Mutex<BTreeMap<usize, Probed>> = Mutex::new(BTreeMap::new());
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let (tx, rx) = std::sync::mpsc::channel::<Probe>();
+    let mut stopped = false;
+    std::thread::scope(|scope| {
+        for _ in 0..opts.threads.min(wanted.len()).max(1) {
+            let tx = tx.clone();
+            let (wanted, peaks, tones, results, next, stop) =
+                (&wanted, &peaks, &tones, &results, &next, &stop);
+            scope.spawn(move || loop {
+                if stop.load(Ordering::Relaxed) {
+                    break;
+                }
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&i) = wanted.get(k) else { break };
+                let p = &points[i];
+                let omega_bar = p.result.omega_rad_s / w1;
+                let probed = compute_from(system, omega_bar, &p.result.end, &opts.orbit)
+                    .ok()
+                    .map(|o| {
+                        let spectrum =
+                            project(&o.orbit.t, &o.orbit.q, o.omega_bar * w1, spin, tones);
+                        Probed {
+                            spectrum,
+                            orbit: peaks.contains(&i).then_some(o),
+                        }
+                    });
+                let ok = probed.is_some();
+                if let Some(pr) = probed {
+                    results.lock().expect("no poisoned lock").insert(i, pr);
+                }
+                let _ = tx.send(Probe {
+                    omega_bar,
+                    direction: p.direction,
+                    ok,
+                });
+            });
+        }
+        drop(tx);
+        for (done, probe) in rx.iter().enumerate() {
+            let progress = Progress {
+                stage: "resonance spectra",
+                done: done + 1,
+                total: Some(wanted.len()),
+            };
+            if !stopped && observer.item(&probe, progress) == Flow::Stop {
+                stopped = true;
+                stop.store(true, Ordering::Relaxed);
+            }
+        }
+    });
+    let mut results = results.into_inner().expect("no poisoned lock");
+
+    let mut named: Vec<Found> = Vec::new();
+    let mut unexplained: Vec<Found> = Vec::new();
+    for c in &candidates {
+        let found = name(system, points, c, &mut results, &bands, ro, stopped);
+        if found.resonance.label.is_some() {
+            named.push(found);
+        } else {
+            unexplained.push(found);
+        }
+    }
+    let resonances = merge_same_labels(named, ro.cluster_width);
+    Ok(ResonanceStudy {
+        resonances,
+        unexplained,
+        candidates: candidates.len(),
+        probes: wanted.len(),
+        stopped,
+    })
+}
+
+struct Probed {
+    spectrum: ToneSpectrum,
+    orbit: Option<OrbitData>,
+}
+
+/// The grid step in ω̄ around a candidate.
+fn grid_step(points: &[SweepPoint], c: &Candidate, w1: f64) -> f64 {
+    let x = |i: usize| points[i].result.omega_rad_s / w1;
+    match c.neighbours {
+        [Some(a), Some(b)] => 0.5 * (x(b) - x(a)),
+        [Some(a), None] => c.omega_bar - x(a),
+        [None, Some(b)] => x(b) - c.omega_bar,
+        [None, None] => 0.0,
+    }
+}
+
+fn name(
+    system: &RotorBearingSystem,
+    points: &[SweepPoint],
+    c: &Candidate,
+    results: &mut BTreeMap<usize, Probed>,
+    bands: &[ModeBand],
+    ro: &ResonanceOptions,
+    stopped: bool,
+) -> Found {
+    let w1 = system.omega1();
+    let spin_bar = system.spin() / w1;
+    let (hyst, lean) = hysteresis(points, c.coordinate, c.omega_bar, w1);
+    let (lo, hi) = (0.97 * c.omega_bar, 1.03 * c.omega_bar);
+    let mut r = Resonance {
+        omega_bar: c.omega_bar,
+        omega_bar_up: peak_in(points, Direction::Up, c.coordinate, lo, hi, w1),
+        omega_bar_down: peak_in(points, Direction::Down, c.coordinate, lo, hi, w1),
+        direction: c.direction,
+        coordinate: c.coordinate,
+        coordinates: c.coordinates.iter().map(|x| x.0).collect(),
+        p2p_m: c.p2p_m,
+        prominence: c.prominence,
+        label: None,
+        evidence: Vec::new(),
+        resonant_tone: None,
+        character: hysteretic_character(hyst, lean).unwrap_or(Character::Linear),
+        hysteresis: hyst,
+        loops: None,
+        note: None,
+    };
+    let orbit = results.get_mut(&c.point).and_then(|p| p.orbit.take());
+    let Some(peak) = results.get(&c.point) else {
+        r.note = Some(if stopped {
+            "not examined: the study was stopped".into()
+        } else {
+            "the steady state at the peak could not be recomputed".into()
+        });
+        return Found {
+            resonance: r,
+            orbit: None,
+        };
+    };
+    let side = |i: Option<usize>| i.and_then(|i| results.get(&i)).map(|p| &p.spectrum);
+    let ex = explain(
+        &peak.spectrum,
+        side(c.neighbours[0]),
+        side(c.neighbours[1]),
+        c.coordinate,
+        bands,
+        spin_bar,
+        w1,
+        grid_step(points, c, w1),
+        ro,
+    );
+    r.evidence = ex.tones;
+    if let Some((label, i)) = ex.label {
+        r.label = Some(label);
+        r.resonant_tone = Some(i);
+        r.character = character_of(hyst, lean, c.omega_bar, Some(&label));
+    } else {
+        r.note = Some(match r.evidence.first() {
+            None => "no tone grows at the peak".into(),
+            Some(e) => format!(
+                "the tone growing most, {} ({:.0} % of the growth), lies {:+.1} % from mode {} (band ±{:.1} %) with shape correlation {:.2}",
+                e.tone.text(),
+                100.0 * e.share,
+                100.0 * e.detuning,
+                e.mode.unwrap_or(0),
+                100.0 * e.band,
+                e.shape_correlation
+            ),
+        });
+    }
+    if let (Some(o), Some(label)) = (&orbit, r.label) {
+        let j = o.dominant_journal();
+        r.loops = Some(o.loops[j]);
+        r.note = loops_note(o, j, &label, &peak.spectrum);
+    }
+    Found {
+        resonance: r,
+        orbit,
+    }
+}
+
+/// Why the loops of journal `j` differ from the paper's rule (n loops at ω̄ₖ/n), or `None` when
+/// they follow it.
+fn loops_note(o: &OrbitData, j: usize, label: &Label, s: &ToneSpectrum) -> Option<String> {
+    let w = &o.winding[j];
+    let loops = o.loops[j];
+    let journal = ["A", "B"][j];
+    if w.clearance < 0.05 {
+        return Some(format!(
+            "journal {journal}'s orbit passes through its centre (clearance {:.2} of its radius): the winding is ill-defined",
+            w.clearance
+        ));
+    }
+    let frac = (w.per_period.abs() - w.per_period.abs().round()).abs();
+    if frac > 0.25 {
+        return Some(format!(
+            "journal {journal} winds {:.2} times per period 2π/ω: no whole number of loops (the orbit does not close on a period)",
+            w.per_period.abs()
+        ));
+    }
+    match label.kind() {
+        Kind::Main | Kind::Super if loops == label.n => None,
+        Kind::Main | Kind::Super => {
+            let amp = |n: usize| {
+                s.get(&super::Tone { n, q: 1, m: 0 })
+                    .map_or(0.0, |t| t.z[2 * j].norm().hypot(t.z[2 * j + 1].norm()))
+            };
+            let tangent = w.tangent_per_period.round() as usize;
+            Some(format!(
+                "{loops} loop(s) about the centre, not {} (paper's rule): on journal {journal} the tone ω has amplitude {:.3e} m against {:.3e} m of the resonant tone {}ω{}",
+                label.n,
+                amp(1),
+                amp(label.n),
+                label.n,
+                if tangent == label.n && label.n > 1 {
+                    format!("; its tangent turns {tangent} times per period (the smaller loops do not enclose the centre)")
+                } else {
+                    String::new()
+                }
+            ))
+        }
+        Kind::Sub => Some(format!(
+            "subharmonic: the orbit closes after {} periods 2π/ω; {loops} loop(s) per period",
+            label.q
+        )),
+        Kind::Combination => Some(format!(
+            "combination tone {}: the orbit is quasi-periodic, the paper's loop rule does not apply ({loops} loop(s) per period about the centre)",
+            label.tone().text()
+        )),
+    }
+}
+
+/// Merges neighbouring resonances (in ω̄ order) that carry the same label within `width`
+/// (relative) into one, represented by the most prominent (with its orbit).
+pub fn merge_same_labels(list: Vec<Found>, width: f64) -> Vec<Found> {
+    let key = |r: &Resonance| r.label.map(|l| (l.mode, l.n, l.q, l.m));
+    let mut out: Vec<Found> = Vec::new();
+    for f in list {
+        let fold = out.iter_mut().rev().find(|prev| {
+            key(&prev.resonance) == key(&f.resonance)
+                && (f.resonance.omega_bar - prev.resonance.omega_bar).abs()
+                    <= width * prev.resonance.omega_bar.max(f.resonance.omega_bar)
+        });
+        match fold {
+            Some(prev) => {
+                let (a, b) = (&prev.resonance, &f.resonance);
+                let hysteresis = a.hysteresis.max(b.hysteresis);
+                let up = a.omega_bar_up.or(b.omega_bar_up);
+                let down = a.omega_bar_down.or(b.omega_bar_down);
+                let mut coords = a.coordinates.clone();
+                coords.extend(b.coordinates.iter().filter(|c| !a.coordinates.contains(c)));
+                let character = match (a.character, b.character) {
+                    (x, _) if x != Character::Linear => x,
+                    (_, y) => y,
+                };
+                if b.prominence > a.prominence {
+                    *prev = f;
+                }
+                let r = &mut prev.resonance;
+                r.hysteresis = hysteresis;
+                r.omega_bar_up = r.omega_bar_up.or(up);
+                r.omega_bar_down = r.omega_bar_down.or(down);
+                r.coordinates = coords;
+                if r.character == Character::Linear {
+                    r.character = character;
+                }
+            }
+            None => out.push(f),
+        }
+    }
+    out
+}

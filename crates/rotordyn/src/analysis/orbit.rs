@@ -267,6 +267,38 @@ pub fn winding(xy: &[(f64, f64)], periods: f64) -> Winding {
     }
 }
 
+/// `x` minus its tones at the frequencies `freqs` (rad/s; Hann-windowed projections), leaving
+/// out those within two resolution widths of a multiple of `omega` (they belong to the ω motion).
+fn without_tones(t: &[f64], x: &[f64], freqs: &[f64], omega: f64) -> Vec<f64> {
+    let n = t.len();
+    if n < 4 || freqs.is_empty() {
+        return x.to_vec();
+    }
+    let span = (t[n - 1] - t[0]) * n as f64 / (n - 1) as f64;
+    let res = 2.0 * std::f64::consts::PI / span;
+    let mut out = x.to_vec();
+    for &f in freqs {
+        let k = (f / omega).round();
+        if k >= 1.0 && (f - k * omega).abs() < 2.0 * res {
+            continue;
+        }
+        let (mut c, mut s, mut wsum) = (0.0, 0.0, 0.0);
+        for (j, (tj, xj)) in t.iter().zip(x).enumerate() {
+            let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * j as f64 / n as f64).cos();
+            let (sn, cs) = (f * tj).sin_cos();
+            c += w * xj * cs;
+            s += w * xj * sn;
+            wsum += w;
+        }
+        let (a, b) = (2.0 * c / wsum, 2.0 * s / wsum);
+        for (o, tj) in out.iter_mut().zip(t) {
+            let (sn, cs) = (f * tj).sin_cos();
+            *o -= a * cs + b * sn;
+        }
+    }
+    out
+}
+
 /// Total rotation (rad, unsigned) of the tangent of `xy`.
 fn tangent_turns(xy: &[(f64, f64)]) -> f64 {
     let mut turn = 0.0;
@@ -516,9 +548,21 @@ pub fn compute_from(
     .map_err(|message| OrbitError::Steady { omega_bar, message })?;
     let period = 2.0 * std::f64::consts::PI / omega;
     let periods = orbit.q.len() as f64 * orbit.dt / period;
+    // the unbalance's own tones Ω, 2Ω, 3Ω carry the orbit's centre around at the spin; the loops
+    // per period 2π/ω are counted about the centre without them
+    let spin_tones: Vec<f64> = if system.unbalance_active() && system.spin() > 0.0 {
+        (1..=3).map(|m| m as f64 * system.spin()).collect()
+    } else {
+        Vec::new()
+    };
     let journal = |j: usize| {
-        let xy: Vec<(f64, f64)> = orbit.q.iter().map(|q| (q[2 * j], q[2 * j + 1])).collect();
-        winding(&xy, periods)
+        let x: Vec<f64> = orbit.q.iter().map(|q| q[2 * j]).collect();
+        let y: Vec<f64> = orbit.q.iter().map(|q| q[2 * j + 1]).collect();
+        let (x, y) = (
+            without_tones(&orbit.t, &x, &spin_tones, omega),
+            without_tones(&orbit.t, &y, &spin_tones, omega),
+        );
+        winding(&x.into_iter().zip(y).collect::<Vec<_>>(), periods)
     };
     let winding = [journal(0), journal(1)];
     let lines = labelled_lines(

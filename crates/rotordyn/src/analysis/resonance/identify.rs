@@ -3,17 +3,22 @@
 //! k's band and the growing part of that tone has mode k's shape.
 //!
 //! - **Growth.** In the coordinate that peaks, the amplitude of each tone at the peak minus the
-//!   mean of its amplitudes at the two neighbouring sweep points (same direction, same branch).
-//!   Its *share* is that growth over the summed positive growth of all tones.
+//!   smaller of its amplitudes at the two neighbouring sweep points (same direction): the side
+//!   the peak rises from (at a jump the other side is on another branch). Its *share* is that
+//!   growth over the summed positive growth of all tones.
 //! - **Band.** `|f − ω_k| ≤ (band_damping · ζ_k + s_k + n·h/(2q·ω̄_k)) · ω_k`: the damping width,
 //!   the nonlinear shift `s_k` of mode k's main resonance seen on the sweep (the relative
 //!   distance of its largest peak from ω̄_k), and the tone's uncertainty from the grid step `h`.
 //! - **Shape.** The growing part of the tone (its phasor at the peak minus the neighbours',
 //!   each turned to the peak's phase, since the points have their own time origins) is
 //!   correlated with the linearised mode vectors: `MAC = |φᴴg|² / (|φ|²|g|²)` with each mode,
-//!   and the projection on the span of all modes in band (a planar excitation drives a pair
-//!   of forward and backward whirl modes together, each with MAC ≈ ½). The gate is the span's
-//!   correlation; the label takes the in-band mode of the larger MAC.
+//!   and the projection on the span of the modes in band with their whirl partners (a planar
+//!   excitation drives a pair of forward and backward whirl modes together, each with MAC ≈ ½).
+//!   The gate is the span's correlation; the label takes the in-band mode nearest in frequency
+//!   (relative to its band) among those with a MAC of at least half the gate.
+//! - **Shift.** The nonlinear shift seen at the main resonance applies in full at its amplitude
+//!   and proportionally less at a smaller one (a backbone through the origin): the band of a
+//!   small super-resonance is nearly the linear one.
 //!
 //! Tones are tried in order of growth, among those with at least `min_share` of it; the first
 //! that passes band and shape names the resonance. Without one the candidate is unexplained.
@@ -40,11 +45,20 @@ pub struct ModeBand {
     pub vector: [c64; 5],
     /// Nonlinear shift of the main resonance seen on the sweep, relative to ω̄ₖ.
     pub shift: f64,
+    /// The mode's dominant coordinate (q index).
+    pub coordinate: usize,
+    /// The p2p of that coordinate at the main resonance (m): the amplitude at which the shift
+    /// was seen (0: no main resonance on the sweep).
+    pub peak_p2p_m: f64,
 }
 
 impl ModeBand {
-    /// A mode with the shift `shift`.
-    pub fn new(m: &Mode, shift: f64) -> Self {
+    /// A mode whose main resonance shows the shift `shift` at p2p `peak_p2p_m` of its
+    /// dominant coordinate.
+    pub fn new(m: &Mode, shift: f64, peak_p2p_m: f64) -> Self {
+        let coordinate = (0..5)
+            .max_by(|&a, &b| m.shape_vector[a].norm().total_cmp(&m.shape_vector[b].norm()))
+            .unwrap_or(0);
         ModeBand {
             index: m.index,
             omega_bar: m.omega_bar,
@@ -53,7 +67,24 @@ impl ModeBand {
             whirl: m.whirl,
             vector: m.shape_vector,
             shift,
+            coordinate,
+            peak_p2p_m,
         }
+    }
+
+    /// The relative band around ω̄ₖ for a tone `tone` of complex amplitudes `z` at a peak of
+    /// a sweep with step `grid_step`: `band_damping·ζₖ`, the shift scaled by the tone's p2p in
+    /// the mode's coordinate relative to the main resonance's (a backbone through the origin
+    /// and the main peak), and the tone's uncertainty from the grid.
+    pub fn band(&self, tone: &Tone, z: &[c64; 5], grid_step: f64, band_damping: f64) -> f64 {
+        let scale = if self.peak_p2p_m > 0.0 {
+            (2.0 * z[self.coordinate].norm() / self.peak_p2p_m).min(1.0)
+        } else {
+            0.0
+        };
+        band_damping * self.damping_ratio
+            + self.shift * scale
+            + tone.n as f64 * grid_step / (2.0 * tone.q as f64 * self.omega_bar)
     }
 }
 
@@ -80,6 +111,8 @@ pub struct ToneEvidence {
     pub shape_correlation: f64,
     /// MAC of the growing part with the nearest mode (or the labelled one).
     pub mode_correlation: f64,
+    /// Tones at the same frequency here (a locked ratio ω/Ω), indistinguishable from it.
+    pub aliases: Vec<Tone>,
 }
 
 /// The outcome of [`explain`].
@@ -132,6 +165,23 @@ pub fn span_correlation(basis: &[[c64; 5]], g: &[c64; 5]) -> f64 {
     ortho.iter().map(|o| dot(o, g).norm_sqr()).sum::<f64>() / g2
 }
 
+/// The mode vectors the shape gate projects on: the modes in band and their whirl partners
+/// (the modes of the same shape class within 15 % in frequency: a planar excitation drives a
+/// forward and a backward whirl mode together).
+fn basis_of(modes: &[ModeBand], in_band: &[&ModeBand]) -> Vec<[c64; 5]> {
+    modes
+        .iter()
+        .filter(|m| {
+            in_band.iter().any(|b| {
+                b.index == m.index
+                    || (b.shape == m.shape
+                        && (b.omega_bar - m.omega_bar).abs() <= 0.15 * b.omega_bar)
+            })
+        })
+        .map(|m| m.vector)
+        .collect()
+}
+
 /// `z` turned by the phase that best aligns it with `reference`.
 fn aligned(z: &[c64; 5], reference: &[c64; 5]) -> [c64; 5] {
     let d = dot(z, reference);
@@ -166,19 +216,10 @@ pub fn explain(
             .filter_map(|s| s.get(&t.tone))
             .map(|o| aligned(&o.z, &t.z))
             .collect();
-        let (base_amp, base) = if others.is_empty() {
-            (0.0, [c64::new(0.0, 0.0); 5])
-        } else {
-            let k = others.len() as f64;
-            let amp = others.iter().map(|z| z[coordinate].norm()).sum::<f64>() / k;
-            let mut mean = [c64::new(0.0, 0.0); 5];
-            for z in &others {
-                for i in 0..5 {
-                    mean[i] += z[i] / k;
-                }
-            }
-            (amp, mean)
-        };
+        let (base_amp, base) = others
+            .iter()
+            .min_by(|a, b| a[coordinate].norm().total_cmp(&b[coordinate].norm()))
+            .map_or((0.0, [c64::new(0.0, 0.0); 5]), |z| (z[coordinate].norm(), *z));
         let growth = t.amplitude(coordinate) - base_amp;
         let mut g = t.z;
         for i in 0..5 {
@@ -190,16 +231,12 @@ pub fn explain(
             let db = (f_bar - b.omega_bar).abs() / b.omega_bar;
             da.total_cmp(&db)
         });
-        let band_of = |m: &ModeBand| {
-            opts.band_damping * m.damping_ratio
-                + m.shift
-                + t.tone.n as f64 * grid_step / (2.0 * t.tone.q as f64 * m.omega_bar)
-        };
+        let band_of = |m: &ModeBand| m.band(&t.tone, &t.z, grid_step, opts.band_damping);
         let in_band: Vec<&ModeBand> = modes
             .iter()
             .filter(|m| (f_bar - m.omega_bar).abs() <= band_of(m) * m.omega_bar)
             .collect();
-        let basis: Vec<[c64; 5]> = in_band.iter().map(|m| m.vector).collect();
+        let basis = basis_of(modes, &in_band);
         ev.push((
             ToneEvidence {
                 tone: t.tone,
@@ -212,6 +249,7 @@ pub fn explain(
                 band: nearest.map_or(f64::NAN, band_of),
                 shape_correlation: span_correlation(&basis, &g),
                 mode_correlation: nearest.map_or(0.0, |m| mac(&m.vector, &g)),
+                aliases: t.aliases.clone(),
             },
             g,
         ));
@@ -232,22 +270,25 @@ pub fn explain(
             continue;
         }
         let f = e.tone_omega_bar;
+        let z = peak
+            .get(&e.tone)
+            .map_or([c64::new(0.0, 0.0); 5], |t| t.z);
+        let band_of = |m: &ModeBand| m.band(&e.tone, &z, grid_step, opts.band_damping);
+        // the nearest in-band mode (relative to its band) whose own correlation shows it
         let best = modes
             .iter()
-            .filter(|m| {
-                let band = opts.band_damping * m.damping_ratio
-                    + m.shift
-                    + e.tone.n as f64 * grid_step / (2.0 * e.tone.q as f64 * m.omega_bar);
-                (f - m.omega_bar).abs() <= band * m.omega_bar
-            })
-            .max_by(|a, b| mac(&a.vector, g).total_cmp(&mac(&b.vector, g)));
+            .filter(|m| (f - m.omega_bar).abs() <= band_of(m) * m.omega_bar)
+            .filter(|m| mac(&m.vector, g) >= opts.min_correlation / 2.0)
+            .min_by(|a, b| {
+                let ra = (f - a.omega_bar).abs() / (band_of(a) * a.omega_bar);
+                let rb = (f - b.omega_bar).abs() / (band_of(b) * b.omega_bar);
+                ra.total_cmp(&rb)
+            });
         if let Some(m) = best {
             let t = e.tone;
             e.mode = Some(m.index);
             e.detuning = (f - m.omega_bar) / m.omega_bar;
-            e.band = opts.band_damping * m.damping_ratio
-                + m.shift
-                + t.n as f64 * grid_step / (2.0 * t.q as f64 * m.omega_bar);
+            e.band = band_of(m);
             e.mode_correlation = mac(&m.vector, g);
             label = Some((
                 Label {

@@ -190,22 +190,19 @@ pub fn peak_in(
         .map(|(x, _)| x)
 }
 
-/// The nonlinear shift of mode `m`'s main resonance seen on the sweep: the relative distance
-/// from ω̄ₖ of the largest p2p of the mode's dominant coordinate within `max_shift` of ω̄ₖ,
-/// when that largest value is an interior local maximum (0 otherwise).
-pub fn mode_shift(points: &[SweepPoint], m: &Mode, omega1: f64, max_shift: f64) -> f64 {
+/// The nonlinear shift of mode `m`'s main resonance seen on the sweep: around the largest p2p
+/// of the mode's dominant coordinate within `max_shift` of ω̄ₖ (when it is an interior local
+/// maximum), the contiguous points above half of it; the shift is the largest relative distance
+/// of those points from ω̄ₖ (a soft resonance's upper branch reaches down to its fold), capped at
+/// `max_shift`. 0 when the mode shows no peak there.
+/// Returns `(shift, p2p at the main peak (m))`.
+pub fn mode_shift(points: &[SweepPoint], m: &Mode, omega1: f64, max_shift: f64) -> (f64, f64) {
     let c = (0..5)
-        .max_by(|&a, &b| {
-            m.shape_vector[a]
-                .norm()
-                .total_cmp(&m.shape_vector[b].norm())
-        })
+        .max_by(|&a, &b| m.shape_vector[a].norm().total_cmp(&m.shape_vector[b].norm()))
         .unwrap_or(0);
-    let (lo, hi) = (
-        m.omega_bar * (1.0 - max_shift),
-        m.omega_bar * (1.0 + max_shift),
-    );
+    let (lo, hi) = (m.omega_bar * (1.0 - max_shift), m.omega_bar * (1.0 + max_shift));
     let mut shift: f64 = 0.0;
+    let mut peak: f64 = 0.0;
     for d in [Direction::Up, Direction::Down] {
         let s: Vec<(f64, f64)> = ordered(points, d, omega1)
             .into_iter()
@@ -214,13 +211,25 @@ pub fn mode_shift(points: &[SweepPoint], m: &Mode, omega1: f64, max_shift: f64) 
         let inside: Vec<usize> = (0..s.len())
             .filter(|&i| s[i].0 >= lo && s[i].0 <= hi)
             .collect();
-        if let Some(&best) = inside.iter().max_by(|&&a, &&b| s[a].1.total_cmp(&s[b].1)) {
-            let interior = best > 0 && best + 1 < s.len() && s[best - 1].1 <= s[best].1;
-            let edge = Some(&best) == inside.first() || Some(&best) == inside.last();
-            if interior && !edge {
-                shift = shift.max((s[best].0 - m.omega_bar).abs() / m.omega_bar);
-            }
+        let Some(&best) = inside.iter().max_by(|&&a, &&b| s[a].1.total_cmp(&s[b].1)) else {
+            continue;
+        };
+        let edge = Some(&best) == inside.first() || Some(&best) == inside.last();
+        if edge || best == 0 || best + 1 >= s.len() {
+            continue;
+        }
+        let half = 0.5 * s[best].1;
+        peak = peak.max(s[best].1);
+        let (mut a, mut b) = (best, best);
+        while a > 0 && s[a - 1].1 >= half {
+            a -= 1;
+        }
+        while b + 1 < s.len() && s[b + 1].1 >= half {
+            b += 1;
+        }
+        for x in [s[a].0, s[b].0, s[best].0] {
+            shift = shift.max((x - m.omega_bar).abs() / m.omega_bar);
         }
     }
-    shift
+    (shift.min(max_shift), peak)
 }

@@ -110,7 +110,10 @@ pub fn study(
     let candidates = find_candidates(points, w1, ro);
     let bands: Vec<ModeBand> = modes
         .iter()
-        .map(|m| ModeBand::new(m, mode_shift(points, m, w1, ro.max_shift)))
+        .map(|m| {
+            let (shift, peak) = mode_shift(points, m, w1, ro.max_shift);
+            ModeBand::new(m, shift, peak)
+        })
         .collect();
 
     // the points to recompute: every candidate and its neighbours
@@ -187,7 +190,7 @@ pub fn study(
             unexplained.push(found);
         }
     }
-    let resonances = merge_same_labels(named, ro.cluster_width);
+    let resonances = merge_same_labels(named, ro.cluster_width, &bands);
     Ok(ResonanceStudy {
         resonances,
         unexplained,
@@ -291,6 +294,17 @@ fn name(
         r.loops = Some(o.loops[j]);
         r.note = loops_note(o, j, &label, &peak.spectrum);
     }
+    if let Some(e) = r.resonant().filter(|e| !e.aliases.is_empty()) {
+        let also = format!(
+            "at this ratio ω/Ω the tone {} coincides with {}",
+            e.tone.text(),
+            e.aliases.iter().map(|t| t.text()).collect::<Vec<_>>().join(", ")
+        );
+        r.note = Some(match r.note.take() {
+            Some(n) => format!("{n}; {also}"),
+            None => also,
+        });
+    }
     Found {
         resonance: r,
         orbit,
@@ -349,9 +363,26 @@ fn loops_note(o: &OrbitData, j: usize, label: &Label, s: &ToneSpectrum) -> Optio
 }
 
 /// Merges neighbouring resonances (in ω̄ order) that carry the same label within `width`
-/// (relative) into one, represented by the most prominent (with its orbit).
-pub fn merge_same_labels(list: Vec<Found>, width: f64) -> Vec<Found> {
-    let key = |r: &Resonance| r.label.map(|l| (l.mode, l.n, l.q, l.m));
+/// (relative) into one, represented by the most prominent (with its orbit). Modes of one pair
+/// (the same shape, natural frequencies within each other's band: the backward and forward
+/// whirl of a nearly isotropic rotor, driven together by a planar excitation) count as one.
+pub fn merge_same_labels(list: Vec<Found>, width: f64, bands: &[ModeBand]) -> Vec<Found> {
+    let pair_of = |k: usize| {
+        let Some(m) = bands.iter().find(|b| b.index == k) else {
+            return k;
+        };
+        bands
+            .iter()
+            .filter(|b| {
+                b.shape == m.shape
+                    && (b.omega_bar - m.omega_bar).abs()
+                        <= (3.0 * b.damping_ratio.max(m.damping_ratio) + 0.02) * m.omega_bar
+            })
+            .map(|b| b.index)
+            .min()
+            .unwrap_or(k)
+    };
+    let key = |r: &Resonance| r.label.map(|l| (pair_of(l.mode), l.n, l.q, l.m));
     let mut out: Vec<Found> = Vec::new();
     for f in list {
         let fold = out.iter_mut().rev().find(|prev| {

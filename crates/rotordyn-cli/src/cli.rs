@@ -75,10 +75,19 @@ pub enum Command {
     Frc(FrcArgs),
     /// Everything in one folder (--out): modes, Campbell, frequency responses, resonances,
     /// orbits, spectra, summary.json and a self-contained index.html. The default command.
-    Report,
+    Report(ReportArgs),
     /// The sweep, then every resonance identified: ω̄ₖ/n or a combination with Ω, soft/hard,
     /// orbit loops; writes resonances.csv beside the sweep files.
     Resonances(SweepArgs),
+}
+
+/// Options of `rotordyn report`.
+#[derive(Debug, Default, clap::Args)]
+pub struct ReportArgs {
+    /// Leave out the time-history CSVs of the orbits (the bulk of the folder); plots, spectra
+    /// and lines are still written.
+    #[arg(long)]
+    pub light: bool,
 }
 
 /// Options of `rotordyn orbit`.

@@ -171,6 +171,47 @@ impl Chart {
     where
         DB::ErrorType: 'static,
     {
+        self.draw_labelled(root, &[])
+    }
+
+    /// Writes `<stem>.svg` and `<stem>.png` with a text at each of `labels`, drawn over a dot at
+    /// its point (e.g. each named resonance at its peak).
+    pub fn save_labelled(&self, labels: &[PointLabel], stem: &Path, size: (u32, u32)) -> Result<()> {
+        register_font();
+        let with_ext = |ext: &str| {
+            let mut name = stem.as_os_str().to_os_string();
+            name.push(ext);
+            std::path::PathBuf::from(name)
+        };
+        let svg_path = with_ext(".svg");
+        let png_path = with_ext(".png");
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+            self.draw_labelled(&root, labels)?;
+            root.present().map_err(|e| anyhow!("SVG plot: {e}"))?;
+        }
+        crate::output::write_atomic(&svg_path, svg.as_bytes())?;
+        crate::output::will_write(&png_path)?;
+        let tmp = with_ext(".partial.png");
+        {
+            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+            self.draw_labelled(&root, labels)?;
+            root.present()
+                .map_err(|e| anyhow!("PNG plot {}: {e}", png_path.display()))?;
+        }
+        std::fs::rename(&tmp, &png_path)?;
+        Ok(())
+    }
+
+    fn draw_labelled<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        labels: &[PointLabel],
+    ) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
         let e = |err: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("plot: {err}");
         root.fill(&WHITE).map_err(e)?;
         let ((x0, x1), (y0, y1)) = self.bounds();
@@ -195,6 +236,7 @@ impl Chart {
                 .map_err(e)?;
             self.draw_markers(&mut chart, y0, y1).map_err(e)?;
             self.draw_series(&mut chart).map_err(e)?;
+            draw_point_labels(&mut chart, labels, true).map_err(e)?;
             finish_legend(&mut chart, self.series.iter().any(|s| !s.label.is_empty()))
                 .map_err(e)?;
         } else {
@@ -209,6 +251,7 @@ impl Chart {
                 .map_err(e)?;
             self.draw_markers(&mut chart, y0, y1).map_err(e)?;
             self.draw_series(&mut chart).map_err(e)?;
+            draw_point_labels(&mut chart, labels, false).map_err(e)?;
             finish_legend(&mut chart, self.series.iter().any(|s| !s.label.is_empty()))
                 .map_err(e)?;
         }
@@ -339,4 +382,52 @@ fn split_at_nan(points: &[(f64, f64)], log_y: bool) -> Vec<Vec<(f64, f64)>> {
     }
     out.retain(|s| !s.is_empty());
     out
+}
+
+/// A text attached to a point of a chart.
+#[derive(Debug, Clone)]
+pub struct PointLabel {
+    /// Position on the x axis.
+    pub x: f64,
+    /// Position on the y axis (the text sits just above it).
+    pub y: f64,
+    /// The text.
+    pub text: String,
+}
+
+fn draw_point_labels<'a, DB: DrawingBackend, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
+    labels: &[PointLabel],
+    log_y: bool,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    Y: Ranged<ValueType = f64>,
+{
+    let dark = RGBColor(20, 20, 20);
+    // alternate the height of neighbouring labels so that close peaks stay readable
+    let xr = chart.x_range();
+    let near = 0.04 * (xr.end - xr.start);
+    let mut placed: Vec<(f64, usize)> = Vec::new();
+    for l in labels {
+        if !(l.x.is_finite() && l.y.is_finite()) || (log_y && l.y <= 0.0) {
+            continue;
+        }
+        let level = (0..4)
+            .find(|k| !placed.iter().any(|(x, j)| (x - l.x).abs() < near && j == k))
+            .unwrap_or(0);
+        placed.push((l.x, level));
+        let lift = 1.0 + 0.35 * (level as f64 + 1.0);
+        let y = if log_y {
+            l.y * lift
+        } else {
+            l.y + 0.04 * (level as f64 + 1.0) * l.y.abs().max(1e-300)
+        };
+        chart.draw_series(std::iter::once(Circle::new((l.x, l.y), 3, dark.filled())))?;
+        chart.draw_series(std::iter::once(Text::new(
+            l.text.clone(),
+            (l.x, y),
+            ("sans-serif", 13).into_font().color(&dark),
+        )))?;
+    }
+    Ok(())
 }

@@ -173,7 +173,7 @@ fn check_options(cli: &Cli) -> Result<(), ConfigError> {
 pub fn run(cli: Cli) -> Result<()> {
     check_options(&cli)?;
     let command = match &cli.command {
-        None | Some(Command::Report) => Some("report"),
+        None | Some(Command::Report(_)) => Some("report"),
         Some(Command::Campbell { .. }) => Some("campbell"),
         Some(Command::Sweep(_)) => Some("sweep"),
         Some(Command::Orbit(_)) => Some("orbit"),
@@ -192,7 +192,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Init { file, force }) => init::run(file, *force, cli.quiet),
         Some(Command::Check) => check::run_check(&cli),
         Some(Command::Modes) => check::run_modes(&cli),
-        Some(Command::Report) | None => report::run(&cli),
+        Some(Command::Report(args)) => report::run(&cli, args),
+        None => report::run(&cli, &crate::cli::ReportArgs::default()),
         Some(Command::Campbell {
             spin_bar_from,
             spin_bar_to,

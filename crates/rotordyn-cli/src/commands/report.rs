@@ -5,16 +5,18 @@
 
 use super::campbell::write_campbell;
 use super::orbit::write_files;
-use super::resonances::{find, resonance_json, study_options, table, write_table};
+use super::resonances::{
+    find, resonance_json, study_options, table, write_figures, write_table,
+};
 use super::sweep::{execute, plan};
 use super::{setup, Context};
-use crate::cli::{Cli, SweepArgs};
+use crate::cli::{Cli, ReportArgs, SweepArgs};
 use crate::output::{write_atomic, Format};
 use crate::summary::{modes_table, summary_json};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::modes::modal_analysis;
 use rotordyn::analysis::orbit::{compute_from, state_near, OrbitData, OrbitOptions};
-use rotordyn::analysis::resonance::{Resonance, ResonanceStudy};
+use rotordyn::analysis::resonance::{compare, PaperRow, Resonance, ResonanceStudy};
 use rotordyn::analysis::steady::RunState;
 use serde_json::json;
 use std::path::Path;
@@ -49,7 +51,8 @@ impl Stage {
     }
 }
 
-pub fn run(cli: &Cli) -> Result<()> {
+pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
+    let light = args.light;
     let ctx = setup(cli)?;
     let out = cli.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
@@ -83,18 +86,25 @@ pub fn run(cli: &Cli) -> Result<()> {
     let (campbell, _) = write_campbell(s, &spins, &out)?;
 
     stage.next("frequency sweep, up and down (time integration)");
-    let args = SweepArgs::default();
-    let plan = plan(&ctx, &args)?;
+    let plan = plan(&ctx, &SweepArgs::default())?;
     let run = execute(&ctx, cli, &plan, &[0, 1, 2, 3, 4], false, &out)?;
 
     stage.next("resonances and their orbits");
     let found = find(&ctx, &run, &study_options(cli, plan.opts))?;
     write_table(&found, z0, &out)?;
+    write_figures(&ctx, &run, &found, &out)?;
+    let paper_rows = compare(
+        &found,
+        &run.points,
+        &run.modes.modes,
+        w1,
+        &study_options(cli, plan.opts).resonance,
+    );
     let mut orbit_files: Vec<(String, String, String)> = Vec::new(); // (title, orbit svg, spectrum svg)
     for f in &found.resonances {
         if let Some(o) = &f.orbit {
             let stem = format!("resonance_{:.4}", f.resonance.omega_bar);
-            write_files(s, o, o.dominant_journal(), &out, &stem, false)?;
+            write_files(s, o, o.dominant_journal(), &out, &stem, light)?;
             orbit_files.push((
                 resonance_title(&f.resonance),
                 format!("{stem}.svg"),
@@ -120,7 +130,7 @@ pub fn run(cli: &Cli) -> Result<()> {
         match compute_from(s, wb, &start, &orbit_opts) {
             Ok(o) => {
                 let stem = format!("orbit_{wb:.4}");
-                write_files(s, &o, journal, &out, &stem, false)?;
+                write_files(s, &o, journal, &out, &stem, light)?;
                 paper.push((wb, journal, fig, Some(o)));
             }
             Err(e) => {
@@ -208,6 +218,8 @@ pub fn run(cli: &Cli) -> Result<()> {
         "critical_speeds": campbell.critical_speeds.iter().map(|c| json!({"mode": c.track, "spin_bar": c.spin_bar, "spin_rad_s": c.spin_rad_s})).collect::<Vec<_>>(),
         "resonances": resonances,
         "unexplained": unexplained,
+        "paper_comparison": paper_rows.iter().map(|p| paper_json(p, z0)).collect::<Vec<_>>(),
+        "light": light,
         "harmonic_balance": hbm.as_ref().map(|f| json!({
             "case": "support vibration only (unbalance off), swept in ω̄ at the configured spin",
             "harmonics": f.points.first().map(|p| p.harmonics),
@@ -250,6 +262,7 @@ pub fn run(cli: &Cli) -> Result<()> {
         hbm.as_ref(),
         &run.meta,
         qp.as_ref().map(|(_, h)| h.as_str()),
+        &paper_rows,
     )?;
     write_atomic(&out.join("index.html"), html.as_bytes())?;
     let wall = stage.clock.elapsed().as_secs_f64();
@@ -318,6 +331,7 @@ fn index_html(
     hbm: Option<&rotordyn::analysis::frc::Frc>,
     sweep_meta: &serde_json::Value,
     qp: Option<&str>,
+    paper_rows: &[PaperRow],
 ) -> Result<String> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
@@ -471,8 +485,11 @@ fn index_html(
     }
     h.push_str("</table>\n");
     if found.resonances.is_empty() {
-        h.push_str("<p class=\"note\">No peak passed the prominence threshold.</p>\n");
+        h.push_str("<p class=\"note\">No candidate peak was named.</p>\n");
     }
+    h.push_str(&unexplained_html(found, z0));
+    h.push_str(&resonance_figures_html(out));
+    h.push_str(&paper_table_html(paper_rows, z0));
     h.push_str("<h3>Orbits and spectra at the resonances</h3>\n<p>Each orbit is the steady motion of the journal that moves most, over four periods of the support vibration, starting from the sweep's state at that frequency; beside it the spectra of all coordinates with their lines named as combinations mΩ + nω.</p>\n");
     for (title, orbit, spectrum) in orbit_files {
         h.push_str(&format!(
@@ -498,6 +515,91 @@ fn index_html(
     }
     h.push_str("<h2>Notes</h2>\n<ul class=\"note\"><li>The paper's race data fix the free contact angle at about 11.2°, so its α = 15° is taken as the contact angle under preload (interpretation A); preload, damping, unbalance, support amplitudes and spin are not in the paper and are the documented defaults of the configuration.</li><li>The paper's mode-3 super-resonances at ω̄ = 0.5619 and 0.3746 imply ω̄₃ ≈ 1.12, which its data do not give with any realistic preload: this report reproduces the paper's phenomena (soft main resonances, super-resonances at ω̄ₖ/n with n loops, superposed modes), not its numbers.</li><li>Files: <code>modes.csv</code>, <code>campbell.csv</code>, <code>sweep.csv</code>, <code>resonances.csv</code>, <code>orbit_*.csv</code>, <code>*_spectrum.csv</code>, <code>summary.json</code>.</li></ul>\n</body></html>\n");
     Ok(h)
+}
+
+/// The paper's list beside this model's, as JSON.
+fn paper_json(p: &PaperRow, z0: f64) -> serde_json::Value {
+    json!({
+        "paper": p.paper,
+        "linear_omega_bar": if p.linear_omega_bar.is_finite() { Some(p.linear_omega_bar) } else { None },
+        "reproduced": p.reproduced,
+        "found": p.found.iter().map(|(w, l)| json!({"omega_bar": w, "label": l})).collect::<Vec<_>>(),
+        "prominence": p.strength.map(|s| s.0),
+        "p2p": p.strength.map(|s| s.1 / z0),
+        "coordinate": p.strength.map(|s| super::sweep::COORDS[s.2]),
+        "reason": p.reason,
+    })
+}
+
+/// The candidates nothing explains, with their evidence.
+fn unexplained_html(found: &ResonanceStudy, z0: f64) -> String {
+    if found.unexplained.is_empty() {
+        return String::new();
+    }
+    let mut h = format!(
+        "<h3>Unexplained candidates</h3>\n<p class=\"note\">{} of {} candidate peaks fit no mode: their growing tone lies outside every mode's band or lacks the mode's shape. They are listed, not forced into a label.</p>\n<table><tr><th>ω̄</th><th class=\"l\">in</th><th>p2p / z0</th><th>prominence</th><th class=\"l\">why</th></tr>",
+        found.unexplained.len(),
+        found.candidates
+    );
+    for f in &found.unexplained {
+        let r = &f.resonance;
+        h.push_str(&format!(
+            "<tr><td>{:.4}</td><td class=\"l\">{}</td><td>{:.4}</td><td>{:.3}</td><td class=\"l\">{}</td></tr>",
+            r.omega_bar,
+            super::sweep::COORDS[r.coordinate],
+            r.p2p_m / z0,
+            r.prominence,
+            esc(r.note.as_deref().unwrap_or(""))
+        ));
+    }
+    h.push_str("</table>\n");
+    h
+}
+
+/// The Fig. 2-like figures: y_B (log and linear) and the other coordinates.
+fn resonance_figures_html(out: &Path) -> String {
+    let mut h = String::from("<h3>The resonances at their peaks (as the paper's Fig. 2)</h3>\n<p>The frequency response of y<sub>B</sub> with every named resonance labelled at its peak, on a logarithmic and a linear scale; below, every other coordinate with the resonances that peak in it (files <code>resonances_&lt;coordinate&gt;[_linear].svg/png</code>).</p>\n");
+    h.push_str(&inline_svg(out, "resonances_yB.svg"));
+    h.push_str(&inline_svg(out, "resonances_yB_linear.svg"));
+    h.push_str("<div class=\"grid\">");
+    for c in ["xA", "yA", "xB", "zA"] {
+        h.push_str(&inline_svg(out, &format!("resonances_{c}.svg")));
+    }
+    h.push_str("</div>\n");
+    h
+}
+
+/// The paper's list beside this model's.
+fn paper_table_html(rows: &[PaperRow], z0: f64) -> String {
+    let mut h = String::from("<h3>The paper's resonances beside this model's</h3>\n<p>The seed paper lists resonances at ω̄₃, ω̄₃/2, ω̄₃/3, ω̄₃/4, ω̄₃/5, ω̄₄, ω̄₅, ω̄₅/2, ω̄₅/3 and small peaks at other fractions of ω̄₄ and ω̄₅. Each is reproduced here when a peak is named with the same mode (or its whirl partner, indistinguishable by frequency) and order; otherwise the reason is given. Frequencies are this model's (its ω̄₃ ≈ 2.26, not the paper's ≈ 1.12).</p>\n<table><tr><th class=\"l\">paper</th><th>ω̄ (linear)</th><th class=\"l\">reproduced</th><th class=\"l\">where</th><th>prominence</th><th>p2p / z0</th><th class=\"l\">remark / why not</th></tr>");
+    for p in rows {
+        let lin = if p.linear_omega_bar.is_finite() {
+            format!("{:.4}", p.linear_omega_bar)
+        } else {
+            String::new()
+        };
+        let wher = p
+            .found
+            .iter()
+            .map(|(w, l)| format!("{l} at {w:.3}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let (prom, p2p) = p.strength.map_or((String::new(), String::new()), |s| {
+            (
+                format!("{:.3}", s.0),
+                format!("{:.4} ({})", s.1 / z0, super::sweep::COORDS[s.2]),
+            )
+        });
+        h.push_str(&format!(
+            "<tr><td class=\"l\">{}</td><td>{lin}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{prom}</td><td>{p2p}</td><td class=\"l\">{}</td></tr>",
+            esc(&p.paper),
+            if p.reproduced { "yes" } else { "no" },
+            esc(&wher),
+            esc(&p.reason)
+        ));
+    }
+    h.push_str("</table>\n");
+    h
 }
 
 /// A sentence on how the sweep's points were obtained and how accurate they are, from the

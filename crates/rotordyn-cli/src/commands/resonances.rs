@@ -7,6 +7,7 @@ use super::sweep::{execute, plan, SweepRun, COORDS};
 use super::{setup, Context};
 use crate::cli::{Cli, SweepArgs};
 use crate::output::{csv_string, num, write_atomic, Format};
+use crate::plot::PointLabel;
 use anyhow::Result;
 use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::orbit::OrbitOptions;
@@ -223,6 +224,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     let st = find(&ctx, &run, &study_options(cli, plan.opts))?;
     let z0 = ctx.system.reference_length_m();
     let csv = write_table(&st, z0, &cli.out)?;
+    write_figures(&ctx, &run, &st, &cli.out)?;
     match cli.format {
         Format::Csv => print!("{csv}"),
         Format::Json => println!(
@@ -244,4 +246,69 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         }
     }
     super::sweep_control::check_outcomes(&run.points, args.strict)
+}
+
+/// The Fig. 2-like figures: for every coordinate the sweep (up solid, down dashed) with each
+/// named resonance labelled at its peak — on y_B every resonance, on the other coordinates
+/// those that peak in them — with a logarithmic (`resonances_<c>.svg/png`) and a linear
+/// (`resonances_<c>_linear.svg/png`) y axis. Returns the file names.
+pub fn write_figures(
+    ctx: &Context,
+    run: &SweepRun,
+    st: &ResonanceStudy,
+    out: &Path,
+) -> Result<Vec<String>> {
+    let s = &ctx.system;
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let mut files = Vec::new();
+    for c in 0..5 {
+        let labels: Vec<PointLabel> = st
+            .resonances
+            .iter()
+            .filter(|f| c == 3 || f.resonance.coordinates.contains(&c))
+            .filter_map(|f| {
+                let r = &f.resonance;
+                let l = r.label?;
+                // the coordinate's largest p2p at the peak's ω̄ (either direction)
+                let y = run
+                    .points
+                    .iter()
+                    .filter(|p| (p.result.omega_rad_s / w1 - r.omega_bar).abs() < 1e-9)
+                    .map(|p| p.result.p2p_m[c] / z0)
+                    .fold(f64::NAN, f64::max);
+                Some(PointLabel {
+                    x: r.omega_bar,
+                    y,
+                    text: l.text(),
+                })
+            })
+            .collect();
+        for linear in [false, true] {
+            let mut chart = super::sweep::frc_chart(
+                &run.points,
+                &run.modes.modes,
+                c,
+                w1,
+                z0,
+                s.preload().is_some(),
+                linear,
+            );
+            chart.title = format!(
+                "Resonances of {} named at their peaks (time integration, Ω̄ = {:.3})",
+                COORDS[c],
+                s.spin() / w1
+            );
+            // the natural frequencies stay as lines; their fractions give way to the labels
+            chart.markers.retain(|m| m.major);
+            let stem = if linear {
+                format!("resonances_{}_linear", COORDS[c])
+            } else {
+                format!("resonances_{}", COORDS[c])
+            };
+            chart.save_labelled(&labels, &out.join(&stem), (1200, 700))?;
+            files.push(format!("{stem}.svg"));
+            files.push(format!("{stem}.png"));
+        }
+    }
+    Ok(files)
 }

@@ -219,9 +219,22 @@ pub struct Winding {
 }
 
 impl Winding {
-    /// Loops per period: the winding about the centre, rounded.
+    /// The winding about the centre is well defined: the orbit keeps clear of its centre (5 %
+    /// of its RMS radius) and winds a whole number of times per period (within ¼).
+    pub fn about_centre(&self) -> bool {
+        let w = self.per_period.abs();
+        self.clearance >= 0.05 && (w - w.round()).abs() <= 0.25
+    }
+
+    /// Loops per period: the winding about the centre, rounded, where it is well defined
+    /// ([`Winding::about_centre`]); otherwise (an orbit through its centre, such as a flat orbit
+    /// with small loops along it) the turns of the tangent, rounded.
     pub fn loops(&self) -> usize {
-        self.per_period.abs().round() as usize
+        if self.about_centre() {
+            self.per_period.abs().round() as usize
+        } else {
+            self.tangent_per_period.round() as usize
+        }
     }
 }
 

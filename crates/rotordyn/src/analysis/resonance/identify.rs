@@ -74,11 +74,13 @@ impl ModeBand {
 
     /// The relative band around ω̄ₖ for a tone `tone` of complex amplitudes `z` at a peak of
     /// a sweep with step `grid_step`: `band_damping·ζₖ`, the shift scaled by the tone's p2p in
-    /// the mode's coordinate relative to the main resonance's (a backbone through the origin
+    /// the mode's coordinate relative to half the main resonance's (a backbone through the origin
     /// and the main peak), and the tone's uncertainty from the grid.
     pub fn band(&self, tone: &Tone, z: &[c64; 5], grid_step: f64, band_damping: f64) -> f64 {
+        // the tone's p2p 2|z| against half the main peak's p2p (an envelope over the torus, of
+        // which the resonant tone is a part): the full shift from half the main amplitude up
         let scale = if self.peak_p2p_m > 0.0 {
-            (2.0 * z[self.coordinate].norm() / self.peak_p2p_m).min(1.0)
+            (4.0 * z[self.coordinate].norm() / self.peak_p2p_m).min(1.0)
         } else {
             0.0
         };

@@ -31,11 +31,13 @@
 //!    seed paper's rule (n loops at ω̄ₖ/n) with a note where they differ.
 
 pub mod identify;
+pub mod paper;
 pub mod peaks;
 pub mod study;
 pub mod tones;
 
 pub use identify::{explain, Explanation, ModeBand, ToneEvidence};
+pub use paper::{compare, PaperRow};
 pub use peaks::{find_candidates, Candidate};
 pub use study::{study, Found, Probe, ResonanceStudy, StudyOptions};
 pub use tones::{project, tone_set, Tone, ToneSpectrum};
@@ -75,7 +77,7 @@ impl Default for ResonanceOptions {
             cluster_width: 0.06,
             band_damping: 3.0,
             max_shift: 0.15,
-            min_share: 0.15,
+            min_share: 0.25,
             min_correlation: 0.5,
             max_n: 6,
             max_m: 2,

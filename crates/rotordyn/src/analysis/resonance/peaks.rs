@@ -195,12 +195,32 @@ pub fn peak_in(
 /// maximum), the contiguous points above half of it; the shift is the largest relative distance
 /// of those points from ω̄ₖ (a soft resonance's upper branch reaches down to its fold), capped at
 /// `max_shift`. 0 when the mode shows no peak there.
-/// Returns `(shift, p2p at the main peak (m))`.
-pub fn mode_shift(points: &[SweepPoint], m: &Mode, omega1: f64, max_shift: f64) -> (f64, f64) {
+/// The window ends at the midpoint to any other mode that is distinguishable by frequency
+/// (farther than three damping ratios), so that a neighbour's peak is not taken for this
+/// mode's. Returns `(shift, p2p at the main peak (m))`.
+pub fn mode_shift(
+    points: &[SweepPoint],
+    m: &Mode,
+    modes: &[Mode],
+    omega1: f64,
+    max_shift: f64,
+) -> (f64, f64) {
     let c = (0..5)
         .max_by(|&a, &b| m.shape_vector[a].norm().total_cmp(&m.shape_vector[b].norm()))
         .unwrap_or(0);
-    let (lo, hi) = (m.omega_bar * (1.0 - max_shift), m.omega_bar * (1.0 + max_shift));
+    let (mut lo, mut hi) = (m.omega_bar * (1.0 - max_shift), m.omega_bar * (1.0 + max_shift));
+    for o in modes {
+        let gap = o.omega_bar - m.omega_bar;
+        if gap.abs() <= 3.0 * m.damping_ratio.max(o.damping_ratio) * m.omega_bar {
+            continue;
+        }
+        let mid = 0.5 * (o.omega_bar + m.omega_bar);
+        if gap > 0.0 {
+            hi = hi.min(mid);
+        } else {
+            lo = lo.max(mid);
+        }
+    }
     let mut shift: f64 = 0.0;
     let mut peak: f64 = 0.0;
     for d in [Direction::Up, Direction::Down] {
@@ -221,10 +241,10 @@ pub fn mode_shift(points: &[SweepPoint], m: &Mode, omega1: f64, max_shift: f64) 
         let half = 0.5 * s[best].1;
         peak = peak.max(s[best].1);
         let (mut a, mut b) = (best, best);
-        while a > 0 && s[a - 1].1 >= half {
+        while a > 0 && s[a - 1].1 >= half && s[a - 1].0 >= lo {
             a -= 1;
         }
-        while b + 1 < s.len() && s[b + 1].1 >= half {
+        while b + 1 < s.len() && s[b + 1].1 >= half && s[b + 1].0 <= hi {
             b += 1;
         }
         for x in [s[a].0, s[b].0, s[best].0] {

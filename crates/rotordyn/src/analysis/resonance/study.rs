@@ -111,7 +111,7 @@ pub fn study(
     let bands: Vec<ModeBand> = modes
         .iter()
         .map(|m| {
-            let (shift, peak) = mode_shift(points, m, w1, ro.max_shift);
+            let (shift, peak) = mode_shift(points, m, modes, w1, ro.max_shift);
             ModeBand::new(m, shift, peak)
         })
         .collect();
@@ -191,6 +191,23 @@ pub fn study(
         }
     }
     let resonances = merge_same_labels(named, ro.cluster_width, &bands);
+    for u in &mut unexplained {
+        let r = &mut u.resonance;
+        if let Some(n) = resonances.iter().map(|f| &f.resonance).find(|n| {
+            (n.omega_bar - r.omega_bar).abs() <= ro.cluster_width * n.omega_bar
+        }) {
+            let inside = format!(
+                "within {:.0} % of the resonance {} at ω̄ = {:.3}",
+                100.0 * ro.cluster_width,
+                n.label.map(|l| l.text()).unwrap_or_default(),
+                n.omega_bar
+            );
+            r.note = Some(match r.note.take() {
+                Some(t) => format!("{t}; {inside}"),
+                None => inside,
+            });
+        }
+    }
     Ok(ResonanceStudy {
         resonances,
         unexplained,
@@ -317,21 +334,18 @@ fn loops_note(o: &OrbitData, j: usize, label: &Label, s: &ToneSpectrum) -> Optio
     let w = &o.winding[j];
     let loops = o.loops[j];
     let journal = ["A", "B"][j];
-    if w.clearance < 0.05 {
-        return Some(format!(
-            "journal {journal}'s orbit passes through its centre (clearance {:.2} of its radius): the winding is ill-defined",
-            w.clearance
-        ));
-    }
-    let frac = (w.per_period.abs() - w.per_period.abs().round()).abs();
-    if frac > 0.25 {
-        return Some(format!(
-            "journal {journal} winds {:.2} times per period 2π/ω: no whole number of loops (the orbit does not close on a period)",
+    let how = if w.about_centre() {
+        String::new()
+    } else {
+        format!(
+            " (journal {journal}'s orbit passes within {:.0} % of its radius of its centre, or winds {:.2} times: counted by the turns of its tangent)",
+            100.0 * w.clearance,
             w.per_period.abs()
-        ));
-    }
+        )
+    };
     match label.kind() {
-        Kind::Main | Kind::Super if loops == label.n => None,
+        Kind::Main | Kind::Super if loops == label.n => (!how.is_empty())
+            .then(|| format!("{loops} loop(s) per period, as the paper's rule{how}")),
         Kind::Main | Kind::Super => {
             let amp = |n: usize| {
                 s.get(&super::Tone { n, q: 1, m: 0 })
@@ -339,12 +353,12 @@ fn loops_note(o: &OrbitData, j: usize, label: &Label, s: &ToneSpectrum) -> Optio
             };
             let tangent = w.tangent_per_period.round() as usize;
             Some(format!(
-                "{loops} loop(s) about the centre, not {} (paper's rule): on journal {journal} the tone ω has amplitude {:.3e} m against {:.3e} m of the resonant tone {}ω{}",
+                "{loops} loop(s) per period, not {} (paper's rule){how}: on journal {journal} the tone ω has amplitude {:.3e} m against {:.3e} m of the resonant tone {}ω{}",
                 label.n,
                 amp(1),
                 amp(label.n),
                 label.n,
-                if tangent == label.n && label.n > 1 {
+                if tangent == label.n && label.n > 1 && w.about_centre() {
                     format!("; its tangent turns {tangent} times per period (the smaller loops do not enclose the centre)")
                 } else {
                     String::new()
@@ -352,11 +366,11 @@ fn loops_note(o: &OrbitData, j: usize, label: &Label, s: &ToneSpectrum) -> Optio
             ))
         }
         Kind::Sub => Some(format!(
-            "subharmonic: the orbit closes after {} periods 2π/ω; {loops} loop(s) per period",
+            "subharmonic: the orbit closes after {} periods 2π/ω; {loops} loop(s) per period{how}",
             label.q
         )),
         Kind::Combination => Some(format!(
-            "combination tone {}: the orbit is quasi-periodic, the paper's loop rule does not apply ({loops} loop(s) per period about the centre)",
+            "combination tone {}: the orbit is quasi-periodic, the paper's loop rule does not apply ({loops} loop(s) per period{how})",
             label.tone().text()
         )),
     }

@@ -631,4 +631,39 @@ mod tests {
             .collect();
         assert_eq!(loops(&three), 3);
     }
+
+    /// Epicycles `e^{iωt} + b·e^{i2ωt}` over 10 periods: with |b| > 1 the orbit winds twice
+    /// about its centre; with ½ < |b| < 1 it winds once but its tangent turns twice (an inner
+    /// loop that does not enclose the centre); a figure eight winds 0 times, passing through its
+    /// centre, and is counted by the tangent (0 turns).
+    #[test]
+    fn winding_about_the_centre_counts_only_loops_around_it() {
+        let curve = |b: f64| -> Vec<(f64, f64)> {
+            (0..20000)
+                .map(|i| {
+                    let t = i as f64 / 2000.0 * 2.0 * std::f64::consts::PI;
+                    (t.cos() + b * (2.0 * t).cos(), t.sin() + b * (2.0 * t).sin())
+                })
+                .collect()
+        };
+        let w = winding(&curve(1.6), 10.0);
+        assert!((w.per_period - 2.0).abs() < 1e-3, "{w:?}");
+        assert!(w.about_centre() && w.loops() == 2);
+        let w = winding(&curve(0.7), 10.0);
+        assert!((w.per_period - 1.0).abs() < 1e-3, "{w:?}");
+        assert!((w.tangent_per_period - 2.0).abs() < 1e-3, "{w:?}");
+        assert_eq!(w.loops(), 1);
+        let eight: Vec<(f64, f64)> = (0..20000)
+            .map(|i| {
+                let t = i as f64 / 2000.0 * 2.0 * std::f64::consts::PI;
+                (t.sin(), (2.0 * t).sin())
+            })
+            .collect();
+        let w = winding(&eight, 10.0);
+        assert!(w.clearance < 0.01 && !w.about_centre(), "{w:?}");
+        assert_eq!(w.loops(), 0);
+        // backward whirl winds negatively
+        let back: Vec<(f64, f64)> = curve(0.0).into_iter().map(|(x, y)| (x, -y)).collect();
+        assert!((winding(&back, 10.0).per_period + 1.0).abs() < 1e-3);
+    }
 }

@@ -312,3 +312,191 @@ pub fn explain(
         label,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Synthetic responses with known resonances: time records built from tones with chosen
+    //! amplitudes and shapes at a peak and its two neighbours, projected on the tones
+    //! ([`super::super::tones::project`]) and explained.
+    use super::*;
+    use crate::analysis::modes::modal_analysis;
+    use crate::analysis::resonance::tones::{project, tone_set};
+    use crate::model::system::{RotorBearingSystem, SystemSpec};
+    use crate::numerics::small::Vec5;
+
+    struct Case {
+        bands: Vec<ModeBand>,
+        omega1: f64,
+        spin_bar: f64,
+    }
+
+    fn case() -> Case {
+        let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+        let modes = modal_analysis(&s, s.spin(), None).unwrap().modes;
+        Case {
+            bands: modes.iter().map(|m| ModeBand::new(m, 0.0, 0.0)).collect(),
+            omega1: s.omega1(),
+            spin_bar: s.spin() / s.omega1(),
+        }
+    }
+
+    /// A record at `omega_bar` of the tones `(tone, amplitude, shape)`: `q = Re(a·shape·e^{ift})`.
+    fn record(c: &Case, omega_bar: f64, tones: &[(Tone, f64, [c64; 5])]) -> ToneSpectrum {
+        let (omega, spin) = (omega_bar * c.omega1, c.spin_bar * c.omega1);
+        let n = 16384;
+        let span = 2.0 * std::f64::consts::PI / spin * 40.0;
+        let t: Vec<f64> = (0..n).map(|j| 0.123 + span * j as f64 / n as f64).collect();
+        let q: Vec<Vec5> = t
+            .iter()
+            .map(|&t| {
+                let mut q = [0.0; 5];
+                for (tone, a, shape) in tones {
+                    let f = tone.frequency(omega, spin);
+                    let e = c64::new((f * t).cos(), (f * t).sin());
+                    for i in 0..5 {
+                        q[i] += (shape[i] * e * *a).re;
+                    }
+                }
+                q
+            })
+            .collect();
+        project(&t, &q, omega, spin, &tone_set(6, 2))
+    }
+
+    /// The planar motion of the support vibration: y at both journals, in phase.
+    fn planar_y() -> [c64; 5] {
+        let z = c64::new(0.0, 0.0);
+        [z, c64::new(1.0, 0.0), z, c64::new(0.5, 0.0), z]
+    }
+
+    fn tone(n: usize, m: i32) -> Tone {
+        Tone { n, q: 1, m }
+    }
+
+    /// A super-resonance ω̄₃/2: the tone 2ω grows at the peak with the forward cylindrical
+    /// mode's shape while the forced tone ω does not; it is named ω̄₃/2, super, with the 2ω
+    /// tone carrying the growth.
+    #[test]
+    fn a_growing_second_harmonic_in_mode_3_shape_is_the_super_resonance_omega3_over_2() {
+        let c = case();
+        let m3 = c.bands[2].clone();
+        let at = m3.omega_bar / 2.0;
+        let h = 0.02;
+        let forced = (tone(1, 0), 1e-6, planar_y());
+        let s = |x: f64, a2: f64| record(&c, x, &[forced, (tone(2, 0), a2, m3.vector)]);
+        let (l, p, r) = (s(at - h, 2e-8), s(at, 1.5e-7), s(at + h, 3e-8));
+        let opts = ResonanceOptions::default();
+        let ex = explain(&p, Some(&l), Some(&r), 0, &c.bands, c.spin_bar, c.omega1, h, &opts);
+        let (label, i) = ex.label.expect("named");
+        assert_eq!((label.n, label.q, label.m), (2, 1, 0), "{ex:?}");
+        assert_eq!(label.mode, 3, "{ex:?}");
+        assert_eq!(label.kind(), crate::analysis::resonance::Kind::Super);
+        assert_eq!(label.text(), "ω̄3/2");
+        let e = &ex.tones[i];
+        assert_eq!(e.tone, tone(2, 0));
+        assert!(e.share > 0.9, "{e:?}");
+        assert!(e.shape_correlation > 0.99 && e.mode_correlation > 0.99, "{e:?}");
+        assert!((e.amplitude_m - 1.5e-7 * m3.vector[0].norm()).abs() < 1e-9, "{e:?}");
+    }
+
+    /// A combination resonance (ω̄₅ − Ω̄)/2: the tone 2ω + Ω meets the forward conical mode.
+    #[test]
+    fn a_growing_combination_tone_in_mode_5_shape_is_a_combination_resonance() {
+        let c = case();
+        let m5 = c.bands[4].clone();
+        let at = (m5.omega_bar - c.spin_bar) / 2.0;
+        let h = 0.02;
+        let forced = (tone(1, 0), 1e-6, planar_y());
+        let s = |x: f64, a: f64| record(&c, x, &[forced, (tone(2, 1), a, m5.vector)]);
+        let (l, p, r) = (s(at - h, 1e-8), s(at, 1e-7), s(at + h, 1e-8));
+        let ex = explain(
+            &p,
+            Some(&l),
+            Some(&r),
+            2,
+            &c.bands,
+            c.spin_bar,
+            c.omega1,
+            h,
+            &ResonanceOptions::default(),
+        );
+        let (label, _) = ex.label.expect("named");
+        assert_eq!((label.mode, label.n, label.m), (5, 2, 1), "{ex:?}");
+        assert_eq!(label.kind(), crate::analysis::resonance::Kind::Combination);
+        assert_eq!(label.text(), "(ω̄5 − Ω̄)/2");
+        assert!((label.omega_bar - at).abs() < 1e-12);
+    }
+
+    /// The same growth with the axial shape near a cylindrical mode fits nothing: the shape
+    /// gate rejects it and no other tone grows, so the candidate stays unexplained.
+    #[test]
+    fn a_growing_tone_with_the_wrong_shape_is_left_unexplained() {
+        let c = case();
+        let m3 = c.bands[2].clone();
+        let at = m3.omega_bar / 2.0;
+        let h = 0.02;
+        let axial = {
+            let z = c64::new(0.0, 0.0);
+            [z, z, z, z, c64::new(1.0, 0.0)]
+        };
+        let forced = (tone(1, 0), 1e-6, planar_y());
+        let s = |x: f64, a: f64| record(&c, x, &[forced, (tone(2, 0), a, axial)]);
+        let (l, p, r) = (s(at - h, 1e-8), s(at, 1e-7), s(at + h, 1e-8));
+        let ex = explain(
+            &p,
+            Some(&l),
+            Some(&r),
+            4,
+            &c.bands,
+            c.spin_bar,
+            c.omega1,
+            h,
+            &ResonanceOptions::default(),
+        );
+        assert!(ex.label.is_none(), "{ex:?}");
+        assert_eq!(ex.tones[0].tone, tone(2, 0));
+        assert!(ex.tones[0].shape_correlation < 0.01, "{:?}", ex.tones[0]);
+    }
+
+    /// A tone growing far from every mode (beyond the damping band) fits nothing either; with
+    /// the nonlinear shift seen at the main resonance (and a tone as large as it) the band
+    /// widens enough to take it.
+    #[test]
+    fn the_band_is_the_damping_width_widened_by_the_shift_along_the_backbone() {
+        let c = case();
+        let mut bands = c.bands.clone();
+        let m3 = bands[2].clone();
+        let at = 0.9 * m3.omega_bar / 2.0; // 2ω 10 % below ω̄₃
+        let h = 0.02;
+        let s = |x: f64, a: f64| record(&c, x, &[(tone(2, 0), a, m3.vector)]);
+        let (l, p, r) = (s(at - h, 1e-8), s(at, 1e-6), s(at + h, 1e-8));
+        let opts = ResonanceOptions::default();
+        let ex = explain(&p, Some(&l), Some(&r), 0, &bands, c.spin_bar, c.omega1, h, &opts);
+        assert!(ex.label.is_none(), "{ex:?}");
+        // mode 2 (the backward partner, 1 % below) shows a 12 % shift at a 4 µm main peak
+        for b in bands.iter_mut().filter(|b| b.index == 2 || b.index == 3) {
+            b.shift = 0.12;
+            b.peak_p2p_m = 4e-6;
+        }
+        let ex = explain(&p, Some(&l), Some(&r), 0, &bands, c.spin_bar, c.omega1, h, &opts);
+        let (label, _) = ex.label.expect("named with the shift");
+        assert_eq!((label.n, label.m), (2, 0));
+        // a tone of a tenth of the main peak's amplitude gets a tenth of the shift (4·|z|/p2p): out again
+        let p_small = s(at, 1e-7);
+        let ex = explain(&p_small, Some(&l), Some(&r), 0, &bands, c.spin_bar, c.omega1, h, &opts);
+        assert!(ex.label.is_none(), "{ex:?}");
+    }
+
+    #[test]
+    fn span_correlation_of_a_planar_motion_with_a_whirl_pair_is_one() {
+        let i = c64::new(0.0, 1.0);
+        let one = c64::new(1.0, 0.0);
+        let z = c64::new(0.0, 0.0);
+        let fwd = [one, -i, z, z, z];
+        let bwd = [one, i, z, z, z];
+        let planar = [one, z, z, z, z];
+        assert!((mac(&fwd, &planar) - 0.5).abs() < 1e-12);
+        assert!(mac(&fwd, &bwd) < 1e-12);
+        assert!((span_correlation(&[fwd, bwd], &planar) - 1.0).abs() < 1e-12);
+    }
+}

@@ -253,3 +253,26 @@ pub fn mode_shift(
     }
     (shift.min(max_shift), peak)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Lorentzian peaks of known height on a flat floor: each is found, with the prominence
+    /// height over the higher separating valley; a 2 % ripple stays under a 3 % threshold.
+    #[test]
+    fn local_peaks_report_their_prominence_over_the_higher_valley() {
+        let x: Vec<f64> = (0..400).map(|i| i as f64 * 0.01).collect();
+        let lor = |x: f64, x0: f64, h: f64| h / (1.0 + ((x - x0) / 0.03).powi(2));
+        let v: Vec<f64> = x
+            .iter()
+            .map(|&x| 1.0 + lor(x, 1.0, 4.0) + lor(x, 2.5, 0.5) + lor(x, 3.5, 0.02))
+            .collect();
+        let p = local_peaks(&v, 1.03, 0.0);
+        assert_eq!(p.len(), 2, "{p:?}");
+        assert!((x[p[0].0] - 1.0).abs() < 1e-9 && (x[p[1].0] - 2.5).abs() < 1e-9);
+        assert!((p[0].1 - 5.0 / v[170]).abs() < 0.05, "{p:?}");
+        assert!((p[1].1 - 1.5).abs() < 0.01, "{p:?}");
+        assert_eq!(local_peaks(&v, 1.01, 0.0).len(), 3);
+    }
+}

@@ -176,7 +176,12 @@ impl Chart {
 
     /// Writes `<stem>.svg` and `<stem>.png` with a text at each of `labels`, drawn over a dot at
     /// its point (e.g. each named resonance at its peak).
-    pub fn save_labelled(&self, labels: &[PointLabel], stem: &Path, size: (u32, u32)) -> Result<()> {
+    pub fn save_labelled(
+        &self,
+        labels: &[PointLabel],
+        stem: &Path,
+        size: (u32, u32),
+    ) -> Result<()> {
         register_font();
         let with_ext = |ext: &str| {
             let mut name = stem.as_os_str().to_os_string();

@@ -5,9 +5,7 @@
 
 use super::campbell::write_campbell;
 use super::orbit::write_files;
-use super::resonances::{
-    find, resonance_json, study_options, table, write_figures, write_table,
-};
+use super::resonances::{find, resonance_json, study_options, table, write_figures, write_table};
 use super::sweep::{execute, plan};
 use super::{setup, Context};
 use crate::cli::{Cli, ReportArgs, SweepArgs};
@@ -15,20 +13,12 @@ use crate::output::{write_atomic, Format};
 use crate::summary::{modes_table, summary_json};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::modes::modal_analysis;
-use rotordyn::analysis::orbit::{compute_from, state_near, OrbitData, OrbitOptions};
+use rotordyn::analysis::observe::Quiet;
+use rotordyn::analysis::orbit::OrbitOptions;
+use rotordyn::analysis::report::{paper_orbits, periodic_part, PaperOrbit};
 use rotordyn::analysis::resonance::{compare, PaperRow, Resonance, ResonanceStudy};
-use rotordyn::analysis::steady::RunState;
 use serde_json::json;
 use std::path::Path;
-
-/// The seed paper's orbit figures: Fig. 3 (ω̄ = 0.9858, journal B), Fig. 4 (0.5619, B),
-/// Fig. 5 (0.3746, B), Fig. 6 (0.5098, A).
-pub const PAPER_ORBITS: [(f64, usize, &str); 4] = [
-    (0.9858, 1, "Fig. 3"),
-    (0.5619, 1, "Fig. 4"),
-    (0.3746, 1, "Fig. 5"),
-    (0.5098, 0, "Fig. 6"),
-];
 
 struct Stage {
     quiet: bool,
@@ -114,30 +104,25 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
     }
 
     stage.next("orbits at the paper's ω̄ (Figs. 3–6)");
-    let mut paper = Vec::new();
-    for (wb, journal, fig) in PAPER_ORBITS {
-        let start = state_near(
-            &run.points,
-            rotordyn::analysis::sweep::Direction::Up,
-            wb,
-            w1,
-        )
-        .unwrap_or_else(|| RunState::rest(s));
-        let orbit_opts = OrbitOptions {
+    let paper = paper_orbits(
+        s,
+        &run.points,
+        &OrbitOptions {
             steady: plan.opts,
             ..OrbitOptions::default()
-        };
-        match compute_from(s, wb, &start, &orbit_opts) {
+        },
+        &mut Quiet,
+    );
+    for p in &paper {
+        match &p.orbit {
             Ok(o) => {
-                let stem = format!("orbit_{wb:.4}");
-                write_files(s, &o, journal, &out, &stem, light)?;
-                paper.push((wb, journal, fig, Some(o)));
+                let stem = format!("orbit_{:.4}", p.omega_bar);
+                write_files(s, o, p.journal, &out, &stem, light)?;
             }
             Err(e) => {
                 if !cli.quiet {
-                    eprintln!("  orbit at ω̄ = {wb}: {e:#}");
+                    eprintln!("  orbit at ω̄ = {}: {e:#}", p.omega_bar);
                 }
-                paper.push((wb, journal, fig, None));
             }
         }
     }
@@ -146,17 +131,8 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
     // the configured joint excitation is quasi-periodic; the periodic part that harmonic
     // balance can continue is the support vibration alone (unbalance switched off)
     let hbm = {
-        let mut spec = s.spec().clone();
-        spec.unbalance_eccentricity_m = 0.0;
-        let sys_a = rotordyn::model::system::RotorBearingSystem::new(&spec);
-        match sys_a {
-            Ok(sys_a)
-                if sys_a
-                    .spec()
-                    .support_acceleration_m_s2
-                    .iter()
-                    .any(|a| *a != 0.0) =>
-            {
+        match periodic_part(s) {
+            Some(sys_a) => {
                 let ctx_a = Context {
                     system: sys_a,
                     loaded: ctx.loaded.clone(),
@@ -241,11 +217,11 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
             "flagged_points": c.points.iter().filter(|p| p.quality != rotordyn::analysis::torus::Quality::Ok).count(),
             "files": ["frc_qp.csv", "frc_qp.json", "frc_qp_yB.svg", "frc_qp_sweep_yB.svg"],
         })),
-        "paper_orbits": paper.iter().map(|(wb, j, fig, o)| json!({
-            "omega_bar": wb, "figure": fig, "journal": if *j == 0 { "A" } else { "B" },
-            "loops": o.as_ref().map(|o| o.loops[*j]),
-            "steady": o.as_ref().map(|o| o.orbit.steady.outcome.as_str()),
-            "files": [format!("orbit_{wb:.4}.svg"), format!("orbit_{wb:.4}_spectrum.svg")],
+        "paper_orbits": paper.iter().map(|p| json!({
+            "omega_bar": p.omega_bar, "figure": p.figure, "journal": if p.journal == 0 { "A" } else { "B" },
+            "loops": p.orbit.as_ref().ok().map(|o| o.loops[p.journal]),
+            "steady": p.orbit.as_ref().ok().map(|o| o.orbit.steady.outcome.as_str()),
+            "files": [format!("orbit_{:.4}.svg", p.omega_bar), format!("orbit_{:.4}_spectrum.svg", p.omega_bar)],
         })).collect::<Vec<_>>(),
     });
     write_atomic(
@@ -327,7 +303,7 @@ fn index_html(
     modes: &rotordyn::analysis::modes::ModalResult,
     found: &ResonanceStudy,
     orbit_files: &[(String, String, String)],
-    paper: &[(f64, usize, &str, Option<OrbitData>)],
+    paper: &[PaperOrbit],
     hbm: Option<&rotordyn::analysis::frc::Frc>,
     sweep_meta: &serde_json::Value,
     qp: Option<&str>,
@@ -501,14 +477,16 @@ fn index_html(
     }
 
     h.push_str("<h2>The paper's orbits (Figs. 3–6)</h2>\n<p>The seed paper shows spindle orbits at ω̄ = 0.9858 (main resonance of its mode 3), 0.5619 and 0.3746 (its super-resonances ω̄₃/2 and ω̄₃/3, with two and three loops), and 0.5098 (a superposition of modes 3 and 5). The paper's own frequency ratios do not follow from its data (see the note below), so at these ω̄ this model is generally not at the same resonances; the orbits are shown to set beside the figures.</p>\n");
-    for (wb, j, fig, o) in paper {
+    for p in paper {
+        let (wb, j, fig) = (p.omega_bar, p.journal, p.figure);
         let stem = format!("orbit_{wb:.4}");
-        let loops = o
+        let loops = p
+            .orbit
             .as_ref()
-            .map_or("-".to_string(), |o| o.loops[*j].to_string());
+            .map_or("-".to_string(), |o| o.loops[j].to_string());
         h.push_str(&format!(
             "<h4>ω̄ = {wb} (paper's {fig}, journal {}): {loops} loop(s) per period</h4><div class=\"grid\">{}{}</div>\n",
-            ["A", "B"][*j],
+            ["A", "B"][j],
             inline_svg(out, &format!("{stem}.svg")),
             inline_svg(out, &format!("{stem}_spectrum.svg"))
         ));

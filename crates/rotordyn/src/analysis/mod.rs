@@ -6,6 +6,7 @@ pub mod frc;
 pub mod modes;
 pub mod observe;
 pub mod orbit;
+pub mod report;
 pub mod resonance;
 pub mod steady;
 pub mod sweep;

@@ -14,7 +14,9 @@
 //!   correlated with the linearised mode vectors: `MAC = |φᴴg|² / (|φ|²|g|²)` with each mode,
 //!   and the projection on the span of the modes in band with their whirl partners (a planar
 //!   excitation drives a pair of forward and backward whirl modes together, each with MAC ≈ ½).
-//!   The gate is the span's correlation; the label takes the in-band mode nearest in frequency
+//!   When the tone grows by less than half its size from the lower neighbour (a broad peak
+//!   finely sampled) the difference is mostly the change of the forced shape with frequency,
+//!   and the peak's own phasor is correlated instead. The gate is the span's correlation; the label takes the in-band mode nearest in frequency
 //!   (relative to its band) among those with a MAC of at least half the gate.
 //! - **Shift.** The nonlinear shift seen at the main resonance applies in full at its amplitude
 //!   and proportionally less at a smaller one (a backbone through the origin): the band of a
@@ -57,7 +59,11 @@ impl ModeBand {
     /// dominant coordinate.
     pub fn new(m: &Mode, shift: f64, peak_p2p_m: f64) -> Self {
         let coordinate = (0..5)
-            .max_by(|&a, &b| m.shape_vector[a].norm().total_cmp(&m.shape_vector[b].norm()))
+            .max_by(|&a, &b| {
+                m.shape_vector[a]
+                    .norm()
+                    .total_cmp(&m.shape_vector[b].norm())
+            })
             .unwrap_or(0);
         ModeBand {
             index: m.index,
@@ -221,11 +227,19 @@ pub fn explain(
         let (base_amp, base) = others
             .iter()
             .min_by(|a, b| a[coordinate].norm().total_cmp(&b[coordinate].norm()))
-            .map_or((0.0, [c64::new(0.0, 0.0); 5]), |z| (z[coordinate].norm(), *z));
+            .map_or((0.0, [c64::new(0.0, 0.0); 5]), |z| {
+                (z[coordinate].norm(), *z)
+            });
         let growth = t.amplitude(coordinate) - base_amp;
         let mut g = t.z;
         for i in 0..5 {
             g[i] -= base[i];
+        }
+        // a tone that grows by less than half its size (a broad peak sampled finely) leaves a
+        // growing part that is mostly the change of the forced shape with frequency: the
+        // peak's own phasor is then the resonant shape
+        if norm2(&g) < 0.25 * norm2(&t.z) {
+            g = t.z;
         }
         let f_bar = t.omega_rad_s / omega1;
         let nearest = modes.iter().min_by(|a, b| {
@@ -272,9 +286,7 @@ pub fn explain(
             continue;
         }
         let f = e.tone_omega_bar;
-        let z = peak
-            .get(&e.tone)
-            .map_or([c64::new(0.0, 0.0); 5], |t| t.z);
+        let z = peak.get(&e.tone).map_or([c64::new(0.0, 0.0); 5], |t| t.z);
         let band_of = |m: &ModeBand| m.band(&e.tone, &z, grid_step, opts.band_damping);
         // the nearest in-band mode (relative to its band) whose own correlation shows it
         let best = modes
@@ -386,7 +398,17 @@ mod tests {
         let s = |x: f64, a2: f64| record(&c, x, &[forced, (tone(2, 0), a2, m3.vector)]);
         let (l, p, r) = (s(at - h, 2e-8), s(at, 1.5e-7), s(at + h, 3e-8));
         let opts = ResonanceOptions::default();
-        let ex = explain(&p, Some(&l), Some(&r), 0, &c.bands, c.spin_bar, c.omega1, h, &opts);
+        let ex = explain(
+            &p,
+            Some(&l),
+            Some(&r),
+            0,
+            &c.bands,
+            c.spin_bar,
+            c.omega1,
+            h,
+            &opts,
+        );
         let (label, i) = ex.label.expect("named");
         assert_eq!((label.n, label.q, label.m), (2, 1, 0), "{ex:?}");
         assert_eq!(label.mode, 3, "{ex:?}");
@@ -395,8 +417,14 @@ mod tests {
         let e = &ex.tones[i];
         assert_eq!(e.tone, tone(2, 0));
         assert!(e.share > 0.9, "{e:?}");
-        assert!(e.shape_correlation > 0.99 && e.mode_correlation > 0.99, "{e:?}");
-        assert!((e.amplitude_m - 1.5e-7 * m3.vector[0].norm()).abs() < 1e-9, "{e:?}");
+        assert!(
+            e.shape_correlation > 0.99 && e.mode_correlation > 0.99,
+            "{e:?}"
+        );
+        assert!(
+            (e.amplitude_m - 1.5e-7 * m3.vector[0].norm()).abs() < 1e-9,
+            "{e:?}"
+        );
     }
 
     /// A combination resonance (ω̄₅ − Ω̄)/2: the tone 2ω + Ω meets the forward conical mode.
@@ -471,19 +499,49 @@ mod tests {
         let s = |x: f64, a: f64| record(&c, x, &[(tone(2, 0), a, m3.vector)]);
         let (l, p, r) = (s(at - h, 1e-8), s(at, 1e-6), s(at + h, 1e-8));
         let opts = ResonanceOptions::default();
-        let ex = explain(&p, Some(&l), Some(&r), 0, &bands, c.spin_bar, c.omega1, h, &opts);
+        let ex = explain(
+            &p,
+            Some(&l),
+            Some(&r),
+            0,
+            &bands,
+            c.spin_bar,
+            c.omega1,
+            h,
+            &opts,
+        );
         assert!(ex.label.is_none(), "{ex:?}");
         // mode 2 (the backward partner, 1 % below) shows a 12 % shift at a 4 µm main peak
         for b in bands.iter_mut().filter(|b| b.index == 2 || b.index == 3) {
             b.shift = 0.12;
             b.peak_p2p_m = 4e-6;
         }
-        let ex = explain(&p, Some(&l), Some(&r), 0, &bands, c.spin_bar, c.omega1, h, &opts);
+        let ex = explain(
+            &p,
+            Some(&l),
+            Some(&r),
+            0,
+            &bands,
+            c.spin_bar,
+            c.omega1,
+            h,
+            &opts,
+        );
         let (label, _) = ex.label.expect("named with the shift");
         assert_eq!((label.n, label.m), (2, 0));
         // a tone of a tenth of the main peak's amplitude gets a tenth of the shift (4·|z|/p2p): out again
         let p_small = s(at, 1e-7);
-        let ex = explain(&p_small, Some(&l), Some(&r), 0, &bands, c.spin_bar, c.omega1, h, &opts);
+        let ex = explain(
+            &p_small,
+            Some(&l),
+            Some(&r),
+            0,
+            &bands,
+            c.spin_bar,
+            c.omega1,
+            h,
+            &opts,
+        );
         assert!(ex.label.is_none(), "{ex:?}");
     }
 

@@ -181,7 +181,13 @@ pub fn compare(
         strength: others
             .iter()
             .max_by(|a, b| a.resonance.prominence.total_cmp(&b.resonance.prominence))
-            .map(|f| (f.resonance.prominence, f.resonance.p2p_m, f.resonance.coordinate)),
+            .map(|f| {
+                (
+                    f.resonance.prominence,
+                    f.resonance.p2p_m,
+                    f.resonance.coordinate,
+                )
+            }),
         reason: if others.is_empty() {
             "no super-resonance of modes 4 or 5 beyond ω̄5/2, ω̄5/3 is named".into()
         } else {

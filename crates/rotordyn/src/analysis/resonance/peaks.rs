@@ -190,11 +190,11 @@ pub fn peak_in(
         .map(|(x, _)| x)
 }
 
-/// The nonlinear shift of mode `m`'s main resonance seen on the sweep: around the largest p2p
-/// of the mode's dominant coordinate within `max_shift` of ω̄ₖ (when it is an interior local
-/// maximum), the contiguous points above half of it; the shift is the largest relative distance
-/// of those points from ω̄ₖ (a soft resonance's upper branch reaches down to its fold), capped at
-/// `max_shift`. 0 when the mode shows no peak there.
+/// The nonlinear shift of mode `m`'s main resonance seen on the sweep: the relative distance
+/// from ω̄ₖ of the largest p2p of the mode's dominant coordinate within `max_shift` of ω̄ₖ (when
+/// it is an interior local maximum); where the up and down sweeps differ there (a fold), the
+/// largest distance of the contiguous points above half of that peak (a soft resonance's upper
+/// branch reaches down to its fold); capped at `max_shift`, 0 when the mode shows no peak.
 /// The window ends at the midpoint to any other mode that is distinguishable by frequency
 /// (farther than three damping ratios), so that a neighbour's peak is not taken for this
 /// mode's. Returns `(shift, p2p at the main peak (m))`.
@@ -206,9 +206,16 @@ pub fn mode_shift(
     max_shift: f64,
 ) -> (f64, f64) {
     let c = (0..5)
-        .max_by(|&a, &b| m.shape_vector[a].norm().total_cmp(&m.shape_vector[b].norm()))
+        .max_by(|&a, &b| {
+            m.shape_vector[a]
+                .norm()
+                .total_cmp(&m.shape_vector[b].norm())
+        })
         .unwrap_or(0);
-    let (mut lo, mut hi) = (m.omega_bar * (1.0 - max_shift), m.omega_bar * (1.0 + max_shift));
+    let (mut lo, mut hi) = (
+        m.omega_bar * (1.0 - max_shift),
+        m.omega_bar * (1.0 + max_shift),
+    );
     for o in modes {
         let gap = o.omega_bar - m.omega_bar;
         if gap.abs() <= 3.0 * m.damping_ratio.max(o.damping_ratio) * m.omega_bar {
@@ -240,6 +247,12 @@ pub fn mode_shift(
         }
         let half = 0.5 * s[best].1;
         peak = peak.max(s[best].1);
+        // without hysteresis the peak's own place is the shift; with it (a fold), the branch
+        // above half the peak reaches farther from ω̄ₖ
+        if hysteresis(points, c, s[best].0, omega1).0 <= 0.05 {
+            shift = shift.max((s[best].0 - m.omega_bar).abs() / m.omega_bar);
+            continue;
+        }
         let (mut a, mut b) = (best, best);
         while a > 0 && s[a - 1].1 >= half && s[a - 1].0 >= lo {
             a -= 1;

@@ -193,9 +193,11 @@ pub fn study(
     let resonances = merge_same_labels(named, ro.cluster_width, &bands);
     for u in &mut unexplained {
         let r = &mut u.resonance;
-        if let Some(n) = resonances.iter().map(|f| &f.resonance).find(|n| {
-            (n.omega_bar - r.omega_bar).abs() <= ro.cluster_width * n.omega_bar
-        }) {
+        if let Some(n) = resonances
+            .iter()
+            .map(|f| &f.resonance)
+            .find(|n| (n.omega_bar - r.omega_bar).abs() <= ro.cluster_width * n.omega_bar)
+        {
             let inside = format!(
                 "within {:.0} % of the resonance {} at ω̄ = {:.3}",
                 100.0 * ro.cluster_width,
@@ -315,7 +317,11 @@ fn name(
         let also = format!(
             "at this ratio ω/Ω the tone {} coincides with {}",
             e.tone.text(),
-            e.aliases.iter().map(|t| t.text()).collect::<Vec<_>>().join(", ")
+            e.aliases
+                .iter()
+                .map(|t| t.text())
+                .collect::<Vec<_>>()
+                .join(", ")
         );
         r.note = Some(match r.note.take() {
             Some(n) => format!("{n}; {also}"),
@@ -338,7 +344,7 @@ fn loops_note(o: &OrbitData, j: usize, label: &Label, s: &ToneSpectrum) -> Optio
         String::new()
     } else {
         format!(
-            " (journal {journal}'s orbit passes within {:.0} % of its radius of its centre, or winds {:.2} times: counted by the turns of its tangent)",
+            " (journal {journal}'s orbit is flat or passes through its centre — closest {:.0} % of its RMS radius, winding {:.2} per period — so its loops are the turns of its tangent)",
             100.0 * w.clearance,
             w.per_period.abs()
         )

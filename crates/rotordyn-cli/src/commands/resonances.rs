@@ -261,7 +261,7 @@ pub fn write_figures(
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
     let mut files = Vec::new();
-    for c in 0..5 {
+    for (c, name) in COORDS.iter().enumerate() {
         let labels: Vec<PointLabel> = st
             .resonances
             .iter()
@@ -295,15 +295,15 @@ pub fn write_figures(
             );
             chart.title = format!(
                 "Resonances of {} named at their peaks (time integration, Ω̄ = {:.3})",
-                COORDS[c],
+                name,
                 s.spin() / w1
             );
             // the natural frequencies stay as lines; their fractions give way to the labels
             chart.markers.retain(|m| m.major);
             let stem = if linear {
-                format!("resonances_{}_linear", COORDS[c])
+                format!("resonances_{name}_linear")
             } else {
-                format!("resonances_{}", COORDS[c])
+                format!("resonances_{name}")
             };
             chart.save_labelled(&labels, &out.join(&stem), (1200, 700))?;
             files.push(format!("{stem}.svg"));

@@ -42,7 +42,7 @@ pub fn record_orbit(
     let mut runner = SteadyStateRunner::new(system, opts);
     let steady = runner.run(omega, start);
     if let Outcome::Failed(m) = &steady.outcome {
-        return Err(format!("{m}"));
+        return Err(m.to_string());
     }
     let duration = duration.unwrap_or(2.0 * steady.window_s);
     let dt = duration / samples as f64;
@@ -66,7 +66,7 @@ pub fn record_orbit(
                 next += 1;
             }
         })
-        .map_err(|e| format!("{e}"))?;
+        .map_err(|e| e.to_string())?;
     Ok(Orbit {
         steady,
         dt,

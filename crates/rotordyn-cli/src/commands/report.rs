@@ -6,7 +6,7 @@
 use super::campbell::write_campbell;
 use super::orbit::write_files;
 use super::resonances::{find, resonance_json, study_options, table, write_figures, write_table};
-use super::sweep::{execute, plan};
+use super::sweep::{execute, plan, SweepPlan, SweepRun};
 use super::{setup, Context};
 use crate::cli::{Cli, ReportArgs, SweepArgs};
 use crate::output::{write_atomic, Format};
@@ -80,89 +80,13 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
     let run = execute(&ctx, cli, &plan, &[0, 1, 2, 3, 4], false, &out)?;
 
     stage.next("resonances and their orbits");
-    let found = find(&ctx, &run, &study_options(cli, plan.opts))?;
-    write_table(&found, z0, &out)?;
-    write_figures(&ctx, &run, &found, &out)?;
-    let paper_rows = compare(
-        &found,
-        &run.points,
-        &run.modes.modes,
-        w1,
-        &study_options(cli, plan.opts).resonance,
-    );
-    let mut orbit_files: Vec<(String, String, String)> = Vec::new(); // (title, orbit svg, spectrum svg)
-    for f in &found.resonances {
-        if let Some(o) = &f.orbit {
-            let stem = format!("resonance_{:.4}", f.resonance.omega_bar);
-            write_files(s, o, o.dominant_journal(), &out, &stem, light)?;
-            orbit_files.push((
-                resonance_title(&f.resonance),
-                format!("{stem}.svg"),
-                format!("{stem}_spectrum.svg"),
-            ));
-        }
-    }
+    let (found, paper_rows, orbit_files) = resonance_stage(&ctx, cli, &run, &plan, light)?;
 
     stage.next("orbits at the paper's ω̄ (Figs. 3–6)");
-    let paper = paper_orbits(
-        s,
-        &run.points,
-        &OrbitOptions {
-            steady: plan.opts,
-            ..OrbitOptions::default()
-        },
-        &mut Quiet,
-    );
-    for p in &paper {
-        match &p.orbit {
-            Ok(o) => {
-                let stem = format!("orbit_{:.4}", p.omega_bar);
-                write_files(s, o, p.journal, &out, &stem, light)?;
-            }
-            Err(e) => {
-                if !cli.quiet {
-                    eprintln!("  orbit at ω̄ = {}: {e:#}", p.omega_bar);
-                }
-            }
-        }
-    }
+    let paper = paper_orbit_stage(&ctx, cli, &run, &plan, light)?;
 
     stage.next("periodic response by harmonic balance (support vibration only)");
-    // the configured joint excitation is quasi-periodic; the periodic part that harmonic
-    // balance can continue is the support vibration alone (unbalance switched off)
-    let hbm = {
-        match periodic_part(s) {
-            Some(sys_a) => {
-                let ctx_a = Context {
-                    system: sys_a,
-                    loaded: ctx.loaded.clone(),
-                };
-                let opts = rotordyn::analysis::frc::FrcOptions {
-                    harmonics: 11,
-                    from_bar: plan.grid[0] / w1,
-                    to_bar: plan.grid[plan.grid.len() - 1] / w1,
-                    ..Default::default()
-                };
-                match super::frc::execute(
-                    &ctx_a,
-                    cli,
-                    rotordyn::analysis::frc::FrcSweep::Frequency,
-                    &opts,
-                    &out,
-                    "frc",
-                ) {
-                    Ok(f) => Some(f),
-                    Err(e) => {
-                        if !cli.quiet {
-                            eprintln!("  harmonic balance: {e:#}");
-                        }
-                        None
-                    }
-                }
-            }
-            _ => None,
-        }
-    };
+    let hbm = hbm_stage(&ctx, cli, &plan);
 
     stage.next("quasi-periodic response by torus continuation (both excitations)");
     let qp = super::frc_qp::report_section(
@@ -265,16 +189,128 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
     Ok(())
 }
 
+/// `(title, orbit svg, spectrum svg)` of each resonance's orbit files.
+type OrbitFiles = Vec<(String, String, String)>;
+
+/// The resonance study on the sweep, its table, figures and orbit files, and the paper's list
+/// beside it.
+fn resonance_stage(
+    ctx: &Context,
+    cli: &Cli,
+    run: &SweepRun,
+    plan: &SweepPlan,
+    light: bool,
+) -> Result<(ResonanceStudy, Vec<PaperRow>, OrbitFiles)> {
+    let (s, out) = (&ctx.system, &cli.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let opts = study_options(cli, plan.opts);
+    let found = find(ctx, run, &opts)?;
+    write_table(&found, z0, out)?;
+    write_figures(ctx, run, &found, out)?;
+    let paper_rows = compare(&found, &run.points, &run.modes.modes, w1, &opts.resonance);
+    let mut orbit_files = Vec::new();
+    for f in &found.resonances {
+        if let Some(o) = &f.orbit {
+            let stem = format!("resonance_{:.4}", f.resonance.omega_bar);
+            write_files(s, o, o.dominant_journal(), out, &stem, light)?;
+            orbit_files.push((
+                resonance_title(&f.resonance),
+                format!("{stem}.svg"),
+                format!("{stem}_spectrum.svg"),
+            ));
+        }
+    }
+    Ok((found, paper_rows, orbit_files))
+}
+
+/// The orbits at the paper's ω̄ and their files.
+fn paper_orbit_stage(
+    ctx: &Context,
+    cli: &Cli,
+    run: &SweepRun,
+    plan: &SweepPlan,
+    light: bool,
+) -> Result<Vec<PaperOrbit>> {
+    let (s, out) = (&ctx.system, &cli.out);
+    let paper = paper_orbits(
+        s,
+        &run.points,
+        &OrbitOptions {
+            steady: plan.opts,
+            ..OrbitOptions::default()
+        },
+        &mut Quiet,
+    );
+    for p in &paper {
+        match &p.orbit {
+            Ok(o) => {
+                let stem = format!("orbit_{:.4}", p.omega_bar);
+                write_files(s, o, p.journal, out, &stem, light)?;
+            }
+            Err(e) => {
+                if !cli.quiet {
+                    eprintln!("  orbit at ω̄ = {}: {e:#}", p.omega_bar);
+                }
+            }
+        }
+    }
+    Ok(paper)
+}
+
+/// The periodic response of the support vibration alone by harmonic balance (`None` without
+/// support vibration or when the continuation failed).
+fn hbm_stage(ctx: &Context, cli: &Cli, plan: &SweepPlan) -> Option<rotordyn::analysis::frc::Frc> {
+    let s = &ctx.system;
+    let (w1, out) = (s.omega1(), &cli.out);
+    // the configured joint excitation is quasi-periodic; the periodic part that harmonic
+    // balance can continue is the support vibration alone (unbalance switched off)
+    {
+        match periodic_part(s) {
+            Some(sys_a) => {
+                let ctx_a = Context {
+                    system: sys_a,
+                    loaded: ctx.loaded.clone(),
+                };
+                let opts = rotordyn::analysis::frc::FrcOptions {
+                    harmonics: 11,
+                    from_bar: plan.grid[0] / w1,
+                    to_bar: plan.grid[plan.grid.len() - 1] / w1,
+                    ..Default::default()
+                };
+                match super::frc::execute(
+                    &ctx_a,
+                    cli,
+                    rotordyn::analysis::frc::FrcSweep::Frequency,
+                    &opts,
+                    out,
+                    "frc",
+                ) {
+                    Ok(f) => Some(f),
+                    Err(e) => {
+                        if !cli.quiet {
+                            eprintln!("  harmonic balance: {e:#}");
+                        }
+                        None
+                    }
+                }
+            }
+            _ => None,
+        }
+    }
+}
+
 fn resonance_title(r: &Resonance) -> String {
     match r.label {
         Some(l) => format!(
-            "{} at ω̄ = {:.4}: {} {} {}, {}",
+            "{} at ω̄ = {:.4}: {} {} {}, {}, {} loop(s){}",
             l.text(),
             r.omega_bar,
             l.kind().as_str(),
             l.shape.as_str(),
             l.whirl.as_str(),
-            r.character.as_str()
+            r.character.as_str(),
+            r.loops.map_or("-".to_string(), |n| n.to_string()),
+            r.note.as_ref().map_or(String::new(), |n| format!(" — {n}"))
         ),
         None => format!("unlabelled peak at ω̄ = {:.4}", r.omega_bar),
     }
@@ -443,11 +479,12 @@ fn index_html(
         h.push_str(&inline_svg(out, "frc_qp_sweep_yB.svg"));
         h.push_str(&inline_svg(out, "frc_qp_sweep_zA.svg"));
     }
-    h.push_str("<h2>Resonances</h2>\n<p>Every distinct peak of the response, labelled as ω̄ₖ/n (mode k, n = 1 a main resonance, n ≥ 2 a super-resonance) or as a combination with the spin, (ω̄ₖ − mΩ̄)/n, by the nearest low-order candidate whose resonant tone is present in the orbit's spectrum and whose whirl matches. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω.</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th></tr>");
+    h.push_str("<h2>Resonances</h2>\n<p>Every local peak of any coordinate's p2p at least 3 % above its surroundings, on either sweep direction, is a candidate. At each candidate and its two neighbours the steady state is recomputed from the sweep's own state (the branch that carries the peak) and every tone (n/q)ω + mΩ is projected out; the peak is named by the tone that grows there most when it lies within a mode's band (its damping width, plus the nonlinear shift of the mode's main resonance seen on the sweep, scaled by the tone's amplitude) and its growing part has the mode's shape: ω̄ₖ (main, tone ω), ω̄ₖ/n (super, nω), n·ω̄ₖ (sub, ω/n) or (ω̄ₖ − mΩ̄)/n (combination, nω + mΩ). Tone: the resonant tone; share: its part of the growth at the peak; corr.: the correlation of its growing part with the mode shapes in band; prominence: the peak over its higher surrounding valley. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω, about its centre (or by its tangent where the orbit is flat).</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th><th class=\"l\">tone</th><th>share</th><th>corr.</th><th>prominence</th></tr>");
     for f in &found.resonances {
         let c = super::resonances::cells(f, z0);
         let left = [
-            false, true, true, false, true, true, true, false, true, false,
+            false, true, true, false, true, true, true, false, true, false, true, false, false,
+            false,
         ];
         h.push_str("<tr>");
         for (text, l) in c.iter().zip(left) {
@@ -466,7 +503,7 @@ fn index_html(
     h.push_str(&unexplained_html(found, z0));
     h.push_str(&resonance_figures_html(out));
     h.push_str(&paper_table_html(paper_rows, z0));
-    h.push_str("<h3>Orbits and spectra at the resonances</h3>\n<p>Each orbit is the steady motion of the journal that moves most, over four periods of the support vibration, starting from the sweep's state at that frequency; beside it the spectra of all coordinates with their lines named as combinations mΩ + nω.</p>\n");
+    h.push_str("<h3>Orbits and spectra at the resonances</h3>\n<p>Each orbit is the steady motion of the journal that moves most, over four periods of the support vibration: the steady state recomputed at the peak from the sweep's own state there; beside it the spectra of all coordinates with their lines named as combinations mΩ + nω. The title says where the loops differ from the paper's rule (n loops at ω̄ₖ/n) and why.</p>\n");
     for (title, orbit, spectrum) in orbit_files {
         h.push_str(&format!(
             "<h4>{}</h4><div class=\"grid\">{}{}</div>\n",

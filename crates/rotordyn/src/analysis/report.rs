@@ -5,7 +5,7 @@
 //!
 //! The stages of the report, each one engine call: modes ([`super::modes`]), Campbell diagram
 //! ([`super::campbell`]), the sweep ([`super::sweep`]), the resonances with their orbits
-//! ([`super::resonance::study`]) and the paper's list beside them
+//! ([`super::resonance::study()`]) and the paper's list beside them
 //! ([`super::resonance::compare`]), the paper's orbits ([`paper_orbits`]), the periodic
 //! response of [`periodic_part`] by harmonic balance ([`super::frc`]) and the torus of the
 //! joint excitation ([`super::torus`]).

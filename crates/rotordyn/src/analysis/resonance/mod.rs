@@ -9,7 +9,7 @@
 //!    several coordinates at one sweep point are one candidate (represented by the most
 //!    prominent); the two directions' candidates at one ω̄ are one when both sweeps are on the
 //!    same branch there.
-//! 2. **Tones** ([`tones`], [`study`]). The sweep's points carry their spectra only implicitly:
+//! 2. **Tones** ([`tones`], [`study()`]). The sweep's points carry their spectra only implicitly:
 //!    at the candidate and its two neighbours the steady state is recomputed from the sweep's own
 //!    state at each (so on the branch that carries the peak) and recorded, and every tone
 //!    `(n/q)ω + mΩ` is projected out.

@@ -298,13 +298,14 @@ fn name(
         r.note = Some(match r.evidence.first() {
             None => "no tone grows at the peak".into(),
             Some(e) => format!(
-                "the tone growing most, {} ({:.0} % of the growth), lies {:+.1} % from mode {} (band ±{:.1} %) with shape correlation {:.2}",
+                "the tone growing most, {} ({:.0} % of the growth), lies {:+.1} % from mode {} (band ±{:.1} %) with shape correlation {:.2} (MAC {:.2} with that mode alone)",
                 e.tone.text(),
                 100.0 * e.share,
                 100.0 * e.detuning,
                 e.mode.unwrap_or(0),
                 100.0 * e.band,
-                e.shape_correlation
+                e.shape_correlation,
+                e.mode_correlation
             ),
         });
     }

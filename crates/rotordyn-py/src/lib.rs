@@ -643,7 +643,19 @@ impl System {
             .map_err(|e| to_py_err(e.into(), ORBIT_FLAGS))?;
         let (table, meta) = py
             .detach(|| -> anyhow::Result<_> {
-                let d = orbit::compute(s, opts, omega_bar, approach, samples, plot_periods)?;
+                let orbit_opts = rotordyn::analysis::orbit::OrbitOptions {
+                    steady: opts,
+                    samples,
+                    plot_periods,
+                    ..Default::default()
+                };
+                let d = rotordyn::analysis::orbit::compute(
+                    s,
+                    omega_bar,
+                    approach,
+                    &orbit_opts,
+                    &mut rotordyn::analysis::observe::Quiet,
+                )?;
                 Ok((orbit::table(s, &d), orbit::info(s, &d, &[])))
             })
             .map_err(|e| to_py_err(e, ORBIT_FLAGS))?;

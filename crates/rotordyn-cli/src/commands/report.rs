@@ -4,28 +4,21 @@
 //! and at the paper's own ω̄, `summary.json` and a self-contained `index.html`.
 
 use super::campbell::write_campbell;
-use super::orbit::{compute_from, write_files, OrbitData};
-use super::resonances::{find, resonance_json, state_near, table, write_table, Found};
-use super::sweep::{execute, plan};
+use super::orbit::write_files;
+use super::resonances::{find, resonance_json, study_options, table, write_figures, write_table};
+use super::sweep::{execute, plan, SweepPlan, SweepRun};
 use super::{setup, Context};
-use crate::cli::{Cli, SweepArgs};
+use crate::cli::{Cli, ReportArgs, SweepArgs};
 use crate::output::{write_atomic, Format};
 use crate::summary::{modes_table, summary_json};
 use anyhow::{Context as _, Result};
 use rotordyn::analysis::modes::modal_analysis;
-use rotordyn::analysis::resonance::Resonance;
-use rotordyn::analysis::steady::RunState;
+use rotordyn::analysis::observe::Quiet;
+use rotordyn::analysis::orbit::OrbitOptions;
+use rotordyn::analysis::report::{paper_orbits, periodic_part, PaperOrbit};
+use rotordyn::analysis::resonance::{compare, PaperRow, Resonance, ResonanceStudy};
 use serde_json::json;
 use std::path::Path;
-
-/// The seed paper's orbit figures: Fig. 3 (ω̄ = 0.9858, journal B), Fig. 4 (0.5619, B),
-/// Fig. 5 (0.3746, B), Fig. 6 (0.5098, A).
-pub const PAPER_ORBITS: [(f64, usize, &str); 4] = [
-    (0.9858, 1, "Fig. 3"),
-    (0.5619, 1, "Fig. 4"),
-    (0.3746, 1, "Fig. 5"),
-    (0.5098, 0, "Fig. 6"),
-];
 
 struct Stage {
     quiet: bool,
@@ -48,7 +41,8 @@ impl Stage {
     }
 }
 
-pub fn run(cli: &Cli) -> Result<()> {
+pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
+    let light = args.light;
     let ctx = setup(cli)?;
     let out = cli.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
@@ -82,96 +76,17 @@ pub fn run(cli: &Cli) -> Result<()> {
     let (campbell, _) = write_campbell(s, &spins, &out)?;
 
     stage.next("frequency sweep, up and down (time integration)");
-    let args = SweepArgs::default();
-    let plan = plan(&ctx, &args)?;
+    let plan = plan(&ctx, &SweepArgs::default())?;
     let run = execute(&ctx, cli, &plan, &[0, 1, 2, 3, 4], false, &out)?;
 
     stage.next("resonances and their orbits");
-    let found = find(&ctx, &run, plan.opts, |_, _| {});
-    write_table(&found, z0, &out)?;
-    let mut orbit_files: Vec<(String, String, String)> = Vec::new(); // (title, orbit svg, spectrum svg)
-    for f in &found {
-        if let Some(o) = &f.orbit {
-            let stem = format!("resonance_{:.4}", f.resonance.omega_bar);
-            write_files(s, o, o.dominant_journal(), &out, &stem)?;
-            orbit_files.push((
-                resonance_title(&f.resonance),
-                format!("{stem}.svg"),
-                format!("{stem}_spectrum.svg"),
-            ));
-        }
-    }
+    let (found, paper_rows, orbit_files) = resonance_stage(&ctx, cli, &run, &plan, light)?;
 
     stage.next("orbits at the paper's ω̄ (Figs. 3–6)");
-    let mut paper = Vec::new();
-    for (wb, journal, fig) in PAPER_ORBITS {
-        let start = state_near(
-            &run.points,
-            rotordyn::analysis::sweep::Direction::Up,
-            wb,
-            w1,
-        )
-        .unwrap_or_else(|| RunState::rest(s));
-        match compute_from(s, plan.opts, wb, &start, 16384, 4) {
-            Ok(o) => {
-                let stem = format!("orbit_{wb:.4}");
-                write_files(s, &o, journal, &out, &stem)?;
-                paper.push((wb, journal, fig, Some(o)));
-            }
-            Err(e) => {
-                if !cli.quiet {
-                    eprintln!("  orbit at ω̄ = {wb}: {e:#}");
-                }
-                paper.push((wb, journal, fig, None));
-            }
-        }
-    }
+    let paper = paper_orbit_stage(&ctx, cli, &run, &plan, light)?;
 
     stage.next("periodic response by harmonic balance (support vibration only)");
-    // the configured joint excitation is quasi-periodic; the periodic part that harmonic
-    // balance can continue is the support vibration alone (unbalance switched off)
-    let hbm = {
-        let mut spec = s.spec().clone();
-        spec.unbalance_eccentricity_m = 0.0;
-        let sys_a = rotordyn::model::system::RotorBearingSystem::new(&spec);
-        match sys_a {
-            Ok(sys_a)
-                if sys_a
-                    .spec()
-                    .support_acceleration_m_s2
-                    .iter()
-                    .any(|a| *a != 0.0) =>
-            {
-                let ctx_a = Context {
-                    system: sys_a,
-                    loaded: ctx.loaded.clone(),
-                };
-                let opts = rotordyn::analysis::frc::FrcOptions {
-                    harmonics: 11,
-                    from_bar: plan.grid[0] / w1,
-                    to_bar: plan.grid[plan.grid.len() - 1] / w1,
-                    ..Default::default()
-                };
-                match super::frc::execute(
-                    &ctx_a,
-                    cli,
-                    rotordyn::analysis::frc::FrcSweep::Frequency,
-                    &opts,
-                    &out,
-                    "frc",
-                ) {
-                    Ok(f) => Some(f),
-                    Err(e) => {
-                        if !cli.quiet {
-                            eprintln!("  harmonic balance: {e:#}");
-                        }
-                        None
-                    }
-                }
-            }
-            _ => None,
-        }
-    };
+    let hbm = hbm_stage(&ctx, cli, &plan);
 
     stage.next("quasi-periodic response by torus continuation (both excitations)");
     let qp = super::frc_qp::report_section(
@@ -184,7 +99,16 @@ pub fn run(cli: &Cli) -> Result<()> {
     );
 
     stage.next("summary.json and index.html");
-    let resonances: Vec<serde_json::Value> = found.iter().map(|f| resonance_json(f, z0)).collect();
+    let resonances: Vec<serde_json::Value> = found
+        .resonances
+        .iter()
+        .map(|f| resonance_json(f, z0))
+        .collect();
+    let unexplained: Vec<serde_json::Value> = found
+        .unexplained
+        .iter()
+        .map(|f| resonance_json(f, z0))
+        .collect();
     let summary_all = json!({
         "tool": format!("rotordyn {}", env!("CARGO_PKG_VERSION")),
         "config": ctx.loaded.source,
@@ -193,6 +117,9 @@ pub fn run(cli: &Cli) -> Result<()> {
         "sweep": run.meta,
         "critical_speeds": campbell.critical_speeds.iter().map(|c| json!({"mode": c.track, "spin_bar": c.spin_bar, "spin_rad_s": c.spin_rad_s})).collect::<Vec<_>>(),
         "resonances": resonances,
+        "unexplained": unexplained,
+        "paper_comparison": paper_rows.iter().map(|p| paper_json(p, z0)).collect::<Vec<_>>(),
+        "light": light,
         "harmonic_balance": hbm.as_ref().map(|f| json!({
             "case": "support vibration only (unbalance off), swept in ω̄ at the configured spin",
             "harmonics": f.points.first().map(|p| p.harmonics),
@@ -214,11 +141,11 @@ pub fn run(cli: &Cli) -> Result<()> {
             "flagged_points": c.points.iter().filter(|p| p.quality != rotordyn::analysis::torus::Quality::Ok).count(),
             "files": ["frc_qp.csv", "frc_qp.json", "frc_qp_yB.svg", "frc_qp_sweep_yB.svg"],
         })),
-        "paper_orbits": paper.iter().map(|(wb, j, fig, o)| json!({
-            "omega_bar": wb, "figure": fig, "journal": if *j == 0 { "A" } else { "B" },
-            "loops": o.as_ref().map(|o| o.loops[*j]),
-            "steady": o.as_ref().map(|o| o.orbit.steady.outcome.as_str()),
-            "files": [format!("orbit_{wb:.4}.svg"), format!("orbit_{wb:.4}_spectrum.svg")],
+        "paper_orbits": paper.iter().map(|p| json!({
+            "omega_bar": p.omega_bar, "figure": p.figure, "journal": if p.journal == 0 { "A" } else { "B" },
+            "loops": p.orbit.as_ref().ok().map(|o| o.loops[p.journal]),
+            "steady": p.orbit.as_ref().ok().map(|o| o.orbit.steady.outcome.as_str()),
+            "files": [format!("orbit_{:.4}.svg", p.omega_bar), format!("orbit_{:.4}_spectrum.svg", p.omega_bar)],
         })).collect::<Vec<_>>(),
     });
     write_atomic(
@@ -235,6 +162,7 @@ pub fn run(cli: &Cli) -> Result<()> {
         hbm.as_ref(),
         &run.meta,
         qp.as_ref().map(|(_, h)| h.as_str()),
+        &paper_rows,
     )?;
     write_atomic(&out.join("index.html"), html.as_bytes())?;
     let wall = stage.clock.elapsed().as_secs_f64();
@@ -261,16 +189,128 @@ pub fn run(cli: &Cli) -> Result<()> {
     Ok(())
 }
 
+/// `(title, orbit svg, spectrum svg)` of each resonance's orbit files.
+type OrbitFiles = Vec<(String, String, String)>;
+
+/// The resonance study on the sweep, its table, figures and orbit files, and the paper's list
+/// beside it.
+fn resonance_stage(
+    ctx: &Context,
+    cli: &Cli,
+    run: &SweepRun,
+    plan: &SweepPlan,
+    light: bool,
+) -> Result<(ResonanceStudy, Vec<PaperRow>, OrbitFiles)> {
+    let (s, out) = (&ctx.system, &cli.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let opts = study_options(cli, plan.opts);
+    let found = find(ctx, run, &opts)?;
+    write_table(&found, z0, out)?;
+    write_figures(ctx, run, &found, out)?;
+    let paper_rows = compare(&found, &run.points, &run.modes.modes, w1, &opts.resonance);
+    let mut orbit_files = Vec::new();
+    for f in &found.resonances {
+        if let Some(o) = &f.orbit {
+            let stem = format!("resonance_{:.4}", f.resonance.omega_bar);
+            write_files(s, o, o.dominant_journal(), out, &stem, light)?;
+            orbit_files.push((
+                resonance_title(&f.resonance),
+                format!("{stem}.svg"),
+                format!("{stem}_spectrum.svg"),
+            ));
+        }
+    }
+    Ok((found, paper_rows, orbit_files))
+}
+
+/// The orbits at the paper's ω̄ and their files.
+fn paper_orbit_stage(
+    ctx: &Context,
+    cli: &Cli,
+    run: &SweepRun,
+    plan: &SweepPlan,
+    light: bool,
+) -> Result<Vec<PaperOrbit>> {
+    let (s, out) = (&ctx.system, &cli.out);
+    let paper = paper_orbits(
+        s,
+        &run.points,
+        &OrbitOptions {
+            steady: plan.opts,
+            ..OrbitOptions::default()
+        },
+        &mut Quiet,
+    );
+    for p in &paper {
+        match &p.orbit {
+            Ok(o) => {
+                let stem = format!("orbit_{:.4}", p.omega_bar);
+                write_files(s, o, p.journal, out, &stem, light)?;
+            }
+            Err(e) => {
+                if !cli.quiet {
+                    eprintln!("  orbit at ω̄ = {}: {e:#}", p.omega_bar);
+                }
+            }
+        }
+    }
+    Ok(paper)
+}
+
+/// The periodic response of the support vibration alone by harmonic balance (`None` without
+/// support vibration or when the continuation failed).
+fn hbm_stage(ctx: &Context, cli: &Cli, plan: &SweepPlan) -> Option<rotordyn::analysis::frc::Frc> {
+    let s = &ctx.system;
+    let (w1, out) = (s.omega1(), &cli.out);
+    // the configured joint excitation is quasi-periodic; the periodic part that harmonic
+    // balance can continue is the support vibration alone (unbalance switched off)
+    {
+        match periodic_part(s) {
+            Some(sys_a) => {
+                let ctx_a = Context {
+                    system: sys_a,
+                    loaded: ctx.loaded.clone(),
+                };
+                let opts = rotordyn::analysis::frc::FrcOptions {
+                    harmonics: 11,
+                    from_bar: plan.grid[0] / w1,
+                    to_bar: plan.grid[plan.grid.len() - 1] / w1,
+                    ..Default::default()
+                };
+                match super::frc::execute(
+                    &ctx_a,
+                    cli,
+                    rotordyn::analysis::frc::FrcSweep::Frequency,
+                    &opts,
+                    out,
+                    "frc",
+                ) {
+                    Ok(f) => Some(f),
+                    Err(e) => {
+                        if !cli.quiet {
+                            eprintln!("  harmonic balance: {e:#}");
+                        }
+                        None
+                    }
+                }
+            }
+            _ => None,
+        }
+    }
+}
+
 fn resonance_title(r: &Resonance) -> String {
     match r.label {
         Some(l) => format!(
-            "{} at ω̄ = {:.4}: {} {} {}, {}",
+            "{} at ω̄ = {:.4}: {} {} {}, {}, {} loop(s){}",
             l.text(),
             r.omega_bar,
-            l.kind(),
+            l.kind().as_str(),
             l.shape.as_str(),
             l.whirl.as_str(),
-            r.character.as_str()
+            r.character.as_str(),
+            r.loops.map_or("-".to_string(), |n| n.to_string()),
+            r.note.as_ref().map_or(String::new(), |n| format!(" — {n}"))
         ),
         None => format!("unlabelled peak at ω̄ = {:.4}", r.omega_bar),
     }
@@ -297,12 +337,13 @@ fn index_html(
     ctx: &Context,
     out: &Path,
     modes: &rotordyn::analysis::modes::ModalResult,
-    found: &[Found],
+    found: &ResonanceStudy,
     orbit_files: &[(String, String, String)],
-    paper: &[(f64, usize, &str, Option<OrbitData>)],
+    paper: &[PaperOrbit],
     hbm: Option<&rotordyn::analysis::frc::Frc>,
     sweep_meta: &serde_json::Value,
     qp: Option<&str>,
+    paper_rows: &[PaperRow],
 ) -> Result<String> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
@@ -438,11 +479,12 @@ fn index_html(
         h.push_str(&inline_svg(out, "frc_qp_sweep_yB.svg"));
         h.push_str(&inline_svg(out, "frc_qp_sweep_zA.svg"));
     }
-    h.push_str("<h2>Resonances</h2>\n<p>Every distinct peak of the response, labelled as ω̄ₖ/n (mode k, n = 1 a main resonance, n ≥ 2 a super-resonance) or as a combination with the spin, (ω̄ₖ − mΩ̄)/n, by the nearest low-order candidate whose resonant tone is present in the orbit's spectrum and whose whirl matches. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω.</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th></tr>");
-    for f in found {
+    h.push_str("<h2>Resonances</h2>\n<p>Every local peak of any coordinate's p2p at least 3 % above its surroundings, on either sweep direction, is a candidate. At each candidate and its two neighbours the steady state is recomputed from the sweep's own state (the branch that carries the peak) and every tone (n/q)ω + mΩ is projected out; the peak is named by the tone that grows there most when it lies within a mode's band (its damping width, plus the nonlinear shift of the mode's main resonance seen on the sweep, scaled by the tone's amplitude) and its growing part has the mode's shape: ω̄ₖ (main, tone ω), ω̄ₖ/n (super, nω), n·ω̄ₖ (sub, ω/n) or (ω̄ₖ − mΩ̄)/n (combination, nω + mΩ). Tone: the resonant tone; share: its part of the growth at the peak; corr.: the correlation of its growing part with the mode shapes in band; prominence: the peak over its higher surrounding valley. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω, about its centre (or by its tangent where the orbit is flat).</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th><th class=\"l\">tone</th><th>share</th><th>corr.</th><th>prominence</th></tr>");
+    for f in &found.resonances {
         let c = super::resonances::cells(f, z0);
         let left = [
-            false, true, true, false, true, true, true, false, true, false,
+            false, true, true, false, true, true, true, false, true, false, true, false, false,
+            false,
         ];
         h.push_str("<tr>");
         for (text, l) in c.iter().zip(left) {
@@ -455,10 +497,13 @@ fn index_html(
         h.push_str("</tr>");
     }
     h.push_str("</table>\n");
-    if found.is_empty() {
-        h.push_str("<p class=\"note\">No peak passed the prominence threshold.</p>\n");
+    if found.resonances.is_empty() {
+        h.push_str("<p class=\"note\">No candidate peak was named.</p>\n");
     }
-    h.push_str("<h3>Orbits and spectra at the resonances</h3>\n<p>Each orbit is the steady motion of the journal that moves most, over four periods of the support vibration, starting from the sweep's state at that frequency; beside it the spectra of all coordinates with their lines named as combinations mΩ + nω.</p>\n");
+    h.push_str(&unexplained_html(found, z0));
+    h.push_str(&resonance_figures_html(out));
+    h.push_str(&paper_table_html(paper_rows, z0));
+    h.push_str("<h3>Orbits and spectra at the resonances</h3>\n<p>Each orbit is the steady motion of the journal that moves most, over four periods of the support vibration: the steady state recomputed at the peak from the sweep's own state there; beside it the spectra of all coordinates with their lines named as combinations mΩ + nω. The title says where the loops differ from the paper's rule (n loops at ω̄ₖ/n) and why.</p>\n");
     for (title, orbit, spectrum) in orbit_files {
         h.push_str(&format!(
             "<h4>{}</h4><div class=\"grid\">{}{}</div>\n",
@@ -469,20 +514,107 @@ fn index_html(
     }
 
     h.push_str("<h2>The paper's orbits (Figs. 3–6)</h2>\n<p>The seed paper shows spindle orbits at ω̄ = 0.9858 (main resonance of its mode 3), 0.5619 and 0.3746 (its super-resonances ω̄₃/2 and ω̄₃/3, with two and three loops), and 0.5098 (a superposition of modes 3 and 5). The paper's own frequency ratios do not follow from its data (see the note below), so at these ω̄ this model is generally not at the same resonances; the orbits are shown to set beside the figures.</p>\n");
-    for (wb, j, fig, o) in paper {
+    for p in paper {
+        let (wb, j, fig) = (p.omega_bar, p.journal, p.figure);
         let stem = format!("orbit_{wb:.4}");
-        let loops = o
+        let loops = p
+            .orbit
             .as_ref()
-            .map_or("-".to_string(), |o| o.loops[*j].to_string());
+            .map_or("-".to_string(), |o| o.loops[j].to_string());
         h.push_str(&format!(
             "<h4>ω̄ = {wb} (paper's {fig}, journal {}): {loops} loop(s) per period</h4><div class=\"grid\">{}{}</div>\n",
-            ["A", "B"][*j],
+            ["A", "B"][j],
             inline_svg(out, &format!("{stem}.svg")),
             inline_svg(out, &format!("{stem}_spectrum.svg"))
         ));
     }
     h.push_str("<h2>Notes</h2>\n<ul class=\"note\"><li>The paper's race data fix the free contact angle at about 11.2°, so its α = 15° is taken as the contact angle under preload (interpretation A); preload, damping, unbalance, support amplitudes and spin are not in the paper and are the documented defaults of the configuration.</li><li>The paper's mode-3 super-resonances at ω̄ = 0.5619 and 0.3746 imply ω̄₃ ≈ 1.12, which its data do not give with any realistic preload: this report reproduces the paper's phenomena (soft main resonances, super-resonances at ω̄ₖ/n with n loops, superposed modes), not its numbers.</li><li>Files: <code>modes.csv</code>, <code>campbell.csv</code>, <code>sweep.csv</code>, <code>resonances.csv</code>, <code>orbit_*.csv</code>, <code>*_spectrum.csv</code>, <code>summary.json</code>.</li></ul>\n</body></html>\n");
     Ok(h)
+}
+
+/// The paper's list beside this model's, as JSON.
+fn paper_json(p: &PaperRow, z0: f64) -> serde_json::Value {
+    json!({
+        "paper": p.paper,
+        "linear_omega_bar": if p.linear_omega_bar.is_finite() { Some(p.linear_omega_bar) } else { None },
+        "reproduced": p.reproduced,
+        "found": p.found.iter().map(|(w, l)| json!({"omega_bar": w, "label": l})).collect::<Vec<_>>(),
+        "prominence": p.strength.map(|s| s.0),
+        "p2p": p.strength.map(|s| s.1 / z0),
+        "coordinate": p.strength.map(|s| super::sweep::COORDS[s.2]),
+        "reason": p.reason,
+    })
+}
+
+/// The candidates nothing explains, with their evidence.
+fn unexplained_html(found: &ResonanceStudy, z0: f64) -> String {
+    if found.unexplained.is_empty() {
+        return String::new();
+    }
+    let mut h = format!(
+        "<h3>Unexplained candidates</h3>\n<p class=\"note\">{} of {} candidate peaks fit no mode: their growing tone lies outside every mode's band or lacks the mode's shape. They are listed, not forced into a label.</p>\n<table><tr><th>ω̄</th><th class=\"l\">in</th><th>p2p / z0</th><th>prominence</th><th class=\"l\">why</th></tr>",
+        found.unexplained.len(),
+        found.candidates
+    );
+    for f in &found.unexplained {
+        let r = &f.resonance;
+        h.push_str(&format!(
+            "<tr><td>{:.4}</td><td class=\"l\">{}</td><td>{:.4}</td><td>{:.3}</td><td class=\"l\">{}</td></tr>",
+            r.omega_bar,
+            super::sweep::COORDS[r.coordinate],
+            r.p2p_m / z0,
+            r.prominence,
+            esc(r.note.as_deref().unwrap_or(""))
+        ));
+    }
+    h.push_str("</table>\n");
+    h
+}
+
+/// The Fig. 2-like figures: y_B (log and linear) and the other coordinates.
+fn resonance_figures_html(out: &Path) -> String {
+    let mut h = String::from("<h3>The resonances at their peaks (as the paper's Fig. 2)</h3>\n<p>The frequency response of y<sub>B</sub> with every named resonance labelled at its peak, on a logarithmic and a linear scale; below, every other coordinate with the resonances that peak in it (files <code>resonances_&lt;coordinate&gt;[_linear].svg/png</code>).</p>\n");
+    h.push_str(&inline_svg(out, "resonances_yB.svg"));
+    h.push_str(&inline_svg(out, "resonances_yB_linear.svg"));
+    h.push_str("<div class=\"grid\">");
+    for c in ["xA", "yA", "xB", "zA"] {
+        h.push_str(&inline_svg(out, &format!("resonances_{c}.svg")));
+    }
+    h.push_str("</div>\n");
+    h
+}
+
+/// The paper's list beside this model's.
+fn paper_table_html(rows: &[PaperRow], z0: f64) -> String {
+    let mut h = String::from("<h3>The paper's resonances beside this model's</h3>\n<p>The seed paper lists resonances at ω̄₃, ω̄₃/2, ω̄₃/3, ω̄₃/4, ω̄₃/5, ω̄₄, ω̄₅, ω̄₅/2, ω̄₅/3 and small peaks at other fractions of ω̄₄ and ω̄₅. Each is reproduced here when a peak is named with the same mode (or its whirl partner, indistinguishable by frequency) and order; otherwise the reason is given. Frequencies are this model's (its ω̄₃ ≈ 2.26, not the paper's ≈ 1.12).</p>\n<table><tr><th class=\"l\">paper</th><th>ω̄ (linear)</th><th class=\"l\">reproduced</th><th class=\"l\">where</th><th>prominence</th><th>p2p / z0</th><th class=\"l\">remark / why not</th></tr>");
+    for p in rows {
+        let lin = if p.linear_omega_bar.is_finite() {
+            format!("{:.4}", p.linear_omega_bar)
+        } else {
+            String::new()
+        };
+        let wher = p
+            .found
+            .iter()
+            .map(|(w, l)| format!("{l} at {w:.3}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let (prom, p2p) = p.strength.map_or((String::new(), String::new()), |s| {
+            (
+                format!("{:.3}", s.0),
+                format!("{:.4} ({})", s.1 / z0, super::sweep::COORDS[s.2]),
+            )
+        });
+        h.push_str(&format!(
+            "<tr><td class=\"l\">{}</td><td>{lin}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{prom}</td><td>{p2p}</td><td class=\"l\">{}</td></tr>",
+            esc(&p.paper),
+            if p.reproduced { "yes" } else { "no" },
+            esc(&wher),
+            esc(&p.reason)
+        ));
+    }
+    h.push_str("</table>\n");
+    h
 }
 
 /// A sentence on how the sweep's points were obtained and how accurate they are, from the

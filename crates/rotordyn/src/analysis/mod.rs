@@ -17,6 +17,7 @@ pub mod modes;
 pub mod observe;
 pub mod options;
 pub mod orbit;
+pub mod report;
 pub mod resonance;
 pub mod steady;
 pub mod sweep;

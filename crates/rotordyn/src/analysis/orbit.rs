@@ -180,27 +180,7 @@ pub fn loops(xy: &[(f64, f64)]) -> usize {
     if xy.len() < 4 {
         return 0;
     }
-    let mut turn = 0.0;
-    let mut prev: Option<f64> = None;
-    for w in xy.windows(2) {
-        let (dx, dy) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
-        if dx == 0.0 && dy == 0.0 {
-            continue;
-        }
-        let a = dy.atan2(dx);
-        if let Some(p) = prev {
-            let mut d = a - p;
-            while d > std::f64::consts::PI {
-                d -= 2.0 * std::f64::consts::PI;
-            }
-            while d < -std::f64::consts::PI {
-                d += 2.0 * std::f64::consts::PI;
-            }
-            turn += d;
-        }
-        prev = Some(a);
-    }
-    (turn.abs() / (2.0 * std::f64::consts::PI)).round() as usize
+    (tangent_turns(xy) / (2.0 * std::f64::consts::PI)).round() as usize
 }
 
 /// How a journal orbit turns, over a record of several periods 2π/ω.

@@ -318,6 +318,32 @@ fn a_resumed_study_keeps_the_finished_points() {
 }
 
 #[test]
+fn a_smaller_study_in_the_same_folder_leaves_no_point_of_the_larger_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
+    ok(&["study", "m.toml", "--out", "o", "--quiet"], p);
+    let small = MODES_STUDY.replace("to = 1.0, points = 3", "to = 0.0, points = 1");
+    std::fs::write(p.join("s.toml"), small).unwrap();
+    // a folder that is not a point is not the study's to remove
+    std::fs::create_dir_all(p.join("o/points/notes")).unwrap();
+    ok(&["study", "s.toml", "--out", "o", "--quiet"], p);
+    let mut left: Vec<String> = std::fs::read_dir(p.join("o/points"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["000000", "000001", "notes"]);
+    let rows = std::fs::read_to_string(p.join("o/study.csv")).unwrap();
+    let indices: std::collections::BTreeSet<&str> = rows
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(indices.into_iter().collect::<Vec<_>>(), ["0", "1"]);
+}
+
+#[test]
 fn a_failing_point_is_recorded_and_the_study_exits_1() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();

@@ -188,6 +188,19 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
         crate::output::start_run(out, "study", &[]);
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    if shard.is_none() {
+        // the folders of a larger grid run here before would sit beside this study's points
+        let stale = point::prune_beyond(out, total)
+            .with_context(|| format!("cannot tidy {}", out.join("points").display()))?;
+        if !stale.is_empty() && !cli.quiet {
+            eprintln!(
+                "study: removed {} point folder(s) of an earlier, larger grid (points {}…{})",
+                stale.len(),
+                stale[0],
+                stale[stale.len() - 1]
+            );
+        }
+    }
     crate::interrupt::stoppable();
     let stop = crate::interrupt::flag();
 

@@ -56,6 +56,36 @@ pub fn folder(out: &Path, index: usize) -> PathBuf {
     out.join("points").join(format!("{index:06}"))
 }
 
+/// Removes the point folders of `out` whose index is `total` or more: what an earlier run of a
+/// larger grid left there, which no row of this study describes. Folders whose name is not a
+/// point index are left alone.
+pub fn prune_beyond(out: &Path, total: usize) -> std::io::Result<Vec<usize>> {
+    let dir = out.join("points");
+    let mut removed = Vec::new();
+    let entries = match std::fs::read_dir(&dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(removed),
+        Err(e) => return Err(e),
+    };
+    for entry in entries {
+        let entry = entry?;
+        let name = entry.file_name();
+        let Some(index) = name
+            .to_str()
+            .filter(|n| n.len() == 6 && n.bytes().all(|b| b.is_ascii_digit()))
+            .and_then(|n| n.parse::<usize>().ok())
+        else {
+            continue;
+        };
+        if index >= total && entry.file_type()?.is_dir() {
+            std::fs::remove_dir_all(entry.path())?;
+            removed.push(index);
+        }
+    }
+    removed.sort_unstable();
+    Ok(removed)
+}
+
 /// What the child process is given besides the point's folder and format.
 #[derive(Debug, Clone)]
 pub struct Invocation {

@@ -51,6 +51,7 @@
 
 mod arclength;
 mod driver;
+mod fixed;
 mod options;
 mod point;
 #[cfg(test)]
@@ -59,6 +60,7 @@ pub mod workspace;
 
 pub use arclength::PseudoArclength;
 pub use driver::{trace, Branch, ObserverControl, StopReason};
+pub use fixed::{linear_guess, solve_at};
 pub use options::{ContinuationError, ContinuationOptions};
 pub use point::{Fold, Point};
 

@@ -43,7 +43,7 @@ pub use homotopy::{solve_by_amplitude_homotopy, AmplitudeHomotopy, HomotopyOptio
 
 use crate::numerics::hbm::aft::{cos_index, sin_index, Aft};
 use crate::numerics::hbm::forced::PeriodicallyForced;
-use crate::numerics::linalg::DenseLu;
+use crate::numerics::linalg::NewtonFailure;
 
 /// How [`HarmonicBalance::residual_and_jacobian`] computes `∂R/∂Ω`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -438,23 +438,18 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
         tol: f64,
         max_iter: usize,
     ) -> Result<usize, HbmError> {
-        let m = self.unknowns();
-        let mut jw = vec![0.0; m];
-        crate::numerics::linalg::newton(x, tol, max_iter, |x, r, jx| {
-            self.residual_and_jacobian(x, omega, r, jx, &mut jw)
-        })
-        .map_err(|f| match f {
-            crate::numerics::linalg::NewtonFailure::NotConverged {
-                iterations,
-                residual_norm,
-            } => HbmError::NotConverged {
-                iterations,
-                residual_norm,
+        crate::numerics::continuation::solve_at(self, x, omega, tol, max_iter).map_err(
+            |f| match f {
+                NewtonFailure::NotConverged {
+                    iterations,
+                    residual_norm,
+                } => HbmError::NotConverged {
+                    iterations,
+                    residual_norm,
+                },
+                NewtonFailure::Singular => HbmError::SingularJacobian { omega },
             },
-            crate::numerics::linalg::NewtonFailure::Singular => {
-                HbmError::SingularJacobian { omega }
-            }
-        })
+        )
     }
 
     /// One Newton step from `X = 0`: the response of the system linearised about `q = 0`
@@ -464,17 +459,8 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
     ///
     /// [`HbmError::SingularJacobian`] at a resonance of the undamped linearisation.
     pub fn linearized_guess(&mut self, omega: f64) -> Result<Vec<f64>, HbmError> {
-        let m = self.unknowns();
-        let x = vec![0.0; m];
-        let mut r = vec![0.0; m];
-        let mut jx = vec![0.0; m * m];
-        let mut jw = vec![0.0; m];
-        self.residual_and_jacobian(&x, omega, &mut r, &mut jx, &mut jw);
-        let lu = DenseLu::new(&jx, m);
-        if !lu.solve_in_place(&mut r) {
-            return Err(HbmError::SingularJacobian { omega });
-        }
-        Ok(r.iter().map(|v| -v).collect())
+        crate::numerics::continuation::linear_guess(self, omega)
+            .ok_or(HbmError::SingularJacobian { omega })
     }
 }
 

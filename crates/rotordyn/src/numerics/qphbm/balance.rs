@@ -37,7 +37,7 @@ use super::aft2::Aft2;
 use super::forced::QuasiPeriodicallyForced;
 use super::lattice::{cos_index, sin_index, HarmonicSet, Truncation};
 use crate::numerics::continuation::ContinuationProblem;
-use crate::numerics::linalg::{norm2, DenseLu};
+use crate::numerics::linalg::{norm2, DenseLu, NewtonFailure};
 
 /// Failures of the fixed-frequency Newton solver.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -358,13 +358,9 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
         tol: f64,
         max_iter: usize,
     ) -> Result<usize, QpError> {
-        let m = self.unknowns();
-        let mut jw = vec![0.0; m];
-        crate::numerics::linalg::newton(x, tol, max_iter, |x, r, jx| {
-            self.residual_and_jacobian(x, omega2, r, jx, &mut jw)
-        })
-        .map_err(|f| match f {
-            crate::numerics::linalg::NewtonFailure::NotConverged {
+        crate::numerics::continuation::solve_at(self, x, omega2, tol, max_iter).map_err(|f| match f
+        {
+            NewtonFailure::NotConverged {
                 iterations,
                 residual_norm,
             } => QpError::NotConverged {
@@ -372,9 +368,7 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
                 iterations,
                 residual_norm,
             },
-            crate::numerics::linalg::NewtonFailure::Singular => {
-                QpError::SingularJacobian { omega2 }
-            }
+            NewtonFailure::Singular => QpError::SingularJacobian { omega2 },
         })
     }
 
@@ -384,17 +378,8 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
     ///
     /// [`QpError::SingularJacobian`].
     pub fn linearized_guess(&mut self, omega2: f64) -> Result<Vec<f64>, QpError> {
-        let m = self.unknowns();
-        let x = vec![0.0; m];
-        let mut r = vec![0.0; m];
-        let mut jx = vec![0.0; m * m];
-        let mut jw = vec![0.0; m];
-        self.residual_and_jacobian(&x, omega2, &mut r, &mut jx, &mut jw);
-        let lu = DenseLu::new(&jx, m);
-        if !lu.solve_in_place(&mut r) {
-            return Err(QpError::SingularJacobian { omega2 });
-        }
-        Ok(r.iter().map(|v| -v).collect())
+        crate::numerics::continuation::linear_guess(self, omega2)
+            .ok_or(QpError::SingularJacobian { omega2 })
     }
 
     /// Share of the outer shell of harmonics ([`Truncation::on_shell`]) in the norm of all

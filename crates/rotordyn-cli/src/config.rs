@@ -1,12 +1,16 @@
 //! The TOML configuration: the embedded default (the seed paper's case), files laid over it,
 //! `--set key.path=value` overrides, validation with the key path in every message.
 
+use rotordyn::analysis::campbell::CampbellOptions;
+use rotordyn::analysis::steady::SteadyOptions;
 use rotordyn::model::bearing::BallBearingSpec;
 use rotordyn::model::pair::{Cage, PairSpec, Preload};
 use rotordyn::model::rotor::RotorGeometry;
 use rotordyn::model::system::{BearingSpec, Gravity, Spin, SystemSpec};
 use rotordyn::model::{Field, ModelError};
+use serde::de::DeserializeOwned;
 use serde::Deserialize;
+use std::convert::Infallible;
 use std::fmt;
 use std::path::Path;
 use toml::{Table, Value};
@@ -89,19 +93,18 @@ fn err(msg: impl Into<String>) -> ConfigError {
     ConfigError(msg.into())
 }
 
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// The configuration as the engine's types.
+#[derive(Debug, Clone)]
 pub struct Config {
-    pub rotor: RotorCfg,
-    pub bearing: BearingCfg,
-    pub preload: PreloadCfg,
-    pub damping: DampingCfg,
-    pub excitation: ExcitationCfg,
-    pub gravity: GravityCfg,
-    pub campbell: CampbellCfg,
-    pub sweep: SweepCfg,
+    /// `[rotor]`, `[bearing]`, `[preload]`, `[damping]`, `[excitation]` and `[gravity]`.
+    pub spec: SystemSpec,
+    /// `[campbell]`.
+    pub campbell: CampbellOptions,
+    /// `[sweep]`.
+    pub sweep: SweepConfig,
 }
 
+/// `sweep.direction`: the directions of `rotordyn sweep` (`both` runs up and down in parallel).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum DirectionCfg {
@@ -110,6 +113,7 @@ pub enum DirectionCfg {
     Both,
 }
 
+/// `sweep.start`: where each point of a sweep starts from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum StartCfg {
@@ -117,123 +121,7 @@ pub enum StartCfg {
     Rest,
 }
 
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SweepCfg {
-    pub omega_bar_from: f64,
-    pub omega_bar_to: f64,
-    pub points: i64,
-    pub direction: DirectionCfg,
-    pub start: StartCfg,
-    pub rtol: f64,
-    pub atol: f64,
-    pub window_periods: f64,
-    pub max_window_periods: f64,
-    pub steady_tolerance: f64,
-    pub error_floor: f64,
-    pub min_decay_times: f64,
-    pub phase_resolution_deg: f64,
-    pub shooting: bool,
-    pub lock_max_denominator: i64,
-    pub max_windows: i64,
-    pub displacement_bound_z0: f64,
-}
-
-impl SweepCfg {
-    /// The engine's steady-state options, validated; `z0` is the reference length (m).
-    pub fn steady_options(
-        &self,
-        z0: f64,
-    ) -> Result<rotordyn::analysis::steady::SteadyOptions, ConfigError> {
-        let pos = |key: &str, v: f64| -> Result<f64, ConfigError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(err(format!(
-                    "sweep.{key}: must be a positive finite number, got {v}"
-                )))
-            }
-        };
-        let rtol = pos("rtol", self.rtol)?;
-        let atol = pos("atol", self.atol)?;
-        if !(1e-14..=0.1).contains(&rtol) {
-            return Err(err(format!(
-                "sweep.rtol: must lie in [1e-14, 0.1], got {rtol}"
-            )));
-        }
-        let window_periods = pos("window_periods", self.window_periods)?;
-        let max_window_periods = pos("max_window_periods", self.max_window_periods)?;
-        if max_window_periods < window_periods {
-            return Err(err(format!(
-                "sweep.max_window_periods: must be ≥ sweep.window_periods = {window_periods}, got {max_window_periods}"
-            )));
-        }
-        let tolerance = pos("steady_tolerance", self.steady_tolerance)?;
-        if tolerance > 0.1 {
-            return Err(err(format!(
-                "sweep.steady_tolerance: must lie in (0, 0.1], got {tolerance}"
-            )));
-        }
-        if !(self.error_floor.is_finite() && (0.0..=1.0).contains(&self.error_floor)) {
-            return Err(err(format!(
-                "sweep.error_floor: must lie in [0, 1], got {}",
-                self.error_floor
-            )));
-        }
-        if !(self.min_decay_times.is_finite() && (0.0..=1000.0).contains(&self.min_decay_times)) {
-            return Err(err(format!(
-                "sweep.min_decay_times: must lie in [0, 1000], got {}",
-                self.min_decay_times
-            )));
-        }
-        let res = self.phase_resolution_deg;
-        if !(res.is_finite() && (0.1..=360.0).contains(&res)) {
-            return Err(err(format!(
-                "sweep.phase_resolution_deg: must lie in [0.1, 360], got {res}"
-            )));
-        }
-        if !(2..=100_000).contains(&self.max_windows) {
-            return Err(err(format!(
-                "sweep.max_windows: must be between 2 and 100000, got {}",
-                self.max_windows
-            )));
-        }
-        Ok(rotordyn::analysis::steady::SteadyOptions {
-            rtol,
-            atol,
-            window_periods,
-            max_window_periods,
-            tolerance,
-            error_floor: self.error_floor,
-            min_decay_times: self.min_decay_times,
-            phase_resolution_deg: res,
-            shooting: self.shooting,
-            lock_max_denominator: match self.lock_max_denominator {
-                q @ 0..=64 => q as u64,
-                q => {
-                    return Err(err(format!(
-                        "sweep.lock_max_denominator: must be between 0 and 64, got {q}"
-                    )))
-                }
-            },
-            max_windows: self.max_windows as usize,
-            displacement_bound_m: pos("displacement_bound_z0", self.displacement_bound_z0)? * z0,
-        })
-    }
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RotorCfg {
-    pub shaft_length_m: f64,
-    pub shaft_diameter_m: f64,
-    pub shaft_density_kg_m3: f64,
-    pub disk_position_m: f64,
-    pub disk_mass_kg: f64,
-    pub disk_diametral_inertia_kg_m2: f64,
-    pub disk_polar_inertia_kg_m2: f64,
-}
-
+/// `bearing.model`: which variant of the engine's [`BearingSpec`] the `[bearing]` table gives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BearingModel {
@@ -241,70 +129,54 @@ pub enum BearingModel {
     Linear,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum CageCfg {
-    Fixed,
-    Rotating,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BearingCfg {
-    pub model: BearingModel,
-    pub outer_race_radius_m: f64,
-    pub inner_race_radius_m: f64,
-    pub groove_radius_m: f64,
-    pub ball_diameter_m: f64,
-    pub ball_count: i64,
-    pub youngs_modulus_pa: f64,
-    pub poisson_ratio: f64,
-    pub free_contact_angle_deg: Option<f64>,
-    pub kn_n_per_m1_5: Option<f64>,
-    pub tilt: bool,
-    pub cage: CageCfg,
-    pub cage_phase_deg: f64,
-    pub radial_stiffness_n_m: Option<f64>,
-    pub axial_stiffness_n_m: Option<f64>,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PreloadCfg {
-    pub force_n: Option<f64>,
-    pub axial_approach_m: Option<f64>,
-    pub contact_angle_deg: Option<f64>,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DampingCfg {
-    pub coefficient_n_s_m: f64,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ExcitationCfg {
-    pub unbalance_eccentricity_m: f64,
-    pub support_acceleration_m_s2: [f64; 5],
-    pub spin_bar: Option<f64>,
-    pub spin_rad_s: Option<f64>,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GravityCfg {
-    pub enabled: bool,
-    pub acceleration_m_s2: f64,
-    pub direction: [f64; 3],
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CampbellCfg {
-    pub spin_bar_from: f64,
-    pub spin_bar_to: f64,
+/// `[sweep]`: the grid of `rotordyn sweep` beside the engine's [`SteadyOptions`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepConfig {
+    /// `sweep.omega_bar_from`: first ω̄ = ω/ω₁ of the grid.
+    pub omega_bar_from: f64,
+    /// `sweep.omega_bar_to`: last ω̄ of the grid.
+    pub omega_bar_to: f64,
+    /// `sweep.points`: points per direction.
     pub points: i64,
+    /// `sweep.direction`.
+    pub direction: DirectionCfg,
+    /// `sweep.start`.
+    pub start: StartCfg,
+    /// `sweep.displacement_bound_z0`: the displacement bound in reference lengths z0, which
+    /// are known once the system is assembled.
+    pub displacement_bound_z0: f64,
+    /// The other keys: the engine's options under their serde names; the displacement bound
+    /// in metres is not a key, [`SweepConfig::steady_options`] sets it.
+    steady: SteadyOptions,
+}
+
+impl SweepConfig {
+    /// The engine's steady-state options with the displacement bound `displacement_bound_z0 ·
+    /// z0` (`z0`: the reference length, m), checked by [`SteadyOptions::validate`]; the error
+    /// names the TOML key.
+    pub fn steady_options(&self, z0: f64) -> Result<SteadyOptions, ConfigError> {
+        let opts = SteadyOptions {
+            displacement_bound_m: self.displacement_bound_z0 * z0,
+            ..self.steady
+        };
+        opts.validate().map_err(|e| match e.field {
+            "displacement_bound_m" => err(format!(
+                "sweep.displacement_bound_z0: {} (displacement_bound_z0 · z0, z0 = {z0:e} m)",
+                e.reason
+            )),
+            field => err(format!("{}: {}", steady_key(field), e.reason)),
+        })?;
+        Ok(opts)
+    }
+}
+
+/// The TOML key of a [`SteadyOptions`] field.
+fn steady_key(field: &str) -> String {
+    match field {
+        "tolerance" => "sweep.steady_tolerance".into(),
+        "displacement_bound_m" => "sweep.displacement_bound_z0".into(),
+        other => format!("sweep.{other}"),
+    }
 }
 
 /// Where the configuration came from, for messages and reports.
@@ -366,54 +238,15 @@ pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Loaded, ConfigError>
     if !sets.is_empty() {
         source.push_str(&format!(" with {} --set override(s)", sets.len()));
     }
-    let config: Config =
-        serde_path_to_error::deserialize(Value::Table(table.clone())).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner().to_string();
-            // toml appends "in `path`" on its own line; the path leads our message already
-            let inner = inner
-                .lines()
-                .filter(|l| !l.trim_start().starts_with("in `"))
-                .collect::<Vec<_>>()
-                .join(" ");
-            if path == "." || path.is_empty() {
-                err(format!("configuration: {inner}"))
-            } else {
-                err(format!("{path}: {inner}"))
-            }
-        })?;
-    check_exclusive(&config)?;
-    crate::validate::validate_config(&table, &config)?;
+    // ranges first (they need only numbers), then the types into the engine's, then relations
+    crate::validate::check_rules(&table)?;
+    let config = Config::from_table(&table)?;
+    crate::validate::cross_checks(&table, &config)?;
     Ok(Loaded {
         config,
         table,
         source,
     })
-}
-
-fn check_exclusive(c: &Config) -> Result<(), ConfigError> {
-    let p = &c.preload;
-    let n = [
-        p.force_n.is_some(),
-        p.axial_approach_m.is_some(),
-        p.contact_angle_deg.is_some(),
-    ]
-    .iter()
-    .filter(|b| **b)
-    .count();
-    if n != 1 {
-        return Err(err(
-            "preload: give exactly one of `preload.force_n`, `preload.axial_approach_m`, \
-             `preload.contact_angle_deg`",
-        ));
-    }
-    let e = &c.excitation;
-    if e.spin_bar.is_some() == e.spin_rad_s.is_some() {
-        return Err(err(
-            "excitation: give exactly one of `excitation.spin_bar`, `excitation.spin_rad_s`",
-        ));
-    }
-    Ok(())
 }
 
 fn get_path<'a>(t: &'a Table, path: &str) -> Option<&'a Value> {
@@ -489,97 +322,332 @@ fn apply_set(table: &mut Table, set: &str) -> Result<(), ConfigError> {
 }
 
 impl Config {
-    /// The engine's specification.
-    pub fn to_spec(&self) -> Result<SystemSpec, ConfigError> {
-        let r = &self.rotor;
-        let b = &self.bearing;
-        let ball_count = usize::try_from(b.ball_count).map_err(|_| {
-            err(format!(
-                "bearing.ball_count: must be a positive integer, got {}",
-                b.ball_count
-            ))
-        })?;
-        let preload = match (
-            self.preload.force_n,
-            self.preload.axial_approach_m,
-            self.preload.contact_angle_deg,
-        ) {
-            (Some(f), _, _) => Preload::ForceN(f),
-            (_, Some(z), _) => Preload::AxialApproachM(z),
-            (_, _, Some(a)) => Preload::ContactAngleDeg(a),
-            _ => unreachable!("checked on load"),
-        };
-        let bearing = match b.model {
+    /// Reads the merged table section by section into the engine's types (see the module
+    /// docs); every error names the key.
+    pub fn from_table(table: &Table) -> Result<Self, ConfigError> {
+        let mut root = Section::root(table.clone());
+
+        let rotor: RotorGeometry = root.section("rotor")?.all()?;
+
+        let mut b = root.section("bearing")?;
+        let model: BearingModel = b.key("model")?;
+        let ball: BallBearingSpec = b.fields(&[])?;
+        let tilt: bool = b.key("tilt")?;
+        let cage: Cage = b.key("cage")?;
+        let cage_phase_deg: f64 = b.key("cage_phase_deg")?;
+        let radial: Option<f64> = b.optional_key("radial_stiffness_n_m")?;
+        let axial: Option<f64> = b.optional_key("axial_stiffness_n_m")?;
+        b.finish()?;
+
+        let preload: Preload = root.section("preload")?.all_one_of()?;
+
+        let mut d = root.section("damping")?;
+        let damping_n_s_m: f64 = d.key("coefficient_n_s_m")?;
+        d.finish()?;
+
+        let mut e = root.section("excitation")?;
+        let unbalance_eccentricity_m: f64 = e.key("unbalance_eccentricity_m")?;
+        let support_acceleration_m_s2: [f64; 5] = e.key("support_acceleration_m_s2")?;
+        let spin: Spin = e.one_of()?;
+        e.finish()?;
+
+        let mut g = root.section("gravity")?;
+        let enabled: bool = g.key("enabled")?;
+        // read (and so checked) even when off, so that a typo does not wait for the day it is on
+        let gravity: Gravity = g.fields(&[])?;
+        g.finish()?;
+
+        let campbell: CampbellOptions = root.section("campbell")?.all()?;
+
+        let mut sw = root.section("sweep")?;
+        let omega_bar_from: f64 = sw.key("omega_bar_from")?;
+        let omega_bar_to: f64 = sw.key("omega_bar_to")?;
+        let points: i64 = sw.key("points")?;
+        let direction: DirectionCfg = sw.key("direction")?;
+        let start: StartCfg = sw.key("start")?;
+        let steady: SteadyOptions = sw.fields(&["displacement_bound_m"])?;
+        let displacement_bound_z0: f64 = sw.key("displacement_bound_z0")?;
+        sw.finish()?;
+        root.finish()?;
+
+        let bearing = match model {
             BearingModel::Ball => BearingSpec::Ball(PairSpec {
-                bearing: BallBearingSpec {
-                    outer_race_radius_m: b.outer_race_radius_m,
-                    inner_race_radius_m: b.inner_race_radius_m,
-                    groove_radius_m: b.groove_radius_m,
-                    ball_diameter_m: b.ball_diameter_m,
-                    ball_count,
-                    youngs_modulus_pa: b.youngs_modulus_pa,
-                    poisson_ratio: b.poisson_ratio,
-                    free_contact_angle_deg: b.free_contact_angle_deg,
-                    kn_override_n_per_m1_5: b.kn_n_per_m1_5,
-                },
+                bearing: ball,
                 preload,
-                tilt: b.tilt,
-                cage: match b.cage {
-                    CageCfg::Fixed => Cage::Fixed,
-                    CageCfg::Rotating => Cage::Rotating,
-                },
-                cage_phase_deg: b.cage_phase_deg,
+                tilt,
+                cage,
+                cage_phase_deg,
             }),
             BearingModel::Linear => BearingSpec::Linear {
-                radial_stiffness_n_m: b.radial_stiffness_n_m.ok_or_else(|| {
+                radial_stiffness_n_m: radial.ok_or_else(|| {
                     err("bearing.radial_stiffness_n_m: required when bearing.model = \"linear\"")
                 })?,
-                axial_stiffness_n_m: b.axial_stiffness_n_m.ok_or_else(|| {
+                axial_stiffness_n_m: axial.ok_or_else(|| {
                     err("bearing.axial_stiffness_n_m: required when bearing.model = \"linear\"")
                 })?,
             },
         };
-        // gravity is checked even when off, so that a typo does not wait for the day it is on
-        let g = &self.gravity;
-        if !(g.acceleration_m_s2.is_finite() && g.acceleration_m_s2 >= 0.0) {
-            return Err(err(format!(
-                "gravity.acceleration_m_s2: must be a finite number ≥ 0, got {}",
-                g.acceleration_m_s2
-            )));
-        }
-        let norm = g.direction.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !norm.is_finite() || norm == 0.0 {
-            return Err(err(format!(
-                "gravity.direction: must be a non-zero finite vector, got {:?}",
-                g.direction
-            )));
-        }
-        let e = &self.excitation;
-        let spin = match (e.spin_bar, e.spin_rad_s) {
-            (Some(s), _) => Spin::Bar(s),
-            (_, Some(w)) => Spin::RadPerS(w),
-            _ => unreachable!("checked on load"),
-        };
-        Ok(SystemSpec {
-            rotor: RotorGeometry {
-                shaft_length_m: r.shaft_length_m,
-                shaft_diameter_m: r.shaft_diameter_m,
-                shaft_density_kg_m3: r.shaft_density_kg_m3,
-                disk_position_m: r.disk_position_m,
-                disk_mass_kg: r.disk_mass_kg,
-                disk_diametral_inertia_kg_m2: r.disk_diametral_inertia_kg_m2,
-                disk_polar_inertia_kg_m2: r.disk_polar_inertia_kg_m2,
+        Ok(Config {
+            spec: SystemSpec {
+                rotor,
+                bearing,
+                damping_n_s_m,
+                unbalance_eccentricity_m,
+                support_acceleration_m_s2,
+                spin,
+                gravity: enabled.then_some(gravity),
             },
-            bearing,
-            damping_n_s_m: self.damping.coefficient_n_s_m,
-            unbalance_eccentricity_m: e.unbalance_eccentricity_m,
-            support_acceleration_m_s2: e.support_acceleration_m_s2,
-            spin,
-            gravity: self.gravity.enabled.then_some(Gravity {
-                acceleration_m_s2: self.gravity.acceleration_m_s2,
-                direction: self.gravity.direction,
-            }),
+            campbell,
+            sweep: SweepConfig {
+                omega_bar_from,
+                omega_bar_to,
+                points,
+                direction,
+                start,
+                displacement_bound_z0,
+                steady,
+            },
         })
+    }
+
+    /// The engine's specification (built and checked when the configuration was loaded).
+    pub fn to_spec(&self) -> Result<SystemSpec, Infallible> {
+        Ok(self.spec.clone())
+    }
+}
+
+/// One table of the configuration, read part by part: single keys of the TOML layout, or the
+/// keys of an engine type (its serde names) read as that type. What no part asked for is an
+/// unknown key, refused by [`Section::finish`] with the keys that are known.
+struct Section {
+    /// The dotted path of the table (`""` for the root).
+    path: String,
+    table: Table,
+    /// The keys asked for, in order, for the message about an unknown one.
+    known: Vec<&'static str>,
+}
+
+impl Section {
+    fn root(table: Table) -> Self {
+        Section {
+            path: String::new(),
+            table,
+            known: Vec::new(),
+        }
+    }
+
+    /// `name.key` (or `key` at the root).
+    fn at(&self, key: &str) -> String {
+        if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        }
+    }
+
+    /// The sub-table `name`.
+    fn section(&mut self, name: &'static str) -> Result<Section, ConfigError> {
+        let path = self.at(name);
+        self.known.push(name);
+        match self.table.remove(name) {
+            Some(Value::Table(table)) => Ok(Section {
+                path,
+                table,
+                known: Vec::new(),
+            }),
+            Some(other) => Err(err(format!(
+                "{path}: invalid type: {} `{other}`, expected a table",
+                other.type_str()
+            ))),
+            None => Err(err(format!("{}: missing table `{name}`", self.here()))),
+        }
+    }
+
+    /// The path for a message about the table itself.
+    fn here(&self) -> &str {
+        if self.path.is_empty() {
+            "configuration"
+        } else {
+            &self.path
+        }
+    }
+
+    /// A required key of the layout.
+    fn key<T: DeserializeOwned>(&mut self, key: &'static str) -> Result<T, ConfigError> {
+        self.optional_key(key)?
+            .ok_or_else(|| err(format!("{}: missing field `{key}`", self.here())))
+    }
+
+    /// An optional key of the layout.
+    fn optional_key<T: DeserializeOwned>(
+        &mut self,
+        key: &'static str,
+    ) -> Result<Option<T>, ConfigError> {
+        self.known.push(key);
+        self.table
+            .remove(key)
+            .map(|v| read_at(v, &self.at(key)))
+            .transpose()
+    }
+
+    /// The keys of the engine struct `T` (its serde field names but `hidden`, fields that the
+    /// layout gives otherwise), read as one `T`.
+    fn fields<T: DeserializeOwned>(&mut self, hidden: &[&str]) -> Result<T, ConfigError> {
+        let mut part = Table::new();
+        for &name in serde_names::<T>() {
+            if hidden.contains(&name) {
+                continue;
+            }
+            self.known.push(name);
+            if let Some(v) = self.table.remove(name) {
+                part.insert(name.to_string(), v);
+            }
+        }
+        read_at(Value::Table(part), &self.path)
+    }
+
+    /// The whole table as the engine struct `T`.
+    fn all<T: DeserializeOwned>(mut self) -> Result<T, ConfigError> {
+        let v = self.fields(&[])?;
+        self.finish()?;
+        Ok(v)
+    }
+
+    /// Exactly one of the keys of the engine enum `T` (its serde variant names, each holding
+    /// the variant's value), read as that variant.
+    fn one_of<T: DeserializeOwned>(&mut self) -> Result<T, ConfigError> {
+        let names = serde_names::<T>();
+        self.known.extend_from_slice(names);
+        let given: Vec<&str> = names
+            .iter()
+            .copied()
+            .filter(|n| self.table.contains_key(*n))
+            .collect();
+        if given.len() != 1 {
+            return Err(err(format!(
+                "{}: give exactly one of {}",
+                self.here(),
+                names
+                    .iter()
+                    .map(|n| format!("`{}`", self.at(n)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        let mut part = Table::new();
+        part.insert(
+            given[0].to_string(),
+            self.table.remove(given[0]).expect("present"),
+        );
+        read_at(Value::Table(part), &self.path)
+    }
+
+    /// The whole table as one variant of the engine enum `T`.
+    fn all_one_of<T: DeserializeOwned>(mut self) -> Result<T, ConfigError> {
+        // an unknown key first: it may be the misspelt variant
+        let names = serde_names::<T>();
+        if let Some(key) = self.table.keys().find(|k| !names.contains(&k.as_str())) {
+            self.known.extend_from_slice(names);
+            return Err(self.unknown(key));
+        }
+        self.one_of()
+    }
+
+    /// Refuses the keys that no part asked for.
+    fn finish(&self) -> Result<(), ConfigError> {
+        match self.table.keys().next() {
+            None => Ok(()),
+            Some(key) => Err(self.unknown(key)),
+        }
+    }
+
+    /// `key` is none of the known keys: serde's message for an unknown field.
+    fn unknown(&self, key: &str) -> ConfigError {
+        let quoted: Vec<String> = self.known.iter().map(|k| format!("`{k}`")).collect();
+        let expected = match quoted.as_slice() {
+            [] => "there are no fields".to_string(),
+            [one] => format!("expected {one}"),
+            [a, b] => format!("expected {a} or {b}"),
+            many => format!("expected one of {}", many.join(", ")),
+        };
+        err(format!("{}: unknown field `{key}`, {expected}", self.at(key)))
+    }
+}
+
+/// Deserialises `value` into `T`; the error is led by the key path, `at` then the path inside
+/// `value`.
+fn read_at<T: DeserializeOwned>(value: Value, at: &str) -> Result<T, ConfigError> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let inner_path = e.path().to_string();
+        let inner = e.into_inner().to_string();
+        // toml appends "in `path`" on its own line; the path leads our message already
+        let inner = inner
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("in `"))
+            .collect::<Vec<_>>()
+            .join(" ");
+        let path = match (at, inner_path.as_str()) {
+            ("", "." | "") => "configuration".to_string(),
+            (at, "." | "") => at.to_string(),
+            ("", p) => p.to_string(),
+            (at, p) if p.starts_with('[') => format!("{at}{p}"),
+            (at, p) => format!("{at}.{p}"),
+        };
+        err(format!("{path}: {inner}"))
+    })
+}
+
+/// The serde names of the fields of a struct, or of the variants of an enum, as `T`'s derived
+/// `Deserialize` declares them: a deserializer that records what it is asked for and stops.
+fn serde_names<T: DeserializeOwned>() -> &'static [&'static str] {
+    use serde::de::{self, Visitor};
+
+    #[derive(Debug)]
+    struct Names(&'static [&'static str]);
+    impl fmt::Display for Names {
+        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "names {:?}", self.0)
+        }
+    }
+    impl std::error::Error for Names {}
+    impl de::Error for Names {
+        fn custom<M: fmt::Display>(_: M) -> Self {
+            Names(&[])
+        }
+    }
+
+    struct Probe;
+    impl<'de> de::Deserializer<'de> for Probe {
+        type Error = Names;
+        fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Names> {
+            Err(Names(&[]))
+        }
+        fn deserialize_struct<V: Visitor<'de>>(
+            self,
+            _: &'static str,
+            fields: &'static [&'static str],
+            _: V,
+        ) -> Result<V::Value, Names> {
+            Err(Names(fields))
+        }
+        fn deserialize_enum<V: Visitor<'de>>(
+            self,
+            _: &'static str,
+            variants: &'static [&'static str],
+            _: V,
+        ) -> Result<V::Value, Names> {
+            Err(Names(variants))
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
+            byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map
+            identifier ignored_any
+        }
+    }
+
+    match T::deserialize(Probe) {
+        Err(Names(names)) => names,
+        Ok(_) => &[],
     }
 }
 
@@ -596,10 +664,12 @@ mod tests {
     #[test]
     fn set_replaces_the_other_preload_key() {
         let l = load(None, &["preload.force_n=300".into()]).unwrap();
-        assert_eq!(l.config.preload.force_n, Some(300.0));
-        assert_eq!(l.config.preload.contact_angle_deg, None);
+        let BearingSpec::Ball(pair) = &l.config.spec.bearing else {
+            panic!("the default bearing is the ball pair")
+        };
+        assert_eq!(pair.preload, Preload::ForceN(300.0));
         let l = load(None, &["excitation.spin_rad_s=100".into()]).unwrap();
-        assert_eq!(l.config.excitation.spin_bar, None);
+        assert_eq!(l.config.spec.spin, Spin::RadPerS(100.0));
     }
 
     #[test]

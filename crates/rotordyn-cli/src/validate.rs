@@ -4,7 +4,8 @@
 //! assembled. A command validates all of it before it writes anything; `rotordyn check` runs
 //! the same validation, so what `check` accepts every command accepts.
 //!
-//! **Adding a key:** add its field to the section's struct in `config.rs`, its default to
+//! **Adding a key:** add the field to the engine type its section is read into (`config.rs`
+//! says which; a key of the TOML layout alone is read there by name), its default to
 //! `examples/paper.toml`, and one line to [`RULES`] below, in its section. The test
 //! `every_numeric_key_of_the_default_has_a_rule` fails until the line is there.
 
@@ -236,17 +237,26 @@ fn check_value(rule: &Rule, key: &str, v: &Value) -> Result<(), ConfigError> {
 /// Checks every key of the merged table against [`RULES`], then the relations between keys.
 /// Types were checked by deserialising `config`.
 pub fn validate_config(table: &Table, config: &Config) -> Result<(), ConfigError> {
+    check_rules(table)?;
+    cross_checks(table, config)
+}
+
+/// Checks every key of the merged table against [`RULES`]. A value of the wrong type passes
+/// here: reading the table into [`Config`] names it.
+pub fn check_rules(table: &Table) -> Result<(), ConfigError> {
     for rule in RULES {
         if let Some(v) = get(table, rule.key) {
             check_value(rule, rule.key, v)?;
         }
     }
-    cross_checks(config)
+    Ok(())
 }
 
-fn cross_checks(c: &Config) -> Result<(), ConfigError> {
+/// The relations between keys, and the options' own checks (the engine's `validate`, its field
+/// named by the key).
+pub fn cross_checks(table: &Table, c: &Config) -> Result<(), ConfigError> {
     let e = |m: String| Err(ConfigError(m));
-    let r = &c.rotor;
+    let r = &c.spec.rotor;
     if r.disk_position_m > r.shaft_length_m {
         return e(format!(
             "rotor.disk_position_m: the disk must lie between the bearings, 0 ≤ ζ_D ≤ l = {} m; \
@@ -254,30 +264,30 @@ fn cross_checks(c: &Config) -> Result<(), ConfigError> {
             r.shaft_length_m, r.disk_position_m
         ));
     }
-    let g = &c.gravity;
-    if g.direction.iter().all(|v| *v == 0.0) {
-        return e(format!(
-            "gravity.direction: must be a non-zero vector, got {:?}",
-            g.direction
-        ));
+    // from the table: gravity is checked even when off (the spec holds it only when on)
+    let direction = get(table, "gravity.direction")
+        .and_then(|v| v.clone().try_into::<[f64; 3]>().ok());
+    if let Some(d) = direction {
+        if d.iter().all(|v| *v == 0.0) {
+            return e(format!(
+                "gravity.direction: must be a non-zero vector, got {d:?}"
+            ));
+        }
     }
-    let cb = &c.campbell;
-    if cb.spin_bar_to <= cb.spin_bar_from {
-        return e(format!(
-            "campbell.spin_bar_to: must exceed campbell.spin_bar_from = {}, got {}",
-            cb.spin_bar_from, cb.spin_bar_to
-        ));
-    }
+    c.campbell
+        .validate()
+        .map_err(|err| ConfigError(format!("campbell.{}: {}", err.field, err.reason)))?;
     let s = &c.sweep;
     grid_check(
         ("sweep.omega_bar_from", s.omega_bar_from),
         ("sweep.omega_bar_to", s.omega_bar_to),
         ("sweep.points", s.points),
     )?;
-    if s.max_window_periods < s.window_periods {
+    let steady = s.steady_options(1.0)?;
+    if steady.max_window_periods < steady.window_periods {
         return e(format!(
             "sweep.max_window_periods: must be ≥ sweep.window_periods = {}, got {}",
-            s.window_periods, s.max_window_periods
+            steady.window_periods, steady.max_window_periods
         ));
     }
     Ok(())

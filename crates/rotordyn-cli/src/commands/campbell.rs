@@ -24,7 +24,7 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
         "campbell.spin_bar_from",
     );
     let (to, to_src) = pick(to, "--spin-bar-to", cfg.spin_bar_to, "campbell.spin_bar_to");
-    let points = points.unwrap_or(cfg.points);
+    let points = points.map_or(cfg.points, |p| p as usize);
     if to <= from {
         return Err(ConfigError(format!(
             "{to_src}: the spin range needs from < to, got {from_src} = {from}, {to_src} = {to}"
@@ -32,7 +32,7 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
         .into());
     }
     let s = &ctx.system;
-    let n = points as usize;
+    let n = points;
     let study = CampbellOptions {
         spin_bar_from: from,
         spin_bar_to: to,

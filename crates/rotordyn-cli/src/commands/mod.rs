@@ -31,8 +31,7 @@ pub struct Context {
 /// `--quiet`.
 pub fn setup(cli: &Cli) -> Result<Context> {
     let loaded = config::load(cli.config.as_deref(), &cli.set)?;
-    let spec = loaded.config.to_spec()?;
-    let system = RotorBearingSystem::new(&spec).map_err(ConfigError::from)?;
+    let system = RotorBearingSystem::new(&loaded.config.spec).map_err(ConfigError::from)?;
     derived_checks(&system)?;
     loaded
         .config

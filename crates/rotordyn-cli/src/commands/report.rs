@@ -66,7 +66,7 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
 
     stage.next("Campbell diagram");
     let cc = &ctx.loaded.config.campbell;
-    let np = cc.points.clamp(2, 100_000) as usize;
+    let np = cc.points.clamp(2, 100_000);
     let spins: Vec<f64> = (0..np)
         .map(|i| {
             (cc.spin_bar_from + (cc.spin_bar_to - cc.spin_bar_from) * i as f64 / (np - 1) as f64)

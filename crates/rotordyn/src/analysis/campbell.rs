@@ -64,6 +64,8 @@ fn mac(a: &[c64; 5], b: &[c64; 5]) -> f64 {
 /// The Campbell diagram as a study: `points` spins evenly spaced over
 /// `spin_bar_from..=spin_bar_to` (Ω̄ = Ω/ω₁).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct CampbellOptions {
     /// First spin Ω̄ (≥ 0).
     pub spin_bar_from: f64,

@@ -58,6 +58,7 @@ use thiserror::Error;
 /// Settings of the steady-state computation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct SteadyOptions {
     /// Relative tolerance of DOP853.
     pub rtol: f64,
@@ -74,6 +75,8 @@ pub struct SteadyOptions {
     /// not below 1, where the first-order estimate is not to be trusted); a shooting orbit is
     /// accepted at a tenth of it (the estimate is first order, the Newton iteration quadratic).
     /// A point not within it after `max_windows` windows is [`Outcome::NotSteady`].
+    /// (serde and TOML: `steady_tolerance`)
+    #[cfg_attr(feature = "serde", serde(rename = "steady_tolerance"))]
     pub tolerance: f64,
     /// Floor of the error reference, as a fraction of the largest coordinate's p2p (a
     /// coordinate that hardly moves is not held to a relative accuracy of its own).

@@ -42,6 +42,7 @@ use std::f64::consts::PI;
 /// Input data of one ball bearing (SI units).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct BallBearingSpec {
     /// Outer-race groove-bottom radius `R2` (m).
     pub outer_race_radius_m: f64,
@@ -62,7 +63,8 @@ pub struct BallBearingSpec {
     /// interpretation A) derives the free angle from the data.
     pub free_contact_angle_deg: Option<f64>,
     /// Measured or catalogue load–deflection constant of one ball (N/m^1.5), replacing the
-    /// computed Hertz value.
+    /// computed Hertz value. (serde and TOML: `kn_n_per_m1_5`)
+    #[cfg_attr(feature = "serde", serde(rename = "kn_n_per_m1_5"))]
     pub kn_override_n_per_m1_5: Option<f64>,
 }
 

@@ -6,6 +6,7 @@ use thiserror::Error;
 /// holds) that an error is about. `Display` gives its engine path (`Type::field`); a front end
 /// maps it to its own name for the value (the command-line tool to its TOML key).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Field {
     /// Shaft length. (`RotorGeometry::shaft_length_m`)

@@ -29,17 +29,22 @@ use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Preload {
-    /// Axial force of each bearing `Fa0` (N).
+    /// Axial force of each bearing `Fa0` (N). (serde: `force_n`)
+    #[cfg_attr(feature = "serde", serde(rename = "force_n"))]
     ForceN(f64),
-    /// Axial approach of each bearing from the touching position `z0` (m).
+    /// Axial approach of each bearing from the touching position `z0` (m). (serde:
+    /// `axial_approach_m`)
+    #[cfg_attr(feature = "serde", serde(rename = "axial_approach_m"))]
     AxialApproachM(f64),
-    /// Contact angle under the preload `α0` (deg).
+    /// Contact angle under the preload `α0` (deg). (serde: `contact_angle_deg`)
+    #[cfg_attr(feature = "serde", serde(rename = "contact_angle_deg"))]
     ContactAngleDeg(f64),
 }
 
 /// Ball positions in time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Cage {
     /// Balls at fixed azimuths (the seed paper's model: `K` depends on `q` only).
     Fixed,
@@ -50,6 +55,7 @@ pub enum Cage {
 /// Data of the preloaded pair.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct PairSpec {
     /// The bearing (both are identical).
     pub bearing: BallBearingSpec,

@@ -24,6 +24,7 @@ use crate::numerics::linalg::{Mat5, ZERO5};
 /// Geometry and inertia of the shaft and its disk (SI units).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct RotorGeometry {
     /// Distance between the bearings `l` (m).
     pub shaft_length_m: f64,

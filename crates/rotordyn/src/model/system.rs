@@ -20,6 +20,10 @@ use crate::numerics::linalg::{
 /// How the bearings are modelled.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(rename_all = "lowercase", deny_unknown_fields)
+)]
 pub enum BearingSpec {
     /// The preloaded pair of ball bearings (the physics of this crate).
     Ball(PairSpec),
@@ -37,15 +41,18 @@ pub enum BearingSpec {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Spin {
-    /// Ω̄ = Ω/ω₁ (dimensionless).
+    /// Ω̄ = Ω/ω₁ (dimensionless). (serde: `spin_bar`)
+    #[cfg_attr(feature = "serde", serde(rename = "spin_bar"))]
     Bar(f64),
-    /// Ω (rad/s).
+    /// Ω (rad/s). (serde: `spin_rad_s`)
+    #[cfg_attr(feature = "serde", serde(rename = "spin_rad_s"))]
     RadPerS(f64),
 }
 
 /// Gravity: magnitude and direction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Gravity {
     /// Magnitude `g` (m/s²).
     pub acceleration_m_s2: f64,
@@ -56,6 +63,7 @@ pub struct Gravity {
 /// Everything that defines the system (SI units).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct SystemSpec {
     /// Shaft and disk.
     pub rotor: RotorGeometry,

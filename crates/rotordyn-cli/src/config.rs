@@ -1,5 +1,32 @@
 //! The TOML configuration: the embedded default (the seed paper's case), files laid over it,
 //! `--set key.path=value` overrides, validation with the key path in every message.
+//!
+//! # Where each section goes in the engine
+//! The merged table is read into the engine's own types through their serde derives (the
+//! engine's `serde` feature; its serde names are these TOML keys), section by section, each
+//! key read once ([`Config::from_table`]):
+//!
+//! | TOML | engine |
+//! |---|---|
+//! | `[rotor]` | [`RotorGeometry`], the whole table |
+//! | `[bearing]` ball keys (`outer_race_radius_m` … `kn_n_per_m1_5`) | [`BallBearingSpec`] (`kn_n_per_m1_5` is `kn_override_n_per_m1_5`) |
+//! | `bearing.model` | which [`BearingSpec`] variant: `"ball"` builds [`BearingSpec::Ball`] |
+//! | `bearing.tilt`, `cage`, `cage_phase_deg` | [`PairSpec`]'s fields ([`Cage`] by its serde name) |
+//! | `bearing.radial_stiffness_n_m`, `axial_stiffness_n_m` | [`BearingSpec::Linear`], required when `model = "linear"` |
+//! | `[preload]` | [`Preload`], the whole table: exactly one of its variants' names |
+//! | `damping.coefficient_n_s_m` | [`SystemSpec::damping_n_s_m`] |
+//! | `excitation.unbalance_eccentricity_m`, `support_acceleration_m_s2` | the [`SystemSpec`] fields of the same names |
+//! | `excitation.spin_bar` / `spin_rad_s` | [`Spin`], exactly one |
+//! | `[gravity]` but `enabled` | [`Gravity`]; [`SystemSpec::gravity`] is `Some` when `enabled` |
+//! | `[campbell]` | [`CampbellOptions`], the whole table, checked by its `validate` |
+//! | `sweep.omega_bar_from`, `omega_bar_to`, `points`, `direction`, `start` | the grid of `rotordyn sweep` ([`SweepConfig`]) |
+//! | the other `[sweep]` keys (`steady_tolerance` is `tolerance`) | [`SteadyOptions`], checked by its `validate` |
+//! | `sweep.displacement_bound_z0` | [`SteadyOptions::displacement_bound_m`] `= displacement_bound_z0 · z0` ([`SweepConfig::steady_options`]) |
+//!
+//! A key that no part reads is refused with its path and the keys of its section. The
+//! admissible ranges are `validate::RULES`, checked on the table before it is read; the errors
+//! of the engine's checks name the TOML key ([`toml_key`] for a [`Field`], the option's field
+//! mapped for an `InvalidOption`).
 
 use rotordyn::analysis::campbell::CampbellOptions;
 use rotordyn::analysis::steady::SteadyOptions;
@@ -570,7 +597,10 @@ impl Section {
             [a, b] => format!("expected {a} or {b}"),
             many => format!("expected one of {}", many.join(", ")),
         };
-        err(format!("{}: unknown field `{key}`, {expected}", self.at(key)))
+        err(format!(
+            "{}: unknown field `{key}`, {expected}",
+            self.at(key)
+        ))
     }
 }
 
@@ -690,5 +720,128 @@ mod tests {
         .unwrap_err()
         .0;
         assert!(e.starts_with("excitation.support_acceleration_m_s2"), "{e}");
+    }
+
+    #[test]
+    fn sections_read_into_the_engine_types() {
+        let sets = [
+            "bearing.model=\"linear\"",
+            "bearing.radial_stiffness_n_m=1.5e8",
+            "bearing.axial_stiffness_n_m=4e7",
+            "gravity.enabled=true",
+            "gravity.direction=[0, 0, -2]",
+            "excitation.spin_rad_s=250",
+            "campbell.points=7",
+            "sweep.steady_tolerance=2e-4",
+            "sweep.lock_max_denominator=5",
+            "sweep.displacement_bound_z0=50",
+        ];
+        let l = load(None, &sets.map(String::from)).unwrap();
+        let s = &l.config.spec;
+        assert_eq!(
+            s.bearing,
+            BearingSpec::Linear {
+                radial_stiffness_n_m: 1.5e8,
+                axial_stiffness_n_m: 4e7
+            }
+        );
+        assert_eq!(
+            s.gravity,
+            Some(Gravity {
+                acceleration_m_s2: 9.81,
+                direction: [0.0, 0.0, -2.0]
+            })
+        );
+        assert_eq!(s.spin, Spin::RadPerS(250.0));
+        assert_eq!(s.rotor, RotorGeometry::paper());
+        assert_eq!(
+            l.config.campbell,
+            CampbellOptions {
+                spin_bar_from: 0.0,
+                spin_bar_to: 3.0,
+                points: 7
+            }
+        );
+        let z0 = 2.5e-5;
+        let opts = l.config.sweep.steady_options(z0).unwrap();
+        assert_eq!(
+            opts,
+            SteadyOptions {
+                tolerance: 2e-4,
+                lock_max_denominator: 5,
+                displacement_bound_m: 50.0 * z0,
+                ..SteadyOptions::default()
+            }
+        );
+    }
+
+    #[test]
+    fn the_engines_checks_name_the_key() {
+        // the displacement bound in metres is known with z0 only: the engine's check of it
+        let l = load(None, &[]).unwrap();
+        let e = l.config.sweep.steady_options(0.0).unwrap_err().0;
+        assert!(e.starts_with("sweep.displacement_bound_z0: "), "{e}");
+        // CampbellOptions::validate, its field named by the key
+        let e = load(
+            None,
+            &[
+                "campbell.spin_bar_from=2".into(),
+                "campbell.spin_bar_to=1".into(),
+            ],
+        )
+        .unwrap_err()
+        .0;
+        assert!(e.starts_with("campbell.spin_bar_to: "), "{e}");
+    }
+
+    #[test]
+    fn a_section_refuses_what_no_part_reads_and_wants_one_preload_and_one_spin() {
+        // an unknown key is listed with every key of its section, the layout's and the engine's
+        let e = load(None, &["bearing.kn_override_n_per_m1_5=1e10".into()])
+            .unwrap_err()
+            .0;
+        assert!(
+            e.starts_with("bearing.kn_override_n_per_m1_5: unknown field"),
+            "{e}"
+        );
+        for key in [
+            "`model`",
+            "`ball_count`",
+            "`kn_n_per_m1_5`",
+            "`tilt`",
+            "`axial_stiffness_n_m`",
+        ] {
+            assert!(e.contains(key), "{key}: {e}");
+        }
+        // the metres of the engine's displacement bound are not a key
+        let e = load(None, &["sweep.displacement_bound_m=1".into()])
+            .unwrap_err()
+            .0;
+        assert!(
+            e.starts_with("sweep.displacement_bound_m: unknown field"),
+            "{e}"
+        );
+        let (_, expected) = e.split_once("expected one of").unwrap();
+        assert!(!expected.contains("`displacement_bound_m`"), "{e}");
+        assert!(expected.contains("`displacement_bound_z0`"), "{e}");
+        // a table without a preload, or with two spins (a file can give neither by overlay)
+        let mut t: Table = DEFAULT_TOML.parse().unwrap();
+        remove_path(&mut t, "preload.contact_angle_deg");
+        let e = Config::from_table(&t).unwrap_err().0;
+        assert!(
+            e.starts_with("preload: give exactly one of `preload.force_n`"),
+            "{e}"
+        );
+        let mut t: Table = DEFAULT_TOML.parse().unwrap();
+        apply_set(&mut t, "excitation.spin_bar=1").unwrap();
+        t["excitation"]
+            .as_table_mut()
+            .unwrap()
+            .insert("spin_rad_s".into(), Value::Float(10.0));
+        let e = Config::from_table(&t).unwrap_err().0;
+        assert!(
+            e.starts_with("excitation: give exactly one of `excitation.spin_bar`"),
+            "{e}"
+        );
     }
 }

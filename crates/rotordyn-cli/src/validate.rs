@@ -265,8 +265,8 @@ pub fn cross_checks(table: &Table, c: &Config) -> Result<(), ConfigError> {
         ));
     }
     // from the table: gravity is checked even when off (the spec holds it only when on)
-    let direction = get(table, "gravity.direction")
-        .and_then(|v| v.clone().try_into::<[f64; 3]>().ok());
+    let direction =
+        get(table, "gravity.direction").and_then(|v| v.clone().try_into::<[f64; 3]>().ok());
     if let Some(d) = direction {
         if d.iter().all(|v| *v == 0.0) {
             return e(format!(

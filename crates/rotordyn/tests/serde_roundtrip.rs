@@ -1,6 +1,7 @@
 //! With the `serde` feature, specs, options and outcomes survive a JSON round trip unchanged
-//! (field names as in Rust). serde_json parses floats exactly only with its `float_roundtrip`
-//! feature, so the values here are ones its default parser reads exactly.
+//! (field names as in Rust, or the TOML key where that differs: `tests/serde_spec.rs`).
+//! serde_json parses floats exactly only with its `float_roundtrip` feature, so the values
+//! here are ones its default parser reads exactly.
 #![cfg(feature = "serde")]
 
 use rotordyn::analysis::steady::{Failure, Outcome, SteadyOptions};

@@ -45,15 +45,20 @@ use toml::{Table, Value};
 /// The commented default configuration, compiled into the binary.
 pub const DEFAULT_TOML: &str = include_str!("../../../examples/paper.toml");
 
-/// Keys of which a file (or the command line) gives at most one: setting one replaces the others.
-const EXCLUSIVE: &[&[&str]] = &[
-    &[
-        "preload.force_n",
-        "preload.axial_approach_m",
-        "preload.contact_angle_deg",
-    ],
-    &["excitation.spin_bar", "excitation.spin_rad_s"],
-];
+/// Keys of which a file (or the command line) gives at most one: setting one replaces the
+/// others. They are the variants of the engine's enums that a section holds as keys.
+fn exclusive() -> [Vec<String>; 2] {
+    let keys = |section: &str, names: &[&str]| {
+        names
+            .iter()
+            .map(|n| format!("{section}.{n}"))
+            .collect::<Vec<_>>()
+    };
+    [
+        keys("preload", serde_names::<Preload>()),
+        keys("excitation", serde_names::<Spin>()),
+    ]
+}
 
 /// A user's configuration error: exit code 2.
 #[derive(Debug)]
@@ -231,10 +236,9 @@ pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Loaded, ConfigError>
         let overlay: Table = text
             .parse()
             .map_err(|e| err(format!("{}: {e}", path.display())))?;
-        for group in EXCLUSIVE {
-            let given: Vec<&str> = group
+        for group in exclusive() {
+            let given: Vec<&String> = group
                 .iter()
-                .copied()
                 .filter(|k| get_path(&overlay, k).is_some())
                 .collect();
             if given.len() > 1 {
@@ -324,8 +328,8 @@ fn apply_set(table: &mut Table, set: &str) -> Result<(), ConfigError> {
         Ok(mut t) => t.remove("v").expect("parsed key"),
         Err(_) => Value::String(raw.to_string()),
     };
-    for group in EXCLUSIVE {
-        if group.contains(&key) {
+    for group in exclusive() {
+        if group.iter().any(|k| k == key) {
             for k in group.iter() {
                 remove_path(table, k);
             }
@@ -842,6 +846,32 @@ mod tests {
         assert!(
             e.starts_with("excitation: give exactly one of `excitation.spin_bar`"),
             "{e}"
+        );
+    }
+
+    #[test]
+    fn serde_names_are_the_keys_of_the_engine_types() {
+        assert_eq!(
+            serde_names::<Preload>(),
+            ["force_n", "axial_approach_m", "contact_angle_deg"]
+        );
+        assert_eq!(serde_names::<Spin>(), ["spin_bar", "spin_rad_s"]);
+        assert_eq!(serde_names::<Gravity>(), ["acceleration_m_s2", "direction"]);
+        let ball = serde_names::<BallBearingSpec>();
+        assert_eq!(ball.len(), 9);
+        assert!(ball.contains(&"kn_n_per_m1_5"), "{ball:?}");
+        let steady = serde_names::<SteadyOptions>();
+        assert!(steady.contains(&"steady_tolerance"), "{steady:?}");
+        // every key of the default file is read by some part: it loads, and its keys are known
+        let t: Table = DEFAULT_TOML.parse().unwrap();
+        assert!(Config::from_table(&t).is_ok());
+        assert_eq!(
+            exclusive()[0],
+            [
+                "preload.force_n",
+                "preload.axial_approach_m",
+                "preload.contact_angle_deg"
+            ]
         );
     }
 }

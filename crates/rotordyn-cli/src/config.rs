@@ -191,12 +191,12 @@ impl SweepConfig {
             displacement_bound_m: self.displacement_bound_z0 * z0,
             ..self.steady
         };
-        opts.validate().map_err(|e| match e.field {
-            "displacement_bound_m" => err(format!(
-                "sweep.displacement_bound_z0: {} (displacement_bound_z0 · z0, z0 = {z0:e} m)",
-                e.reason
-            )),
-            field => err(format!("{}: {}", steady_key(field), e.reason)),
+        opts.validate().map_err(|e| {
+            let note = match e.field {
+                "displacement_bound_m" => format!(" (displacement_bound_z0 · z0, z0 = {z0:e} m)"),
+                _ => String::new(),
+            };
+            err(format!("{}: {}{note}", steady_key(e.field), e.reason))
         })?;
         Ok(opts)
     }

@@ -55,7 +55,8 @@ use crate::numerics::shooting::{PeriodMap, PeriodicOrbit, ShootingError, Shootin
 use std::f64::consts::PI;
 use thiserror::Error;
 
-/// Settings of the steady-state computation.
+/// Settings of the steady-state computation. With the `serde` feature, fields left out take
+/// their [`Default`] values.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]

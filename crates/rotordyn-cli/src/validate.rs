@@ -283,6 +283,8 @@ pub fn cross_checks(table: &Table, c: &Config) -> Result<(), ConfigError> {
         ("sweep.omega_bar_to", s.omega_bar_to),
         ("sweep.points", s.points),
     )?;
+    // SteadyOptions::validate, with the bound in units of z0 (the command checks it in metres
+    // once the system gives z0)
     let steady = s.steady_options(1.0)?;
     if steady.max_window_periods < steady.window_periods {
         return e(format!(

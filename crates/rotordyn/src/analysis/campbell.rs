@@ -15,6 +15,7 @@ use thiserror::Error;
 
 /// One tracked branch of the diagram.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Track {
     /// 1-based track number (rank by frequency at the first spin).
     pub id: usize,
@@ -28,6 +29,7 @@ pub struct Track {
 
 /// A crossing of a track with the synchronous line `ω = Ω`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CriticalSpeed {
     /// Track number.
     pub track: usize,
@@ -39,6 +41,7 @@ pub struct CriticalSpeed {
 
 /// The Campbell diagram.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Campbell {
     /// Reference frequency ω₁ (rad/s).
     pub omega1_rad_s: f64,

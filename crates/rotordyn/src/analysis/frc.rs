@@ -41,6 +41,7 @@ use thiserror::Error;
 
 /// Which periodic case is continued.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FrcSweep {
     /// Support vibration only, swept in ω at fixed Ω.
     Frequency,
@@ -231,6 +232,7 @@ impl PeriodicallyForced for RotorHbm {
 
 /// How the stability of the periodic solutions is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StabilityMethod {
     /// Floquet multipliers of the monodromy matrix integrated along the harmonic-balance
     /// solution (4th-order Magnus, [`crate::numerics::stability::hbm_floquet`]): `2n × 2n`
@@ -244,6 +246,7 @@ pub enum StabilityMethod {
 
 /// Settings of a rotor continuation.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FrcOptions {
     /// Harmonics H of the base frequency.
     pub harmonics: usize,
@@ -291,6 +294,7 @@ impl Default for FrcOptions {
 
 /// One point of a continued curve.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FrcPoint {
     /// Branch number (1, 2, …; see [`Frc::branches`]).
     pub branch: usize,
@@ -325,6 +329,7 @@ pub struct FrcPoint {
 
 /// How the first point of a branch was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StartMethod {
     /// Newton from the linear response.
     Newton,
@@ -338,6 +343,7 @@ pub enum StartMethod {
 
 /// Why a branch ended, in the swept variable's units (ω̄ or Ω̄).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum BranchEnd {
     /// A point on an end of the requested range.
     ReachedEnd {
@@ -367,6 +373,7 @@ pub enum BranchEnd {
 
 /// One traced branch.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FrcBranch {
     /// Number (1, 2, …).
     pub index: usize,
@@ -449,6 +456,7 @@ impl FrcBranch {
 
 /// A part of the requested range that no branch covers.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Gap {
     /// Lower end (ω̄ or Ω̄).
     pub from_bar: f64,
@@ -460,6 +468,7 @@ pub struct Gap {
 
 /// What part of the requested range the branches cover.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Coverage {
     /// The requested range (ω̄ or Ω̄).
     pub requested: (f64, f64),
@@ -485,6 +494,7 @@ impl Coverage {
 
 /// A continued curve: one or more branches.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Frc {
     /// Points of all branches, branch after branch, each in continuation order.
     pub points: Vec<FrcPoint>,
@@ -940,6 +950,7 @@ pub fn continue_frc_observed(
 /// Harmonic convergence of a continuation: raise the truncation H until the largest share of
 /// the top harmonics ([`FrcPoint::harmonic_share`]) over the curve is at most `tolerance`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HarmonicConvergence {
     /// Largest accepted share of the top harmonics (dimensionless, > 0).
     pub tolerance: f64,
@@ -986,6 +997,7 @@ impl HarmonicConvergence {
 
 /// What [`converge`] reports as it goes.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum FrcStep {
     /// A point of the current round's continuation.
@@ -1004,6 +1016,7 @@ pub enum FrcStep {
 
 /// The result of [`converge`]: the last round's curve and how it was reached.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Converged {
     /// The curve of the last round.
     pub frc: Frc,

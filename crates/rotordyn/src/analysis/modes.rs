@@ -25,6 +25,7 @@ use thiserror::Error;
 
 /// Shape class of a mode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ModeShape {
     /// Axial motion of the shaft.
     Axial,
@@ -47,6 +48,7 @@ impl ModeShape {
 
 /// Whirl direction of a mode relative to the spin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Whirl {
     /// Orbit turning with the spin.
     Forward,
@@ -69,6 +71,7 @@ impl Whirl {
 
 /// One mode of the linearised system.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Mode {
     /// 1-based rank by frequency.
     pub index: usize,
@@ -94,6 +97,7 @@ pub struct Mode {
 
 /// All modes at one spin.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ModalResult {
     /// Spin Ω (rad/s).
     pub spin_rad_s: f64,

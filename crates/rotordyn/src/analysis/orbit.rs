@@ -16,6 +16,7 @@ use crate::numerics::spectrum::{amplitude_spectrum, peaks};
 
 /// A recorded steady time history.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Orbit {
     /// The steady-state computation that preceded the recording.
     pub steady: SteadyResult,
@@ -77,6 +78,7 @@ pub fn record_orbit(
 
 /// A spectral line with its best combination-frequency label.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Line {
     /// Coordinate index in q order.
     pub coordinate: usize,
@@ -185,6 +187,7 @@ pub fn loops(xy: &[(f64, f64)]) -> usize {
 
 /// How a journal orbit turns, over a record of several periods 2π/ω.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Winding {
     /// Turns of the orbit about its centre (the mean position over the record) per period
     /// 2π/ω, signed: positive with the spin (counter-clockwise in the x–y plane). Loops that do
@@ -319,6 +322,7 @@ fn tangent_turns(xy: &[(f64, f64)]) -> f64 {
 
 /// Settings of [`compute`]; [`OrbitOptions::validate`] checks them.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OrbitOptions {
     /// The steady-state computation.
     pub steady: SteadyOptions,
@@ -407,6 +411,7 @@ impl OrbitOptions {
 
 /// An orbit with what is read from it: the study result of [`compute`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OrbitData {
     /// ω/ω₁.
     pub omega_bar: f64,

@@ -156,6 +156,7 @@ impl TorusError {
 
 /// How trustworthy a point is (the worst indicator wins).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Quality {
     /// All indicators within their limits.
     Ok,
@@ -187,6 +188,7 @@ impl Quality {
 
 /// How a point's stability verdict was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StabilitySource {
     /// Lyapunov exponents evaluated at this point.
     Lyapunov,
@@ -196,6 +198,7 @@ pub enum StabilitySource {
 
 /// Marks on the curve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum TorusEvent {
     /// A fold (limit point in ω) between the previous point and this one.
     Fold,
@@ -299,6 +302,7 @@ impl Default for TorusOptions {
 
 /// One point of the torus curve.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TorusPoint {
     /// Point number.
     pub index: usize,
@@ -345,6 +349,7 @@ pub struct TorusPoint {
 
 /// A torus curve.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TorusCurve {
     /// The points in continuation order.
     pub points: Vec<TorusPoint>,

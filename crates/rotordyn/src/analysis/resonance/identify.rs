@@ -32,6 +32,7 @@ use faer::c64;
 
 /// What the identification needs of a mode.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ModeBand {
     /// Mode number (1-based).
     pub index: usize,
@@ -98,6 +99,7 @@ impl ModeBand {
 
 /// The evidence of one tone at a candidate peak.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ToneEvidence {
     /// The tone.
     pub tone: Tone,
@@ -125,6 +127,7 @@ pub struct ToneEvidence {
 
 /// The outcome of [`explain`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Explanation {
     /// The growing tones examined, largest growth first (at most 4).
     pub tones: Vec<ToneEvidence>,

@@ -47,6 +47,7 @@ use super::sweep::Direction;
 
 /// Settings of the identification; [`ResonanceOptions::validate`] checks them.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ResonanceOptions {
     /// Minimum ratio of a candidate peak to its higher neighbouring valley (recorded as the
     /// resonance's prominence; not a gate alone).
@@ -167,6 +168,7 @@ impl ResonanceOptions {
 
 /// Soft, hard or linear.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Character {
     /// Leans to lower frequencies (softening).
     Soft,
@@ -189,6 +191,7 @@ impl Character {
 
 /// The kind of a resonance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Kind {
     /// `ω̄ₖ`: the tone ω meets mode k.
     Main,
@@ -214,6 +217,7 @@ impl Kind {
 
 /// The label of a resonance: the tone `(n/q)ω + mΩ` meets mode k.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Label {
     /// Mode number k (1-based, by frequency at the configured spin).
     pub mode: usize,
@@ -285,6 +289,7 @@ impl Label {
 
 /// One identified (or unexplained) resonance.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Resonance {
     /// Peak frequency ω̄ (of the representative candidate).
     pub omega_bar: f64,

@@ -30,10 +30,13 @@ pub const PAPER_LIST: [(usize, usize); 9] = [
 
 /// One row of the comparison.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PaperRow {
     /// The paper's label (`ω̄3/2`), or `other fractions of ω̄4, ω̄5`.
     pub paper: String,
-    /// The linear frequency ω̄ₖ/n of this model (NaN for the "other fractions" row).
+    /// The linear frequency ω̄ₖ/n of this model (NaN for the "other fractions" row; `null` in
+    /// JSON).
+    #[cfg_attr(feature = "serde", serde(with = "nan_as_null"))]
     pub linear_omega_bar: f64,
     /// Reproduced by this model.
     pub reproduced: bool,
@@ -43,6 +46,20 @@ pub struct PaperRow {
     pub strength: Option<(f64, f64, usize)>,
     /// Why not, or a remark.
     pub reason: String,
+}
+
+/// A float that may be NaN as a JSON number or `null` (JSON has no NaN).
+#[cfg(feature = "serde")]
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        (!v.is_nan()).then_some(*v).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
 }
 
 fn same_mode(modes: &[Mode], a: usize, b: usize) -> bool {

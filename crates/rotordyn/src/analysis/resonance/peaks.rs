@@ -9,6 +9,7 @@ use crate::analysis::sweep::{Direction, SweepPoint};
 
 /// A candidate peak at one sweep point.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Candidate {
     /// Direction of the sweep point.
     pub direction: Direction,

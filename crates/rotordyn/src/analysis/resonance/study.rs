@@ -18,6 +18,7 @@ use std::sync::Mutex;
 
 /// Settings of [`study`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StudyOptions {
     /// The identification.
     pub resonance: ResonanceOptions,
@@ -60,6 +61,7 @@ impl StudyOptions {
 
 /// A resonance with the orbit at its peak.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Found {
     /// The resonance and its evidence.
     pub resonance: Resonance,
@@ -69,6 +71,7 @@ pub struct Found {
 
 /// One recomputed steady state, as reported to the observer.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Probe {
     /// Its ω̄.
     pub omega_bar: f64,
@@ -80,6 +83,7 @@ pub struct Probe {
 
 /// The result of [`study`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ResonanceStudy {
     /// The named resonances, in ascending ω̄.
     pub resonances: Vec<Found>,

@@ -15,6 +15,7 @@ use faer::c64;
 /// A combination tone `(n/q)·ω + m·Ω`: `q = 1` a harmonic or combination of the support
 /// frequency ω and the spin Ω; `n = 1, q ≥ 2` a subharmonic ω/q.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Tone {
     /// Multiple of ω/q (≥ 1).
     pub n: usize,
@@ -74,6 +75,7 @@ pub fn tone_set(max_n: usize, max_m: i32) -> Vec<Tone> {
 
 /// One tone of a response.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ToneAmplitude {
     /// The tone.
     pub tone: Tone,
@@ -94,6 +96,7 @@ impl ToneAmplitude {
 
 /// The tones of one steady response.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ToneSpectrum {
     /// Support frequency ω (rad/s).
     pub omega_rad_s: f64,

@@ -15,6 +15,7 @@ pub enum ObserverControl {
 
 /// Why [`trace`] stopped.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StopReason {
     /// A point on an end of the parameter range was reached.
     ReachedEnd,

@@ -18,6 +18,7 @@
 
 /// The shape of the truncation set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Truncation {
     /// `|k₁| + |k₂| ≤ h`.
     Diamond {

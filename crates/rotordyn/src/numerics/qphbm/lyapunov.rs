@@ -94,6 +94,7 @@ pub struct LyapunovSpectrum {
 
 /// Result of [`torus_time_check`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TimeCheck {
     /// Displacement distance to the torus at the first strobe after the start.
     pub initial_distance: f64,

@@ -27,6 +27,7 @@ use crate::numerics::stability::floquet::FloquetSpectrum;
 
 /// Bifurcation types of periodic solutions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Bifurcation {
     /// Turning point in the parameter (multiplier `+1`, tangent `λ`-component `0`).
     Fold,

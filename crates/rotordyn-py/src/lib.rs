@@ -459,19 +459,18 @@ impl System {
                     .threads
                     .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()));
                 let clock = Instant::now();
-                // the CLI's call, without checkpoint or stop
-                let never = std::sync::atomic::AtomicBool::new(false);
-                let mut points = rotordyn::analysis::sweep::sweep_resumable(
-                    s,
-                    &plan.grid,
-                    &plan.dirs,
-                    plan.start,
-                    plan.opts,
-                    threads >= 2,
-                    &[],
-                    &never,
-                    &|_, _| {},
-                );
+                // the CLI's call, without checkpoint; Ctrl-C stops it
+                let study = rotordyn::analysis::sweep::SweepOptions {
+                    omegas_rad_s: plan.grid.clone(),
+                    directions: plan.dirs.clone(),
+                    start: plan.start,
+                    steady: plan.opts,
+                    parallel: threads >= 2,
+                    resume: Vec::new(),
+                };
+                let mut points = rotordyn::analysis::sweep::run_sweep(s, &study, &mut *interrupt)
+                    .map_err(|e| config::ConfigError(e.to_string()))?
+                    .points;
                 let wall = clock.elapsed().as_secs_f64();
                 points.sort_by_key(|p| (p.direction, p.index));
                 let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;

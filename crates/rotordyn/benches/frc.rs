@@ -7,7 +7,8 @@
 //! rotor with stability < 2 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use rotordyn::analysis::frc::{continue_frc, FrcOptions, FrcSweep, StabilityMethod};
+use rotordyn::analysis::frc::{continue_frc_observed, FrcOptions, FrcSweep, StabilityMethod};
+use rotordyn::analysis::observe::Quiet;
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::continuation::{trace, ContinuationOptions, ObserverControl};
 use rotordyn::numerics::hbm::HarmonicBalance;
@@ -81,7 +82,7 @@ fn linear(c: &mut Criterion) {
     g.sample_size(20);
     g.bench_function("H15_spin_0.2_to_2.5_with_stability", |b| {
         b.iter(|| {
-            continue_frc(&system, FrcSweep::Spin, &opts, |_| {})
+            continue_frc_observed(&system, FrcSweep::Spin, &opts, &mut Quiet)
                 .unwrap()
                 .points
                 .len()
@@ -100,7 +101,7 @@ fn rotor(c: &mut Criterion) {
     let mut g = c.benchmark_group("rotor_frc_a");
     g.sample_size(10).measurement_time(Duration::from_secs(20));
     let run = |opts: &FrcOptions| {
-        continue_frc(&system, FrcSweep::Frequency, opts, |_| {})
+        continue_frc_observed(&system, FrcSweep::Frequency, opts, &mut Quiet)
             .unwrap()
             .points
             .len()

@@ -9,8 +9,9 @@
 //! `python3 bench/python/long_run.py` (scipy integrating 20 time constants).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::steady::{RunState, SteadyOptions, SteadyStateRunner};
-use rotordyn::analysis::sweep::{sweep, Direction, Start};
+use rotordyn::analysis::sweep::{run_sweep, Direction, Start, SweepOptions};
 use rotordyn::model::pair::Preload;
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, Spin, SystemSpec};
 use std::time::Duration;
@@ -76,19 +77,21 @@ fn default_sweep(c: &mut Criterion) {
     let grid: Vec<f64> = (0..341)
         .map(|i| (0.2 + 6.8 * i as f64 / 340.0) * w1)
         .collect();
+    let opts = SweepOptions {
+        omegas_rad_s: grid,
+        directions: vec![Direction::Up, Direction::Down],
+        start: Start::Continue,
+        steady: SteadyOptions::default(),
+        parallel: true,
+        resume: Vec::new(),
+    };
     let mut g = c.benchmark_group("default_sweep");
     g.sample_size(10).measurement_time(Duration::from_secs(60));
     g.bench_function("up_and_down_341_points_parallel", |b| {
         b.iter(|| {
-            sweep(
-                &system,
-                &grid,
-                &[Direction::Up, Direction::Down],
-                Start::Continue,
-                SteadyOptions::default(),
-                true,
-                &|_| {},
-            )
+            run_sweep(&system, &opts, &mut Quiet)
+                .expect("a valid sweep")
+                .points
         })
     });
     g.finish();

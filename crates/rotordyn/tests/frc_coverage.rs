@@ -4,8 +4,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use rotordyn::analysis::frc::{
-    continue_frc, BranchEnd, Frc, FrcOptions, FrcSweep, StabilityMethod, StartMethod,
+    continue_frc_observed, BranchEnd, Frc, FrcOptions, FrcSweep, StabilityMethod, StartMethod,
 };
+use rotordyn::analysis::observe::Quiet;
 use rotordyn::model::drive::{Drive, DrivenRotor};
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::linalg::DenseLu;
@@ -47,7 +48,7 @@ fn a_range_crossed_by_a_fold_is_covered_from_both_ends() {
         to_bar: 2.6,
         ..Default::default()
     };
-    let f = continue_frc(&s, FrcSweep::Frequency, &opts, |_| {}).unwrap();
+    let f = continue_frc_observed(&s, FrcSweep::Frequency, &opts, &mut Quiet).unwrap();
     assert!(f.coverage.complete(), "{:?}", f.coverage);
     assert_eq!(f.coverage.covered, vec![(2.0, 2.6)]);
     assert!(f.branches.len() >= 2, "{:?}", f.branches);
@@ -77,7 +78,7 @@ fn a_start_inside_the_resonance_band_is_reached_by_the_amplitude_homotopy() {
         stability: false,
         ..Default::default()
     };
-    let f = continue_frc(&s, FrcSweep::Frequency, &opts, |_| {}).unwrap();
+    let f = continue_frc_observed(&s, FrcSweep::Frequency, &opts, &mut Quiet).unwrap();
     assert!(f.coverage.complete());
     assert!(
         matches!(f.branches[0].start, StartMethod::AmplitudeHomotopy { .. }),
@@ -85,7 +86,7 @@ fn a_start_inside_the_resonance_band_is_reached_by_the_amplitude_homotopy() {
         f.branches[0].start
     );
     // the same solution as the curve continued from 2.6 down by Newton (another route)
-    let wide = continue_frc(
+    let wide = continue_frc_observed(
         &s,
         FrcSweep::Frequency,
         &FrcOptions {
@@ -93,7 +94,7 @@ fn a_start_inside_the_resonance_band_is_reached_by_the_amplitude_homotopy() {
             to_bar: 2.6,
             ..opts.clone()
         },
-        |_| {},
+        &mut Quiet,
     )
     .unwrap();
     let from_above = wide
@@ -120,7 +121,7 @@ fn the_point_limit_ends_a_branch_and_leaves_the_rest_uncovered() {
         stability: false,
         ..Default::default()
     };
-    let f = continue_frc(&s, FrcSweep::Frequency, &opts, |_| {}).unwrap();
+    let f = continue_frc_observed(&s, FrcSweep::Frequency, &opts, &mut Quiet).unwrap();
     assert_eq!(f.points.len(), 15);
     assert!(matches!(
         f.branches.last().unwrap().end,
@@ -151,7 +152,7 @@ fn a_linear_frc_needs_few_points_and_resolves_its_peaks() {
         to_bar: 2.5,
         ..Default::default()
     };
-    let f = continue_frc(&s, FrcSweep::Spin, &opts, |_| {}).unwrap();
+    let f = continue_frc_observed(&s, FrcSweep::Spin, &opts, &mut Quiet).unwrap();
     assert!(f.coverage.complete());
     assert!(
         f.points.len() >= 30 && f.points.len() <= 300,
@@ -224,17 +225,17 @@ fn monodromy_verdicts_equal_every_point_hill_along_the_rotor_branch() {
         stability_stride: 1,
         ..Default::default()
     };
-    let hill = continue_frc(
+    let hill = continue_frc_observed(
         &s,
         FrcSweep::Frequency,
         &FrcOptions {
             stability_method: StabilityMethod::Hill,
             ..base.clone()
         },
-        |_| {},
+        &mut Quiet,
     )
     .unwrap();
-    let mono = continue_frc(&s, FrcSweep::Frequency, &base, |_| {}).unwrap();
+    let mono = continue_frc_observed(&s, FrcSweep::Frequency, &base, &mut Quiet).unwrap();
     assert_eq!(hill.points.len(), mono.points.len());
     let unstable = hill
         .points

@@ -1,7 +1,8 @@
 //! Harmonic balance on the rotor against time integration, and its periodic cases.
 #![allow(clippy::needless_range_loop)]
 
-use rotordyn::analysis::frc::{continue_frc, FrcError, FrcOptions, FrcSweep, RotorHbm};
+use rotordyn::analysis::frc::{continue_frc_observed, FrcError, FrcOptions, FrcSweep, RotorHbm};
+use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::steady::{Outcome, RunState, SteadyOptions, SteadyStateRunner};
 use rotordyn::model::pair::Cage;
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
@@ -146,7 +147,7 @@ fn linear_bearings_give_the_exact_linear_frf_by_continuation() {
         stability: false,
         ..Default::default()
     };
-    let frc = continue_frc(&s, FrcSweep::Frequency, &opts, |_| {}).unwrap();
+    let frc = continue_frc_observed(&s, FrcSweep::Frequency, &opts, &mut Quiet).unwrap();
     assert!(frc.points.len() > 10);
     // a linear system has no folds, and its response is the time-domain steady state
     assert!(frc.points.iter().all(|p| !p.fold));
@@ -163,17 +164,20 @@ fn linear_bearings_give_the_exact_linear_frf_by_continuation() {
 }
 
 #[test]
-fn non_periodic_cases_are_refused_with_a_pointer_to_the_lock_ratio() {
+fn non_periodic_cases_are_refused_with_a_pointer_to_the_locked_sweep() {
     let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
     match RotorHbm::new(&s, FrcSweep::Frequency) {
         Err(e @ FrcError::JointExcitationNotLocked) => {
-            assert!(e.to_string().contains("--lock-ratio"), "{e}")
+            // the engine names its own types and fields, no command-line flag
+            let m = e.to_string();
+            assert!(m.contains("FrcSweep::Locked") && !m.contains("--"), "{e}")
         }
         other => panic!("expected JointExcitationNotLocked, got {other:?}"),
     }
     match RotorHbm::new(&s, FrcSweep::Spin) {
         Err(e @ FrcError::SpinSweepWithSupport) => {
-            assert!(e.to_string().contains("--lock-ratio"), "{e}")
+            let m = e.to_string();
+            assert!(m.contains("FrcSweep::Locked") && !m.contains("--"), "{e}")
         }
         other => panic!("expected SpinSweepWithSupport, got {other:?}"),
     }
@@ -198,24 +202,24 @@ fn strided_stability_finds_the_same_verdicts_and_bifurcations_as_every_point() {
         to_bar: 2.4,
         ..Default::default()
     };
-    let every = continue_frc(
+    let every = continue_frc_observed(
         &s,
         FrcSweep::Frequency,
         &FrcOptions {
             stability_stride: 1,
             ..base.clone()
         },
-        |_| {},
+        &mut Quiet,
     )
     .unwrap();
-    let strided = continue_frc(
+    let strided = continue_frc_observed(
         &s,
         FrcSweep::Frequency,
         &FrcOptions {
             stability_stride: 5,
             ..base
         },
-        |_| {},
+        &mut Quiet,
     )
     .unwrap();
     assert_eq!(every.points.len(), strided.points.len());

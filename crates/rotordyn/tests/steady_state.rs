@@ -3,10 +3,11 @@
 //! sampled finely on the dense output), exact linear responses, harmonic balance.
 #![allow(clippy::needless_range_loop)]
 
+use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::steady::{
     slowest_decay_rate, Method, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
 };
-use rotordyn::analysis::sweep::{sweep, Direction, Start};
+use rotordyn::analysis::sweep::{run_sweep, Direction, Start, SweepOptions};
 use rotordyn::model::drive::{Drive, DrivenRotor};
 use rotordyn::model::pair::Preload;
 use rotordyn::model::system::BearingSpec;
@@ -118,15 +119,20 @@ fn periodic_points_match_a_long_integration() {
         let system = RotorBearingSystem::new(&issue_case(damping, 0.0, 0.4)).unwrap();
         let w1 = system.omega1();
         let omegas: Vec<f64> = bars.iter().map(|b| b * w1).collect();
-        let points = sweep(
+        let points = run_sweep(
             &system,
-            &omegas,
-            &[Direction::Up],
-            Start::Continue,
-            SteadyOptions::default(),
-            false,
-            &|_| {},
-        );
+            &SweepOptions {
+                omegas_rad_s: omegas.to_vec(),
+                directions: [Direction::Up].to_vec(),
+                start: Start::Continue,
+                steady: SteadyOptions::default(),
+                parallel: false,
+                resume: Vec::new(),
+            },
+            &mut Quiet,
+        )
+        .expect("a valid sweep")
+        .points;
         for (p, b) in points.iter().zip(bars) {
             let r = &p.result;
             let reference = long_integration(
@@ -170,15 +176,20 @@ fn torus_points_match_a_long_integration() {
         phase_resolution_deg: 4.0,
         ..Default::default()
     };
-    let points = sweep(
+    let points = run_sweep(
         &system,
-        &omegas,
-        &[Direction::Up],
-        Start::Continue,
-        opts,
-        false,
-        &|_| {},
-    );
+        &SweepOptions {
+            omegas_rad_s: omegas.to_vec(),
+            directions: [Direction::Up].to_vec(),
+            start: Start::Continue,
+            steady: opts,
+            parallel: false,
+            resume: Vec::new(),
+        },
+        &mut Quiet,
+    )
+    .expect("a valid sweep")
+    .points;
     for (p, b) in points.iter().zip(bars) {
         let r = &p.result;
         let revolution = 2.0 * PI / system.spin();

@@ -5,8 +5,7 @@
 
 use rotordyn::analysis::campbell::{campbell, campbell_observed, campbell_study, CampbellOptions};
 use rotordyn::analysis::frc::{
-    continue_frc, continue_frc_observed, converge, FrcOptions, FrcPoint, FrcStep, FrcSweep,
-    HarmonicConvergence,
+    continue_frc_observed, converge, FrcOptions, FrcPoint, FrcStep, FrcSweep, HarmonicConvergence,
 };
 use rotordyn::analysis::modes::{ModalResult, ModesOptions};
 use rotordyn::analysis::observe::{Flow, Progress, Quiet};
@@ -163,16 +162,16 @@ fn harmonic_convergence_raises_h_only_while_the_top_harmonics_are_large() {
             .map(|p| p.harmonic_share)
             .fold(0.0, f64::max)
     };
-    let h3 = continue_frc(&s, FrcSweep::Frequency, &opts, |_| {}).unwrap();
+    let h3 = continue_frc_observed(&s, FrcSweep::Frequency, &opts, &mut Quiet).unwrap();
     // a tolerance between the shares at H = 3 and at H = 7: exactly one raise, 3 → 7
-    let h7 = continue_frc(
+    let h7 = continue_frc_observed(
         &s,
         FrcSweep::Frequency,
         &FrcOptions {
             harmonics: 7,
             ..opts.clone()
         },
-        |_| {},
+        &mut Quiet,
     )
     .unwrap();
     let (s3, s7) = (share(&h3), share(&h7));

@@ -1,8 +1,9 @@
 //! Time integration on the rotor: energy, exact linear responses, sweeps.
 #![allow(clippy::needless_range_loop)]
 
+use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::steady::{Failure, Outcome, RunState, SteadyOptions, SteadyStateRunner};
-use rotordyn::analysis::sweep::{sweep, Direction, Start};
+use rotordyn::analysis::sweep::{run_sweep, Direction, Start, SweepOptions};
 use rotordyn::model::drive::DrivenRotor;
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, Support, SystemSpec};
 use rotordyn::numerics::integrate::{Control, Dop853, Dop853Options, FirstOrderForm};
@@ -159,15 +160,20 @@ fn linear_steady_state_equals_the_exact_frf() {
         ..Default::default()
     };
     let omegas: Vec<f64> = [0.4, 0.9, 1.0, 1.7, 2.9].iter().map(|x| x * w1).collect();
-    let points = sweep(
+    let points = run_sweep(
         &system,
-        &omegas,
-        &[Direction::Up],
-        Start::Continue,
-        opts,
-        false,
-        &|_| {},
-    );
+        &SweepOptions {
+            omegas_rad_s: omegas.to_vec(),
+            directions: [Direction::Up].to_vec(),
+            start: Start::Continue,
+            steady: opts,
+            parallel: false,
+            resume: Vec::new(),
+        },
+        &mut Quiet,
+    )
+    .expect("a valid sweep")
+    .points;
     let f = mat_vec(
         system.mass_matrix(),
         &system.spec().support_acceleration_m_s2,
@@ -275,24 +281,34 @@ fn sweeps_do_not_depend_on_threads_and_go_on_after_a_failure() {
     let omegas: Vec<f64> = [0.6, 0.8, 1.3].iter().map(|x| x * w1).collect();
     let opts = SteadyOptions::default();
     let dirs = [Direction::Up, Direction::Down];
-    let a = sweep(
+    let a = run_sweep(
         &system,
-        &omegas,
-        &dirs,
-        Start::Continue,
-        opts,
-        true,
-        &|_| {},
-    );
-    let b = sweep(
+        &SweepOptions {
+            omegas_rad_s: omegas.to_vec(),
+            directions: dirs.to_vec(),
+            start: Start::Continue,
+            steady: opts,
+            parallel: true,
+            resume: Vec::new(),
+        },
+        &mut Quiet,
+    )
+    .expect("a valid sweep")
+    .points;
+    let b = run_sweep(
         &system,
-        &omegas,
-        &dirs,
-        Start::Continue,
-        opts,
-        false,
-        &|_| {},
-    );
+        &SweepOptions {
+            omegas_rad_s: omegas.to_vec(),
+            directions: dirs.to_vec(),
+            start: Start::Continue,
+            steady: opts,
+            parallel: false,
+            resume: Vec::new(),
+        },
+        &mut Quiet,
+    )
+    .expect("a valid sweep")
+    .points;
     assert_eq!(a.len(), 6);
     for (x, y) in a.iter().zip(&b) {
         assert_eq!((x.direction, x.index), (y.direction, y.index));
@@ -303,15 +319,20 @@ fn sweeps_do_not_depend_on_threads_and_go_on_after_a_failure() {
         displacement_bound_m: 1e-9,
         ..opts
     };
-    let c = sweep(
+    let c = run_sweep(
         &system,
-        &omegas,
-        &[Direction::Up],
-        Start::Continue,
-        tight,
-        false,
-        &|_| {},
-    );
+        &SweepOptions {
+            omegas_rad_s: omegas.to_vec(),
+            directions: [Direction::Up].to_vec(),
+            start: Start::Continue,
+            steady: tight,
+            parallel: false,
+            resume: Vec::new(),
+        },
+        &mut Quiet,
+    )
+    .expect("a valid sweep")
+    .points;
     assert_eq!(c.len(), 3);
     for p in &c {
         match &p.result.outcome {
@@ -344,15 +365,20 @@ fn small_amplitude_response_equals_the_linearised_frf() {
     };
     let bars = [0.5, 1.0, 2.2, 3.0, 5.6];
     let omegas: Vec<f64> = bars.iter().map(|x| x * w1).collect();
-    let points = sweep(
+    let points = run_sweep(
         &system,
-        &omegas,
-        &[Direction::Up],
-        Start::Continue,
-        opts,
-        false,
-        &|_| {},
-    );
+        &SweepOptions {
+            omegas_rad_s: omegas.to_vec(),
+            directions: [Direction::Up].to_vec(),
+            start: Start::Continue,
+            steady: opts,
+            parallel: false,
+            resume: Vec::new(),
+        },
+        &mut Quiet,
+    )
+    .expect("a valid sweep")
+    .points;
     let f = mat_vec(system.mass_matrix(), &spec.support_acceleration_m_s2);
     for p in &points {
         assert_eq!(p.result.outcome, Outcome::Steady);

@@ -148,12 +148,25 @@ fn gcd(a: u32, b: u32) -> u32 {
     }
 }
 
-/// An engine error of the continuation: a case it cannot take is the user's ([`ConfigError`]).
+/// An engine error of the continuation in the CLI's words (its flags, keys and commands in
+/// place of the engine's types and fields): a case it cannot take is the user's
+/// ([`ConfigError`]).
 pub fn error(e: FrcError) -> anyhow::Error {
+    let message = match &e {
+        FrcError::RotatingCage => "harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds the incommensurate ball-pass excitation; use `rotordyn sweep` for it".to_string(),
+        FrcError::JointExcitationNotLocked => "unbalance and support vibration together are not periodic unless their frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch one off (--set excitation.unbalance_eccentricity_m=0); the quasi-periodic case is computed by `rotordyn sweep`".to_string(),
+        FrcError::SpinSweepWithSupport => "a spin sweep with support vibration is not periodic unless the frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch the support vibration off (--set excitation.support_acceleration_m_s2=[0,0,0,0,0])".to_string(),
+        FrcError::LockRatioNotPositive { .. } => "--lock-ratio must be positive".to_string(),
+        FrcError::TooFewHarmonics { p, q, harmonics } => format!(
+            "--lock-ratio {p}/{q}: the support vibration is harmonic {p} and the unbalance harmonic {q} of the base frequency Ω/{q}, so the harmonic balance needs --harmonics of at least {} (H = {harmonics})",
+            p.max(q)
+        ),
+        other => other.to_string(),
+    };
     if e.is_input_error() {
-        anyhow::Error::new(ConfigError(e.to_string()))
+        anyhow::Error::new(ConfigError(message))
     } else {
-        anyhow::anyhow!("{e}")
+        anyhow::anyhow!("{message}")
     }
 }
 

@@ -3,7 +3,7 @@
 //! stability (Floquet multipliers of the monodromy along the HB solution, or Hill's method)
 //! and the bifurcations located.
 //!
-//! [`continue_frc`] returns the branches ([`FrcBranch`]: where and how each started, why it
+//! [`continue_frc_observed`] returns the branches ([`FrcBranch`]: where and how each started, why it
 //! ended, its span and folds) and the [`Coverage`] of the range (covered intervals, gaps
 //! with their reasons); [`FrcBranch::describe_start`] and [`FrcBranch::describe_end`] say
 //! it in words, in ω̄ or Ω̄.
@@ -67,28 +67,29 @@ impl FrcSweep {
     }
 }
 
-/// Failure of a continuation set-up or run. `Display` gives the message the command-line tool
-/// prints.
+/// Failure of a continuation set-up or run. `Display` names the engine's types and fields
+/// (`FrcSweep::Locked`, `FrcOptions::harmonics`, `SystemSpec::…`); a front end words it in its
+/// own terms from the variant's data (the command-line tool names its flags and keys).
 #[derive(Debug, Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum FrcError {
     /// A rotating cage adds the incommensurate ball-pass excitation: not periodic.
     #[error(
-        "harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds the incommensurate ball-pass excitation; use `rotordyn sweep` for it"
+        "harmonic balance needs a fixed cage (`PairSpec::cage` = `Cage::Fixed`): a rotating cage adds the incommensurate ball-pass excitation; the time-domain sweep (`analysis::sweep`) takes it"
     )]
     RotatingCage,
     /// A frequency sweep with both excitations on, not locked: quasi-periodic.
     #[error(
-        "unbalance and support vibration together are not periodic unless their frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch one off (--set excitation.unbalance_eccentricity_m=0); the quasi-periodic case is computed by `rotordyn sweep`"
+        "unbalance and support vibration together are not periodic unless their frequencies are locked: sweep `FrcSweep::Locked {{ p, q }}` (ω = (p/q)·Ω), or switch one off (`SystemSpec::unbalance_eccentricity_m` = 0); the quasi-periodic case is computed by the time-domain sweep (`analysis::sweep`) or as a torus (`analysis::torus`)"
     )]
     JointExcitationNotLocked,
     /// A spin sweep with support vibration, not locked: quasi-periodic.
     #[error(
-        "a spin sweep with support vibration is not periodic unless the frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch the support vibration off (--set excitation.support_acceleration_m_s2=[0,0,0,0,0])"
+        "a spin sweep (`FrcSweep::Spin`) with support vibration is not periodic unless the frequencies are locked: sweep `FrcSweep::Locked {{ p, q }}` (ω = (p/q)·Ω), or switch the support vibration off (`SystemSpec::support_acceleration_m_s2` = [0; 5])"
     )]
     SpinSweepWithSupport,
     /// A lock ratio `p/q` with a zero term.
-    #[error("--lock-ratio must be positive")]
+    #[error("`FrcSweep::Locked {{ p: {p}, q: {q} }}`: p and q must be positive")]
     LockRatioNotPositive {
         /// Numerator (support harmonic).
         p: u32,
@@ -97,7 +98,7 @@ pub enum FrcError {
     },
     /// The lock ratio's harmonics exceed the truncation.
     #[error(
-        "--lock-ratio {p}/{q}: the support vibration is harmonic {p} and the unbalance harmonic {q} of the base frequency Ω/{q}, so the harmonic balance needs --harmonics of at least {needed} (H = {harmonics})",
+        "`FrcSweep::Locked {{ p: {p}, q: {q} }}`: the support vibration is harmonic {p} and the unbalance harmonic {q} of the base frequency Ω/{q}, so `FrcOptions::harmonics` must be at least {needed} (it is {harmonics})",
         needed = (*p).max(*q)
     )]
     TooFewHarmonics {
@@ -617,7 +618,9 @@ impl Traced {
 }
 
 /// Continues the case `sweep` of `system` over `opts`' range, calling `observer` on every point
-/// as it is found (stability and bifurcations are filled in afterwards in the result).
+/// as it is found (stage `frc`, `done` the points so far; stability and bifurcations are filled
+/// in afterwards in the result); [`Flow::Stop`] ends the branch being traced there and the run
+/// after it, with [`Frc::stopped`] set.
 ///
 /// The range is covered by as many branches as needed (up to [`FrcOptions::max_branches`]):
 /// the first starts at the lower end going up; while part of the range is uncovered (the
@@ -626,28 +629,6 @@ impl Traced {
 /// directions. A start where Newton from the linear response fails is reached by
 /// continuation in the excitation amplitude ([`solve_by_amplitude_homotopy`]). A branch
 /// that runs onto an earlier one stops there.
-///
-/// [`continue_frc_observed`] with a closure that cannot stop.
-///
-/// # Errors
-///
-/// As [`continue_frc_observed`].
-pub fn continue_frc(
-    system: &RotorBearingSystem,
-    sweep: FrcSweep,
-    opts: &FrcOptions,
-    mut observer: impl FnMut(&FrcPoint),
-) -> Result<Frc, FrcError> {
-    let mut watch = |p: &FrcPoint, _: Progress<'_>| {
-        observer(p);
-        Flow::Continue
-    };
-    continue_frc_observed(system, sweep, opts, &mut watch)
-}
-
-/// The continuation of [`continue_frc`] with an [`Observer`] of the points as they are found
-/// (stage `frc`, `done` the points so far); [`Flow::Stop`] ends the branch being traced there
-/// and the run after it, with [`Frc::stopped`] set.
 ///
 /// # Errors
 ///

@@ -9,7 +9,7 @@ use super::observe::{Observer, Progress};
 use super::steady::{
     window_length, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
 };
-use super::sweep::{sweep_one, Direction, Start, SweepPoint};
+use super::sweep::{sweep_direction, Direction, PointDone, Resume, Start, SweepPoint};
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::small::Vec5;
 use crate::numerics::spectrum::{amplitude_spectrum, peaks};
@@ -462,7 +462,9 @@ pub fn state_near(
 }
 
 /// The orbit at `omega_bar`, from rest or approached by a short up sweep of `steps` points from
-/// `approach_from` (ω̄) when given; the sweep's points go to `observer`.
+/// `approach_from` (ω̄) when given; the sweep's points go to `observer` (stage `orbit
+/// approach`), whose [`Flow::Stop`](super::observe::Flow::Stop) ends the approach there: the
+/// orbit then starts from the last state reached.
 pub fn compute(
     system: &RotorBearingSystem,
     omega_bar: f64,
@@ -485,22 +487,20 @@ pub fn compute(
             let grid: Vec<f64> = (0..steps)
                 .map(|i| (from + (omega_bar - from) * i as f64 / steps as f64) * w1)
                 .collect();
-            let mut done = 0;
-            let pts = sweep_one(
+            let mut relay = |p: &PointDone, progress: Progress<'_>| {
+                let progress = Progress {
+                    stage: "orbit approach",
+                    ..progress
+                };
+                observer.item(&p.point, progress)
+            };
+            let pts = sweep_direction(
                 system,
                 &grid,
-                Direction::Up,
                 Start::Continue,
                 opts.steady,
-                |p| {
-                    done += 1;
-                    let progress = Progress {
-                        stage: "orbit approach",
-                        done,
-                        total: Some(steps),
-                    };
-                    let _ = observer.item(p, progress);
-                },
+                &Resume::rest(system, Direction::Up),
+                &mut relay,
             );
             pts.iter()
                 .rev()

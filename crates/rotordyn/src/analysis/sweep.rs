@@ -8,7 +8,7 @@
 //! result does not depend on the number of threads. Every finished point goes to an
 //! [`Observer`] with its carry ([`PointDone`]), which can stop the sweep and checkpoint it.
 
-use super::observe::{Flow, Observer, Progress, StopOn};
+use super::observe::{Flow, Observer, Progress};
 use super::options::InvalidOption;
 use super::steady::{Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
 use crate::model::system::RotorBearingSystem;
@@ -106,10 +106,11 @@ impl Direction {
     }
 }
 
-/// Runs the points `resume.next_index..` of one direction over `omegas` (rad/s, the whole
-/// direction in computation order) from `resume.state`. Each finished point goes to `observer`
-/// with its carry; [`Flow::Stop`] ends the direction after that point. Returns the points
-/// computed.
+/// The building block of [`run_sweep`]: runs the points `resume.next_index..` of one direction
+/// over `omegas` (rad/s, the whole direction in computation order, any order: an orbit's
+/// approach runs towards its ω̄ from either side) from `resume.state`. Each finished point goes
+/// to `observer` with its carry; [`Flow::Stop`] ends the direction after that point. Returns the
+/// points computed. Unlike [`run_sweep`] it validates nothing.
 pub fn sweep_direction(
     system: &RotorBearingSystem,
     omegas: &[f64],
@@ -174,7 +175,7 @@ pub struct Swept {
 /// point it is computing (those points still reach the observer, whose answer is then ignored).
 /// Each direction is sequential, so the points do not depend on `parallel`.
 #[allow(clippy::too_many_arguments)]
-pub fn sweep_observed(
+fn sweep_observed(
     system: &RotorBearingSystem,
     omegas: &[f64],
     directions: &[Direction],
@@ -377,8 +378,12 @@ fn steady_field(field: &'static str) -> &'static str {
     }
 }
 
-/// The sweep study: validates `opts`, then runs its directions ([`sweep_observed`]); every
-/// finished point goes to `observer` with its carry (progress, checkpoints, stop).
+/// The sweep study: validates `opts`, then runs its directions, each on its own thread when
+/// `opts.parallel` (each direction is sequential: the points do not depend on it); every
+/// finished point goes to `observer` with its carry (progress, checkpoints, stop), on the
+/// caller's thread in the order the points finish. A [`Flow::Stop`] stops every direction after
+/// the point it is computing (those points still reach the observer, whose answer is then
+/// ignored), and [`Swept::stopped`] says so.
 ///
 /// # Errors
 ///
@@ -418,186 +423,70 @@ pub fn run_sweep(
     ))
 }
 
-/// Runs one direction over `omegas` (rad/s, in computation order), calling `on_point` as each
-/// point is done: [`sweep_direction`] from rest with a closure that cannot stop.
-pub fn sweep_one(
-    system: &RotorBearingSystem,
-    omegas: &[f64],
-    direction: Direction,
-    start: Start,
-    opts: SteadyOptions,
-    mut on_point: impl FnMut(&SweepPoint),
-) -> Vec<SweepPoint> {
-    let mut watch = |p: &PointDone, _: Progress<'_>| {
-        on_point(&p.point);
-        Flow::Continue
-    };
-    sweep_direction(
-        system,
-        omegas,
-        start,
-        opts,
-        &Resume::rest(system, direction),
-        &mut watch,
-    )
-}
-
-/// [`sweep_direction`] in the earlier callback shape: `stop` checked after each point and
-/// `on_point` given each point and its carry. Kept for existing callers.
-pub fn sweep_one_from(
-    system: &RotorBearingSystem,
-    omegas: &[f64],
-    start: Start,
-    opts: SteadyOptions,
-    resume: &Resume,
-    stop: &AtomicBool,
-    mut on_point: impl FnMut(&SweepPoint, &RunState),
-) -> Vec<SweepPoint> {
-    if stop.load(Ordering::Relaxed) {
-        return Vec::new();
-    }
-    let mut watch = StopOn {
-        flag: stop,
-        inner: |p: &PointDone, _: Progress<'_>| {
-            on_point(&p.point, &p.carry);
-            Flow::Continue
-        },
-    };
-    sweep_direction(system, omegas, start, opts, resume, &mut watch)
-}
-
-/// [`sweep_observed`] from rest with a callback that cannot stop (`on_point` may be called
-/// from either thread). Kept for existing callers.
-pub fn sweep(
-    system: &RotorBearingSystem,
-    omegas: &[f64],
-    directions: &[Direction],
-    start: Start,
-    opts: SteadyOptions,
-    parallel: bool,
-    on_point: &(dyn Fn(&SweepPoint) + Sync),
-) -> Vec<SweepPoint> {
-    let mut watch = |p: &PointDone, _: Progress<'_>| {
-        on_point(&p.point);
-        Flow::Continue
-    };
-    sweep_observed(
-        system,
-        omegas,
-        directions,
-        start,
-        opts,
-        parallel,
-        &[],
-        &mut watch,
-    )
-    .points
-}
-
-/// [`sweep_observed`] in the earlier callback shape: `stop` checked after each point,
-/// `on_point` given each point with its carry. Kept for existing callers.
-#[allow(clippy::too_many_arguments)]
-pub fn sweep_resumable(
-    system: &RotorBearingSystem,
-    omegas: &[f64],
-    directions: &[Direction],
-    start: Start,
-    opts: SteadyOptions,
-    parallel: bool,
-    resume: &[Resume],
-    stop: &AtomicBool,
-    on_point: &(dyn Fn(&SweepPoint, &RunState) + Sync),
-) -> Vec<SweepPoint> {
-    if stop.load(Ordering::Relaxed) {
-        return Vec::new();
-    }
-    let mut watch = StopOn {
-        flag: stop,
-        inner: |p: &PointDone, _: Progress<'_>| {
-            on_point(&p.point, &p.carry);
-            Flow::Continue
-        },
-    };
-    sweep_observed(
-        system, omegas, directions, start, opts, parallel, resume, &mut watch,
-    )
-    .points
-}
-
 #[cfg(test)]
 mod resume_tests {
     use super::*;
+    use crate::analysis::observe::Quiet;
     use crate::model::system::SystemSpec;
 
-    /// A sweep stopped after k points of each direction and resumed from the carries handed to
-    /// `on_point` gives exactly the points of an uninterrupted sweep (timing aside).
+    /// A parallel sweep stopped after five points (wherever the two directions are) and resumed
+    /// from the carries its observer saw gives exactly the points of an uninterrupted sweep
+    /// (timing aside).
     #[test]
     fn a_resumed_sweep_repeats_an_uninterrupted_one_bit_for_bit() {
         let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
         let w1 = system.omega1();
-        let grid: Vec<f64> = (0..6).map(|i| (1.6 + 0.15 * i as f64) * w1).collect();
-        let opts = SteadyOptions {
-            max_windows: 12,
-            ..Default::default()
-        };
-        let dirs = [Direction::Up, Direction::Down];
-        let whole = sweep(&system, &grid, &dirs, Start::Continue, opts, true, &|_| {});
-        // first part (both directions at once): stop after five points, wherever they are
-        let stop = AtomicBool::new(false);
-        let carries = std::sync::Mutex::new(Vec::<(Direction, usize, RunState)>::new());
-        let part = sweep_resumable(
-            &system,
-            &grid,
-            &dirs,
-            Start::Continue,
-            opts,
-            true,
-            &[],
-            &stop,
-            &|p, c| {
-                let mut v = carries.lock().unwrap();
-                v.push((p.direction, p.index, *c));
-                if v.len() == 5 {
-                    stop.store(true, Ordering::Relaxed);
-                }
+        let opts = SweepOptions {
+            omegas_rad_s: (0..6).map(|i| (1.6 + 0.15 * i as f64) * w1).collect(),
+            directions: vec![Direction::Up, Direction::Down],
+            start: Start::Continue,
+            steady: SteadyOptions {
+                max_windows: 12,
+                ..Default::default()
             },
-        );
-        stop.store(false, Ordering::Relaxed);
-        let resume: Vec<Resume> = dirs
+            parallel: true,
+            resume: Vec::new(),
+        };
+        let whole = run_sweep(&system, &opts, &mut Quiet).unwrap();
+        assert!(!whole.stopped);
+        // first part (both directions at once): stop after five points
+        let mut carries = Vec::<(Direction, usize, RunState)>::new();
+        let mut stop_at_five = |p: &PointDone, _: Progress<'_>| {
+            carries.push((p.point.direction, p.point.index, p.carry));
+            if carries.len() == 5 {
+                Flow::Stop
+            } else {
+                Flow::Continue
+            }
+        };
+        let part = run_sweep(&system, &opts, &mut stop_at_five).unwrap();
+        assert!(part.stopped);
+        let resume: Vec<Resume> = opts
+            .directions
             .iter()
-            .map(|&d| {
-                let v = carries.lock().unwrap();
-                let last = v.iter().rfind(|x| x.0 == d);
-                match last {
-                    Some(&(_, i, state)) => Resume {
-                        direction: d,
-                        next_index: i + 1,
-                        state,
-                    },
-                    None => Resume {
-                        direction: d,
-                        next_index: 0,
-                        state: RunState::rest(&system),
-                    },
-                }
+            .map(|&d| match carries.iter().rfind(|x| x.0 == d) {
+                Some(&(_, i, state)) => Resume {
+                    direction: d,
+                    next_index: i + 1,
+                    state,
+                },
+                None => Resume::rest(&system, d),
             })
             .collect();
-        let rest = sweep_resumable(
+        let rest = run_sweep(
             &system,
-            &grid,
-            &dirs,
-            Start::Continue,
-            opts,
-            true,
-            &resume,
-            &stop,
-            &|_, _| {},
-        );
-        assert!(part.len() < whole.len() && !rest.is_empty());
-        let mut joined: Vec<SweepPoint> = part.into_iter().chain(rest).collect();
+            &SweepOptions {
+                resume,
+                ..opts.clone()
+            },
+            &mut Quiet,
+        )
+        .unwrap();
+        assert!(part.points.len() < whole.points.len() && !rest.points.is_empty());
+        let mut joined: Vec<SweepPoint> = part.points.into_iter().chain(rest.points).collect();
         joined.sort_by_key(|p| (p.direction, p.index));
-        assert_eq!(joined.len(), whole.len());
-        for (a, b) in joined.iter().zip(&whole) {
+        assert_eq!(joined.len(), whole.points.len());
+        for (a, b) in joined.iter().zip(&whole.points) {
             assert_eq!((a.direction, a.index), (b.direction, b.index));
             assert_eq!(a.result, b.result, "{:?} {}", a.direction, a.index);
         }

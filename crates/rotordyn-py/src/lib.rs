@@ -12,8 +12,10 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use rotordyn::analysis::observe::{Flow, Observer, Progress};
+use rotordyn::analysis::sweep::{run_sweep, SweepOptions, SweepPoint};
 use rotordyn_cli::cli::{Cli, Command, FrcArgs, FrcSweepArg, SweepArgs};
-use rotordyn_cli::commands::{self, frc, frc_qp, orbit, sweep, Context};
+use rotordyn_cli::commands::{self, frc, frc_qp, orbit, resonances, sweep, Context};
 use rotordyn_cli::config::{self, DirectionCfg, StartCfg};
 use rotordyn_cli::table::{Table, Values};
 use rotordyn_cli::validate;
@@ -277,6 +279,123 @@ const ORBIT_FLAGS: &[(&str, &str)] = &[
     ("--plot-periods", "plot_periods"),
 ];
 
+/// An observer that lets Ctrl-C through a long computation: after every item (a sweep point,
+/// an FRC point, a recomputed steady state) it briefly takes the GIL and runs Python's signal
+/// handlers; when one raises (`KeyboardInterrupt` for SIGINT) it stops the loop and keeps the
+/// exception, which [`Interrupt::check`] raises when the call returns.
+#[derive(Default)]
+struct Interrupt {
+    raised: Option<PyErr>,
+}
+
+impl<T: ?Sized> Observer<T> for Interrupt {
+    fn item(&mut self, _: &T, _: Progress<'_>) -> Flow {
+        if self.raised.is_none() {
+            self.raised = Python::attach(|py| py.check_signals()).err();
+        }
+        if self.raised.is_some() {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    }
+}
+
+impl Interrupt {
+    /// The exception that stopped the call, else `result`.
+    fn check<T>(self, result: PyResult<T>) -> PyResult<T> {
+        match self.raised {
+            Some(e) => Err(e),
+            None => result,
+        }
+    }
+}
+
+/// The sweep's keyword arguments as the CLI's `SweepArgs` (checked with the flags' parsers).
+fn sweep_args(
+    omega_bars: Option<Vec<f64>>,
+    omega_from: Option<f64>,
+    omega_to: Option<f64>,
+    points: Option<i64>,
+    direction: &str,
+    start: &str,
+) -> PyResult<SweepArgs> {
+    if omega_bars.is_some() && (omega_from.is_some() || omega_to.is_some() || points.is_some()) {
+        return Err(config_err(
+            "omega_bars: give either omega_bars or omega_from/omega_to/points, not both",
+        ));
+    }
+    let omega_bars = omega_bars
+        .map(|l| {
+            l.iter()
+                .map(|w| checked("omega_bars", w, validate::omega_bar))
+                .collect::<PyResult<Vec<f64>>>()
+        })
+        .transpose()?;
+    Ok(SweepArgs {
+        from: omega_from
+            .map(|v| checked("omega_from", v, validate::omega_bar))
+            .transpose()?,
+        to: omega_to
+            .map(|v| checked("omega_to", v, validate::omega_bar))
+            .transpose()?,
+        points: points
+            .map(|v| checked("points", v, validate::count::<1, 100_000>))
+            .transpose()?,
+        omega_bars,
+        direction: Some(match direction {
+            "up" => DirectionCfg::Up,
+            "down" => DirectionCfg::Down,
+            "both" => DirectionCfg::Both,
+            other => {
+                return Err(config_err(format!(
+                    "direction: `{other}` is not one of up, down, both"
+                )))
+            }
+        }),
+        start: Some(match start {
+            "continue" => StartCfg::Continue,
+            "rest" => StartCfg::Rest,
+            other => {
+                return Err(config_err(format!(
+                    "start: `{other}` is not one of continue, rest"
+                )))
+            }
+        }),
+        ..Default::default()
+    })
+}
+
+/// The sweep of `plan` as the CLI runs it (without checkpoint), up and down at once with two
+/// threads or more, stopped by Ctrl-C through `interrupt`: the points in canonical order (up,
+/// then down) and the wall time (s).
+fn sweep_points(
+    ctx: &Context,
+    plan: &sweep::SweepPlan,
+    threads: usize,
+    interrupt: &mut Interrupt,
+) -> anyhow::Result<(Vec<SweepPoint>, f64)> {
+    let clock = Instant::now();
+    let study = SweepOptions {
+        omegas_rad_s: plan.grid.clone(),
+        directions: plan.dirs.clone(),
+        start: plan.start,
+        steady: plan.opts,
+        parallel: threads >= 2,
+        resume: Vec::new(),
+    };
+    let mut points = run_sweep(&ctx.system, &study, interrupt)
+        .map_err(|e| config::ConfigError(e.to_string()))?
+        .points;
+    points.sort_by_key(|p| (p.direction, p.index));
+    Ok((points, clock.elapsed().as_secs_f64()))
+}
+
+/// `threads` as the CLI takes `--threads`: default all cores.
+fn threads_or_all(threads: Option<usize>) -> usize {
+    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()))
+}
+
 /// A rotor on two preloaded angular-contact ball bearings, as configured.
 ///
 /// `System(config=None, overrides=None)`: `config` is a TOML file path laid over the embedded
@@ -401,93 +520,95 @@ impl System {
         start: &str,
         threads: Option<i64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        if omega_bars.is_some() && (omega_from.is_some() || omega_to.is_some() || points.is_some())
-        {
-            return Err(config_err(
-                "omega_bars: give either omega_bars or omega_from/omega_to/points, not both",
-            ));
-        }
-        let omega_bars = omega_bars
-            .map(|l| {
-                l.iter()
-                    .map(|w| checked("omega_bars", w, validate::omega_bar))
-                    .collect::<PyResult<Vec<f64>>>()
-            })
+        let args = sweep_args(omega_bars, omega_from, omega_to, points, direction, start)?;
+        let threads = threads
+            .map(|v| checked("threads", v, validate::ucount::<1, 1024>))
             .transpose()?;
-        let args = SweepArgs {
-            from: omega_from
-                .map(|v| checked("omega_from", v, validate::omega_bar))
-                .transpose()?,
-            to: omega_to
-                .map(|v| checked("omega_to", v, validate::omega_bar))
-                .transpose()?,
-            points: points
-                .map(|v| checked("points", v, validate::count::<1, 100_000>))
-                .transpose()?,
-            omega_bars,
-            direction: Some(match direction {
-                "up" => DirectionCfg::Up,
-                "down" => DirectionCfg::Down,
-                "both" => DirectionCfg::Both,
-                other => {
-                    return Err(config_err(format!(
-                        "direction: `{other}` is not one of up, down, both"
-                    )))
-                }
-            }),
-            start: Some(match start {
-                "continue" => StartCfg::Continue,
-                "rest" => StartCfg::Rest,
-                other => {
-                    return Err(config_err(format!(
-                        "start: `{other}` is not one of continue, rest"
-                    )))
-                }
-            }),
-            ..Default::default()
-        };
+        let threads = threads_or_all(threads);
+        let ctx = &self.ctx;
+        let mut interrupt = Interrupt::default();
+        let done = py.detach(|| -> anyhow::Result<_> {
+            let plan = sweep::plan(ctx, &args)?;
+            let s = &ctx.system;
+            let (points, wall) = sweep_points(ctx, &plan, threads, &mut interrupt)?;
+            let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
+            let info = sweep::RunInfo {
+                wall_s: wall,
+                threads,
+                complete: true,
+                resumed: false,
+            };
+            let meta = sweep::meta(s, &plan, &points, &modes, &info, &[]);
+            Ok((
+                sweep::table(&points, s.omega1(), s.reference_length_m()),
+                meta,
+            ))
+        });
+        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, SWEEP_FLAGS)))?;
+        result_dict(py, &table, meta)
+    }
+
+    /// The resonances of a sweep (`rotordyn resonances`): the sweep of `sweep()` with the same
+    /// arguments, then every candidate peak named by the tone that grows there (ω̄ₖ, ω̄ₖ/n,
+    /// n·ω̄ₖ or a combination with Ω̄) with its evidence, soft/hard character and the loops of
+    /// its orbit.
+    ///
+    /// Returns the object of `rotordyn resonances --format json` as a dict: `resonances` and
+    /// `unexplained` (lists of dicts with `omega_bar`, `label`, `kind`, `mode`, `n`, `shape`,
+    /// `whirl`, `character`, `loops`, the evidence, `note`, …) and `candidates` (the number of
+    /// candidate peaks examined).
+    #[pyo3(signature = (omega_bars=None, omega_from=None, omega_to=None, points=None, direction="both", start="continue", threads=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn resonances<'py>(
+        &self,
+        py: Python<'py>,
+        omega_bars: Option<Vec<f64>>,
+        omega_from: Option<f64>,
+        omega_to: Option<f64>,
+        points: Option<i64>,
+        direction: &str,
+        start: &str,
+        threads: Option<i64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let args = sweep_args(omega_bars, omega_from, omega_to, points, direction, start)?;
         let threads = threads
             .map(|v| checked("threads", v, validate::ucount::<1, 1024>))
             .transpose()?;
         let cli = self.cli(threads, None);
+        let threads = threads_or_all(threads);
         let ctx = &self.ctx;
-        let (table, meta) = py
-            .detach(|| -> anyhow::Result<_> {
-                let plan = sweep::plan(ctx, &args)?;
-                let s = &ctx.system;
-                let threads = cli
-                    .threads
-                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()));
-                let clock = Instant::now();
-                // the CLI's call, without checkpoint; Ctrl-C stops it
-                let study = rotordyn::analysis::sweep::SweepOptions {
-                    omegas_rad_s: plan.grid.clone(),
-                    directions: plan.dirs.clone(),
-                    start: plan.start,
-                    steady: plan.opts,
-                    parallel: threads >= 2,
-                    resume: Vec::new(),
-                };
-                let mut points = rotordyn::analysis::sweep::run_sweep(s, &study, &mut *interrupt)
-                    .map_err(|e| config::ConfigError(e.to_string()))?
-                    .points;
-                let wall = clock.elapsed().as_secs_f64();
-                points.sort_by_key(|p| (p.direction, p.index));
-                let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
-                let info = sweep::RunInfo {
-                    wall_s: wall,
-                    threads,
-                    complete: true,
-                    resumed: false,
-                };
-                let meta = sweep::meta(s, &plan, &points, &modes, &info, &[]);
-                Ok((
-                    sweep::table(&points, s.omega1(), s.reference_length_m()),
-                    meta,
-                ))
-            })
-            .map_err(|e| to_py_err(e, SWEEP_FLAGS))?;
-        result_dict(py, &table, meta)
+        let mut interrupt = Interrupt::default();
+        let done = py.detach(|| -> anyhow::Result<_> {
+            let plan = sweep::plan(ctx, &args)?;
+            let s = &ctx.system;
+            let (points, _) = sweep_points(ctx, &plan, threads, &mut interrupt)?;
+            if interrupt.raised.is_some() {
+                return Ok(serde_json::Value::Null);
+            }
+            let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
+            let opts = resonances::study_options(&cli, plan.opts);
+            let st = rotordyn::analysis::resonance::study(
+                s,
+                &points,
+                &modes.modes,
+                &opts,
+                &mut interrupt,
+            )
+            .map_err(|e| config::ConfigError(e.to_string()))?;
+            let z0 = s.reference_length_m();
+            let list = |l: &[rotordyn::analysis::resonance::Found]| -> Vec<serde_json::Value> {
+                l.iter()
+                    .map(|f| resonances::resonance_json(f, z0))
+                    .collect()
+            };
+            Ok(serde_json::json!({
+                "resonances": list(&st.resonances),
+                "unexplained": list(&st.unexplained),
+                "candidates": st.candidates,
+            }))
+        });
+        let v = interrupt.check(done.map_err(|e| to_py_err(e, SWEEP_FLAGS)))?;
+        json_to_py(py, &v)
     }
 
     /// Frequency-response curves by harmonic balance and continuation (`rotordyn frc`), with
@@ -587,15 +708,16 @@ impl System {
             unreachable!("built above")
         };
         let ctx = &self.ctx;
-        let (table, meta) = match args.method.as_str() {
-            "hbm" => py.detach(|| frc_hbm(ctx, args)),
-            "qp" => py.detach(|| frc_torus(ctx, args)),
+        let mut interrupt = Interrupt::default();
+        let done = match args.method.as_str() {
+            "hbm" => py.detach(|| frc_hbm(ctx, args, &mut interrupt)),
+            "qp" => py.detach(|| frc_torus(ctx, args, &mut interrupt)),
             other => Err(config::ConfigError(format!(
                 "--method: `{other}` is not available; use hbm or qp"
             ))
             .into()),
-        }
-        .map_err(|e| to_py_err(e, FRC_FLAGS))?;
+        };
+        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, FRC_FLAGS)))?;
         result_dict(py, &table, meta)
     }
 
@@ -640,24 +762,25 @@ impl System {
             .sweep
             .steady_options(s.reference_length_m())
             .map_err(|e| to_py_err(e.into(), ORBIT_FLAGS))?;
-        let (table, meta) = py
-            .detach(|| -> anyhow::Result<_> {
-                let orbit_opts = rotordyn::analysis::orbit::OrbitOptions {
-                    steady: opts,
-                    samples,
-                    plot_periods,
-                    ..Default::default()
-                };
-                let d = rotordyn::analysis::orbit::compute(
-                    s,
-                    omega_bar,
-                    approach,
-                    &orbit_opts,
-                    &mut rotordyn::analysis::observe::Quiet,
-                )?;
-                Ok((orbit::table(s, &d), orbit::info(s, &d, &[])))
-            })
-            .map_err(|e| to_py_err(e, ORBIT_FLAGS))?;
+        let mut interrupt = Interrupt::default();
+        let done = py.detach(|| -> anyhow::Result<_> {
+            let orbit_opts = rotordyn::analysis::orbit::OrbitOptions {
+                steady: opts,
+                samples,
+                plot_periods,
+                ..Default::default()
+            };
+            // Ctrl-C ends the approach; the record itself is one integration
+            let d = rotordyn::analysis::orbit::compute(
+                s,
+                omega_bar,
+                approach,
+                &orbit_opts,
+                &mut interrupt,
+            )?;
+            Ok((orbit::table(s, &d), orbit::info(s, &d, &[])))
+        });
+        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, ORBIT_FLAGS)))?;
         result_dict(py, &table, meta)
     }
 
@@ -694,13 +817,16 @@ impl System {
 
 /// `frc --method hbm` without files: the continuation (with harmonic convergence), its table
 /// and summary; a range left uncovered is an error unless `allow_partial`.
-fn frc_hbm(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json::Value)> {
+fn frc_hbm(
+    ctx: &Context,
+    args: &FrcArgs,
+    interrupt: &mut Interrupt,
+) -> anyhow::Result<(Table, serde_json::Value)> {
     let s = &ctx.system;
     let (sweep, mut opts) = frc::options(ctx, args)?;
     let clock = Instant::now();
-    let mut quiet = rotordyn::analysis::observe::Quiet;
     let curve = match args.harmonic_tolerance {
-        None => rotordyn::analysis::frc::continue_frc_observed(s, sweep, &opts, &mut quiet)
+        None => rotordyn::analysis::frc::continue_frc_observed(s, sweep, &opts, interrupt)
             .map_err(frc::error)?,
         Some(tolerance) => {
             let convergence = rotordyn::analysis::frc::HarmonicConvergence {
@@ -708,7 +834,7 @@ fn frc_hbm(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json::
                 max_harmonics: args.max_harmonics,
                 increment: 4,
             };
-            let done = rotordyn::analysis::frc::converge(s, sweep, &opts, &convergence, &mut quiet)
+            let done = rotordyn::analysis::frc::converge(s, sweep, &opts, &convergence, interrupt)
                 .map_err(frc::error)?;
             opts.harmonics = done.harmonics;
             done.frc
@@ -731,8 +857,12 @@ fn frc_hbm(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json::
 
 /// `frc --method qp` without files: the torus continued (or solved at `omega_bars`), its table
 /// and summary.
-fn frc_torus(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json::Value)> {
-    use rotordyn::analysis::torus::{continue_torus, solve_torus_points};
+fn frc_torus(
+    ctx: &Context,
+    args: &FrcArgs,
+    interrupt: &mut Interrupt,
+) -> anyhow::Result<(Table, serde_json::Value)> {
+    use rotordyn::analysis::torus::{continue_torus_observed, solve_torus_points_observed};
     let s = &ctx.system;
     if args.lock_ratio.is_some() {
         return Err(config::ConfigError(
@@ -743,8 +873,8 @@ fn frc_torus(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json
     let (opts, bars) = frc_qp::options(ctx, args)?;
     let clock = Instant::now();
     let curve = match bars {
-        Some(list) => solve_torus_points(s, &list, &opts, |_| {}),
-        None => continue_torus(s, &opts, |_| {}),
+        Some(list) => solve_torus_points_observed(s, &list, &opts, interrupt),
+        None => continue_torus_observed(s, &opts, interrupt),
     }
     .map_err(frc_qp::error)?;
     let wall = clock.elapsed().as_secs_f64();

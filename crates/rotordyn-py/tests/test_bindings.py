@@ -12,6 +12,7 @@ import json
 import math
 import os
 import pickle
+import signal
 import subprocess
 import sys
 import threading
@@ -251,6 +252,28 @@ def test_orbit_is_the_cli_csv_and_json(system, tmp_path):
     assert r["meta"]["p2p"]["yB"] == pytest.approx(np.ptp(r["yB"]), rel=1e-2)
 
 
+LINEAR = {
+    "bearing.model": "linear",
+    "bearing.radial_stiffness_n_m": 1.2e8,
+    "bearing.axial_stiffness_n_m": 4e7,
+    "damping.coefficient_n_s_m": 3000.0,
+}
+
+
+def test_resonances_are_the_cli_json(tmp_path):
+    """`resonances()` is the object of `rotordyn resonances --format json` on the same case and
+    grid (a coarse one on linear bearings: the main resonances ω̄1 and ω̄2)."""
+    sets = [f"{k}={json.dumps(v)}" for k, v in LINEAR.items()]
+    args = [a for kv in sets for a in ("--set", kv)]
+    grid = ["--from", "0.3", "--to", "2.6", "--points", "24"]
+    cli = json.loads(run_cli(tmp_path, *args, "--format", "json", "resonances", *grid).stdout)
+    py = rotordyn.System(overrides=LINEAR).resonances(omega_from=0.3, omega_to=2.6, points=24)
+    assert set(py) == {"resonances", "unexplained", "candidates"}
+    assert py == cli
+    assert py["candidates"] >= len(py["resonances"]) >= 2
+    assert [r["kind"] for r in py["resonances"]][:1] == ["main"]
+
+
 def test_results_are_tables(tmp_path):
     """The keys are the CSV's columns, one value per row each, the summary is `.meta` (also
     `["meta"]`): `pandas.DataFrame(result)` reads like the CSV."""
@@ -278,6 +301,7 @@ def test_the_api_documents_itself():
         "orbit": ["t_s", "orbit_X.csv", "z0"],
         "check": ["stiffness_n_per_m"],
         "modes": ["omega_bar", "whirl"],
+        "resonances": ["unexplained", "candidates", "--format json"],
     }.items():
         doc = getattr(rotordyn.System, name).__doc__
         assert all(w in doc for w in words), (name, doc)
@@ -339,6 +363,8 @@ def test_bad_values_name_the_key(tmp_path):
         (lambda s: s.orbit(0.0), "omega_bar"),
         (lambda s: s.orbit(0.5, samples=10), "samples"),
         (lambda s: s.orbit(0.5, approach_from=-2.0), "approach_from"),
+        (lambda s: s.resonances(points=0), "points"),
+        (lambda s: s.resonances(direction="sideways"), "direction"),
     ],
 )
 def test_bad_keyword_arguments_name_the_argument(system, call, name):
@@ -411,3 +437,25 @@ def test_the_quickstart_example_runs():
     p = subprocess.run([sys.executable, str(example)], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     assert "steady points: 4 of 4" in p.stdout and "ConfigError: bearing.ball_count" in p.stdout
+
+
+# --- Ctrl-C -----------------------------------------------------------------------------------
+
+
+def test_ctrl_c_interrupts_a_long_sweep_promptly(system):
+    """SIGINT (Ctrl-C) in the middle of a long sweep raises KeyboardInterrupt within seconds,
+    not when the sweep would have ended (the whole default grid, up and down: tens of
+    seconds), and leaves the system usable."""
+    delay = 1.5
+    timer = threading.Timer(delay, os.kill, args=(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            system.sweep(omega_from=0.2, omega_to=7.0, points=2000, direction="both")
+    finally:
+        timer.cancel()
+    elapsed = time.monotonic() - start
+    assert delay <= elapsed < delay + 5.0, f"KeyboardInterrupt after {elapsed:.1f} s"
+    r = system.sweep(omega_bars=[0.5], direction="up")
+    assert r["steady"].tolist() == [True]

@@ -9,7 +9,7 @@ pub(crate) mod merge;
 pub mod orbit;
 mod orbit_qp;
 mod report;
-mod resonances;
+pub mod resonances;
 pub(crate) mod study;
 pub mod sweep;
 mod sweep_control;

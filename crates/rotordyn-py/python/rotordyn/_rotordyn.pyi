@@ -67,3 +67,13 @@ class System:
         samples: int = 65536,
         plot_periods: int = 4,
     ) -> Result: ...
+    def resonances(
+        self,
+        omega_bars: Optional[Sequence[float]] = None,
+        omega_from: Optional[float] = None,
+        omega_to: Optional[float] = None,
+        points: Optional[int] = None,
+        direction: str = "both",
+        start: str = "continue",
+        threads: Optional[int] = None,
+    ) -> Dict[str, Any]: ...

@@ -5,7 +5,8 @@
 //! loading (embedded default, a TOML file laid over it, `--set` overrides), the same validation,
 //! the same engine calls and the same tables and JSON summaries as the CSV and JSON files, so
 //! that `pandas.DataFrame(system.sweep(...))` is `sweep.csv`. The GIL is released around every
-//! computation ([`Python::detach`]).
+//! computation ([`Python::detach`]); an observer takes it back briefly after every point to let
+//! Ctrl-C stop the call (`Interrupt`).
 
 use numpy::PyArray1;
 use pyo3::create_exception;
@@ -891,12 +892,14 @@ fn frc_torus(
 /// bearings, excited by disk unbalance (spin Ω) and support vibration (frequency ω).
 ///
 /// `System(config=None, overrides=None)` loads and validates a configuration (the embedded
-/// default is the seed paper's case); its methods `check()`, `modes()`, `sweep()`, `frc()` and
-/// `orbit()` return what the command-line tool writes: dicts (the JSON summaries) and dicts of
+/// default is the seed paper's case); its methods `check()`, `modes()`, `sweep()`, `frc()`,
+/// `orbit()` and `resonances()` return what the command-line tool writes: dicts (the JSON
+/// summaries) and dicts of
 /// NumPy arrays keyed by the CSV column names (`pandas.DataFrame(result)` is the CSV) with the
 /// summary as `result.meta`, also `result["meta"]`. Configuration errors raise `ConfigError`
 /// (a `ValueError`) naming the key or argument, other failures `RotordynError` (a
-/// `RuntimeError`). The GIL is released while a computation runs.
+/// `RuntimeError`). The GIL is released while a computation runs; Ctrl-C stops a long call
+/// after the point it is computing and raises `KeyboardInterrupt`.
 #[pymodule]
 fn _rotordyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<System>()?;

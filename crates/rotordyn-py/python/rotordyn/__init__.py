@@ -15,11 +15,12 @@ over the embedded default, the seed paper's case, then ``overrides`` with the se
 ``modes()`` the objects of ``check/modes --format json``; ``sweep()``, ``frc()`` and
 ``orbit()`` a ``Result``: a dict of NumPy arrays keyed by the CSV column names (so
 ``pandas.DataFrame(result)`` is the CSV) with the JSON summary as ``result.meta``, also
-``result["meta"]``.
+``result["meta"]``; ``resonances()`` the object of ``resonances --format json``.
 
 Errors: ``ConfigError`` (a ``ValueError``) names the configuration key or keyword argument;
 ``RotordynError`` (a ``RuntimeError``) is any other failure. The GIL is released while a
-computation runs, so other Python threads go on.
+computation runs, so other Python threads go on; Ctrl-C stops a long call after the point it
+is computing and raises ``KeyboardInterrupt``.
 """
 
 from ._result import Result

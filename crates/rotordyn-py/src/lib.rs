@@ -16,7 +16,7 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use rotordyn::analysis::observe::{Flow, Observer, Progress};
 use rotordyn::analysis::sweep::{run_sweep, SweepOptions, SweepPoint};
 use rotordyn_cli::cli::{Cli, Command, FrcArgs, FrcSweepArg, SweepArgs};
-use rotordyn_cli::commands::{self, frc, frc_qp, orbit, resonances, sweep, Context};
+use rotordyn_cli::commands::{self, frc, frc_qp, orbit, sweep, Context};
 use rotordyn_cli::config::{self, DirectionCfg, StartCfg};
 use rotordyn_cli::table::{Table, Values};
 use rotordyn_cli::validate;
@@ -587,7 +587,7 @@ impl System {
                 return Ok(serde_json::Value::Null);
             }
             let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
-            let opts = resonances::study_options(&cli, plan.opts);
+            let opts = commands::study_options(&cli, plan.opts);
             let st = rotordyn::analysis::resonance::study(
                 s,
                 &points,
@@ -598,9 +598,7 @@ impl System {
             .map_err(|e| config::ConfigError(e.to_string()))?;
             let z0 = s.reference_length_m();
             let list = |l: &[rotordyn::analysis::resonance::Found]| -> Vec<serde_json::Value> {
-                l.iter()
-                    .map(|f| resonances::resonance_json(f, z0))
-                    .collect()
+                l.iter().map(|f| commands::resonance_json(f, z0)).collect()
             };
             Ok(serde_json::json!({
                 "resonances": list(&st.resonances),

@@ -9,7 +9,7 @@ pub(crate) mod merge;
 pub mod orbit;
 mod orbit_qp;
 mod report;
-pub mod resonances;
+mod resonances;
 pub(crate) mod study;
 pub mod sweep;
 mod sweep_control;
@@ -18,6 +18,9 @@ use crate::cli::{Cli, Command};
 use crate::config::{self, ConfigError};
 use anyhow::Result;
 use rotordyn::model::system::RotorBearingSystem;
+
+/// The resonance study's options and JSON as `rotordyn resonances` has them (for the bindings).
+pub use resonances::{resonance_json, study_options};
 
 /// What every analysis command starts from.
 pub struct Context {

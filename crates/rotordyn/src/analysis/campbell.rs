@@ -156,7 +156,9 @@ pub fn campbell_study(
     )?)
 }
 
-/// Computes the diagram at the given spins (rad/s, in the order given).
+/// Computes the diagram at the given spins (rad/s, in the order given), watching nothing:
+/// [`campbell_observed`] with [`Quiet`]. For a list of spins that need not be evenly spaced, which
+/// [`campbell_study`] does not take; the study is the call with validated options.
 pub fn campbell(system: &RotorBearingSystem, spins_rad_s: &[f64]) -> Result<Campbell, ModalError> {
     campbell_observed(system, spins_rad_s, &mut Quiet)
 }

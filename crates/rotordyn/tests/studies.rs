@@ -1,7 +1,8 @@
 //! The engine's studies and their one observer shape: a stopped study resumed from what its
 //! observer saw repeats the uninterrupted run bit for bit; parallel and serial directions give
 //! the same points; a stopped Campbell diagram is the start of the full one; harmonic
-//! convergence raises H only while the top harmonics are large; options name the bad field.
+//! convergence raises H only while the top harmonics are large; options name the bad field; an
+//! orbit's approach sweep reports its points and stops when told.
 
 use rotordyn::analysis::campbell::{campbell, campbell_observed, campbell_study, CampbellOptions};
 use rotordyn::analysis::frc::{
@@ -225,4 +226,41 @@ fn harmonic_convergence_raises_h_only_while_the_top_harmonics_are_large() {
         ..conv
     };
     assert!(converge(&s, FrcSweep::Frequency, &opts, &bad, &mut Quiet).is_err());
+}
+
+#[test]
+fn an_orbit_approach_reports_its_points_and_stops_when_told() {
+    use rotordyn::analysis::orbit::{compute, compute_from, OrbitOptions};
+    use rotordyn::analysis::sweep::SweepPoint;
+    let s = linear();
+    let opts = OrbitOptions {
+        samples: 512,
+        ..Default::default()
+    };
+    // the whole approach: four points, reported in order, the orbit from the last one's state
+    let mut seen = Vec::new();
+    let mut all = |p: &SweepPoint, progress: Progress<'_>| {
+        seen.push((progress.stage.to_string(), progress.done, progress.total));
+        assert_eq!(p.index + 1, progress.done);
+        Flow::Continue
+    };
+    let full = compute(&s, 0.9, Some((0.5, 4)), &opts, &mut all).unwrap();
+    let expected: Vec<_> = (1..=4)
+        .map(|d| ("orbit approach".to_string(), d, Some(4)))
+        .collect();
+    assert_eq!(seen, expected);
+    // stopped after two points: the orbit starts from the second point's end state
+    let mut ends = Vec::new();
+    let mut two = |p: &SweepPoint, _: Progress<'_>| {
+        ends.push(p.result.end);
+        if ends.len() == 2 {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    };
+    let part = compute(&s, 0.9, Some((0.5, 4)), &opts, &mut two).unwrap();
+    assert_eq!(ends.len(), 2);
+    assert_eq!(part, compute_from(&s, 0.9, &ends[1], &opts).unwrap());
+    assert_ne!(part.orbit.steady, full.orbit.steady);
 }

@@ -19,6 +19,9 @@ use crate::config::{self, ConfigError};
 use anyhow::Result;
 use rotordyn::model::system::RotorBearingSystem;
 
+/// The resonance study's options and JSON as `rotordyn resonances` has them (for the bindings).
+pub use resonances::{resonance_json, study_options};
+
 /// What every analysis command starts from.
 pub struct Context {
     pub system: RotorBearingSystem,

@@ -15,6 +15,7 @@ use thiserror::Error;
 
 /// One tracked branch of the diagram.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Track {
     /// 1-based track number (rank by frequency at the first spin).
     pub id: usize,
@@ -28,6 +29,7 @@ pub struct Track {
 
 /// A crossing of a track with the synchronous line `ω = Ω`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CriticalSpeed {
     /// Track number.
     pub track: usize,
@@ -39,6 +41,7 @@ pub struct CriticalSpeed {
 
 /// The Campbell diagram.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Campbell {
     /// Reference frequency ω₁ (rad/s).
     pub omega1_rad_s: f64,
@@ -155,7 +158,9 @@ pub fn campbell_study(
     )?)
 }
 
-/// Computes the diagram at the given spins (rad/s, in the order given).
+/// Computes the diagram at the given spins (rad/s, in the order given), watching nothing:
+/// [`campbell_observed`] with [`Quiet`]. For a list of spins that need not be evenly spaced, which
+/// [`campbell_study`] does not take; the study is the call with validated options.
 pub fn campbell(system: &RotorBearingSystem, spins_rad_s: &[f64]) -> Result<Campbell, ModalError> {
     campbell_observed(system, spins_rad_s, &mut Quiet)
 }

@@ -9,13 +9,14 @@ use super::observe::{Observer, Progress};
 use super::steady::{
     window_length, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
 };
-use super::sweep::{sweep_one, Direction, Start, SweepPoint};
+use super::sweep::{sweep_direction, Direction, PointDone, Resume, Start, SweepPoint};
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::small::Vec5;
 use crate::numerics::spectrum::{amplitude_spectrum, peaks};
 
 /// A recorded steady time history.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Orbit {
     /// The steady-state computation that preceded the recording.
     pub steady: SteadyResult,
@@ -77,6 +78,7 @@ pub fn record_orbit(
 
 /// A spectral line with its best combination-frequency label.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Line {
     /// Coordinate index in q order.
     pub coordinate: usize,
@@ -185,6 +187,7 @@ pub fn loops(xy: &[(f64, f64)]) -> usize {
 
 /// How a journal orbit turns, over a record of several periods 2π/ω.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Winding {
     /// Turns of the orbit about its centre (the mean position over the record) per period
     /// 2π/ω, signed: positive with the spin (counter-clockwise in the x–y plane). Loops that do
@@ -319,6 +322,7 @@ fn tangent_turns(xy: &[(f64, f64)]) -> f64 {
 
 /// Settings of [`compute`]; [`OrbitOptions::validate`] checks them.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OrbitOptions {
     /// The steady-state computation.
     pub steady: SteadyOptions,
@@ -407,6 +411,7 @@ impl OrbitOptions {
 
 /// An orbit with what is read from it: the study result of [`compute`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OrbitData {
     /// ω/ω₁.
     pub omega_bar: f64,
@@ -457,7 +462,9 @@ pub fn state_near(
 }
 
 /// The orbit at `omega_bar`, from rest or approached by a short up sweep of `steps` points from
-/// `approach_from` (ω̄) when given; the sweep's points go to `observer`.
+/// `approach_from` (ω̄) when given; the sweep's points go to `observer` (stage `orbit
+/// approach`), whose [`Flow::Stop`](super::observe::Flow::Stop) ends the approach there: the
+/// orbit then starts from the last state reached.
 pub fn compute(
     system: &RotorBearingSystem,
     omega_bar: f64,
@@ -480,22 +487,20 @@ pub fn compute(
             let grid: Vec<f64> = (0..steps)
                 .map(|i| (from + (omega_bar - from) * i as f64 / steps as f64) * w1)
                 .collect();
-            let mut done = 0;
-            let pts = sweep_one(
+            let mut relay = |p: &PointDone, progress: Progress<'_>| {
+                let progress = Progress {
+                    stage: "orbit approach",
+                    ..progress
+                };
+                observer.item(&p.point, progress)
+            };
+            let pts = sweep_direction(
                 system,
                 &grid,
-                Direction::Up,
                 Start::Continue,
                 opts.steady,
-                |p| {
-                    done += 1;
-                    let progress = Progress {
-                        stage: "orbit approach",
-                        done,
-                        total: Some(steps),
-                    };
-                    let _ = observer.item(p, progress);
-                },
+                &Resume::rest(system, Direction::Up),
+                &mut relay,
             );
             pts.iter()
                 .rev()

@@ -9,7 +9,8 @@
 //! once to standard error).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use rotordyn::analysis::torus::{continue_torus, Quality, StabilitySource, TorusOptions};
+use rotordyn::analysis::observe::Quiet;
+use rotordyn::analysis::torus::{torus_study, Quality, StabilitySource, TorusOptions, TorusStudy};
 use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -26,7 +27,8 @@ fn torus(c: &mut Criterion) {
     let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
     let opts = TorusOptions::default();
     // statistics of the default curve, once
-    let curve = continue_torus(&system, &opts, |_| {}).unwrap();
+    let study = TorusStudy::continuation(opts.clone());
+    let curve = torus_study(&system, &study, &mut Quiet).unwrap();
     let pts = &curve.points;
     eprintln!(
         "default QP curve: {} points, {} harmonics ({}), grid {:?}, coverage {:.4}, gaps {:?}, \
@@ -60,14 +62,14 @@ fn torus(c: &mut Criterion) {
     let mut g = c.benchmark_group("torus");
     g.sample_size(10);
     g.bench_function("default_qp_curve", |b| {
-        b.iter(|| continue_torus(&system, &opts, |_| {}).unwrap())
+        b.iter(|| torus_study(&system, &study, &mut Quiet).unwrap())
     });
-    let smooth = TorusOptions {
+    let smooth = TorusStudy::continuation(TorusOptions {
         to_bar: 0.9,
         ..opts.clone()
-    };
+    });
     g.bench_function("qp_curve_0.2_to_0.9", |b| {
-        b.iter(|| continue_torus(&system, &smooth, |_| {}).unwrap())
+        b.iter(|| torus_study(&system, &smooth, &mut Quiet).unwrap())
     });
     g.finish();
 }

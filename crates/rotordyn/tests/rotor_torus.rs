@@ -3,8 +3,9 @@
 //! the continuation straight through rational ratios with stability.
 
 use rotordyn::analysis::frc::{FrcSweep, RotorHbm};
+use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::torus::{
-    continue_torus, solve_torus_points, Quality, RotorQp, TorusOptions,
+    torus_study, Quality, RotorQp, TorusOptions, TorusStudy,
 };
 use rotordyn::model::drive::{Drive, DrivenRotor};
 use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
@@ -164,7 +165,7 @@ fn the_continuation_runs_straight_through_rational_ratios_and_the_torus_is_stabl
         time_checks: 2,
         ..Default::default()
     };
-    let curve = continue_torus(&s, &opts, |_| {}).unwrap();
+    let curve = torus_study(&s, &TorusStudy::continuation(opts.clone()), &mut Quiet).unwrap();
     assert_eq!(curve.coverage, 1.0);
     assert!(curve.gaps.is_empty());
     let w1 = s.omega1();
@@ -194,14 +195,16 @@ fn the_continuation_runs_straight_through_rational_ratios_and_the_torus_is_stabl
     assert!(!checked.is_empty() && checked.iter().all(|c| c.stable));
     // exactly at the rational ratio ω = Ω the divisor of (1, −1) vanishes, and the point is
     // still well conditioned (the stiffness carries that harmonic)
-    let at = solve_torus_points(
+    let at = torus_study(
         &s,
-        &[0.5],
-        &TorusOptions {
-            stability: false,
-            ..opts.clone()
-        },
-        |_| {},
+        &TorusStudy::points(
+            TorusOptions {
+                stability: false,
+                ..opts.clone()
+            },
+            &[0.5],
+        ),
+        &mut Quiet,
     )
     .unwrap();
     let p = &at.points[0];

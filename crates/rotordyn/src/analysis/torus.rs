@@ -225,7 +225,7 @@ impl TorusEvent {
     }
 }
 
-/// Settings of [`continue_torus`] and [`solve_torus_points`].
+/// Settings of the torus computation ([`torus_study`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorusOptions {
     /// Truncation set of harmonics `(k₁, k₂)` of `(Ω, ω)`.
@@ -294,6 +294,33 @@ impl Default for TorusOptions {
             fine_tolerance: 1e-3,
             pivot_tolerance: 1e-13,
         }
+    }
+}
+
+impl TorusOptions {
+    /// Checks the ranges the solver needs: `oversampling` ≥ 3 (the Hertz law is not smooth),
+    /// `0 < from_bar < to_bar`, finite; the error names the field.
+    ///
+    /// # Errors
+    ///
+    /// [`TorusError::InvalidOption`].
+    pub fn validate(&self) -> Result<(), TorusError> {
+        if self.oversampling < 3 {
+            return Err(TorusError::InvalidOption {
+                field: "oversampling",
+                reason: format!(
+                    "oversampling must be at least 3 (the Hertz law is not smooth), got {}",
+                    self.oversampling
+                ),
+            });
+        }
+        if !(self.from_bar > 0.0 && self.to_bar > self.from_bar && self.to_bar.is_finite()) {
+            return Err(TorusError::InvalidOption {
+                field: "from_bar",
+                reason: format!("need 0 < from < to, got {}, {}", self.from_bar, self.to_bar),
+            });
+        }
+        Ok(())
     }
 }
 
@@ -388,21 +415,7 @@ impl TorusSolver {
     ///
     /// [`TorusError`] for a rotating cage or bad options.
     pub fn new(system: &RotorBearingSystem, opts: &TorusOptions) -> Result<Self, TorusError> {
-        if opts.oversampling < 3 {
-            return Err(TorusError::InvalidOption {
-                field: "oversampling",
-                reason: format!(
-                    "oversampling must be at least 3 (the Hertz law is not smooth), got {}",
-                    opts.oversampling
-                ),
-            });
-        }
-        if !(opts.from_bar > 0.0 && opts.to_bar > opts.from_bar && opts.to_bar.is_finite()) {
-            return Err(TorusError::InvalidOption {
-                field: "from_bar",
-                reason: format!("need 0 < from < to, got {}, {}", opts.from_bar, opts.to_bar),
-            });
-        }
+        opts.validate()?;
         let rotor = RotorQp::new(system)?;
         let w1 = system.omega1();
         let mut qb =
@@ -697,32 +710,11 @@ fn stability_pass(
 }
 
 /// Continues the torus over `opts.from_bar … opts.to_bar` at the configured spin, restarting
-/// past a failed step (the gap is reported), calling `observer` on every point as it is
-/// found (stability is filled in afterwards in the result).
-///
-/// # Errors
-///
-/// [`TorusError`] for unsupported models, bad options, or when no point converges.
-pub fn continue_torus(
-    system: &RotorBearingSystem,
-    opts: &TorusOptions,
-    mut observer: impl FnMut(&TorusPoint),
-) -> Result<TorusCurve, TorusError> {
-    let mut watch = |p: &TorusPoint, _: Progress<'_>| {
-        observer(p);
-        Flow::Continue
-    };
-    continue_torus_observed(system, opts, &mut watch)
-}
-
-/// [`continue_torus`] with an [`Observer`] of the points (stage `torus`); [`Flow::Stop`] ends
+/// past a failed step (the gap is reported); the observer sees every point as it is found
+/// (stage `torus`; stability is filled in afterwards in the result), and [`Flow::Stop`] ends
 /// the run after the segment being reported, with [`TorusCurve::stop`] =
 /// [`StopReason::ObserverStopped`].
-///
-/// # Errors
-///
-/// As [`continue_torus`].
-pub fn continue_torus_observed(
+fn continue_curve(
     system: &RotorBearingSystem,
     opts: &TorusOptions,
     observer: &mut (impl Observer<TorusPoint> + ?Sized),
@@ -854,44 +846,18 @@ pub fn continue_torus_observed(
 }
 
 /// Solves the torus at exactly the given ω̄ values, each started from the previous converged
-/// one (Newton, then a continuation from it if Newton fails); points that do not converge
-/// are reported with [`Quality::NotConverged`].
-///
-/// # Errors
-///
-/// [`TorusError`] for unsupported models or bad options.
-pub fn solve_torus_points(
-    system: &RotorBearingSystem,
-    omega_bars: &[f64],
-    opts: &TorusOptions,
-    mut observer: impl FnMut(&TorusPoint),
-) -> Result<TorusCurve, TorusError> {
-    let mut watch = |p: &TorusPoint, _: Progress<'_>| {
-        observer(p);
-        Flow::Continue
-    };
-    solve_torus_points_observed(system, omega_bars, opts, &mut watch)
-}
-
-/// [`solve_torus_points`] with an [`Observer`] of the points (stage `torus points`, of the
-/// list's length); [`Flow::Stop`] ends the list after that point, with [`TorusCurve::stop`] =
-/// [`StopReason::ObserverStopped`].
-///
-/// # Errors
-///
-/// As [`solve_torus_points`].
-pub fn solve_torus_points_observed(
+/// one (Newton, then a continuation from it if Newton fails); points that do not converge are
+/// reported with [`Quality::NotConverged`]. The observer sees every point (stage
+/// `torus points`, of the list's length); [`Flow::Stop`] ends the list after that point, with
+/// [`TorusCurve::stop`] = [`StopReason::ObserverStopped`].
+fn solve_points(
     system: &RotorBearingSystem,
     omega_bars: &[f64],
     opts: &TorusOptions,
     observer: &mut (impl Observer<TorusPoint> + ?Sized),
 ) -> Result<TorusCurve, TorusError> {
     let mut stop = StopReason::ReachedEnd;
-    let lo = omega_bars.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = omega_bars.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let mut o = opts.clone();
-    o.from_bar = lo;
-    o.to_bar = if hi > lo { hi } else { lo * 1.001 };
+    let o = points_options(opts, omega_bars);
     let mut solver = TorusSolver::new(system, &o)?;
     let w1 = solver.w1;
     let mut points = Vec::new();
@@ -947,4 +913,106 @@ pub fn solve_torus_points_observed(
         points,
         stop,
     })
+}
+
+/// Where the torus study solves.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TorusRange {
+    /// Continued over [`TorusOptions::from_bar`] … [`TorusOptions::to_bar`], through folds and
+    /// rational ratios ω/Ω, restarting past failed steps.
+    Continuation,
+    /// At exactly these ω̄, in the order given, each started from the previous converged one
+    /// (`from_bar`/`to_bar` are taken from the list).
+    Points(Vec<f64>),
+}
+
+/// The quasi-periodic frequency response as a study: the torus settings and where to solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorusStudy {
+    /// The harmonic set, grid, steps, stability and quality limits.
+    pub torus: TorusOptions,
+    /// A continuation over the range, or a list of points.
+    pub range: TorusRange,
+}
+
+impl TorusStudy {
+    /// The continuation over `torus.from_bar … torus.to_bar`.
+    pub fn continuation(torus: TorusOptions) -> Self {
+        TorusStudy {
+            torus,
+            range: TorusRange::Continuation,
+        }
+    }
+
+    /// The points `omega_bars` (ω̄), each from the previous one.
+    pub fn points(torus: TorusOptions, omega_bars: &[f64]) -> Self {
+        TorusStudy {
+            torus,
+            range: TorusRange::Points(omega_bars.to_vec()),
+        }
+    }
+
+    /// Checks the torus settings and, for a list, that it is not empty and every ω̄ is
+    /// positive and finite; the error names the field (`omega_bars`, `oversampling`, …).
+    ///
+    /// # Errors
+    ///
+    /// [`TorusError::InvalidOption`].
+    pub fn validate(&self) -> Result<(), TorusError> {
+        match &self.range {
+            TorusRange::Continuation => self.torus.validate(),
+            TorusRange::Points(list) => {
+                if list.is_empty() || list.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
+                    return Err(TorusError::InvalidOption {
+                        field: "omega_bars",
+                        reason: format!("need positive finite ω̄, got {list:?}"),
+                    });
+                }
+                points_options(&self.torus, list).validate()
+            }
+        }
+    }
+}
+
+/// The options of a list of points: the range spans the list.
+fn points_options(opts: &TorusOptions, omega_bars: &[f64]) -> TorusOptions {
+    let lo = omega_bars.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = omega_bars.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut o = opts.clone();
+    o.from_bar = lo;
+    o.to_bar = if hi > lo { hi } else { lo * 1.001 };
+    o
+}
+
+/// The torus study: validates `study`, then continues the torus over its range or solves it
+/// at its points, at the configured spin. The observer sees every point as it is found (stage
+/// `torus` or `torus points`) and may stop the run ([`TorusCurve::stop`] =
+/// [`StopReason::ObserverStopped`]); stability is filled in afterwards, in the result.
+///
+/// ```
+/// use rotordyn::analysis::observe::Quiet;
+/// use rotordyn::analysis::torus::{torus_study, TorusOptions, TorusStudy};
+/// use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
+///
+/// let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+/// let torus = TorusOptions { stability: false, ..TorusOptions::default() };
+/// let curve = torus_study(&system, &TorusStudy::points(torus, &[0.4]), &mut Quiet).unwrap();
+/// assert_eq!(curve.points.len(), 1);
+/// assert!(curve.points[0].p2p_m.iter().all(|v| v.is_finite() && *v > 0.0));
+/// ```
+///
+/// # Errors
+///
+/// [`TorusError`] for unsupported models, bad options, or (continuation) when no point
+/// converges.
+pub fn torus_study(
+    system: &RotorBearingSystem,
+    study: &TorusStudy,
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+) -> Result<TorusCurve, TorusError> {
+    study.validate()?;
+    match &study.range {
+        TorusRange::Continuation => continue_curve(system, &study.torus, observer),
+        TorusRange::Points(list) => solve_points(system, list, &study.torus, observer),
+    }
 }

@@ -2,6 +2,7 @@
 //! validation, the commands, and the tables and JSON summaries they write. The binary
 //! (`src/main.rs`) is [`main_entry`]; the Python bindings (`crates/rotordyn-py`) reuse the rest.
 
+pub mod artefacts;
 pub mod checkpoint;
 pub mod cli;
 pub mod commands;
@@ -10,6 +11,7 @@ pub mod interrupt;
 pub mod output;
 pub mod plot;
 pub mod summary;
+pub mod sweep_control;
 pub mod table;
 pub mod validate;
 

@@ -733,7 +733,7 @@ fn frc_hbm(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json::
 /// `frc --method qp` without files: the torus continued (or solved at `omega_bars`), its table
 /// and summary.
 fn frc_torus(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json::Value)> {
-    use rotordyn::analysis::torus::{continue_torus, solve_torus_points};
+    use rotordyn::analysis::torus::{torus_study, TorusStudy};
     let s = &ctx.system;
     if args.lock_ratio.is_some() {
         return Err(config::ConfigError(
@@ -743,11 +743,12 @@ fn frc_torus(ctx: &Context, args: &FrcArgs) -> anyhow::Result<(Table, serde_json
     }
     let (opts, bars) = frc_qp::options(ctx, args)?;
     let clock = Instant::now();
-    let curve = match bars {
-        Some(list) => solve_torus_points(s, &list, &opts, |_| {}),
-        None => continue_torus(s, &opts, |_| {}),
-    }
-    .map_err(frc_qp::error)?;
+    let study = match bars {
+        Some(list) => TorusStudy::points(opts, &list),
+        None => TorusStudy::continuation(opts),
+    };
+    let curve =
+        torus_study(s, &study, &mut rotordyn::analysis::observe::Quiet).map_err(frc_qp::error)?;
     let wall = clock.elapsed().as_secs_f64();
     let table = frc_qp::table(
         &curve.points,

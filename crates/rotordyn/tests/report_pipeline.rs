@@ -9,8 +9,7 @@ use rotordyn::analysis::frc::converge;
 use rotordyn::analysis::modes::modes_study;
 use rotordyn::analysis::observe::{Flow, Progress, Quiet};
 use rotordyn::analysis::report::{
-    paper_orbits, periodic_part, run, ReportEvent, ReportOptions, ReportStage, Skip,
-    StageResult,
+    paper_orbits, periodic_part, run, ReportEvent, ReportOptions, ReportStage, Skip, StageResult,
 };
 use rotordyn::analysis::resonance::{compare, study};
 use rotordyn::analysis::sweep::{run_sweep, Direction, SweepOptions, SweepPoint};
@@ -97,7 +96,14 @@ fn the_pipeline_equals_its_stages_run_one_by_one() {
     assert_eq!(strip(&swept.points), strip(&alone.points));
 
     // the resonances: resonance::study on those points, and the paper's list beside them
-    let found = study(&s, &swept.points, &modes.modes, &opts.resonances, &mut Quiet).unwrap();
+    let found = study(
+        &s,
+        &swept.points,
+        &modes.modes,
+        &opts.resonances,
+        &mut Quiet,
+    )
+    .unwrap();
     let r = report.resonances.as_ref().unwrap();
     assert_eq!(r, &found);
     assert!(r.candidates > 0, "the coarse sweep has peaks");
@@ -131,7 +137,10 @@ fn the_pipeline_equals_its_stages_run_one_by_one() {
         &mut Quiet,
     )
     .unwrap();
-    let done = report.harmonic_balance.done().expect("harmonic balance ran");
+    let done = report
+        .harmonic_balance
+        .done()
+        .expect("harmonic balance ran");
     assert_eq!(done, &curve);
     assert_eq!(done.harmonics, 3);
     assert_eq!(items[5], curve.frc.points.len());
@@ -173,7 +182,11 @@ fn a_stop_from_the_observer_ends_the_report_with_what_was_done() {
     assert_eq!(report.stopped, Some(ReportStage::Sweep));
     assert_eq!(
         stages,
-        vec![ReportStage::Modes, ReportStage::Campbell, ReportStage::Sweep]
+        vec![
+            ReportStage::Modes,
+            ReportStage::Campbell,
+            ReportStage::Sweep
+        ]
     );
     let swept = report.sweep.as_ref().unwrap();
     assert!(swept.stopped);

@@ -4,9 +4,7 @@
 
 use rotordyn::analysis::frc::{FrcSweep, RotorHbm};
 use rotordyn::analysis::observe::Quiet;
-use rotordyn::analysis::torus::{
-    torus_study, Quality, RotorQp, TorusOptions, TorusStudy,
-};
+use rotordyn::analysis::torus::{torus_study, Quality, RotorQp, TorusOptions, TorusStudy};
 use rotordyn::model::drive::{Drive, DrivenRotor};
 use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::hbm::HarmonicBalance;

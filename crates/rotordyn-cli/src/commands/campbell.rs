@@ -1,12 +1,13 @@
 //! `rotordyn campbell`: frequencies against spin, CSV plus SVG and PNG.
 
 use super::setup;
+use crate::artefacts::campbell::write_campbell;
 use crate::cli::Cli;
 use crate::config::ConfigError;
-use crate::output::{csv_string, num, write_atomic, Format};
-use crate::plot::{Chart, LineStyle, Marker, Series};
+use crate::output::Format;
 use anyhow::Result;
-use rotordyn::analysis::campbell::{campbell, CampbellOptions};
+use rotordyn::analysis::campbell::{campbell_study, CampbellOptions};
+use rotordyn::analysis::observe::Quiet;
 use serde_json::json;
 
 pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -> Result<()> {
@@ -39,97 +40,9 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
         points: n,
     };
     let spins = study.spins_rad_s(s);
-    let (diagram, csv) = write_campbell(s, &spins, &cli.out)?;
+    let diagram = campbell_study(s, &study, &mut Quiet)?;
+    let csv = write_campbell(s, &diagram, &cli.out)?;
     print_campbell(cli, s, &diagram, &spins, &csv, (from, to, n), &cli.out)
-}
-
-/// Computes the diagram at `spins` (rad/s) and writes `campbell.csv/svg/png` into `out`.
-pub fn write_campbell(
-    s: &rotordyn::model::system::RotorBearingSystem,
-    spins: &[f64],
-    out: &std::path::Path,
-) -> Result<(rotordyn::analysis::campbell::Campbell, String)> {
-    let w1 = s.omega1();
-    let (from, to) = (spins[0] / w1, spins[spins.len() - 1] / w1);
-    let diagram = campbell(s, spins)?;
-
-    let header = [
-        "spin_bar",
-        "spin_rad_s",
-        "mode",
-        "shape",
-        "whirl",
-        "omega_rad_s",
-        "freq_hz",
-        "omega_bar",
-        "damping_ratio",
-    ];
-    let mut rows = Vec::new();
-    for (i, spin) in spins.iter().enumerate() {
-        for t in &diagram.tracks {
-            let m = &t.modes[i];
-            rows.push(vec![
-                num(spin / w1),
-                num(*spin),
-                t.id.to_string(),
-                t.shape.as_str().into(),
-                t.whirl.as_str().into(),
-                num(m.omega_rad_s),
-                num(m.freq_hz),
-                num(m.omega_bar),
-                num(m.damping_ratio),
-            ]);
-        }
-    }
-    let csv = csv_string(&header, &rows)?;
-    write_atomic(&out.join("campbell.csv"), csv.as_bytes())?;
-
-    let mut chart = Chart {
-        title: "Campbell diagram".into(),
-        x_label: "spin Ω/ω₁".into(),
-        y_label: "natural frequency ω/ω₁".into(),
-        ..Default::default()
-    };
-    for (k, t) in diagram.tracks.iter().enumerate() {
-        chart.series.push(Series {
-            label: format!("{}: {} {}", t.id, t.shape.as_str(), t.whirl.as_str()),
-            points: spins
-                .iter()
-                .zip(&t.modes)
-                .map(|(sp, m)| (sp / w1, m.omega_bar))
-                .collect(),
-            style: LineStyle::Solid,
-            color: k,
-        });
-    }
-    chart.series.push(Series {
-        label: "ω = Ω (unbalance)".into(),
-        points: vec![(from, from), (to, to)],
-        style: LineStyle::Dashed,
-        color: 7,
-    });
-    if !diagram.critical_speeds.is_empty() {
-        chart.series.push(Series {
-            label: "critical speeds".into(),
-            points: diagram
-                .critical_speeds
-                .iter()
-                .map(|c| (c.spin_bar, c.spin_bar))
-                .collect(),
-            style: LineStyle::Points,
-            color: 1,
-        });
-    }
-    let configured = s.spin() / w1;
-    if configured >= from && configured <= to {
-        chart.markers.push(Marker {
-            x: configured,
-            label: format!("Ω/ω₁ = {configured:.3}"),
-            major: true,
-        });
-    }
-    chart.save(&out.join("campbell"), (1000, 640))?;
-    Ok((diagram, csv))
 }
 
 fn print_campbell(

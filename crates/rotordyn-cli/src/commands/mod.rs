@@ -12,7 +12,6 @@ mod report;
 mod resonances;
 pub(crate) mod study;
 pub mod sweep;
-mod sweep_control;
 
 use crate::cli::{Cli, Command};
 use crate::config::{self, ConfigError};
@@ -187,7 +186,7 @@ pub fn run(cli: Cli) -> Result<()> {
     };
     if let Some(name) = command {
         let keep: &[&str] = match &cli.command {
-            Some(Command::Sweep(a)) if a.resume => sweep_control::RESUME_KEEP,
+            Some(Command::Sweep(a)) if a.resume => crate::sweep_control::RESUME_KEEP,
             _ => &[],
         };
         crate::output::start_run(&cli.out, name, keep);
@@ -204,8 +203,10 @@ pub fn run(cli: Cli) -> Result<()> {
             points,
         }) => campbell::run(&cli, *spin_bar_from, *spin_bar_to, *points),
         Some(Command::Sweep(args)) => sweep::run(&cli, args),
+        Some(Command::Orbit(args)) if args.method == "qp" => orbit_qp::run(&cli, args),
         Some(Command::Orbit(args)) => orbit::run(&cli, args),
         Some(Command::Resonances(args)) => resonances::run(&cli, args),
+        Some(Command::Frc(args)) if args.method == "qp" => frc_qp::run(&cli, args),
         Some(Command::Frc(args)) => frc::run(&cli, args),
         Some(Command::Study(args)) => study::run(&cli, args),
         Some(Command::Merge(args)) => merge::run(&cli, args),

@@ -284,7 +284,9 @@ impl ReportOptions {
     ///
     /// [`InvalidOption`] naming the stage and its field.
     pub fn validate(&self) -> Result<(), InvalidOption> {
-        let wrap = |field: &'static str| move |e: &dyn std::fmt::Display| InvalidOption::new(field, e.to_string());
+        let wrap = |field: &'static str| {
+            move |e: &dyn std::fmt::Display| InvalidOption::new(field, e.to_string())
+        };
         self.modes.validate().map_err(|e| wrap("modes")(&e))?;
         self.campbell.validate().map_err(|e| wrap("campbell")(&e))?;
         self.sweep.validate().map_err(|e| wrap("sweep")(&e))?;

@@ -151,8 +151,8 @@ fn preflight(
         }
     }
     if let Some(crate::cli::Command::Sweep(a)) = &pcli.command {
-        super::sweep::plan(&ctx, a).map_err(msg)?;
-        super::sweep::plot_coordinates(&a.plot).map_err(|e| wrap(e.0))?;
+        crate::sweep_control::plan(&ctx, a).map_err(msg)?;
+        crate::artefacts::sweep::plot_coordinates(&a.plot).map_err(|e| wrap(e.0))?;
     }
     Ok(())
 }

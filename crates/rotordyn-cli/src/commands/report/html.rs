@@ -1,361 +1,83 @@
-//! `rotordyn report` (and `rotordyn` without a command): everything the seed paper shows and
-//! more, in one folder — modes, Campbell diagram, the frequency response of every coordinate
-//! from the up/down sweep, the resonances found and named, orbits and spectra at each of them
-//! and at the paper's own ω̄, `summary.json` and a self-contained `index.html`.
+//! The report's page `index.html`: one self-contained file, a section per stage, the figures
+//! inlined from their SVG files.
 
-use super::campbell::write_campbell;
-use super::orbit::write_files;
-use super::resonances::{find, resonance_json, study_options, table, write_figures, write_table};
-use super::sweep::{execute, plan, SweepPlan, SweepRun};
-use super::{setup, Context};
-use crate::cli::{Cli, ReportArgs, SweepArgs};
-use crate::output::{write_atomic, Format};
-use crate::summary::{modes_table, summary_json};
-use anyhow::{Context as _, Result};
-use rotordyn::analysis::modes::modal_analysis;
-use rotordyn::analysis::observe::Quiet;
-use rotordyn::analysis::orbit::OrbitOptions;
-use rotordyn::analysis::report::{paper_orbits, periodic_part, PaperOrbit};
-use rotordyn::analysis::resonance::{compare, PaperRow, Resonance, ResonanceStudy};
-use serde_json::json;
+use crate::artefacts::frc::coverage_lines;
+use crate::artefacts::resonances::cells;
+use crate::artefacts::COORDS;
+use crate::commands::Context;
+use rotordyn::analysis::frc::Frc;
+use rotordyn::analysis::modes::ModalResult;
+use rotordyn::analysis::report::PaperOrbit;
+use rotordyn::analysis::resonance::{PaperRow, ResonanceStudy};
+use rotordyn::analysis::torus::{Quality, TorusCurve};
 use std::path::Path;
 
-struct Stage {
-    quiet: bool,
-    total: usize,
-    n: usize,
-    clock: std::time::Instant,
+/// What the page shows.
+pub struct Page<'a> {
+    /// The case.
+    pub ctx: &'a Context,
+    /// The folder of the page and its figures.
+    pub out: &'a Path,
+    /// The modes at the configured spin.
+    pub modes: &'a ModalResult,
+    /// The resonances.
+    pub found: &'a ResonanceStudy,
+    /// `(title, orbit svg, spectrum svg)` of each resonance.
+    pub orbit_files: &'a [(String, String, String)],
+    /// The paper's orbits.
+    pub paper: &'a [PaperOrbit],
+    /// The harmonic balance of the periodic part, when it ran.
+    pub hbm: Option<&'a Frc>,
+    /// `sweep.json`.
+    pub sweep_meta: &'a serde_json::Value,
+    /// The torus of the joint excitation, when it ran.
+    pub qp: Option<&'a TorusCurve>,
+    /// The paper's list beside this model's.
+    pub paper_rows: &'a [PaperRow],
 }
 
-impl Stage {
-    fn next(&mut self, what: &str) {
-        self.n += 1;
-        if !self.quiet {
-            eprintln!(
-                "[{}/{}] {what} ({:.1} s)",
-                self.n,
-                self.total,
-                self.clock.elapsed().as_secs_f64()
-            );
-        }
-    }
+/// The whole page.
+pub fn index_html(page: &Page<'_>) -> String {
+    let z0 = page.ctx.system.reference_length_m();
+    let mut h = head_html(page);
+    h.push_str(&preload_html(page));
+    h.push_str(&modes_html(page));
+    h.push_str(&sweep_html(page));
+    h.push_str(&hbm_html(page));
+    h.push_str(&qp_html(page));
+    h.push_str(&resonances_html(page));
+    h.push_str(&unexplained_html(page.found, z0));
+    h.push_str(&resonance_figures_html(page.out));
+    h.push_str(&paper_table_html(page.paper_rows, z0));
+    h.push_str(&orbits_html(page));
+    h.push_str(&paper_orbits_html(page));
+    h.push_str(NOTES);
+    h
 }
 
-pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
-    let light = args.light;
-    let ctx = setup(cli)?;
-    let out = cli.out.clone();
-    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let s = &ctx.system;
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let mut stage = Stage {
-        quiet: cli.quiet,
-        total: 8,
-        n: 0,
-        clock: std::time::Instant::now(),
-    };
-
-    stage.next("modes");
-    let modes = modal_analysis(s, s.spin(), None)?;
-    let summary = summary_json(s, &modes, &ctx.loaded.source, &ctx.loaded.table);
-    write_atomic(&out.join("modes.txt"), modes_table(s, &modes).as_bytes())?;
-    write_atomic(
-        &out.join("modes.csv"),
-        crate::summary::modes_csv(&modes)?.as_bytes(),
-    )?;
-
-    stage.next("Campbell diagram");
-    let cc = &ctx.loaded.config.campbell;
-    let np = cc.points.clamp(2, 100_000) as usize;
-    let spins: Vec<f64> = (0..np)
-        .map(|i| {
-            (cc.spin_bar_from + (cc.spin_bar_to - cc.spin_bar_from) * i as f64 / (np - 1) as f64)
-                * w1
-        })
-        .collect();
-    let (campbell, _) = write_campbell(s, &spins, &out)?;
-
-    stage.next("frequency sweep, up and down (time integration)");
-    let plan = plan(&ctx, &SweepArgs::default())?;
-    let run = execute(&ctx, cli, &plan, &[0, 1, 2, 3, 4], false, &out)?;
-
-    stage.next("resonances and their orbits");
-    let (found, paper_rows, orbit_files) = resonance_stage(&ctx, cli, &run, &plan, light)?;
-
-    stage.next("orbits at the paper's ω̄ (Figs. 3–6)");
-    let paper = paper_orbit_stage(&ctx, cli, &run, &plan, light)?;
-
-    stage.next("periodic response by harmonic balance (support vibration only)");
-    let hbm = hbm_stage(&ctx, cli, &plan);
-
-    stage.next("quasi-periodic response by torus continuation (both excitations)");
-    let qp = super::frc_qp::report_section(
-        &ctx,
-        cli,
-        &out,
-        &run.points,
-        plan.grid[0] / w1,
-        plan.grid[plan.grid.len() - 1] / w1,
-    );
-
-    stage.next("summary.json and index.html");
-    let resonances: Vec<serde_json::Value> = found
-        .resonances
-        .iter()
-        .map(|f| resonance_json(f, z0))
-        .collect();
-    let unexplained: Vec<serde_json::Value> = found
-        .unexplained
-        .iter()
-        .map(|f| resonance_json(f, z0))
-        .collect();
-    let summary_all = json!({
-        "tool": format!("rotordyn {}", env!("CARGO_PKG_VERSION")),
-        "config": ctx.loaded.source,
-        "inputs": summary["inputs"],
-        "derived": summary,
-        "sweep": run.meta,
-        "critical_speeds": campbell.critical_speeds.iter().map(|c| json!({"mode": c.track, "spin_bar": c.spin_bar, "spin_rad_s": c.spin_rad_s})).collect::<Vec<_>>(),
-        "resonances": resonances,
-        "unexplained": unexplained,
-        "paper_comparison": paper_rows.iter().map(|p| paper_json(p, z0)).collect::<Vec<_>>(),
-        "light": light,
-        "harmonic_balance": hbm.as_ref().map(|f| json!({
-            "case": "support vibration only (unbalance off), swept in ω̄ at the configured spin",
-            "harmonics": f.points.first().map(|p| p.harmonics),
-            "points": f.points.len(),
-            "stop": format!("{:?}", f.stop),
-            "reached_omega_bar": f.points.iter().map(|p| p.omega_rad_s / w1).fold(0.0, f64::max),
-            "unstable_points": f.points.iter().filter(|p| p.stable == Some(false)).count(),
-            "bifurcations": f.points.iter().filter(|p| p.bifurcation.is_some()).count(),
-            "coverage": super::frc::coverage_json(f, f.coverage.requested, "ω̄"),
-            "files": ["frc.csv", "frc.json", "frc_yB.svg", "frc_yB.png"],
-        })),
-        "quasi_periodic": qp.as_ref().map(|(c, _)| json!({
-            "case": "unbalance and support vibration together: the torus continued in ω̄ at the configured spin",
-            "truncation": c.truncation.to_string(),
-            "points": c.points.len(),
-            "coverage": c.coverage,
-            "gaps_omega_bar": c.gaps,
-            "unstable_points": c.points.iter().filter(|p| p.stable == Some(false)).count(),
-            "flagged_points": c.points.iter().filter(|p| p.quality != rotordyn::analysis::torus::Quality::Ok).count(),
-            "files": ["frc_qp.csv", "frc_qp.json", "frc_qp_yB.svg", "frc_qp_sweep_yB.svg"],
-        })),
-        "paper_orbits": paper.iter().map(|p| json!({
-            "omega_bar": p.omega_bar, "figure": p.figure, "journal": if p.journal == 0 { "A" } else { "B" },
-            "loops": p.orbit.as_ref().ok().map(|o| o.loops[p.journal]),
-            "steady": p.orbit.as_ref().ok().map(|o| o.orbit.steady.outcome.as_str()),
-            "files": [format!("orbit_{:.4}.svg", p.omega_bar), format!("orbit_{:.4}_spectrum.svg", p.omega_bar)],
-        })).collect::<Vec<_>>(),
-    });
-    write_atomic(
-        &out.join("summary.json"),
-        serde_json::to_string_pretty(&summary_all)?.as_bytes(),
-    )?;
-    let html = index_html(
-        &ctx,
-        &out,
-        &modes,
-        &found,
-        &orbit_files,
-        &paper,
-        hbm.as_ref(),
-        &run.meta,
-        qp.as_ref().map(|(_, h)| h.as_str()),
-        &paper_rows,
-    )?;
-    write_atomic(&out.join("index.html"), html.as_bytes())?;
-    let wall = stage.clock.elapsed().as_secs_f64();
-    match cli.format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&summary_all)?),
-        Format::Csv => print!("{}", std::fs::read_to_string(out.join("resonances.csv"))?),
-        Format::Table => {
-            print!("{}", modes_table(s, &modes));
-            println!();
-            println!(
-                "Resonances of the sweep (ω̄ {:.4}…{:.4}, {} points, up and down):",
-                plan.grid[0] / w1,
-                plan.grid[plan.grid.len() - 1] / w1,
-                plan.grid.len()
-            );
-            print!("{}", table(&found, z0));
-            println!();
-            println!(
-                "Report written to {}/index.html ({wall:.1} s)",
-                out.display()
-            );
-        }
-    }
-    Ok(())
-}
-
-/// `(title, orbit svg, spectrum svg)` of each resonance's orbit files.
-type OrbitFiles = Vec<(String, String, String)>;
-
-/// The resonance study on the sweep, its table, figures and orbit files, and the paper's list
-/// beside it.
-fn resonance_stage(
-    ctx: &Context,
-    cli: &Cli,
-    run: &SweepRun,
-    plan: &SweepPlan,
-    light: bool,
-) -> Result<(ResonanceStudy, Vec<PaperRow>, OrbitFiles)> {
-    let (s, out) = (&ctx.system, &cli.out);
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let opts = study_options(cli, plan.opts);
-    let found = find(ctx, run, &opts)?;
-    write_table(&found, z0, out)?;
-    write_figures(ctx, run, &found, out)?;
-    let paper_rows = compare(&found, &run.points, &run.modes.modes, w1, &opts.resonance);
-    let mut orbit_files = Vec::new();
-    for f in &found.resonances {
-        if let Some(o) = &f.orbit {
-            let stem = format!("resonance_{:.4}", f.resonance.omega_bar);
-            write_files(s, o, o.dominant_journal(), out, &stem, light)?;
-            orbit_files.push((
-                resonance_title(&f.resonance),
-                format!("{stem}.svg"),
-                format!("{stem}_spectrum.svg"),
-            ));
-        }
-    }
-    Ok((found, paper_rows, orbit_files))
-}
-
-/// The orbits at the paper's ω̄ and their files.
-fn paper_orbit_stage(
-    ctx: &Context,
-    cli: &Cli,
-    run: &SweepRun,
-    plan: &SweepPlan,
-    light: bool,
-) -> Result<Vec<PaperOrbit>> {
-    let (s, out) = (&ctx.system, &cli.out);
-    let paper = paper_orbits(
-        s,
-        &run.points,
-        &OrbitOptions {
-            steady: plan.opts,
-            ..OrbitOptions::default()
-        },
-        &mut Quiet,
-    );
-    for p in &paper {
-        match &p.orbit {
-            Ok(o) => {
-                let stem = format!("orbit_{:.4}", p.omega_bar);
-                write_files(s, o, p.journal, out, &stem, light)?;
-            }
-            Err(e) => {
-                if !cli.quiet {
-                    eprintln!("  orbit at ω̄ = {}: {e:#}", p.omega_bar);
-                }
-            }
-        }
-    }
-    Ok(paper)
-}
-
-/// The periodic response of the support vibration alone by harmonic balance (`None` without
-/// support vibration or when the continuation failed).
-fn hbm_stage(ctx: &Context, cli: &Cli, plan: &SweepPlan) -> Option<rotordyn::analysis::frc::Frc> {
-    let s = &ctx.system;
-    let (w1, out) = (s.omega1(), &cli.out);
-    // the configured joint excitation is quasi-periodic; the periodic part that harmonic
-    // balance can continue is the support vibration alone (unbalance switched off)
-    {
-        match periodic_part(s) {
-            Some(sys_a) => {
-                let ctx_a = Context {
-                    system: sys_a,
-                    loaded: ctx.loaded.clone(),
-                };
-                let opts = rotordyn::analysis::frc::FrcOptions {
-                    harmonics: 11,
-                    from_bar: plan.grid[0] / w1,
-                    to_bar: plan.grid[plan.grid.len() - 1] / w1,
-                    ..Default::default()
-                };
-                match super::frc::execute(
-                    &ctx_a,
-                    cli,
-                    rotordyn::analysis::frc::FrcSweep::Frequency,
-                    &opts,
-                    out,
-                    "frc",
-                ) {
-                    Ok(f) => Some(f),
-                    Err(e) => {
-                        if !cli.quiet {
-                            eprintln!("  harmonic balance: {e:#}");
-                        }
-                        None
-                    }
-                }
-            }
-            _ => None,
-        }
-    }
-}
-
-fn resonance_title(r: &Resonance) -> String {
-    match r.label {
-        Some(l) => format!(
-            "{} at ω̄ = {:.4}: {} {} {}, {}, {} loop(s){}",
-            l.text(),
-            r.omega_bar,
-            l.kind().as_str(),
-            l.shape.as_str(),
-            l.whirl.as_str(),
-            r.character.as_str(),
-            r.loops.map_or("-".to_string(), |n| n.to_string()),
-            r.note.as_ref().map_or(String::new(), |n| format!(" — {n}"))
-        ),
-        None => format!("unlabelled peak at ω̄ = {:.4}", r.omega_bar),
-    }
-}
-
-fn inline_svg(out: &Path, file: &str) -> String {
-    match std::fs::read_to_string(out.join(file)) {
-        Ok(svg) => {
-            let start = svg.find("<svg").unwrap_or(0);
-            format!("<figure><a href=\"{file}\">{}</a></figure>", &svg[start..])
-        }
-        Err(_) => format!("<p class=\"missing\">({file} was not produced)</p>"),
-    }
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
-#[allow(clippy::too_many_arguments)]
-fn index_html(
-    ctx: &Context,
-    out: &Path,
-    modes: &rotordyn::analysis::modes::ModalResult,
-    found: &ResonanceStudy,
-    orbit_files: &[(String, String, String)],
-    paper: &[PaperOrbit],
-    hbm: Option<&rotordyn::analysis::frc::Frc>,
-    sweep_meta: &serde_json::Value,
-    qp: Option<&str>,
-    paper_rows: &[PaperRow],
-) -> Result<String> {
-    let s = &ctx.system;
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
+/// The head, the style and the introduction.
+fn head_html(page: &Page<'_>) -> String {
     let mut h = String::new();
+    let (s, out) = (&page.ctx.system, page.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let _ = (w1, z0, out);
     h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>rotordyn report</title>\n<style>\nbody{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\nh1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}\ntable{border-collapse:collapse;margin:1em 0;font-size:.92em}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:right}th{background:#f3f3f3}td.l,th.l{text-align:left}\nfigure{margin:1em 0}figure svg{max-width:100%;height:auto}\n.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(520px,1fr));gap:1em}.grid figure svg{width:100%}\n.note{color:#555;font-size:.92em}\n</style></head><body>\n");
     h.push_str("<h1>rotordyn report</h1>\n");
     h.push_str(&format!(
         "<p>Rigid rotor with one disk on two axially preloaded angular-contact ball bearings, excited by disk unbalance (spin Ω̄ = Ω/ω₁ = {:.4}) and by vibration of the supports (frequency ω, swept). Configuration: <code>{}</code>. Every figure links to its SVG; the data are in the CSV files beside this page.</p>\n",
         s.spin() / w1,
-        esc(&ctx.loaded.source)
+        esc(&page.ctx.loaded.source)
     ));
 
+    h
+}
+
+/// Preload, contact and stiffness.
+fn preload_html(page: &Page<'_>) -> String {
+    let mut h = String::new();
+    let (s, out) = (&page.ctx.system, page.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let _ = (w1, z0, out);
     h.push_str("<h2>Preload and stiffness</h2>\n<table>");
     let row = |k: &str, v: String| format!("<tr><th class=\"l\">{k}</th><td>{v}</td></tr>");
     if let (Some(b), Some(p)) = (s.ball_bearing(), s.preload()) {
@@ -407,8 +129,17 @@ fn index_html(
     ));
     h.push_str("</table>\n");
 
+    h
+}
+
+/// The modes and the Campbell diagram.
+fn modes_html(page: &Page<'_>) -> String {
+    let mut h = String::new();
+    let (s, out) = (&page.ctx.system, page.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let _ = (w1, z0, out);
     h.push_str("<h2>Natural frequencies and modes</h2>\n<p>The system linearised about the preloaded equilibrium at the configured spin. Shape: axial motion, or the journals on one side of the bearing axis (cylindrical) or on opposite sides (conical); whirl relative to the spin.</p>\n<table><tr><th>mode</th><th>ω̄ = ω/ω₁</th><th>f (Hz)</th><th>damping ratio</th><th class=\"l\">shape</th><th class=\"l\">whirl</th></tr>");
-    for m in &modes.modes {
+    for m in &page.modes.modes {
         h.push_str(&format!(
             "<tr><td>{}</td><td>{:.4}</td><td>{:.2}</td><td>{:.4}</td><td class=\"l\">{}</td><td class=\"l\">{}</td></tr>",
             m.index, m.omega_bar, m.freq_hz, m.damping_ratio, m.shape.as_str(), m.whirl.as_str()
@@ -418,8 +149,17 @@ fn index_html(
     h.push_str("<h3>Campbell diagram</h3>\n<p>Natural frequencies against spin, each branch followed by its mode shape; the dashed line is ω = Ω, where unbalance meets a mode (critical speeds, dots).</p>\n");
     h.push_str(&inline_svg(out, "campbell.svg"));
 
+    h
+}
+
+/// The frequency response of the sweep.
+fn sweep_html(page: &Page<'_>) -> String {
+    let mut h = String::new();
+    let (s, out) = (&page.ctx.system, page.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let _ = (w1, z0, out);
     h.push_str("<h2>Frequency response</h2>\n<p>Peak-to-peak displacement against ω̄ = ω/ω₁ by time integration (the paper's method, its Fig. 2): at every ω̄ the steady response is computed from the state the previous point ended in, sweeping up (solid) and down (dashed), so jumps and hysteresis show. Vertical lines mark the linear natural frequencies ω̄ₖ (labelled) and their fractions ω̄ₖ/n, n = 2…5 (labelled k/n), where super-resonances can appear.</p>\n");
-    h.push_str(&sweep_accuracy_note(sweep_meta));
+    h.push_str(&sweep_accuracy_note(page.sweep_meta));
     h.push_str(&inline_svg(out, "sweep_yB.svg"));
     h.push_str("<div class=\"grid\">");
     for c in ["xA", "yA", "xB", "zA"] {
@@ -427,8 +167,17 @@ fn index_html(
     }
     h.push_str("</div>\n");
 
+    h
+}
+
+/// The periodic response by harmonic balance.
+fn hbm_html(page: &Page<'_>) -> String {
+    let mut h = String::new();
+    let (s, out) = (&page.ctx.system, page.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let _ = (w1, z0, out);
     h.push_str("<h3>Periodic response by harmonic balance</h3>\n");
-    match hbm {
+    match page.hbm {
         Some(f) => {
             // only what is computed from this curve: its branches, how each started and
             // ended, what they cover, and the stability found on them
@@ -466,7 +215,7 @@ fn index_html(
                 range.1,
                 if f.coverage.complete() { "" } else { " (see the gaps below)" }
             ));
-            for line in super::frc::coverage_lines(f, range, "ω̄") {
+            for line in coverage_lines(f, range, "ω̄") {
                 h.push_str(&format!("<li>{}</li>", esc(&line)));
             }
             h.push_str("</ul>\n");
@@ -474,14 +223,18 @@ fn index_html(
         }
         None => h.push_str("<p class=\"note\">Harmonic balance was not run (no support vibration, or the continuation failed: see the console).</p>\n"),
     }
-    if let Some(section) = qp {
-        h.push_str(section);
-        h.push_str(&inline_svg(out, "frc_qp_sweep_yB.svg"));
-        h.push_str(&inline_svg(out, "frc_qp_sweep_zA.svg"));
-    }
+    h
+}
+
+/// The table of the named resonances.
+fn resonances_html(page: &Page<'_>) -> String {
+    let mut h = String::new();
+    let (s, out) = (&page.ctx.system, page.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let _ = (w1, z0, out);
     h.push_str("<h2>Resonances</h2>\n<p>Every local peak of any coordinate's p2p at least 3 % above its surroundings, on either sweep direction, is a candidate. At each candidate and its two neighbours the steady state is recomputed from the sweep's own state (the branch that carries the peak) and every tone (n/q)ω + mΩ is projected out; the peak is named by the tone that grows there most when it lies within a mode's band (its damping width, plus the nonlinear shift of the mode's main resonance seen on the sweep, scaled by the tone's amplitude) and its growing part has the mode's shape: ω̄ₖ (main, tone ω), ω̄ₖ/n (super, nω), n·ω̄ₖ (sub, ω/n) or (ω̄ₖ − mΩ̄)/n (combination, nω + mΩ). Tone: the resonant tone; share: its part of the growth at the peak; corr.: the correlation of its growing part with the mode shapes in band; prominence: the peak over its higher surrounding valley. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω, about its centre (or by its tangent where the orbit is flat).</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th><th class=\"l\">tone</th><th>share</th><th>corr.</th><th>prominence</th></tr>");
-    for f in &found.resonances {
-        let c = super::resonances::cells(f, z0);
+    for f in &page.found.resonances {
+        let c = cells(f, z0);
         let left = [
             false, true, true, false, true, true, true, false, true, false, true, false, false,
             false,
@@ -497,14 +250,20 @@ fn index_html(
         h.push_str("</tr>");
     }
     h.push_str("</table>\n");
-    if found.resonances.is_empty() {
+    if page.found.resonances.is_empty() {
         h.push_str("<p class=\"note\">No candidate peak was named.</p>\n");
     }
-    h.push_str(&unexplained_html(found, z0));
-    h.push_str(&resonance_figures_html(out));
-    h.push_str(&paper_table_html(paper_rows, z0));
+    h
+}
+
+/// The orbits and spectra at the resonances.
+fn orbits_html(page: &Page<'_>) -> String {
+    let mut h = String::new();
+    let (s, out) = (&page.ctx.system, page.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let _ = (w1, z0, out);
     h.push_str("<h3>Orbits and spectra at the resonances</h3>\n<p>Each orbit is the steady motion of the journal that moves most, over four periods of the support vibration: the steady state recomputed at the peak from the sweep's own state there; beside it the spectra of all coordinates with their lines named as combinations mΩ + nω. The title says where the loops differ from the paper's rule (n loops at ω̄ₖ/n) and why.</p>\n");
-    for (title, orbit, spectrum) in orbit_files {
+    for (title, orbit, spectrum) in page.orbit_files {
         h.push_str(&format!(
             "<h4>{}</h4><div class=\"grid\">{}{}</div>\n",
             esc(title),
@@ -513,8 +272,17 @@ fn index_html(
         ));
     }
 
+    h
+}
+
+/// The paper's orbits (Figs. 3–6).
+fn paper_orbits_html(page: &Page<'_>) -> String {
+    let mut h = String::new();
+    let (s, out) = (&page.ctx.system, page.out);
+    let (w1, z0) = (s.omega1(), s.reference_length_m());
+    let _ = (w1, z0, out);
     h.push_str("<h2>The paper's orbits (Figs. 3–6)</h2>\n<p>The seed paper shows spindle orbits at ω̄ = 0.9858 (main resonance of its mode 3), 0.5619 and 0.3746 (its super-resonances ω̄₃/2 and ω̄₃/3, with two and three loops), and 0.5098 (a superposition of modes 3 and 5). The paper's own frequency ratios do not follow from its data (see the note below), so at these ω̄ this model is generally not at the same resonances; the orbits are shown to set beside the figures.</p>\n");
-    for p in paper {
+    for p in page.paper {
         let (wb, j, fig) = (p.omega_bar, p.journal, p.figure);
         let stem = format!("orbit_{wb:.4}");
         let loops = p
@@ -528,22 +296,76 @@ fn index_html(
             inline_svg(out, &format!("{stem}_spectrum.svg"))
         ));
     }
-    h.push_str("<h2>Notes</h2>\n<ul class=\"note\"><li>The paper's race data fix the free contact angle at about 11.2°, so its α = 15° is taken as the contact angle under preload (interpretation A); preload, damping, unbalance, support amplitudes and spin are not in the paper and are the documented defaults of the configuration.</li><li>The paper's mode-3 super-resonances at ω̄ = 0.5619 and 0.3746 imply ω̄₃ ≈ 1.12, which its data do not give with any realistic preload: this report reproduces the paper's phenomena (soft main resonances, super-resonances at ω̄ₖ/n with n loops, superposed modes), not its numbers.</li><li>Files: <code>modes.csv</code>, <code>campbell.csv</code>, <code>sweep.csv</code>, <code>resonances.csv</code>, <code>orbit_*.csv</code>, <code>*_spectrum.csv</code>, <code>summary.json</code>.</li></ul>\n</body></html>\n");
-    Ok(h)
+    h
 }
 
-/// The paper's list beside this model's, as JSON.
-fn paper_json(p: &PaperRow, z0: f64) -> serde_json::Value {
-    json!({
-        "paper": p.paper,
-        "linear_omega_bar": if p.linear_omega_bar.is_finite() { Some(p.linear_omega_bar) } else { None },
-        "reproduced": p.reproduced,
-        "found": p.found.iter().map(|(w, l)| json!({"omega_bar": w, "label": l})).collect::<Vec<_>>(),
-        "prominence": p.strength.map(|s| s.0),
-        "p2p": p.strength.map(|s| s.1 / z0),
-        "coordinate": p.strength.map(|s| super::sweep::COORDS[s.2]),
-        "reason": p.reason,
-    })
+/// The torus of the joint excitation beside the sweep.
+fn qp_html(page: &Page<'_>) -> String {
+    let Some(curve) = page.qp else {
+        return String::new();
+    };
+    let (s, out) = (&page.ctx.system, page.out);
+    let w1 = s.omega1();
+    let count = |q: Quality| curve.points.iter().filter(|p| p.quality == q).count();
+    let flagged = curve.points.len() - count(Quality::Ok);
+    let mut h = String::new();
+    h.push_str(&format!(
+        "<h3>The joint excitation as a torus (quasi-periodic harmonic balance)</h3>\n<p>With the unbalance at Ω and the support vibration at ω together the steady response is quasi-periodic: it lives on a 2-torus in the phases (Ωt, ωt). Here the torus itself is continued in ω̄ at Ω̄ = {:.3} ({}, {} harmonics, AFT grid {}×{}), straight through the rational ratios ω/Ω, so its peak-to-peak value is the envelope over the torus — defined at every ω̄ and independent of record length and relative phase — with stability by Lyapunov exponents of the map strobed at 2π/Ω (solid stable, dashed unstable). The dots are the time-domain sweep above. {} points, coverage of the range {:.1} %{}; {} points are flagged (the outer harmonics carry more than 1 %, or the residual on a grid twice as fine exceeds 0.1 % of the load): around the axial resonance the balls lose contact and the harmonic set is too small there, so the curve is shown but not trusted in that band.</p>\n",
+        s.spin() / w1,
+        curve.truncation,
+        curve.points.first().map_or(0, |p| p.harmonics),
+        curve.grid.0,
+        curve.grid.1,
+        curve.points.len(),
+        100.0 * curve.coverage,
+        if curve.gaps.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " (not continued: {})",
+                curve
+                    .gaps
+                    .iter()
+                    .map(|(a, b)| format!("ω̄ {a:.3}…{b:.3}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        },
+        flagged
+    ));
+    if !curve.stability_changes.is_empty() {
+        h.push_str(&format!(
+            "<p>Changes of stability: {}.</p>\n",
+            curve
+                .stability_changes
+                .iter()
+                .map(|(w, e)| format!("{} at ω̄ ≈ {w:.4}", e.name().replace('_', " ")))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ));
+    }
+    h.push_str(&inline_svg(out, "frc_qp_sweep_yB.svg"));
+    h.push_str(&inline_svg(out, "frc_qp_sweep_zA.svg"));
+    h
+}
+
+/// The notes at the end of the page.
+const NOTES: &str = "<h2>Notes</h2>\n<ul class=\"note\"><li>The paper's race data fix the free contact angle at about 11.2°, so its α = 15° is taken as the contact angle under preload (interpretation A); preload, damping, unbalance, support amplitudes and spin are not in the paper and are the documented defaults of the configuration.</li><li>The paper's mode-3 super-resonances at ω̄ = 0.5619 and 0.3746 imply ω̄₃ ≈ 1.12, which its data do not give with any realistic preload: this report reproduces the paper's phenomena (soft main resonances, super-resonances at ω̄ₖ/n with n loops, superposed modes), not its numbers.</li><li>Files: <code>modes.csv</code>, <code>campbell.csv</code>, <code>sweep.csv</code>, <code>resonances.csv</code>, <code>orbit_*.csv</code>, <code>*_spectrum.csv</code>, <code>summary.json</code>.</li></ul>\n</body></html>\n";
+
+fn inline_svg(out: &Path, file: &str) -> String {
+    match std::fs::read_to_string(out.join(file)) {
+        Ok(svg) => {
+            let start = svg.find("<svg").unwrap_or(0);
+            format!("<figure><a href=\"{file}\">{}</a></figure>", &svg[start..])
+        }
+        Err(_) => format!("<p class=\"missing\">({file} was not produced)</p>"),
+    }
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// The candidates nothing explains, with their evidence.
@@ -561,7 +383,7 @@ fn unexplained_html(found: &ResonanceStudy, z0: f64) -> String {
         h.push_str(&format!(
             "<tr><td>{:.4}</td><td class=\"l\">{}</td><td>{:.4}</td><td>{:.3}</td><td class=\"l\">{}</td></tr>",
             r.omega_bar,
-            super::sweep::COORDS[r.coordinate],
+            COORDS[r.coordinate],
             r.p2p_m / z0,
             r.prominence,
             esc(r.note.as_deref().unwrap_or(""))
@@ -602,7 +424,7 @@ fn paper_table_html(rows: &[PaperRow], z0: f64) -> String {
         let (prom, p2p) = p.strength.map_or((String::new(), String::new()), |s| {
             (
                 format!("{:.3}", s.0),
-                format!("{:.4} ({})", s.1 / z0, super::sweep::COORDS[s.2]),
+                format!("{:.4} ({})", s.1 / z0, COORDS[s.2]),
             )
         });
         h.push_str(&format!(

@@ -44,15 +44,9 @@ pub struct QpArgs {
     pub time_checks: usize,
 }
 
-/// Reads the qp options from the command line.
-///
-/// # Errors
-///
-/// A [`ConfigError`] naming the flag.
-pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Vec<f64>>)> {
-    let cfg = &ctx.loaded.config.sweep;
-    let q = &args.qp;
-    let truncation = match q.truncation.as_str() {
+/// `--truncation` with its orders.
+fn truncation(q: &QpArgs) -> Result<Truncation> {
+    let t = match q.truncation.as_str() {
         "box" => {
             if q.support_harmonics == 0 || q.support_harmonics > 40 || q.spin_harmonics > 20 {
                 return Err(ConfigError(format!(
@@ -83,6 +77,18 @@ pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Ve
             .into())
         }
     };
+    Ok(t)
+}
+
+/// Reads the qp options from the command line.
+///
+/// # Errors
+///
+/// A [`ConfigError`] naming the flag.
+pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Vec<f64>>)> {
+    let cfg = &ctx.loaded.config.sweep;
+    let q = &args.qp;
+    let truncation = truncation(q)?;
     if !(3..=64).contains(&args.oversampling) {
         return Err(ConfigError(format!(
             "--oversampling: with --method qp must be between 3 and 64 (the Hertz law is not smooth), got {}",

@@ -8,7 +8,8 @@
 //!   resume, stop);
 //! - [`frc`] — periodic response curves by harmonic balance and continuation, with stability
 //!   and harmonic convergence; [`torus`] — the quasi-periodic joint response;
-//! - [`resonance`], [`orbit`] — resonances found in a sweep and their orbits;
+//! - [`resonance`], [`orbit`] — resonances found in a sweep and their orbits; [`report`] — the
+//!   report's whole pipeline as one call;
 //! - [`observe`] — the observer every long loop reports to (progress, stop, checkpoints).
 
 pub mod campbell;

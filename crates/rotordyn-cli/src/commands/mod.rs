@@ -5,7 +5,7 @@ pub mod check;
 pub mod frc;
 pub mod frc_qp;
 mod init;
-pub(crate) mod merge;
+pub(crate) use study::merge;
 pub mod orbit;
 mod orbit_qp;
 mod report;

@@ -6,6 +6,7 @@
 pub mod driver;
 pub mod files;
 pub mod map;
+pub mod merge;
 pub mod point;
 pub mod spec;
 pub mod summary;

@@ -6,8 +6,8 @@
 //! otherwise the missing and the duplicated ones are listed and nothing is written (exit 2),
 //! and so is a shard of another study (another hash or N).
 
-use super::study::files::{finish, shard_name, shard_range, ShardFile, SHARD_KIND};
-use super::study::point::PointOutcome;
+use super::files::{finish, shard_name, shard_range, ShardFile, SHARD_KIND};
+use super::point::PointOutcome;
 use crate::cli::Cli;
 use crate::config::ConfigError;
 use crate::output::Format;

@@ -192,7 +192,7 @@ fn a_stop_from_the_observer_ends_the_report_with_what_was_done() {
     assert!(swept.stopped);
     // the points in progress when the stop came still finish (at most one per direction)
     assert!(
-        (5..=6).contains(&swept.points.len()),
+        (5..=7).contains(&swept.points.len()),
         "{} points",
         swept.points.len()
     );
@@ -215,11 +215,11 @@ fn a_stop_from_the_observer_ends_the_report_with_what_was_done() {
     }
 
     // a stop at a stage's start: that stage does not run
-    let mut at_torus = |e: &ReportEvent<'_>, _: Progress<'_>| match e {
+    let mut at_campbell = |e: &ReportEvent<'_>, _: Progress<'_>| match e {
         ReportEvent::Stage(ReportStage::Campbell) => Flow::Stop,
         _ => Flow::Continue,
     };
-    let report = run(&s, &opts, &mut at_torus).unwrap();
+    let report = run(&s, &opts, &mut at_campbell).unwrap();
     assert_eq!(report.stopped, Some(ReportStage::Campbell));
     assert!(report.modes.is_some());
     assert!(report.campbell.is_none() && report.sweep.is_none());

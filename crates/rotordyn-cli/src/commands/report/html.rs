@@ -58,9 +58,8 @@ pub fn index_html(page: &Page<'_>) -> String {
 /// The head, the style and the introduction.
 fn head_html(page: &Page<'_>) -> String {
     let mut h = String::new();
-    let (s, out) = (&page.ctx.system, page.out);
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let _ = (w1, z0, out);
+    let s = &page.ctx.system;
+    let w1 = s.omega1();
     h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>rotordyn report</title>\n<style>\nbody{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\nh1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}\ntable{border-collapse:collapse;margin:1em 0;font-size:.92em}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:right}th{background:#f3f3f3}td.l,th.l{text-align:left}\nfigure{margin:1em 0}figure svg{max-width:100%;height:auto}\n.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(520px,1fr));gap:1em}.grid figure svg{width:100%}\n.note{color:#555;font-size:.92em}\n</style></head><body>\n");
     h.push_str("<h1>rotordyn report</h1>\n");
     h.push_str(&format!(
@@ -75,9 +74,8 @@ fn head_html(page: &Page<'_>) -> String {
 /// Preload, contact and stiffness.
 fn preload_html(page: &Page<'_>) -> String {
     let mut h = String::new();
-    let (s, out) = (&page.ctx.system, page.out);
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let _ = (w1, z0, out);
+    let s = &page.ctx.system;
+    let w1 = s.omega1();
     h.push_str("<h2>Preload and stiffness</h2>\n<table>");
     let row = |k: &str, v: String| format!("<tr><th class=\"l\">{k}</th><td>{v}</td></tr>");
     if let (Some(b), Some(p)) = (s.ball_bearing(), s.preload()) {
@@ -135,9 +133,7 @@ fn preload_html(page: &Page<'_>) -> String {
 /// The modes and the Campbell diagram.
 fn modes_html(page: &Page<'_>) -> String {
     let mut h = String::new();
-    let (s, out) = (&page.ctx.system, page.out);
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let _ = (w1, z0, out);
+    let out = page.out;
     h.push_str("<h2>Natural frequencies and modes</h2>\n<p>The system linearised about the preloaded equilibrium at the configured spin. Shape: axial motion, or the journals on one side of the bearing axis (cylindrical) or on opposite sides (conical); whirl relative to the spin.</p>\n<table><tr><th>mode</th><th>ω̄ = ω/ω₁</th><th>f (Hz)</th><th>damping ratio</th><th class=\"l\">shape</th><th class=\"l\">whirl</th></tr>");
     for m in &page.modes.modes {
         h.push_str(&format!(
@@ -155,9 +151,7 @@ fn modes_html(page: &Page<'_>) -> String {
 /// The frequency response of the sweep.
 fn sweep_html(page: &Page<'_>) -> String {
     let mut h = String::new();
-    let (s, out) = (&page.ctx.system, page.out);
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let _ = (w1, z0, out);
+    let out = page.out;
     h.push_str("<h2>Frequency response</h2>\n<p>Peak-to-peak displacement against ω̄ = ω/ω₁ by time integration (the paper's method, its Fig. 2): at every ω̄ the steady response is computed from the state the previous point ended in, sweeping up (solid) and down (dashed), so jumps and hysteresis show. Vertical lines mark the linear natural frequencies ω̄ₖ (labelled) and their fractions ω̄ₖ/n, n = 2…5 (labelled k/n), where super-resonances can appear.</p>\n");
     h.push_str(&sweep_accuracy_note(page.sweep_meta));
     h.push_str(&inline_svg(out, "sweep_yB.svg"));
@@ -173,9 +167,7 @@ fn sweep_html(page: &Page<'_>) -> String {
 /// The periodic response by harmonic balance.
 fn hbm_html(page: &Page<'_>) -> String {
     let mut h = String::new();
-    let (s, out) = (&page.ctx.system, page.out);
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let _ = (w1, z0, out);
+    let out = page.out;
     h.push_str("<h3>Periodic response by harmonic balance</h3>\n");
     match page.hbm {
         Some(f) => {
@@ -229,9 +221,8 @@ fn hbm_html(page: &Page<'_>) -> String {
 /// The table of the named resonances.
 fn resonances_html(page: &Page<'_>) -> String {
     let mut h = String::new();
-    let (s, out) = (&page.ctx.system, page.out);
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let _ = (w1, z0, out);
+    let s = &page.ctx.system;
+    let z0 = s.reference_length_m();
     h.push_str("<h2>Resonances</h2>\n<p>Every local peak of any coordinate's p2p at least 3 % above its surroundings, on either sweep direction, is a candidate. At each candidate and its two neighbours the steady state is recomputed from the sweep's own state (the branch that carries the peak) and every tone (n/q)ω + mΩ is projected out; the peak is named by the tone that grows there most when it lies within a mode's band (its damping width, plus the nonlinear shift of the mode's main resonance seen on the sweep, scaled by the tone's amplitude) and its growing part has the mode's shape: ω̄ₖ (main, tone ω), ω̄ₖ/n (super, nω), n·ω̄ₖ (sub, ω/n) or (ω̄ₖ − mΩ̄)/n (combination, nω + mΩ). Tone: the resonant tone; share: its part of the growth at the peak; corr.: the correlation of its growing part with the mode shapes in band; prominence: the peak over its higher surrounding valley. Soft or hard from the up/down hysteresis and the lean of the peak; loops of the journal orbit per period 2π/ω, about its centre (or by its tangent where the orbit is flat).</p>\n<table><tr><th>ω̄</th><th class=\"l\">label</th><th class=\"l\">kind</th><th>mode</th><th class=\"l\">shape</th><th class=\"l\">whirl</th><th class=\"l\">character</th><th>loops</th><th class=\"l\">largest in</th><th>p2p / z0</th><th class=\"l\">tone</th><th>share</th><th>corr.</th><th>prominence</th></tr>");
     for f in &page.found.resonances {
         let c = cells(f, z0);
@@ -259,9 +250,7 @@ fn resonances_html(page: &Page<'_>) -> String {
 /// The orbits and spectra at the resonances.
 fn orbits_html(page: &Page<'_>) -> String {
     let mut h = String::new();
-    let (s, out) = (&page.ctx.system, page.out);
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let _ = (w1, z0, out);
+    let out = page.out;
     h.push_str("<h3>Orbits and spectra at the resonances</h3>\n<p>Each orbit is the steady motion of the journal that moves most, over four periods of the support vibration: the steady state recomputed at the peak from the sweep's own state there; beside it the spectra of all coordinates with their lines named as combinations mΩ + nω. The title says where the loops differ from the paper's rule (n loops at ω̄ₖ/n) and why.</p>\n");
     for (title, orbit, spectrum) in page.orbit_files {
         h.push_str(&format!(
@@ -278,9 +267,7 @@ fn orbits_html(page: &Page<'_>) -> String {
 /// The paper's orbits (Figs. 3–6).
 fn paper_orbits_html(page: &Page<'_>) -> String {
     let mut h = String::new();
-    let (s, out) = (&page.ctx.system, page.out);
-    let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let _ = (w1, z0, out);
+    let out = page.out;
     h.push_str("<h2>The paper's orbits (Figs. 3–6)</h2>\n<p>The seed paper shows spindle orbits at ω̄ = 0.9858 (main resonance of its mode 3), 0.5619 and 0.3746 (its super-resonances ω̄₃/2 and ω̄₃/3, with two and three loops), and 0.5098 (a superposition of modes 3 and 5). The paper's own frequency ratios do not follow from its data (see the note below), so at these ω̄ this model is generally not at the same resonances; the orbits are shown to set beside the figures.</p>\n");
     for p in page.paper {
         let (wb, j, fig) = (p.omega_bar, p.journal, p.figure);

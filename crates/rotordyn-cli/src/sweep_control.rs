@@ -63,7 +63,7 @@ pub fn check_outcomes(points: &[SweepPoint], strict: bool) -> Result<()> {
 
 /// Peak-to-peak response (units of z0) above which the balls are out of contact for most of
 /// each period: an amplitude of 5 z0 unloads a ball for far more than half the period.
-const OUT_OF_REGIME_P2P_Z0: f64 = 10.0;
+pub const OUT_OF_REGIME_P2P_Z0: f64 = 10.0;
 
 /// A warning when points of the sweep respond beyond [`OUT_OF_REGIME_P2P_Z0`] (ball bearings).
 pub fn regime_warning(ctx: &RunContext, points: &[SweepPoint]) -> Option<String> {

@@ -75,20 +75,9 @@ pub fn error(e: FrcError) -> anyhow::Error {
     }
 }
 
-/// Runs a continuation and writes `frc.csv` (rows as they are found), `frc.json` and plots.
-pub fn execute(
-    ctx: &Context,
-    cli: &Cli,
-    sweep: FrcSweep,
-    opts: &FrcOptions,
-    out: &Path,
-    stem: &str,
-) -> Result<Frc> {
-    execute_converging(ctx, cli, sweep, opts, None, out, stem).map(|(frc, _)| frc)
-}
-
-/// [`execute`] with optional harmonic convergence ([`converge`]): each round streams its rows
-/// afresh, and the files are those of the last round. Returns the curve and its H.
+/// Runs a continuation, with optional harmonic convergence ([`converge`]), and writes
+/// `<stem>.csv` (rows as they are found; each round of convergence streams its rows afresh),
+/// `<stem>.json` and the plots of the last round. Returns the curve and its H.
 pub fn execute_converging(
     ctx: &Context,
     cli: &Cli,

@@ -284,18 +284,16 @@ impl ReportOptions {
     ///
     /// [`InvalidOption`] naming the stage and its field.
     pub fn validate(&self) -> Result<(), InvalidOption> {
-        let wrap = |field: &'static str| {
-            move |e: &dyn std::fmt::Display| InvalidOption::new(field, e.to_string())
-        };
-        self.modes.validate().map_err(|e| wrap("modes")(&e))?;
-        self.campbell.validate().map_err(|e| wrap("campbell")(&e))?;
-        self.sweep.validate().map_err(|e| wrap("sweep")(&e))?;
-        self.resonances
-            .validate()
-            .map_err(|e| wrap("resonances")(&e))?;
+        fn stage<E: std::fmt::Display>(field: &'static str) -> impl Fn(E) -> InvalidOption {
+            move |e| InvalidOption::new(field, e.to_string())
+        }
+        self.modes.validate().map_err(stage("modes"))?;
+        self.campbell.validate().map_err(stage("campbell"))?;
+        self.sweep.validate().map_err(stage("sweep"))?;
+        self.resonances.validate().map_err(stage("resonances"))?;
         self.paper_orbits
             .validate()
-            .map_err(|e| wrap("paper_orbits")(&e))?;
+            .map_err(stage("paper_orbits"))?;
         Ok(())
     }
 }

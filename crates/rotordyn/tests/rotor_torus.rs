@@ -220,3 +220,63 @@ fn the_continuation_runs_straight_through_rational_ratios_and_the_torus_is_stabl
         );
     }
 }
+
+#[test]
+fn the_torus_study_names_a_bad_option_and_a_stop_keeps_the_points_done() {
+    let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    let quick = TorusOptions {
+        stability: false,
+        ..TorusOptions::default()
+    };
+    let field = |study: TorusStudy| match torus_study(&s, &study, &mut Quiet) {
+        Err(rotordyn::analysis::torus::TorusError::InvalidOption { field, .. }) => field,
+        other => panic!("expected an invalid option, got {other:?}"),
+    };
+    assert_eq!(field(TorusStudy::points(quick.clone(), &[])), "omega_bars");
+    assert_eq!(
+        field(TorusStudy::points(quick.clone(), &[0.4, -1.0])),
+        "omega_bars"
+    );
+    let coarse = TorusOptions {
+        oversampling: 2,
+        ..quick.clone()
+    };
+    assert_eq!(
+        field(TorusStudy::points(coarse.clone(), &[0.4])),
+        "oversampling"
+    );
+    assert_eq!(field(TorusStudy::continuation(coarse)), "oversampling");
+    let backwards = TorusOptions {
+        from_bar: 0.8,
+        to_bar: 0.4,
+        ..quick.clone()
+    };
+    assert_eq!(field(TorusStudy::continuation(backwards)), "from_bar");
+    // a stop after the second of four points: those two, in order, and the stop said
+    let mut seen = 0;
+    let mut stop_at_two = |_: &rotordyn::analysis::torus::TorusPoint,
+                           p: rotordyn::analysis::observe::Progress<'_>| {
+        seen += 1;
+        assert_eq!(p.total, Some(4));
+        if p.done == 2 {
+            rotordyn::analysis::observe::Flow::Stop
+        } else {
+            rotordyn::analysis::observe::Flow::Continue
+        }
+    };
+    let list = [0.3, 0.35, 0.4, 0.45];
+    let curve = torus_study(
+        &s,
+        &TorusStudy::points(quick.clone(), &list),
+        &mut stop_at_two,
+    )
+    .unwrap();
+    assert_eq!(seen, 2);
+    assert_eq!(curve.points.len(), 2);
+    assert_eq!(
+        curve.stop,
+        rotordyn::numerics::continuation::StopReason::ObserverStopped
+    );
+    let full = torus_study(&s, &TorusStudy::points(quick, &list), &mut Quiet).unwrap();
+    assert_eq!(full.points[..2], curve.points[..]);
+}

@@ -598,7 +598,9 @@ impl System {
             .map_err(|e| config::ConfigError(e.to_string()))?;
             let z0 = s.reference_length_m();
             let list = |l: &[rotordyn::analysis::resonance::Found]| -> Vec<serde_json::Value> {
-                l.iter().map(|f| commands::resonance_json(f, z0)).collect()
+                l.iter()
+                    .map(|f| rotordyn_cli::artefacts::resonances::resonance_json(f, z0))
+                    .collect()
             };
             Ok(serde_json::json!({
                 "resonances": list(&st.resonances),
@@ -861,7 +863,7 @@ fn frc_torus(
     args: &FrcArgs,
     interrupt: &mut Interrupt,
 ) -> anyhow::Result<(Table, serde_json::Value)> {
-    use rotordyn::analysis::torus::{continue_torus_observed, solve_torus_points_observed};
+    use rotordyn::analysis::torus::{torus_study, TorusStudy};
     let s = &ctx.system;
     if args.lock_ratio.is_some() {
         return Err(config::ConfigError(
@@ -871,11 +873,11 @@ fn frc_torus(
     }
     let (opts, bars) = frc_qp::options(ctx, args)?;
     let clock = Instant::now();
-    let curve = match bars {
-        Some(list) => solve_torus_points_observed(s, &list, &opts, interrupt),
-        None => continue_torus_observed(s, &opts, interrupt),
-    }
-    .map_err(frc_qp::error)?;
+    let study = match bars {
+        Some(list) => TorusStudy::points(opts, &list),
+        None => TorusStudy::continuation(opts),
+    };
+    let curve = torus_study(s, &study, interrupt).map_err(frc_qp::error)?;
     let wall = clock.elapsed().as_secs_f64();
     let table = frc_qp::table(
         &curve.points,

@@ -3,9 +3,8 @@
 //! the continuation straight through rational ratios with stability.
 
 use rotordyn::analysis::frc::{FrcSweep, RotorHbm};
-use rotordyn::analysis::torus::{
-    continue_torus, solve_torus_points, Quality, RotorQp, TorusOptions,
-};
+use rotordyn::analysis::observe::Quiet;
+use rotordyn::analysis::torus::{torus_study, Quality, RotorQp, TorusOptions, TorusStudy};
 use rotordyn::model::drive::{Drive, DrivenRotor};
 use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::hbm::HarmonicBalance;
@@ -164,7 +163,7 @@ fn the_continuation_runs_straight_through_rational_ratios_and_the_torus_is_stabl
         time_checks: 2,
         ..Default::default()
     };
-    let curve = continue_torus(&s, &opts, |_| {}).unwrap();
+    let curve = torus_study(&s, &TorusStudy::continuation(opts.clone()), &mut Quiet).unwrap();
     assert_eq!(curve.coverage, 1.0);
     assert!(curve.gaps.is_empty());
     let w1 = s.omega1();
@@ -194,14 +193,16 @@ fn the_continuation_runs_straight_through_rational_ratios_and_the_torus_is_stabl
     assert!(!checked.is_empty() && checked.iter().all(|c| c.stable));
     // exactly at the rational ratio ω = Ω the divisor of (1, −1) vanishes, and the point is
     // still well conditioned (the stiffness carries that harmonic)
-    let at = solve_torus_points(
+    let at = torus_study(
         &s,
-        &[0.5],
-        &TorusOptions {
-            stability: false,
-            ..opts.clone()
-        },
-        |_| {},
+        &TorusStudy::points(
+            TorusOptions {
+                stability: false,
+                ..opts.clone()
+            },
+            &[0.5],
+        ),
+        &mut Quiet,
     )
     .unwrap();
     let p = &at.points[0];
@@ -218,4 +219,64 @@ fn the_continuation_runs_straight_through_rational_ratios_and_the_torus_is_stabl
             "coordinate {i}"
         );
     }
+}
+
+#[test]
+fn the_torus_study_names_a_bad_option_and_a_stop_keeps_the_points_done() {
+    let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    let quick = TorusOptions {
+        stability: false,
+        ..TorusOptions::default()
+    };
+    let field = |study: TorusStudy| match torus_study(&s, &study, &mut Quiet) {
+        Err(rotordyn::analysis::torus::TorusError::InvalidOption { field, .. }) => field,
+        other => panic!("expected an invalid option, got {other:?}"),
+    };
+    assert_eq!(field(TorusStudy::points(quick.clone(), &[])), "omega_bars");
+    assert_eq!(
+        field(TorusStudy::points(quick.clone(), &[0.4, -1.0])),
+        "omega_bars"
+    );
+    let coarse = TorusOptions {
+        oversampling: 2,
+        ..quick.clone()
+    };
+    assert_eq!(
+        field(TorusStudy::points(coarse.clone(), &[0.4])),
+        "oversampling"
+    );
+    assert_eq!(field(TorusStudy::continuation(coarse)), "oversampling");
+    let backwards = TorusOptions {
+        from_bar: 0.8,
+        to_bar: 0.4,
+        ..quick.clone()
+    };
+    assert_eq!(field(TorusStudy::continuation(backwards)), "from_bar");
+    // a stop after the second of four points: those two, in order, and the stop said
+    let mut seen = 0;
+    let mut stop_at_two = |_: &rotordyn::analysis::torus::TorusPoint,
+                           p: rotordyn::analysis::observe::Progress<'_>| {
+        seen += 1;
+        assert_eq!(p.total, Some(4));
+        if p.done == 2 {
+            rotordyn::analysis::observe::Flow::Stop
+        } else {
+            rotordyn::analysis::observe::Flow::Continue
+        }
+    };
+    let list = [0.3, 0.35, 0.4, 0.45];
+    let curve = torus_study(
+        &s,
+        &TorusStudy::points(quick.clone(), &list),
+        &mut stop_at_two,
+    )
+    .unwrap();
+    assert_eq!(seen, 2);
+    assert_eq!(curve.points.len(), 2);
+    assert_eq!(
+        curve.stop,
+        rotordyn::numerics::continuation::StopReason::ObserverStopped
+    );
+    let full = torus_study(&s, &TorusStudy::points(quick, &list), &mut Quiet).unwrap();
+    assert_eq!(full.points[..2], curve.points[..]);
 }

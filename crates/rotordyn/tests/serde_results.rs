@@ -22,7 +22,7 @@ use rotordyn::analysis::orbit::{compute, OrbitOptions};
 use rotordyn::analysis::resonance::{compare, find_candidates, study, PaperRow, StudyOptions};
 use rotordyn::analysis::sweep::{run_sweep, SweepOptions};
 use rotordyn::analysis::torus::{
-    solve_torus_points_observed, Quality, StabilitySource, TorusEvent, TorusOptions,
+    torus_study, Quality, StabilitySource, TorusEvent, TorusOptions, TorusStudy,
 };
 use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::continuation::StopReason;
@@ -201,7 +201,7 @@ fn the_torus_round_trips() {
         time_checks: 1,
         ..Default::default()
     };
-    let curve = solve_torus_points_observed(&s, &[0.7, 0.8], &opts, &mut Quiet).unwrap();
+    let curve = torus_study(&s, &TorusStudy::points(opts, &[0.7, 0.8]), &mut Quiet).unwrap();
     assert_eq!(curve.points.len(), 2);
     round_trip(&curve);
     round_trip(&Truncation::Diamond { h: 4 });

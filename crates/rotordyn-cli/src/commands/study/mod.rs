@@ -6,6 +6,7 @@
 pub mod driver;
 pub mod files;
 pub mod map;
+pub mod merge;
 pub mod point;
 pub mod spec;
 pub mod summary;
@@ -151,8 +152,8 @@ fn preflight(
         }
     }
     if let Some(crate::cli::Command::Sweep(a)) = &pcli.command {
-        super::sweep::plan(&ctx, a).map_err(msg)?;
-        super::sweep::plot_coordinates(&a.plot).map_err(|e| wrap(e.0))?;
+        crate::sweep_control::plan(&ctx, a).map_err(msg)?;
+        crate::artefacts::sweep::plot_coordinates(&a.plot).map_err(|e| wrap(e.0))?;
     }
     Ok(())
 }

@@ -14,6 +14,7 @@ pub mod summary;
 pub mod sweep_control;
 pub mod table;
 pub mod validate;
+pub mod wording;
 
 use clap::Parser;
 use std::process::ExitCode;

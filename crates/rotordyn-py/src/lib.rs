@@ -828,7 +828,7 @@ fn frc_hbm(
     let clock = Instant::now();
     let curve = match args.harmonic_tolerance {
         None => rotordyn::analysis::frc::continue_frc_observed(s, sweep, &opts, interrupt)
-            .map_err(frc::error)?,
+            .map_err(rotordyn_cli::wording::frc_error)?,
         Some(tolerance) => {
             let convergence = rotordyn::analysis::frc::HarmonicConvergence {
                 tolerance,
@@ -836,7 +836,7 @@ fn frc_hbm(
                 increment: 4,
             };
             let done = rotordyn::analysis::frc::converge(s, sweep, &opts, &convergence, interrupt)
-                .map_err(frc::error)?;
+                .map_err(rotordyn_cli::wording::frc_error)?;
             opts.harmonics = done.harmonics;
             done.frc
         }
@@ -877,7 +877,7 @@ fn frc_torus(
         Some(list) => TorusStudy::points(opts, &list),
         None => TorusStudy::continuation(opts),
     };
-    let curve = torus_study(s, &study, interrupt).map_err(frc_qp::error)?;
+    let curve = torus_study(s, &study, interrupt).map_err(rotordyn_cli::wording::torus_error)?;
     let wall = clock.elapsed().as_secs_f64();
     let table = frc_qp::table(
         &curve.points,

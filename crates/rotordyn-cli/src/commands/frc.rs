@@ -8,8 +8,8 @@ use crate::config::ConfigError;
 use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::frc::{
-    bifurcation_name, continue_frc_observed, converge, Frc, FrcError, FrcOptions, FrcPoint,
-    FrcStep, FrcSweep, HarmonicConvergence, StabilityMethod,
+    bifurcation_name, continue_frc_observed, converge, Frc, FrcOptions, FrcPoint, FrcStep,
+    FrcSweep, HarmonicConvergence, StabilityMethod,
 };
 use rotordyn::analysis::observe::{Flow, Progress};
 use std::path::Path;
@@ -66,28 +66,6 @@ fn gcd(a: u32, b: u32) -> u32 {
     }
 }
 
-/// An engine error of the continuation in the CLI's words (its flags, keys and commands in
-/// place of the engine's types and fields): a case it cannot take is the user's
-/// ([`ConfigError`]).
-pub fn error(e: FrcError) -> anyhow::Error {
-    let message = match &e {
-        FrcError::RotatingCage => "harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds the incommensurate ball-pass excitation; use `rotordyn sweep` for it".to_string(),
-        FrcError::JointExcitationNotLocked => "unbalance and support vibration together are not periodic unless their frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch one off (--set excitation.unbalance_eccentricity_m=0); the quasi-periodic case is computed by `rotordyn sweep`".to_string(),
-        FrcError::SpinSweepWithSupport => "a spin sweep with support vibration is not periodic unless the frequencies are locked: give --lock-ratio r (ω = r·Ω), or switch the support vibration off (--set excitation.support_acceleration_m_s2=[0,0,0,0,0])".to_string(),
-        FrcError::LockRatioNotPositive { .. } => "--lock-ratio must be positive".to_string(),
-        FrcError::TooFewHarmonics { p, q, harmonics } => format!(
-            "--lock-ratio {p}/{q}: the support vibration is harmonic {p} and the unbalance harmonic {q} of the base frequency Ω/{q}, so the harmonic balance needs --harmonics of at least {} (H = {harmonics})",
-            p.max(q)
-        ),
-        other => other.to_string(),
-    };
-    if e.is_input_error() {
-        anyhow::Error::new(ConfigError(message))
-    } else {
-        anyhow::anyhow!("{message}")
-    }
-}
-
 /// Runs a continuation, with optional harmonic convergence ([`converge`]), and writes
 /// `<stem>.csv` (rows as they are found; each round of convergence streams its rows afresh),
 /// `<stem>.json` and the plots of the last round. Returns the curve and its H.
@@ -108,7 +86,8 @@ pub fn execute_converging(
                 writer.point(p, false);
                 Flow::Continue
             };
-            let frc = continue_frc_observed(s, sweep, opts, &mut watch).map_err(error)?;
+            let frc = continue_frc_observed(s, sweep, opts, &mut watch)
+                .map_err(crate::wording::frc_error)?;
             (frc, opts.harmonics)
         }
         Some(c) => {
@@ -116,7 +95,8 @@ pub fn execute_converging(
                 writer.step(step, c.tolerance);
                 Flow::Continue
             };
-            let done = converge(s, sweep, opts, c, &mut watch).map_err(error)?;
+            let done =
+                converge(s, sweep, opts, c, &mut watch).map_err(crate::wording::frc_error)?;
             (done.frc, done.harmonics)
         }
     };

@@ -10,7 +10,7 @@ use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::observe::{Flow, Progress};
 use rotordyn::analysis::torus::{
-    torus_study, Quality, TorusCurve, TorusError, TorusOptions, TorusPoint, TorusStudy,
+    torus_study, Quality, TorusCurve, TorusOptions, TorusPoint, TorusStudy,
 };
 use rotordyn::numerics::qphbm::Truncation;
 use std::path::Path;
@@ -145,16 +145,6 @@ pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Ve
     Ok((opts, bars))
 }
 
-/// An engine error of the torus: a case or options it cannot take are the user's
-/// ([`ConfigError`]).
-pub fn error(e: TorusError) -> anyhow::Error {
-    if e.is_input_error() {
-        anyhow::Error::new(ConfigError(e.to_string()))
-    } else {
-        anyhow::anyhow!("{e}")
-    }
-}
-
 /// Runs the torus study (the continuation, or the explicit points) and writes `<stem>.csv`
 /// (rows as they are found, rewritten at the end with stability), `<stem>.json` and
 /// `<stem>_<coord>.svg/png`.
@@ -176,7 +166,7 @@ pub fn execute(
         writer.point(p);
         Flow::Continue
     };
-    let curve = torus_study(s, &study, &mut observer).map_err(error)?;
+    let curve = torus_study(s, &study, &mut observer).map_err(crate::wording::torus_error)?;
     writer.finish(s, &curve, stem)?;
     Ok(curve)
 }

@@ -71,7 +71,7 @@ fn compute(s: &RotorBearingSystem, args: &OrbitArgs, list: &[f64]) -> Result<Tor
         ..Default::default()
     };
     let curve = torus_study(s, &TorusStudy::points(opts.clone(), list), &mut Quiet)
-        .map_err(|e| anyhow!("{e}"))?;
+        .map_err(crate::wording::torus_error)?;
     let mut p = curve.points.last().cloned().expect("one point at least");
     if p.x.is_empty() {
         return Err(anyhow!(

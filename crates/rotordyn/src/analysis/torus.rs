@@ -119,7 +119,7 @@ impl QuasiPeriodicallyForced for RotorQp {
 pub enum TorusError {
     /// A rotating cage adds a third, ball-pass frequency: not a 2-torus.
     #[error(
-        "quasi-periodic harmonic balance needs bearing.cage = \"fixed\": a rotating cage adds a third, ball-pass frequency; use `rotordyn sweep` for it"
+        "quasi-periodic harmonic balance needs a fixed cage (PairSpec::cage = Cage::Fixed): a rotating cage adds a third, ball-pass frequency; the time-domain sweep (analysis::sweep) computes that case"
     )]
     RotatingCage,
     /// An option outside its range (the engine field is named).

@@ -177,7 +177,13 @@ fn write_stages(
             Some(c.frc.clone())
         }
         (StageResult::Failed(e), _) => {
-            note(cli, &format!("  harmonic balance: {e}"));
+            note(
+                cli,
+                &format!(
+                    "  harmonic balance: {}",
+                    crate::wording::frc_error(e.clone())
+                ),
+            );
             None
         }
         _ => None,
@@ -185,7 +191,13 @@ fn write_stages(
     let qp = match (&data.torus, done.torus) {
         (StageResult::Done(c), Some(w)) => write_torus(ctx, cli, &sweep, c, w),
         (StageResult::Failed(e), _) => {
-            note(cli, &format!("  quasi-periodic harmonic balance: {e}"));
+            note(
+                cli,
+                &format!(
+                    "  quasi-periodic harmonic balance: {}",
+                    crate::wording::torus_error(e.clone())
+                ),
+            );
             None
         }
         _ => None,

@@ -104,3 +104,60 @@ fn a_light_rerun_leaves_no_time_history_and_a_true_manifest() {
     assert!(html.contains("The paper's resonances beside this model's"));
     assert!(html.contains("resonances_yB.svg"));
 }
+
+#[test]
+fn a_report_killed_midway_keeps_the_files_of_every_stage_it_finished() {
+    use std::io::{BufRead, BufReader};
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        .args([
+            "report",
+            "--out",
+            "rep",
+            "--set",
+            "sweep.omega_bar_from=0.4",
+            "--set",
+            "sweep.omega_bar_to=0.8",
+            "--set",
+            "sweep.points=9",
+            "--set",
+            "campbell.points=3",
+        ])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run rotordyn");
+    // the paper's orbits begin once the resonances have ended: kill it there, without warning
+    let stderr = BufReader::new(child.stderr.take().unwrap());
+    let mut seen = Vec::new();
+    for line in stderr.lines() {
+        let line = line.unwrap();
+        let at_paper_orbits = line.starts_with("[5/");
+        seen.push(line);
+        if at_paper_orbits {
+            break;
+        }
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let rep = dir.path().join("rep");
+    for file in [
+        "modes.txt",
+        "modes.csv",
+        "campbell.csv",
+        "campbell.svg",
+        "sweep.csv",
+        "sweep.json",
+        "resonances.csv",
+    ] {
+        assert!(
+            rep.join(file).exists(),
+            "{file} missing after the kill; stderr:\n{}",
+            seen.join("\n")
+        );
+    }
+    // the page and the summary come last
+    assert!(!rep.join("index.html").exists());
+    assert!(!rep.join("summary.json").exists());
+}

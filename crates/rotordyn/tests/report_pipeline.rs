@@ -58,13 +58,38 @@ fn strip(points: &[SweepPoint]) -> Vec<(String, usize, String)> {
 fn the_pipeline_equals_its_stages_run_one_by_one() {
     let (s, opts) = case();
     let mut stages = Vec::new();
+    let mut finished = Vec::new();
     let mut items = [0usize; 7];
     let mut watch = |e: &ReportEvent<'_>, p: Progress<'_>| {
         match e {
             ReportEvent::Stage(st) => {
                 assert_eq!(p.done, st.number() + 1);
                 assert_eq!(p.total, Some(7));
+                // the stage before has ended, and said so with its result
+                assert_eq!(
+                    finished.len(),
+                    stages.len(),
+                    "{st:?} began before the last ended"
+                );
                 stages.push(*st);
+            }
+            ReportEvent::Finished(st, data) => {
+                assert_eq!(stages.last(), Some(st), "{st:?} ended without beginning");
+                let has = match st {
+                    ReportStage::Modes => data.modes.is_some(),
+                    ReportStage::Campbell => data.campbell.is_some(),
+                    ReportStage::Sweep => data.sweep.is_some(),
+                    ReportStage::Resonances => {
+                        data.resonances.is_some() && data.paper_comparison.is_some()
+                    }
+                    ReportStage::PaperOrbits => data.paper_orbits.is_some(),
+                    ReportStage::HarmonicBalance => {
+                        matches!(data.harmonic_balance, StageResult::Done(_))
+                    }
+                    ReportStage::Torus => matches!(data.torus, StageResult::Done(_)),
+                };
+                assert!(has, "{st:?} ended without its result");
+                finished.push(*st);
             }
             ReportEvent::CampbellSpin(_) => items[1] += 1,
             ReportEvent::SweepPoint(_) => items[2] += 1,
@@ -78,6 +103,7 @@ fn the_pipeline_equals_its_stages_run_one_by_one() {
     };
     let report = run(&s, &opts, &mut watch).unwrap();
     assert_eq!(stages, ReportStage::ALL.to_vec());
+    assert_eq!(finished, ReportStage::ALL.to_vec());
     assert_eq!(report.stopped, None);
 
     // modes and Campbell

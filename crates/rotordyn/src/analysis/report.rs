@@ -192,6 +192,10 @@ pub enum ReportEvent<'a> {
     Frc(&'a FrcStep),
     /// A point of the torus continuation.
     Torus(&'a TorusPoint),
+    /// A stage has ended (run to its end, stopped, or failed as its [`StageResult`]), with
+    /// what the report holds so far: the hook for writing each stage's results as soon as they
+    /// exist. Not sent for a stage skipped because the report had already stopped.
+    Finished(ReportStage, &'a ReportData),
 }
 
 /// The harmonic-balance stage: the continuation of the periodic part and its harmonic
@@ -393,6 +397,22 @@ impl<O: for<'a> Observer<ReportEvent<'a>> + ?Sized> Watch<'_, O> {
         }
     }
 
+    /// Reports that `stage` has ended, with the data so far. A stop asked here stops the
+    /// stages after it.
+    fn finished(&mut self, stage: ReportStage, data: &ReportData) {
+        let progress = Progress {
+            stage: stage.description(),
+            done: stage.number() + 1,
+            total: Some(ReportStage::ALL.len()),
+        };
+        let flow = self
+            .observer
+            .item(&ReportEvent::Finished(stage, data), progress);
+        if flow == Flow::Stop && self.stopped.is_none() {
+            self.stopped = Some(stage);
+        }
+    }
+
     /// Announces `stage`; false when the report is (or is now) stopped.
     fn begin(&mut self, stage: ReportStage) -> bool {
         if self.stopped.is_some() {
@@ -439,42 +459,54 @@ pub fn run(
     };
     if w.begin(ReportStage::Modes) {
         data.modes = Some(modes_study(system, &opts.modes)?);
+        w.finished(ReportStage::Modes, &data);
     }
     if w.begin(ReportStage::Campbell) {
         let mut spin = |m: &ModalResult, p: Progress<'_>| w.see(ReportEvent::CampbellSpin(m), p);
         data.campbell = Some(campbell_study(system, &opts.campbell, &mut spin)?);
+        w.finished(ReportStage::Campbell, &data);
     }
     if w.begin(ReportStage::Sweep) {
         let mut point = |d: &PointDone, p: Progress<'_>| w.see(ReportEvent::SweepPoint(d), p);
         data.sweep = Some(run_sweep(system, &opts.sweep, &mut point)?);
+        w.finished(ReportStage::Sweep, &data);
     }
-    if let (Some(swept), Some(modes)) = (&data.sweep, &data.modes) {
+    if data.sweep.is_some() && data.modes.is_some() {
         if w.begin(ReportStage::Resonances) {
-            let found = resonance_stage(system, opts, &swept.points, modes, &mut w)?;
-            data.paper_comparison = Some(compare(
-                &found,
-                &swept.points,
-                &modes.modes,
-                system.omega1(),
-                &opts.resonances.resonance,
-            ));
-            data.resonances = Some(found);
+            if let (Some(swept), Some(modes)) = (&data.sweep, &data.modes) {
+                let found = resonance_stage(system, opts, &swept.points, modes, &mut w)?;
+                data.paper_comparison = Some(compare(
+                    &found,
+                    &swept.points,
+                    &modes.modes,
+                    system.omega1(),
+                    &opts.resonances.resonance,
+                ));
+                data.resonances = Some(found);
+            }
+            w.finished(ReportStage::Resonances, &data);
         }
         if w.begin(ReportStage::PaperOrbits) {
-            let mut orbit = |o: &PaperOrbit, p: Progress<'_>| w.see(ReportEvent::PaperOrbit(o), p);
-            data.paper_orbits = Some(paper_orbits(
-                system,
-                &swept.points,
-                &opts.paper_orbits,
-                &mut orbit,
-            ));
+            if let Some(swept) = &data.sweep {
+                let mut orbit =
+                    |o: &PaperOrbit, p: Progress<'_>| w.see(ReportEvent::PaperOrbit(o), p);
+                data.paper_orbits = Some(paper_orbits(
+                    system,
+                    &swept.points,
+                    &opts.paper_orbits,
+                    &mut orbit,
+                ));
+            }
+            w.finished(ReportStage::PaperOrbits, &data);
         }
     }
     if w.begin(ReportStage::HarmonicBalance) {
         data.harmonic_balance = harmonic_balance_stage(system, opts, &mut w);
+        w.finished(ReportStage::HarmonicBalance, &data);
     }
     if w.begin(ReportStage::Torus) {
         data.torus = torus_stage(system, opts, &mut w);
+        w.finished(ReportStage::Torus, &data);
     }
     data.stopped = w.stopped;
     Ok(data)

@@ -12,10 +12,13 @@ mod progress;
 mod summary;
 
 use super::Context;
+use crate::artefacts::frc::FrcWriter;
 use crate::artefacts::orbit::write_files;
 use crate::artefacts::resonances::{table, write_figures, write_table};
+use crate::artefacts::sweep::SweepWriter;
 use crate::artefacts::sweep::{write_run, RunInfo, SweepPlan, SweepRun};
 use crate::artefacts::torus::beside_sweep_chart;
+use crate::artefacts::torus::TorusWriter;
 use crate::artefacts::COORDS;
 use crate::cli::{Cli, ReportArgs, SweepArgs};
 use crate::output::{write_atomic, Format};
@@ -44,9 +47,11 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let plan = plan(&ctx, &SweepArgs::default())?;
     let opts = options(&ctx, cli, &plan);
-    let mut progress = ReportProgress::new(&ctx.system, &opts, &out, cli.quiet);
-    let data = run_report(&ctx.system, &opts, &mut progress)?;
-    let written = write_stages(&ctx, cli, &plan, &opts, &data, progress, args.light)?;
+    let files = StageFiles::new(&ctx, cli, &plan, &opts, args.light);
+    let mut progress = ReportProgress::new(&ctx.system, &opts, &out, cli.quiet, files);
+    run_report(&ctx.system, &opts, &mut progress)?;
+    let (files, wall) = progress.finish()?;
+    let written = files.written(wall)?;
     stage_line(
         cli,
         ReportStage::ALL.len() + 1,
@@ -124,96 +129,190 @@ struct Written {
     wall: f64,
 }
 
-/// Writes every stage's files from the report's data.
-fn write_stages(
-    ctx: &Context,
-    cli: &Cli,
-    plan: &SweepPlan,
-    opts: &ReportOptions,
-    data: &ReportData,
-    progress: ReportProgress,
+/// The writers of the files that streamed during a stage, handed over when it ends.
+#[derive(Default)]
+pub(super) struct Streams {
+    /// The sweep's writer and the stage's wall-clock time (s).
+    pub sweep: Option<(SweepWriter, f64)>,
+    /// The harmonic balance's writer.
+    pub frc: Option<FrcWriter>,
+    /// The torus's writer (once a point was found).
+    pub torus: Option<TorusWriter>,
+}
+
+/// Each stage's files, written as soon as the engine reports that the stage ended
+/// ([`ReportEvent::Finished`](rotordyn::analysis::report::ReportEvent::Finished)), so that a
+/// report killed midway keeps the files of every stage it finished; what they were written
+/// from is kept for `summary.json` and the page.
+pub(super) struct StageFiles<'a> {
+    ctx: &'a Context,
+    cli: &'a Cli,
+    plan: &'a SweepPlan,
+    opts: &'a ReportOptions,
     light: bool,
-) -> Result<Written> {
-    let (s, out) = (&ctx.system, &cli.out);
-    let missing = || anyhow::anyhow!("the report stopped before its end");
-    let modes = data.modes.clone().ok_or_else(missing)?;
-    write_atomic(&out.join("modes.txt"), modes_table(s, &modes).as_bytes())?;
-    write_atomic(
-        &out.join("modes.csv"),
-        crate::summary::modes_csv(&modes)?.as_bytes(),
-    )?;
-    let campbell = data.campbell.clone().ok_or_else(missing)?;
-    crate::artefacts::campbell::write_campbell(s, &campbell, out)?;
-    let swept = data.sweep.as_ref().ok_or_else(missing)?;
-    let done = progress.finish()?;
-    let total = plan.grid.len() * plan.dirs.len();
-    let (points, complete) = done.sweep.finish(Vec::new(), swept.points.clone(), total)?;
-    let info = RunInfo {
-        wall_s: done.sweep_wall_s,
-        threads: cli
-            .threads
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get())),
-        complete,
-        resumed: false,
-    };
-    let sweep = write_run(
-        s,
-        plan,
-        points,
-        modes.clone(),
-        &info,
-        &[0, 1, 2, 3, 4],
-        false,
-        out,
-    )?;
-    let found = data.resonances.clone().ok_or_else(missing)?;
-    let orbit_files = write_resonances(ctx, out, &sweep, &found, light)?;
-    let paper = data.paper_orbits.clone().ok_or_else(missing)?;
-    write_paper_orbits(ctx, cli, &paper, light)?;
-    let hbm = match (&data.harmonic_balance, done.frc) {
-        (StageResult::Done(c), Some(w)) => {
-            let frc = &opts.harmonic_balance.as_ref().expect("ran").frc;
-            w.finish(s, &c.frc, frc, c.harmonics, "frc")?;
-            Some(c.frc.clone())
+    modes: Option<ModalResult>,
+    campbell: Option<rotordyn::analysis::campbell::Campbell>,
+    sweep: Option<SweepRun>,
+    found: Option<ResonanceStudy>,
+    paper_rows: Vec<rotordyn::analysis::resonance::PaperRow>,
+    orbit_files: OrbitFiles,
+    paper: Option<Vec<PaperOrbit>>,
+    hbm: Option<Frc>,
+    qp: Option<TorusCurve>,
+}
+
+impl<'a> StageFiles<'a> {
+    fn new(
+        ctx: &'a Context,
+        cli: &'a Cli,
+        plan: &'a SweepPlan,
+        opts: &'a ReportOptions,
+        light: bool,
+    ) -> Self {
+        StageFiles {
+            ctx,
+            cli,
+            plan,
+            opts,
+            light,
+            modes: None,
+            campbell: None,
+            sweep: None,
+            found: None,
+            paper_rows: Vec::new(),
+            orbit_files: Vec::new(),
+            paper: None,
+            hbm: None,
+            qp: None,
         }
-        (StageResult::Failed(e), _) => {
-            note(
-                cli,
-                &format!(
-                    "  harmonic balance: {}",
-                    crate::wording::frc_error(e.clone())
+    }
+
+    /// Writes the files of `stage`, which has just ended, from the report's `data` so far
+    /// and the stage's `streams`.
+    pub(super) fn stage_done(
+        &mut self,
+        stage: ReportStage,
+        data: &ReportData,
+        streams: Streams,
+    ) -> Result<()> {
+        let (ctx, cli, out) = (self.ctx, self.cli, &self.cli.out);
+        let s = &ctx.system;
+        match stage {
+            ReportStage::Modes => {
+                if let Some(modes) = &data.modes {
+                    write_atomic(&out.join("modes.txt"), modes_table(s, modes).as_bytes())?;
+                    write_atomic(
+                        &out.join("modes.csv"),
+                        crate::summary::modes_csv(modes)?.as_bytes(),
+                    )?;
+                    self.modes = Some(modes.clone());
+                }
+            }
+            ReportStage::Campbell => {
+                if let Some(campbell) = &data.campbell {
+                    crate::artefacts::campbell::write_campbell(s, campbell, out)?;
+                    self.campbell = Some(campbell.clone());
+                }
+            }
+            ReportStage::Sweep => {
+                if let (Some(swept), Some((writer, wall_s)), Some(modes)) =
+                    (&data.sweep, streams.sweep, &self.modes)
+                {
+                    self.sweep = Some(self.write_sweep(swept, writer, wall_s, modes)?);
+                }
+            }
+            ReportStage::Resonances => {
+                if let (Some(found), Some(sweep)) = (&data.resonances, &self.sweep) {
+                    self.orbit_files = write_resonances(ctx, out, sweep, found, self.light)?;
+                    self.found = Some(found.clone());
+                    self.paper_rows = data.paper_comparison.clone().unwrap_or_default();
+                }
+            }
+            ReportStage::PaperOrbits => {
+                if let Some(paper) = &data.paper_orbits {
+                    write_paper_orbits(ctx, cli, paper, self.light)?;
+                    self.paper = Some(paper.clone());
+                }
+            }
+            ReportStage::HarmonicBalance => match (&data.harmonic_balance, streams.frc) {
+                (StageResult::Done(c), Some(w)) => {
+                    let frc = &self.opts.harmonic_balance.as_ref().expect("ran").frc;
+                    w.finish(s, &c.frc, frc, c.harmonics, "frc")?;
+                    self.hbm = Some(c.frc.clone());
+                }
+                (StageResult::Failed(e), _) => note(
+                    cli,
+                    &format!(
+                        "  harmonic balance: {}",
+                        crate::wording::frc_error(e.clone())
+                    ),
                 ),
-            );
-            None
-        }
-        _ => None,
-    };
-    let qp = match (&data.torus, done.torus) {
-        (StageResult::Done(c), Some(w)) => write_torus(ctx, cli, &sweep, c, w),
-        (StageResult::Failed(e), _) => {
-            note(
-                cli,
-                &format!(
-                    "  quasi-periodic harmonic balance: {}",
-                    crate::wording::torus_error(e.clone())
+                _ => {}
+            },
+            ReportStage::Torus => match (&data.torus, streams.torus, &self.sweep) {
+                (StageResult::Done(c), Some(w), Some(sweep)) => {
+                    self.qp = write_torus(ctx, cli, sweep, c, w);
+                }
+                (StageResult::Failed(e), _, _) => note(
+                    cli,
+                    &format!(
+                        "  quasi-periodic harmonic balance: {}",
+                        crate::wording::torus_error(e.clone())
+                    ),
                 ),
-            );
-            None
+                _ => {}
+            },
         }
-        _ => None,
-    };
-    Ok(Written {
-        modes,
-        campbell,
-        paper_rows: data.paper_comparison.clone().unwrap_or_default(),
-        sweep,
-        found,
-        orbit_files,
-        paper,
-        hbm,
-        qp,
-        wall: done.wall_s,
-    })
+        Ok(())
+    }
+
+    /// The sweep's files from its points and its streamed writer.
+    fn write_sweep(
+        &self,
+        swept: &rotordyn::analysis::sweep::Swept,
+        writer: SweepWriter,
+        wall_s: f64,
+        modes: &ModalResult,
+    ) -> Result<SweepRun> {
+        let (plan, cli) = (self.plan, self.cli);
+        let total = plan.grid.len() * plan.dirs.len();
+        let (points, complete) = writer.finish(Vec::new(), swept.points.clone(), total)?;
+        let info = RunInfo {
+            wall_s,
+            threads: cli
+                .threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get())),
+            complete,
+            resumed: false,
+        };
+        write_run(
+            &self.ctx.system,
+            plan,
+            points,
+            modes.clone(),
+            &info,
+            &[0, 1, 2, 3, 4],
+            false,
+            &cli.out,
+        )
+    }
+
+    /// What was written, once the report has run to its end (`wall`: its wall-clock time, s).
+    fn written(self, wall: f64) -> Result<Written> {
+        let missing = || anyhow::anyhow!("the report stopped before its end");
+        Ok(Written {
+            modes: self.modes.ok_or_else(missing)?,
+            campbell: self.campbell.ok_or_else(missing)?,
+            sweep: self.sweep.ok_or_else(missing)?,
+            found: self.found.ok_or_else(missing)?,
+            paper_rows: self.paper_rows,
+            orbit_files: self.orbit_files,
+            paper: self.paper.ok_or_else(missing)?,
+            hbm: self.hbm,
+            qp: self.qp,
+            wall,
+        })
+    }
 }
 
 /// A note on standard error unless `--quiet`.

@@ -2,6 +2,7 @@
 //! progress, and the files that stream while the pipeline runs (`sweep.csv.partial`,
 //! `frc.csv.partial`, `frc_qp.csv`).
 
+use super::{StageFiles, Streams};
 use crate::artefacts::frc::FrcWriter;
 use crate::artefacts::resonances::ProbeProgress;
 use crate::artefacts::sweep::SweepWriter;
@@ -9,14 +10,15 @@ use crate::artefacts::torus::TorusWriter;
 use anyhow::Result;
 use rotordyn::analysis::frc::FrcSweep;
 use rotordyn::analysis::observe::{Flow, Observer, Progress};
-use rotordyn::analysis::report::{ReportEvent, ReportOptions, ReportStage};
+use rotordyn::analysis::report::{ReportData, ReportEvent, ReportOptions, ReportStage};
 use rotordyn::model::system::RotorBearingSystem;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Watches the report: prints `[n/8] stage (t s)`, streams the files of the stages that have
-/// them, and keeps the first file error (which stops the report).
-pub struct ReportProgress {
+/// them, writes each stage's files when it ends ([`StageFiles`]), and keeps the first file
+/// error (which stops the report).
+pub struct ReportProgress<'a> {
     system: RotorBearingSystem,
     opts: ReportOptions,
     out: PathBuf,
@@ -24,30 +26,23 @@ pub struct ReportProgress {
     clock: Instant,
     stage: Option<(ReportStage, Instant)>,
     sweep: Option<SweepWriter>,
-    sweep_wall_s: f64,
     probes: Option<ProbeProgress>,
     frc: Option<FrcWriter>,
     torus: Option<TorusWriter>,
+    files: StageFiles<'a>,
     error: Option<anyhow::Error>,
 }
 
-/// The streamed files when the report has run, for the final writes.
-pub struct Streamed {
-    /// The sweep's writer.
-    pub sweep: SweepWriter,
-    /// Wall-clock time of the sweep stage (s).
-    pub sweep_wall_s: f64,
-    /// The harmonic balance's writer, when the stage ran.
-    pub frc: Option<FrcWriter>,
-    /// The torus's writer, when a point was found.
-    pub torus: Option<TorusWriter>,
-    /// Wall-clock time of the whole pipeline so far (s).
-    pub wall_s: f64,
-}
-
-impl ReportProgress {
-    /// The observer of the report of `system` with `opts`, writing into `out`.
-    pub fn new(system: &RotorBearingSystem, opts: &ReportOptions, out: &Path, quiet: bool) -> Self {
+impl<'a> ReportProgress<'a> {
+    /// The observer of the report of `system` with `opts`, writing into `out`; `files` writes
+    /// each stage's files as it ends.
+    pub fn new(
+        system: &RotorBearingSystem,
+        opts: &ReportOptions,
+        out: &Path,
+        quiet: bool,
+        files: StageFiles<'a>,
+    ) -> Self {
         ReportProgress {
             system: system.clone(),
             opts: opts.clone(),
@@ -56,37 +51,47 @@ impl ReportProgress {
             clock: Instant::now(),
             stage: None,
             sweep: None,
-            sweep_wall_s: 0.0,
             probes: None,
             frc: None,
             torus: None,
+            files,
             error: None,
         }
     }
 
-    /// The writers of the streamed files; the first file error of the run.
-    pub fn finish(self) -> Result<Streamed> {
+    /// The stages' files and the wall-clock time of the whole pipeline (s); the first file
+    /// error of the run.
+    pub fn finish(self) -> Result<(StageFiles<'a>, f64)> {
+        if let Some(p) = self.probes {
+            p.finish();
+        }
         if let Some(e) = self.error {
             return Err(e);
         }
-        let sweep = self
-            .sweep
-            .ok_or_else(|| anyhow::anyhow!("the report stopped before its sweep"))?;
-        Ok(Streamed {
-            sweep,
-            sweep_wall_s: self.sweep_wall_s,
-            frc: self.frc,
-            torus: self.torus,
-            wall_s: self.clock.elapsed().as_secs_f64(),
-        })
+        Ok((self.files, self.clock.elapsed().as_secs_f64()))
+    }
+
+    /// A stage ended: its streamed writers go to its files.
+    fn finished(&mut self, stage: ReportStage, data: &ReportData) -> Result<()> {
+        if let Some(p) = self.probes.take() {
+            p.finish();
+        }
+        let mut streams = Streams::default();
+        match stage {
+            ReportStage::Sweep => {
+                let wall = self.stage.map_or(0.0, |(_, t)| t.elapsed().as_secs_f64());
+                streams.sweep = self.sweep.take().map(|w| (w, wall));
+            }
+            ReportStage::HarmonicBalance => streams.frc = self.frc.take(),
+            ReportStage::Torus => streams.torus = self.torus.take(),
+            _ => {}
+        }
+        self.files.stage_done(stage, data, streams)
     }
 
     /// A stage starts: the line, the end of the previous stage's display, the new stage's
     /// writer.
     fn start(&mut self, stage: ReportStage) -> Result<()> {
-        if let Some((ReportStage::Sweep, t)) = self.stage {
-            self.sweep_wall_s = t.elapsed().as_secs_f64();
-        }
         if let Some(p) = self.probes.take() {
             p.finish();
         }
@@ -135,6 +140,7 @@ impl ReportProgress {
     fn see(&mut self, event: &ReportEvent<'_>, progress: Progress<'_>) -> Result<()> {
         match event {
             ReportEvent::Stage(stage) => self.start(*stage)?,
+            ReportEvent::Finished(stage, data) => self.finished(*stage, data)?,
             ReportEvent::SweepPoint(d) => {
                 if let Some(w) = &self.sweep {
                     w.point(d);
@@ -174,7 +180,7 @@ impl ReportProgress {
     }
 }
 
-impl<'a> Observer<ReportEvent<'a>> for ReportProgress {
+impl<'a> Observer<ReportEvent<'a>> for ReportProgress<'_> {
     fn item(&mut self, event: &ReportEvent<'a>, progress: Progress<'_>) -> Flow {
         if self.error.is_some() {
             return Flow::Stop;

@@ -158,12 +158,52 @@ fn preflight(
     Ok(())
 }
 
-/// `rotordyn study`.
+/// `rotordyn study`: load and check every point, prepare the folder, run the points (or the
+/// shard's block), write the study's files (or the shard file), say how it ended.
 pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
     let loaded = config::load(cli.config.as_deref(), &cli.set)?;
     let study = spec::load(&args.file, &loaded.table)?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     let table = &loaded.table;
+    let inv = invocation(cli);
+    let out = &cli.out;
+    let total = study.len();
+    // every point of the whole study, so that every shard of a bad study fails alike, at once
+    for index in 0..total {
+        preflight(&study, table, &inv, out, index)?;
+    }
+    let plan = plan(&study, table)?;
+    let range = shard.map_or(0..total, |(i, n)| shard_range(i, n, total));
+    prepare_folder(cli, shard.is_none(), total)?;
+    let job = driver::Job {
+        study: &study,
+        table,
+        inv: &inv,
+        out,
+        hash: &plan.hash,
+        resume: args.resume,
+    };
+    let ran = run_range(cli, &job, &plan, range.clone(), shard.is_none())?;
+    let interrupted = match ran.end {
+        driver::End::Finished => false,
+        driver::End::Stopped | driver::End::Interrupted => true,
+        driver::End::Refused { index, message } => {
+            return Err(ConfigError(format!("{}: {message}", describe(&study, index))).into());
+        }
+    };
+    let written = write_results(cli, &plan, shard, &range, &ran.done, interrupted)?;
+    let end = End {
+        shard,
+        range,
+        total,
+        reused: ran.reused,
+        interrupted,
+    };
+    say_how_it_ended(cli, &plan, &end, &ran.done, &written)
+}
+
+/// The global options every point's command is given: `--config`, the `--set`s, `--threads`.
+fn invocation(cli: &Cli) -> Invocation {
     let mut global = Vec::new();
     if let Some(c) = &cli.config {
         global.extend(["--config".to_string(), c.display().to_string()]);
@@ -174,23 +214,19 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
     if let Some(t) = cli.threads {
         global.extend(["--threads".to_string(), t.to_string()]);
     }
-    let inv = Invocation { global };
+    Invocation { global }
+}
+
+/// Creates `--out`; an unsharded run also keeps the folder's manifest and removes the point
+/// folders of an earlier, larger grid (a shard shares the folder with the other shards running
+/// at the same time, so it touches neither).
+fn prepare_folder(cli: &Cli, unsharded: bool, total: usize) -> Result<()> {
     let out = &cli.out;
-    let total = study.len();
-    // every point of the whole study, so that every shard of a bad study fails alike, at once
-    for index in 0..total {
-        preflight(&study, table, &inv, out, index)?;
-    }
-    let plan = plan(&study, table)?;
-    let range = shard.map_or(0..total, |(i, n)| shard_range(i, n, total));
-    if shard.is_none() {
-        // a shard shares its folder with the other shards running at the same time: only the
-        // unsharded run (and the merge) keeps the folder's manifest
+    if unsharded {
         crate::output::start_run(out, "study", &[]);
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    if shard.is_none() {
-        // the folders of a larger grid run here before would sit beside this study's points
+    if unsharded {
         let stale = point::prune_beyond(out, total)
             .with_context(|| format!("cannot tidy {}", out.join("points").display()))?;
         if !stale.is_empty() && !cli.quiet {
@@ -202,14 +238,15 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
             );
         }
     }
-    crate::interrupt::stoppable();
-    let stop = crate::interrupt::flag();
+    Ok(())
+}
 
-    let terminal = std::io::stderr().is_terminal();
-    let bar = if cli.quiet || !terminal {
+/// The study's progress bar (hidden with `--quiet` or off a terminal).
+fn progress_bar(cli: &Cli, len: usize) -> ProgressBar {
+    let bar = if cli.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
-        ProgressBar::new(range.len() as u64)
+        ProgressBar::new(len as u64)
     };
     bar.set_style(
         ProgressStyle::with_template(
@@ -218,35 +255,44 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
         .expect("valid template")
         .progress_chars("=> "),
     );
-    let mut stream = if shard.is_none() {
-        Some(Stream::create(out)?)
+    bar
+}
+
+/// Runs the points of `range`, streaming their rows into `study.csv.partial` (unsharded), with
+/// the bar on a terminal or a line per point off one; SIGINT ends it after the current point.
+fn run_range(
+    cli: &Cli,
+    job: &driver::Job<'_>,
+    plan: &Plan,
+    range: std::ops::Range<usize>,
+    unsharded: bool,
+) -> Result<driver::Points> {
+    crate::interrupt::stoppable();
+    let stop = crate::interrupt::flag();
+    let terminal = std::io::stderr().is_terminal();
+    let bar = progress_bar(cli, range.len());
+    let mut stream = if unsharded {
+        Some(Stream::create(job.out)?)
     } else {
         None
     };
-    let job = driver::Job {
-        study: &study,
-        table,
-        inv: &inv,
-        out,
-        hash: &plan.hash,
-        resume: args.resume,
-    };
+    let study = job.study;
     let mut write_error: Option<anyhow::Error> = None;
     let on_point = |r: &PointResult, progress: Progress<'_>| {
         if let Some(s) = stream.as_mut() {
-            if let Err(e) = s.push(&plan, r) {
+            if let Err(e) = s.push(plan, r) {
                 write_error.get_or_insert(e);
                 return Flow::Stop;
             }
         }
-        bar.set_message(describe(&study, r.study_index));
+        bar.set_message(describe(study, r.study_index));
         bar.inc(1);
         if !cli.quiet && !terminal {
             eprintln!(
                 "study: {} of {} done: {}: {}, {:.1} s",
                 progress.done,
                 progress.total.unwrap_or(0),
-                describe(&study, r.study_index),
+                describe(study, r.study_index),
                 match r.outcome {
                     PointOutcome::Ok => "ok".to_string(),
                     PointOutcome::Failed => format!("failed ({})", r.message),
@@ -257,37 +303,36 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
         Flow::Continue
     };
     let ran = driver::run_points(
-        &job,
-        range.clone(),
+        job,
+        range,
         &mut StopOn {
             flag: stop,
             inner: on_point,
         },
-    )?;
+    );
+    bar.finish_and_clear();
+    let ran = ran?;
     if let Some(e) = write_error {
         return Err(e.context("writing study.csv.partial"));
     }
-    let (done, reused) = (ran.done, ran.reused);
-    let interrupted = match ran.end {
-        driver::End::Finished => false,
-        driver::End::Stopped | driver::End::Interrupted => true,
-        driver::End::Refused { index, message } => {
-            bar.finish_and_clear();
-            return Err(ConfigError(format!("{}: {message}", describe(&study, index))).into());
-        }
-    };
-    bar.finish_and_clear();
-    drop(stream);
-    let failed: Vec<usize> = done
-        .iter()
-        .filter(|p| p.outcome == PointOutcome::Failed)
-        .map(|p| p.study_index)
-        .collect();
+    Ok(ran)
+}
 
+/// Writes the study's files (unsharded) or the shard file (a shard not interrupted); returns
+/// what was written, for the console.
+fn write_results(
+    cli: &Cli,
+    plan: &Plan,
+    shard: Option<(usize, usize)>,
+    range: &std::ops::Range<usize>,
+    done: &[PointResult],
+    interrupted: bool,
+) -> Result<Vec<String>> {
+    let out = &cli.out;
     let mut written = Vec::new();
     match shard {
         None => {
-            let meta = finish(out, &plan, &done)?;
+            let meta = finish(out, plan, done)?;
             written.push("study.csv, study_points.csv, study.json".to_string());
             if !meta["map"].is_null() {
                 written.push("study_map.svg/png".into());
@@ -307,7 +352,7 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
                 first: range.start,
                 end: range.end,
                 plan: plan.clone(),
-                points: done.clone(),
+                points: done.to_vec(),
             };
             let path = out.join(shard_name(i, n));
             crate::output::write_atomic(&path, serde_json::to_string(&file)?.as_bytes())?;
@@ -315,21 +360,49 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
         }
         Some(_) => {}
     }
+    Ok(written)
+}
+
+/// How a run ended, for [`say_how_it_ended`].
+struct End {
+    shard: Option<(usize, usize)>,
+    range: std::ops::Range<usize>,
+    total: usize,
+    reused: usize,
+    interrupted: bool,
+}
+
+/// The closing line (table format), and the error of an interrupted run (exit 130) or of one
+/// with failed points (exit 1).
+fn say_how_it_ended(
+    cli: &Cli,
+    plan: &Plan,
+    end: &End,
+    done: &[PointResult],
+    written: &[String],
+) -> Result<()> {
+    let out = &cli.out;
+    let failed: Vec<usize> = done
+        .iter()
+        .filter(|p| p.outcome == PointOutcome::Failed)
+        .map(|p| p.study_index)
+        .collect();
     if cli.format == Format::Table {
-        let which = match shard {
+        let which = match end.shard {
             Some((i, n)) => format!(
-                "shard {i}/{n} (study points {}…{} of {total})",
-                range.start,
-                range.end.saturating_sub(1)
+                "shard {i}/{n} (study points {}…{} of {})",
+                end.range.start,
+                end.range.end.saturating_sub(1),
+                end.total
             ),
-            None => format!("{total} points"),
+            None => format!("{} points", end.total),
         };
         println!(
             "Study `{}` over {} key(s), {which}: {} done ({} kept from an earlier run), {} failed; hash {}",
             plan.analysis,
             plan.vary.len(),
             done.len(),
-            reused,
+            end.reused,
             failed.len(),
             &plan.hash[..12]
         );
@@ -337,12 +410,12 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
             eprintln!("wrote {}/{}", out.display(), written.join(", "));
         }
     }
-    if interrupted {
+    if end.interrupted {
         return Err(crate::interrupt::Interrupted(format!(
             "interrupted: {} of {} points done and kept in {}/points; continue with the same \
              command and --resume",
             done.len(),
-            range.len(),
+            end.range.len(),
             out.display()
         ))
         .into());

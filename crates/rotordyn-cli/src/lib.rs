@@ -9,6 +9,7 @@ pub mod commands;
 pub mod config;
 pub mod interrupt;
 pub mod output;
+pub mod pipe;
 pub mod plot;
 pub mod summary;
 pub mod sweep_control;
@@ -34,8 +35,10 @@ pub fn run(cli: cli::Cli) -> anyhow::Result<()> {
 }
 
 /// The binary: parses the process's arguments, runs the command and maps its error to the exit
-/// status (0 success, 2 bad input, 130 interrupted, 1 any other failure).
+/// status (0 success, 2 bad input, 130 interrupted, 141 standard output closed, 1 any other
+/// failure).
 pub fn main_entry() -> ExitCode {
+    pipe::install();
     let cli = cli::Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,7 +1,7 @@
 //! With the `serde` feature, specs, options and outcomes survive a JSON round trip unchanged
 //! (field names as in Rust, or the TOML key where that differs: `tests/serde_spec.rs`).
-//! serde_json parses floats exactly only with its `float_roundtrip` feature, so the values
-//! here are ones its default parser reads exactly.
+//! Floats come back bit for bit: the tests build serde_json with its `float_roundtrip`
+//! feature (a dev-dependency), without which its parser may be off by one ulp.
 #![cfg(feature = "serde")]
 
 use rotordyn::analysis::steady::{Failure, Outcome, SteadyOptions};

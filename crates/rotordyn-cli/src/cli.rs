@@ -40,6 +40,18 @@ pub struct Cli {
     pub command: Option<Command>,
 }
 
+impl Cli {
+    /// `--threads`, or all cores.
+    pub fn threads(&self) -> usize {
+        threads_or_all(self.threads)
+    }
+}
+
+/// `threads`, or all cores when `None` (the default of `--threads`).
+pub fn threads_or_all(threads: Option<usize>) -> usize {
+    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()))
+}
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Write the commented default configuration (the seed paper's case) to FILE.

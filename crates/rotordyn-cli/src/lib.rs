@@ -11,6 +11,7 @@ pub mod interrupt;
 pub mod output;
 pub mod pipe;
 pub mod plot;
+pub mod progress;
 pub mod summary;
 pub mod sweep_control;
 pub mod table;

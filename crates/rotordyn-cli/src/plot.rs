@@ -20,6 +20,44 @@ fn register_font() {
     });
 }
 
+/// Writes one figure as `<stem>.svg` and `<stem>.png` (the extensions appended, since stems
+/// such as `orbit_0.5619` contain dots), drawn by `svg` and `png` (the same drawing on each
+/// backend) with the embedded font; the PNG goes through a partial file. `what` names the
+/// figure in errors (`plot`, `map`).
+pub fn save_figure(
+    stem: &Path,
+    size: (u32, u32),
+    what: &str,
+    svg: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<()>,
+    png: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<()>,
+) -> Result<()> {
+    register_font();
+    let with_ext = |ext: &str| {
+        let mut name = stem.as_os_str().to_os_string();
+        name.push(ext);
+        std::path::PathBuf::from(name)
+    };
+    let svg_path = with_ext(".svg");
+    let png_path = with_ext(".png");
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+        svg(&root)?;
+        root.present().map_err(|e| anyhow!("SVG {what}: {e}"))?;
+    }
+    crate::output::write_atomic(&svg_path, text.as_bytes())?;
+    crate::output::will_write(&png_path)?;
+    let tmp = with_ext(".partial.png");
+    {
+        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        png(&root)?;
+        root.present()
+            .map_err(|e| anyhow!("PNG {what} {}: {e}", png_path.display()))?;
+    }
+    std::fs::rename(&tmp, &png_path)?;
+    Ok(())
+}
+
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LineStyle {
@@ -97,32 +135,7 @@ pub fn color(i: usize) -> RGBColor {
 impl Chart {
     /// Writes `<stem>.svg` and `<stem>.png` (1000×640 px by default).
     pub fn save(&self, stem: &Path, size: (u32, u32)) -> Result<()> {
-        register_font();
-        // append (not replace) the extension: stems such as `orbit_0.5619` contain dots
-        let with_ext = |ext: &str| {
-            let mut name = stem.as_os_str().to_os_string();
-            name.push(ext);
-            std::path::PathBuf::from(name)
-        };
-        let svg_path = with_ext(".svg");
-        let png_path = with_ext(".png");
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-            self.draw(&root)?;
-            root.present().map_err(|e| anyhow!("SVG plot: {e}"))?;
-        }
-        crate::output::write_atomic(&svg_path, svg.as_bytes())?;
-        crate::output::will_write(&png_path)?;
-        let tmp = with_ext(".partial.png");
-        {
-            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-            self.draw(&root)?;
-            root.present()
-                .map_err(|e| anyhow!("PNG plot {}: {e}", png_path.display()))?;
-        }
-        std::fs::rename(&tmp, &png_path)?;
-        Ok(())
+        save_figure(stem, size, "plot", |r| self.draw(r), |r| self.draw(r))
     }
 
     fn bounds(&self) -> ((f64, f64), (f64, f64)) {
@@ -182,31 +195,13 @@ impl Chart {
         stem: &Path,
         size: (u32, u32),
     ) -> Result<()> {
-        register_font();
-        let with_ext = |ext: &str| {
-            let mut name = stem.as_os_str().to_os_string();
-            name.push(ext);
-            std::path::PathBuf::from(name)
-        };
-        let svg_path = with_ext(".svg");
-        let png_path = with_ext(".png");
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-            self.draw_labelled(&root, labels)?;
-            root.present().map_err(|e| anyhow!("SVG plot: {e}"))?;
-        }
-        crate::output::write_atomic(&svg_path, svg.as_bytes())?;
-        crate::output::will_write(&png_path)?;
-        let tmp = with_ext(".partial.png");
-        {
-            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-            self.draw_labelled(&root, labels)?;
-            root.present()
-                .map_err(|e| anyhow!("PNG plot {}: {e}", png_path.display()))?;
-        }
-        std::fs::rename(&tmp, &png_path)?;
-        Ok(())
+        save_figure(
+            stem,
+            size,
+            "plot",
+            |r| self.draw_labelled(r, labels),
+            |r| self.draw_labelled(r, labels),
+        )
     }
 
     fn draw_labelled<DB: DrawingBackend>(

@@ -2,7 +2,7 @@
 //! check): what it computes from the flags and the configuration, where it may stop and
 //! resume, what a resumed run must match, its exit status and its regime warning.
 
-use crate::artefacts::sweep::{write_run, RunInfo, SweepPlan, SweepRun, SweepWriter, HEADER};
+use crate::artefacts::sweep::{write_run, RunInfo, SweepRun, SweepWriter, HEADER};
 use crate::cli::{Cli, SweepArgs};
 use crate::commands::Context as RunContext;
 use crate::config::{ConfigError, DirectionCfg, StartCfg};
@@ -103,19 +103,20 @@ pub struct Control {
 
 /// What a resumed run must match: the merged configuration, the grid, directions, start and
 /// the steady-state options.
-pub fn fingerprint(ctx: &RunContext, plan: &SweepPlan) -> serde_json::Value {
+pub fn fingerprint(ctx: &RunContext, plan: &SweepOptions) -> serde_json::Value {
     json!({
         "config": ctx.loaded.table.to_string(),
-        "grid_rad_s": plan.grid.iter().map(|w| format!("{:016x}", w.to_bits())).collect::<Vec<_>>(),
-        "directions": plan.dirs.iter().map(|d| d.as_str()).collect::<Vec<_>>(),
-        "start": match plan.start { Start::Continue => "continue", Start::Rest => "rest" },
-        "steady": format!("{:?}", plan.opts),
+        "grid_rad_s": plan.omegas_rad_s.iter().map(|w| format!("{:016x}", w.to_bits())).collect::<Vec<_>>(),
+        "directions": plan.directions.iter().map(|d| d.as_str()).collect::<Vec<_>>(),
+        "start": plan.start.as_str(),
+        "steady": format!("{:?}", plan.steady),
         "header": HEADER,
     })
 }
 
-/// The plan from the flags, falling back on the `[sweep]` configuration.
-pub fn plan(ctx: &RunContext, args: &SweepArgs) -> Result<SweepPlan> {
+/// What a sweep computes, from the flags, falling back on the `[sweep]` configuration: the
+/// engine's options, both directions in parallel and nothing resumed (the runners set those).
+pub fn plan(ctx: &RunContext, args: &SweepArgs) -> Result<SweepOptions> {
     let cfg = &ctx.loaded.config.sweep;
     let s = &ctx.system;
     let z0 = s.reference_length_m();
@@ -163,11 +164,13 @@ pub fn plan(ctx: &RunContext, args: &SweepArgs) -> Result<SweepPlan> {
                 .collect()
         }
     };
-    Ok(SweepPlan {
-        grid,
-        dirs,
+    Ok(SweepOptions {
+        omegas_rad_s: grid,
+        directions: dirs,
         start,
-        opts,
+        steady: opts,
+        parallel: true,
+        resume: Vec::new(),
     })
 }
 
@@ -176,7 +179,7 @@ pub fn plan(ctx: &RunContext, args: &SweepArgs) -> Result<SweepPlan> {
 pub fn execute(
     ctx: &RunContext,
     cli: &Cli,
-    plan: &SweepPlan,
+    plan: &SweepOptions,
     coords: &[usize],
     linear_y: bool,
     out: &Path,
@@ -191,17 +194,15 @@ pub fn execute(
 pub fn execute_with(
     ctx: &RunContext,
     cli: &Cli,
-    plan: &SweepPlan,
+    plan: &SweepOptions,
     coords: &[usize],
     linear_y: bool,
     out: &Path,
     control: &Control,
 ) -> Result<SweepRun> {
     let s = &ctx.system;
-    let total = plan.grid.len() * plan.dirs.len();
-    let threads = cli
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()));
+    let total = plan.total_points();
+    let threads = cli.threads();
     let fp = fingerprint(ctx, plan);
     let (restored, resume) = if control.resume {
         crate::checkpoint::read(out, &fp, RunState::rest(s))?
@@ -216,12 +217,9 @@ pub fn execute_with(
     let never = AtomicBool::new(false);
     let stop = control.stop.unwrap_or(&never);
     let study = SweepOptions {
-        omegas_rad_s: plan.grid.clone(),
-        directions: plan.dirs.clone(),
-        start: plan.start,
-        steady: plan.opts,
         parallel: threads >= 2,
         resume,
+        ..plan.clone()
     };
     let t0 = std::time::Instant::now();
     // a direction already stopped by a signal computes nothing more

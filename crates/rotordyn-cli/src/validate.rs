@@ -379,6 +379,44 @@ pub fn ucount<const LO: i64, const HI: i64>(s: &str) -> Result<usize, String> {
     count::<LO, HI>(s).map(|v| v as usize)
 }
 
+/// The flags both methods of `rotordyn orbit` check: `--omega-bar`, `--samples`, the approach
+/// (`--approach-from` with `--approach-steps`) and `--journal` (0 = A, 1 = B).
+pub fn orbit_flags(
+    args: &crate::cli::OrbitArgs,
+) -> Result<(usize, Option<(f64, usize)>), ConfigError> {
+    if !(args.omega_bar.is_finite() && args.omega_bar > 0.0) {
+        return Err(ConfigError(format!(
+            "--omega-bar: must be a positive number, got {}",
+            args.omega_bar
+        )));
+    }
+    if !(64..=4_000_000).contains(&args.samples) {
+        return Err(ConfigError(format!(
+            "--samples: must be between 64 and 4000000, got {}",
+            args.samples
+        )));
+    }
+    let approach = match args.approach_from {
+        None => None,
+        Some(a) if a.is_finite() && a > 0.0 => Some((a, args.approach_steps.max(1))),
+        Some(a) => {
+            return Err(ConfigError(format!(
+                "--approach-from: must be a positive number, got {a}"
+            )))
+        }
+    };
+    let journal = match args.journal.to_ascii_uppercase().as_str() {
+        "A" => 0,
+        "B" => 1,
+        other => {
+            return Err(ConfigError(format!(
+                "--journal: must be A or B, got {other}"
+            )))
+        }
+    };
+    Ok((journal, approach))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

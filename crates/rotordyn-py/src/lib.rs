@@ -15,9 +15,13 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use rotordyn::analysis::observe::{Flow, Observer, Progress};
 use rotordyn::analysis::sweep::{run_sweep, SweepOptions, SweepPoint};
-use rotordyn_cli::cli::{Cli, Command, FrcArgs, FrcSweepArg, SweepArgs};
-use rotordyn_cli::commands::{self, frc, frc_qp, orbit, sweep, Context};
+use rotordyn_cli::artefacts::{
+    frc as frc_files, orbit as orbit_files, sweep as sweep_files, torus as torus_files,
+};
+use rotordyn_cli::cli::{threads_or_all, Cli, Command, FrcArgs, FrcSweepArg, SweepArgs};
+use rotordyn_cli::commands::{self, frc, frc_qp, Context};
 use rotordyn_cli::config::{self, DirectionCfg, StartCfg};
+use rotordyn_cli::sweep_control;
 use rotordyn_cli::table::{Table, Values};
 use rotordyn_cli::validate;
 use std::ffi::CString;
@@ -312,6 +316,13 @@ impl Interrupt {
     }
 }
 
+/// The `threads` keyword argument, checked as `--threads` is.
+fn threads_arg(threads: Option<i64>) -> PyResult<Option<usize>> {
+    threads
+        .map(|v| checked("threads", v, validate::ucount::<1, 1024>))
+        .transpose()
+}
+
 /// The sweep's keyword arguments as the CLI's `SweepArgs` (checked with the flags' parsers).
 fn sweep_args(
     omega_bars: Option<Vec<f64>>,
@@ -372,29 +383,20 @@ fn sweep_args(
 /// then down) and the wall time (s).
 fn sweep_points(
     ctx: &Context,
-    plan: &sweep::SweepPlan,
+    plan: &SweepOptions,
     threads: usize,
     interrupt: &mut Interrupt,
 ) -> anyhow::Result<(Vec<SweepPoint>, f64)> {
     let clock = Instant::now();
     let study = SweepOptions {
-        omegas_rad_s: plan.grid.clone(),
-        directions: plan.dirs.clone(),
-        start: plan.start,
-        steady: plan.opts,
         parallel: threads >= 2,
-        resume: Vec::new(),
+        ..plan.clone()
     };
     let mut points = run_sweep(&ctx.system, &study, interrupt)
         .map_err(|e| config::ConfigError(e.to_string()))?
         .points;
     points.sort_by_key(|p| (p.direction, p.index));
     Ok((points, clock.elapsed().as_secs_f64()))
-}
-
-/// `threads` as the CLI takes `--threads`: default all cores.
-fn threads_or_all(threads: Option<usize>) -> usize {
-    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()))
 }
 
 /// A rotor on two preloaded angular-contact ball bearings, as configured.
@@ -522,26 +524,23 @@ impl System {
         threads: Option<i64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let args = sweep_args(omega_bars, omega_from, omega_to, points, direction, start)?;
-        let threads = threads
-            .map(|v| checked("threads", v, validate::ucount::<1, 1024>))
-            .transpose()?;
-        let threads = threads_or_all(threads);
+        let threads = threads_or_all(threads_arg(threads)?);
         let ctx = &self.ctx;
         let mut interrupt = Interrupt::default();
         let done = py.detach(|| -> anyhow::Result<_> {
-            let plan = sweep::plan(ctx, &args)?;
+            let plan = sweep_control::plan(ctx, &args)?;
             let s = &ctx.system;
             let (points, wall) = sweep_points(ctx, &plan, threads, &mut interrupt)?;
             let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
-            let info = sweep::RunInfo {
+            let info = sweep_files::RunInfo {
                 wall_s: wall,
                 threads,
                 complete: true,
                 resumed: false,
             };
-            let meta = sweep::meta(s, &plan, &points, &modes, &info, &[]);
+            let meta = sweep_files::meta(s, &plan, &points, &modes, &info, &[]);
             Ok((
-                sweep::table(&points, s.omega1(), s.reference_length_m()),
+                sweep_files::table(&points, s.omega1(), s.reference_length_m()),
                 meta,
             ))
         });
@@ -572,22 +571,20 @@ impl System {
         threads: Option<i64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let args = sweep_args(omega_bars, omega_from, omega_to, points, direction, start)?;
-        let threads = threads
-            .map(|v| checked("threads", v, validate::ucount::<1, 1024>))
-            .transpose()?;
+        let threads = threads_arg(threads)?;
         let cli = self.cli(threads, None);
         let threads = threads_or_all(threads);
         let ctx = &self.ctx;
         let mut interrupt = Interrupt::default();
         let done = py.detach(|| -> anyhow::Result<_> {
-            let plan = sweep::plan(ctx, &args)?;
+            let plan = sweep_control::plan(ctx, &args)?;
             let s = &ctx.system;
             let (points, _) = sweep_points(ctx, &plan, threads, &mut interrupt)?;
             if interrupt.raised.is_some() {
                 return Ok(serde_json::Value::Null);
             }
             let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
-            let opts = commands::study_options(&cli, plan.opts);
+            let opts = commands::study_options(&cli, plan.steady);
             let st = rotordyn::analysis::resonance::study(
                 s,
                 &points,
@@ -596,17 +593,10 @@ impl System {
                 &mut interrupt,
             )
             .map_err(|e| config::ConfigError(e.to_string()))?;
-            let z0 = s.reference_length_m();
-            let list = |l: &[rotordyn::analysis::resonance::Found]| -> Vec<serde_json::Value> {
-                l.iter()
-                    .map(|f| rotordyn_cli::artefacts::resonances::resonance_json(f, z0))
-                    .collect()
-            };
-            Ok(serde_json::json!({
-                "resonances": list(&st.resonances),
-                "unexplained": list(&st.unexplained),
-                "candidates": st.candidates,
-            }))
+            Ok(rotordyn_cli::artefacts::resonances::study_json(
+                &st,
+                s.reference_length_m(),
+            ))
         });
         let v = interrupt.check(done.map_err(|e| to_py_err(e, SWEEP_FLAGS)))?;
         json_to_py(py, &v)
@@ -779,7 +769,7 @@ impl System {
                 &orbit_opts,
                 &mut interrupt,
             )?;
-            Ok((orbit::table(s, &d), orbit::info(s, &d, &[])))
+            Ok((orbit_files::table(s, &d), orbit_files::info(s, &d, &[])))
         });
         let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, ORBIT_FLAGS)))?;
         result_dict(py, &table, meta)
@@ -848,12 +838,12 @@ fn frc_hbm(
         "ω̄"
     };
     if !args.allow_partial {
-        if let Some(message) = frc::uncovered(&curve, (opts.from_bar, opts.to_bar), var) {
+        if let Some(message) = frc_files::uncovered(&curve, (opts.from_bar, opts.to_bar), var) {
             anyhow::bail!("{message} (allow_partial=True accepts it)");
         }
     }
-    let table = frc::table(&curve.points, s.omega1(), s.reference_length_m());
-    Ok((table, frc::meta(s, sweep, &opts, &curve, wall)))
+    let table = frc_files::table(&curve.points, s.omega1(), s.reference_length_m());
+    Ok((table, frc_files::meta(s, sweep, &opts, &curve, wall)))
 }
 
 /// `frc --method qp` without files: the torus continued (or solved at `omega_bars`), its table
@@ -879,13 +869,13 @@ fn frc_torus(
     };
     let curve = torus_study(s, &study, interrupt).map_err(rotordyn_cli::wording::torus_error)?;
     let wall = clock.elapsed().as_secs_f64();
-    let table = frc_qp::table(
+    let table = torus_files::table(
         &curve.points,
         curve.grid,
         s.omega1(),
         s.reference_length_m(),
     );
-    Ok((table, frc_qp::meta(s, &curve, wall)))
+    Ok((table, torus_files::meta(s, &curve, wall)))
 }
 
 /// rotordyn: nonlinear dynamics of a rigid rotor on two axially preloaded angular-contact ball

@@ -229,7 +229,7 @@ fn the_torus_study_names_a_bad_option_and_a_stop_keeps_the_points_done() {
         ..TorusOptions::default()
     };
     let field = |study: TorusStudy| match torus_study(&s, &study, &mut Quiet) {
-        Err(rotordyn::analysis::torus::TorusError::InvalidOption { field, .. }) => field,
+        Err(rotordyn::analysis::torus::TorusError::InvalidOption(e)) => e.field,
         other => panic!("expected an invalid option, got {other:?}"),
     };
     assert_eq!(field(TorusStudy::points(quick.clone(), &[])), "omega_bars");

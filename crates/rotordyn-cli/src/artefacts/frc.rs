@@ -15,7 +15,6 @@ use rotordyn::model::system::RotorBearingSystem;
 use serde_json::json;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// The CSV header of `frc.csv`.
 pub const HEADER: [&str; 17] = [
@@ -117,15 +116,12 @@ pub struct FrcWriter {
     partial: PathBuf,
     file: Option<std::fs::File>,
     io_error: Option<std::io::Error>,
-    bar: indicatif::ProgressBar,
-    terminal: bool,
+    spinner: crate::progress::Spinner,
     quiet: bool,
     sweep: FrcSweep,
     range: (f64, f64),
     w1: f64,
     z0: f64,
-    clock: Instant,
-    last_line: Instant,
     total: usize,
     restart: bool,
 }
@@ -141,28 +137,18 @@ impl FrcWriter {
         quiet: bool,
     ) -> Self {
         let path = out.join(format!("{stem}.csv"));
-        let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
-        let bar = if quiet || !terminal {
-            indicatif::ProgressBar::hidden()
-        } else {
-            indicatif::ProgressBar::new_spinner()
-        };
-        let clock = Instant::now();
         FrcWriter {
             out: out.to_path_buf(),
             partial: crate::output::temp_path(&path),
             path,
             file: None,
             io_error: None,
-            bar,
-            terminal,
+            spinner: crate::progress::Spinner::new(quiet),
             quiet,
             sweep,
             range: (opts.from_bar, opts.to_bar),
             w1: s.omega1(),
             z0: s.reference_length_m(),
-            clock,
-            last_line: clock,
             total: 0,
             restart: false,
         }
@@ -215,14 +201,7 @@ impl FrcWriter {
             "continuation: branch {}, {} points, {var} = {x:.4} (range {}–{})",
             p.branch, self.total, self.range.0, self.range.1
         );
-        if self.terminal {
-            self.bar.set_message(message);
-            self.bar.tick();
-        } else if !self.quiet && self.last_line.elapsed().as_secs_f64() >= 3.0 {
-            // off a terminal: a line every few seconds
-            self.last_line = Instant::now();
-            eprintln!("{message}, {:.0} s", self.clock.elapsed().as_secs_f64());
-        }
+        self.spinner.say(message);
     }
 
     /// A step of harmonic convergence: a point (the first after a raise starts the file
@@ -254,11 +233,11 @@ impl FrcWriter {
         harmonics: usize,
         stem: &str,
     ) -> Result<()> {
-        self.bar.finish_and_clear();
+        self.spinner.finish();
         if let Some(e) = self.io_error {
             return Err(e).with_context(|| format!("writing {}", self.path.display()));
         }
-        let wall = self.clock.elapsed().as_secs_f64();
+        let wall = self.spinner.elapsed_s();
         let (w1, z0) = (self.w1, self.z0);
         drop(self.file);
         write_atomic(&self.path, table(&frc.points, w1, z0).to_csv()?.as_bytes())?;
@@ -292,7 +271,7 @@ pub fn meta(
 ) -> serde_json::Value {
     let (w1, z0) = (s.omega1(), s.reference_length_m());
     let x_spin = matches!(sweep, FrcSweep::Spin);
-    let var = if x_spin { "Ω̄" } else { "ω̄" };
+    let var = variable(sweep);
     let range = (opts.from_bar, opts.to_bar);
     json!({
         "sweep": match sweep { FrcSweep::Frequency => "frequency".to_string(), FrcSweep::Spin => "spin".into(), FrcSweep::Locked { p, q } => format!("locked {p}/{q}") },

@@ -11,4 +11,4 @@ pub mod sweep;
 pub mod torus;
 
 /// Coordinate names in q order, as in the seed paper (x_A = x1/z0, …, z_A = z/z0).
-pub const COORDS: [&str; 5] = ["xA", "yA", "xB", "yB", "zA"];
+pub use rotordyn::model::COORDINATE_NAMES as COORDS;

@@ -13,7 +13,17 @@ use rotordyn::analysis::sweep::SweepPoint;
 use rotordyn::model::system::RotorBearingSystem;
 use serde_json::{json, Value};
 use std::path::Path;
-use std::time::Instant;
+
+/// The study as `rotordyn resonances --format json` prints it: `resonances`, `unexplained`
+/// (each as [`resonance_json`]) and the number of `candidates` examined.
+pub fn study_json(st: &ResonanceStudy, z0: f64) -> Value {
+    let list = |l: &[Found]| l.iter().map(|f| resonance_json(f, z0)).collect::<Vec<_>>();
+    json!({
+        "resonances": list(&st.resonances),
+        "unexplained": list(&st.unexplained),
+        "candidates": st.candidates,
+    })
+}
 
 /// One resonance as JSON (the `resonances` and `unexplained` lists of `summary.json`).
 pub fn resonance_json(f: &Found, z0: f64) -> Value {
@@ -247,29 +257,14 @@ pub fn write_figures(
 /// The progress of the resonance study: a spinner on a terminal, a line every few seconds off
 /// one, nothing when quiet.
 pub struct ProbeProgress {
-    bar: indicatif::ProgressBar,
-    terminal: bool,
-    quiet: bool,
-    clock: Instant,
-    last_line: Instant,
+    spinner: crate::progress::Spinner,
 }
 
 impl ProbeProgress {
     /// Starts the display.
     pub fn new(quiet: bool) -> Self {
-        let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
-        let bar = if quiet || !terminal {
-            indicatif::ProgressBar::hidden()
-        } else {
-            indicatif::ProgressBar::new_spinner()
-        };
-        let clock = Instant::now();
         ProbeProgress {
-            bar,
-            terminal,
-            quiet,
-            clock,
-            last_line: clock,
+            spinner: crate::progress::Spinner::new(quiet),
         }
     }
 
@@ -282,17 +277,11 @@ impl ProbeProgress {
             p.direction.as_str(),
             if p.ok { "" } else { ", failed" }
         );
-        if self.terminal {
-            self.bar.set_message(message);
-            self.bar.tick();
-        } else if !self.quiet && self.last_line.elapsed().as_secs_f64() >= 3.0 {
-            self.last_line = Instant::now();
-            eprintln!("{message}, {:.0} s", self.clock.elapsed().as_secs_f64());
-        }
+        self.spinner.say(message);
     }
 
     /// Clears the spinner.
     pub fn finish(&self) {
-        self.bar.finish_and_clear();
+        self.spinner.finish();
     }
 }

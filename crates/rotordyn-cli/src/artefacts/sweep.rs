@@ -8,10 +8,10 @@ use crate::output::{csv_row, csv_string, write_atomic};
 use crate::plot::{Chart, LineStyle, Marker, Series};
 use crate::table::{Cell, Kind, Table};
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use rotordyn::analysis::modes::ModalResult;
 use rotordyn::analysis::steady::{Method, Outcome};
-use rotordyn::analysis::sweep::{Direction, PointDone, Start, SweepPoint};
+use rotordyn::analysis::sweep::{Direction, PointDone, SweepOptions, SweepPoint};
 use rotordyn::model::system::RotorBearingSystem;
 use serde_json::json;
 use std::io::Write;
@@ -149,18 +149,6 @@ pub fn plot_coordinates(list: &str) -> Result<Vec<usize>, ConfigError> {
         .collect()
 }
 
-/// What a sweep computes: grid (rad/s, ascending), directions, start, steady-state options.
-pub struct SweepPlan {
-    /// Support frequencies ω (rad/s), ascending.
-    pub grid: Vec<f64>,
-    /// Directions to run.
-    pub dirs: Vec<Direction>,
-    /// Where each point starts.
-    pub start: Start,
-    /// The steady state at each point.
-    pub opts: rotordyn::analysis::steady::SteadyOptions,
-}
-
 /// A finished sweep.
 pub struct SweepRun {
     /// The points, up sweep then down, each in grid order.
@@ -211,18 +199,7 @@ impl SweepWriter {
         let checkpoint = fingerprint
             .map(|fp| crate::checkpoint::Checkpoint::create(out, fp, restored))
             .transpose()?;
-        let bar = if quiet {
-            ProgressBar::hidden()
-        } else {
-            ProgressBar::new(total as u64)
-        };
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} sweep [{bar:30}] {pos}/{len} points, {elapsed} elapsed, eta {eta} {msg}",
-            )
-            .expect("valid template")
-            .progress_chars("=> "),
-        );
+        let bar = crate::progress::points_bar("sweep", total, quiet);
         bar.set_position(restored.len() as u64);
         Ok(SweepWriter {
             csv_path,
@@ -305,7 +282,7 @@ impl SweepWriter {
 #[allow(clippy::too_many_arguments)]
 pub fn write_run(
     s: &RotorBearingSystem,
-    plan: &SweepPlan,
+    plan: &SweepOptions,
     points: Vec<SweepPoint>,
     modes: ModalResult,
     info: &RunInfo,
@@ -356,14 +333,19 @@ pub struct RunInfo {
 /// timings, natural frequencies, the files with the plots of `coords`).
 pub fn meta(
     s: &RotorBearingSystem,
-    plan: &SweepPlan,
+    plan: &SweepOptions,
     result: &[SweepPoint],
     modes: &ModalResult,
     info: &RunInfo,
     coords: &[usize],
 ) -> serde_json::Value {
     let (w1, z0) = (s.omega1(), s.reference_length_m());
-    let (dirs, start, n, opts) = (&plan.dirs, plan.start, plan.grid.len(), plan.opts);
+    let (dirs, start, n, opts) = (
+        &plan.directions,
+        plan.start,
+        plan.omegas_rad_s.len(),
+        plan.steady,
+    );
     let counts = |o: &str| {
         result
             .iter()
@@ -377,7 +359,7 @@ pub fn meta(
         "reference_length_m": z0,
         "p2p_unit": if s.preload().is_some() { "z0 (preload axial approach)" } else { "1 µm (linear bearings)" },
         "directions": dirs.iter().map(|d| d.as_str()).collect::<Vec<_>>(),
-        "start": match start { Start::Continue => "continue", Start::Rest => "rest" },
+        "start": start.as_str(),
         "points_per_direction": n,
         "steady": counts("steady"),
         "not_steady": counts("not_steady"),

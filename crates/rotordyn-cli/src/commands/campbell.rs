@@ -39,17 +39,15 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
         spin_bar_to: to,
         points: n,
     };
-    let spins = study.spins_rad_s(s);
     let diagram = campbell_study(s, &study, &mut Quiet)?;
     let csv = write_campbell(s, &diagram, &cli.out)?;
-    print_campbell(cli, s, &diagram, &spins, &csv, (from, to, n), &cli.out)
+    print_campbell(cli, s, &diagram, &csv, (from, to, n), &cli.out)
 }
 
 fn print_campbell(
     cli: &Cli,
     s: &rotordyn::model::system::RotorBearingSystem,
     diagram: &rotordyn::analysis::campbell::Campbell,
-    spins: &[f64],
     csv: &str,
     (from, to, n): (f64, f64, usize),
     out: &std::path::Path,
@@ -60,7 +58,7 @@ fn print_campbell(
         Format::Json => {
             let v = json!({
                 "omega1_rad_s": w1,
-                "spin_bar": spins.iter().map(|x| x / w1).collect::<Vec<_>>(),
+                "spin_bar": diagram.spins_rad_s.iter().map(|x| x / w1).collect::<Vec<_>>(),
                 "tracks": diagram.tracks.iter().map(|t| json!({
                     "mode": t.id,
                     "shape": t.shape.as_str(),

@@ -14,8 +14,7 @@ use rotordyn::analysis::frc::{
 use rotordyn::analysis::observe::{Flow, Progress};
 use std::path::Path;
 
-// what the bindings use from here
-pub use crate::artefacts::frc::{meta, table, uncovered, HEADER, KINDS};
+use crate::artefacts::frc::uncovered;
 
 /// Parses `--lock-ratio` as `p/q` or a decimal (turned into the nearest fraction with q ≤ 12).
 pub fn parse_ratio(s: &str) -> Result<(u32, u32), ConfigError> {

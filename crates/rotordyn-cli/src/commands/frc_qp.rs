@@ -15,9 +15,6 @@ use rotordyn::analysis::torus::{
 use rotordyn::numerics::qphbm::Truncation;
 use std::path::Path;
 
-// what the bindings use from here
-pub use crate::artefacts::torus::{meta, table, HEADER, KINDS};
-
 /// Options of `rotordyn frc` that only `--method qp` uses.
 #[derive(Debug, Clone, clap::Args)]
 pub struct QpArgs {

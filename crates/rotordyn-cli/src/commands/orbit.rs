@@ -2,7 +2,7 @@
 //! with their lines labelled as combinations `mΩ + nω`.
 
 use super::setup;
-use crate::artefacts::orbit::write_files;
+use crate::artefacts::orbit::{info, write_files};
 use crate::artefacts::COORDS;
 use crate::cli::{Cli, OrbitArgs};
 use crate::config::ConfigError;
@@ -11,9 +11,6 @@ use anyhow::Result;
 use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::orbit::{combination_label, compute, OrbitData, OrbitError, OrbitOptions};
 use rotordyn::model::system::RotorBearingSystem;
-
-// what the bindings use from here
-pub use crate::artefacts::orbit::{info, table, HEADER, KINDS};
 
 pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
     if args.method != "time" {
@@ -30,35 +27,7 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
         .config
         .sweep
         .steady_options(s.reference_length_m())?;
-    if !(args.omega_bar.is_finite() && args.omega_bar > 0.0) {
-        return Err(ConfigError(format!(
-            "--omega-bar: must be a positive number, got {}",
-            args.omega_bar
-        ))
-        .into());
-    }
-    if !(64..=4_000_000).contains(&args.samples) {
-        return Err(ConfigError(format!(
-            "--samples: must be between 64 and 4000000, got {}",
-            args.samples
-        ))
-        .into());
-    }
-    let approach = match args.approach_from {
-        None => None,
-        Some(a) if a.is_finite() && a > 0.0 => Some((a, args.approach_steps.max(1))),
-        Some(a) => {
-            return Err(ConfigError(format!(
-                "--approach-from: must be a positive number, got {a}"
-            ))
-            .into())
-        }
-    };
-    let journal = match args.journal.to_ascii_uppercase().as_str() {
-        "A" => 0,
-        "B" => 1,
-        other => return Err(ConfigError(format!("--journal: must be A or B, got {other}")).into()),
-    };
+    let (journal, approach) = crate::validate::orbit_flags(args)?;
     let orbit_opts = OrbitOptions {
         steady: opts,
         samples: args.samples,
@@ -66,9 +35,10 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
         ..OrbitOptions::default()
     };
     let d = compute(s, args.omega_bar, approach, &orbit_opts, &mut Quiet).map_err(|e| match e {
-        OrbitError::Invalid { field, reason } => anyhow::Error::from(ConfigError(format!(
-            "--{}: {reason}",
-            field.replace('_', "-")
+        OrbitError::Invalid(e) => anyhow::Error::from(ConfigError(format!(
+            "--{}: {}",
+            e.field.replace('_', "-"),
+            e.reason
         ))),
         other => anyhow::Error::from(other),
     })?;

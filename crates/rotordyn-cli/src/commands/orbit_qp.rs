@@ -18,25 +18,7 @@ use rotordyn::numerics::qphbm::lattice::{cos_index, sin_index};
 /// The checked flags: the journal (0 = A, 1 = B) and the approach, the list of ω̄ solved in
 /// turn (ending at `--omega-bar`).
 fn parse(s: &RotorBearingSystem, args: &OrbitArgs) -> Result<(usize, Vec<f64>)> {
-    if !(args.omega_bar.is_finite() && args.omega_bar > 0.0) {
-        return Err(ConfigError(format!(
-            "--omega-bar: must be a positive number, got {}",
-            args.omega_bar
-        ))
-        .into());
-    }
-    if !(64..=4_000_000).contains(&args.samples) {
-        return Err(ConfigError(format!(
-            "--samples: must be between 64 and 4000000, got {}",
-            args.samples
-        ))
-        .into());
-    }
-    let journal = match args.journal.to_ascii_uppercase().as_str() {
-        "A" => 0,
-        "B" => 1,
-        other => return Err(ConfigError(format!("--journal: must be A or B, got {other}")).into()),
-    };
+    let (journal, approach) = crate::validate::orbit_flags(args)?;
     if s.spin() == 0.0 {
         return Err(ConfigError(
             "--method qp: the spin is zero, the response is periodic: use the default method"
@@ -45,20 +27,11 @@ fn parse(s: &RotorBearingSystem, args: &OrbitArgs) -> Result<(usize, Vec<f64>)> 
         .into());
     }
     // the approach: points from --approach-from to ω̄, each started from the previous one
-    let list: Vec<f64> = match args.approach_from {
+    let list: Vec<f64> = match approach {
         None => vec![args.omega_bar],
-        Some(a) if a.is_finite() && a > 0.0 => {
-            let n = args.approach_steps.max(1);
-            (0..=n)
-                .map(|i| a + (args.omega_bar - a) * i as f64 / n as f64)
-                .collect()
-        }
-        Some(a) => {
-            return Err(ConfigError(format!(
-                "--approach-from: must be a positive number, got {a}"
-            ))
-            .into())
-        }
+        Some((a, n)) => (0..=n)
+            .map(|i| a + (args.omega_bar - a) * i as f64 / n as f64)
+            .collect(),
     };
     Ok((journal, list))
 }

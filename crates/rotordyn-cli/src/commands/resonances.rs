@@ -3,9 +3,7 @@
 //! there (ω̄ₖ, ω̄ₖ/n, n·ω̄ₖ or a combination with Ω) with its evidence, its soft/hard character
 //! and the loops of its orbit; the candidates nothing explains listed apart.
 
-use crate::artefacts::resonances::{
-    resonance_json, table, write_figures, write_table, ProbeProgress,
-};
+use crate::artefacts::resonances::{study_json, table, write_figures, write_table, ProbeProgress};
 use crate::artefacts::sweep::plot_coordinates;
 use crate::cli::{Cli, SweepArgs};
 use crate::output::Format;
@@ -15,7 +13,6 @@ use rotordyn::analysis::observe::{Flow, Progress};
 use rotordyn::analysis::orbit::OrbitOptions;
 use rotordyn::analysis::resonance::{study, Probe, StudyOptions};
 use rotordyn::analysis::steady::SteadyOptions;
-use serde_json::json;
 
 /// The study options of the CLI: the configured steady-state options, the orbit records of the
 /// report (16384 samples over eight windows) and `--threads`.
@@ -25,10 +22,7 @@ pub fn study_options(cli: &Cli, steady: SteadyOptions) -> StudyOptions {
             steady,
             ..OrbitOptions::default()
         },
-        threads: cli
-            .threads
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()))
-            .clamp(1, 1024),
+        threads: cli.threads().clamp(1, 1024),
         ..StudyOptions::default()
     }
 }
@@ -48,7 +42,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         s,
         &run.points,
         &run.modes.modes,
-        &study_options(cli, plan.opts),
+        &study_options(cli, plan.steady),
         &mut watch,
     )?;
     progress.finish();
@@ -57,14 +51,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     write_figures(s, &run.points, &run.modes.modes, &st, &cli.out)?;
     match cli.format {
         Format::Csv => print!("{csv}"),
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&json!({
-                "resonances": st.resonances.iter().map(|f| resonance_json(f, z0)).collect::<Vec<_>>(),
-                "unexplained": st.unexplained.iter().map(|f| resonance_json(f, z0)).collect::<Vec<_>>(),
-                "candidates": st.candidates,
-            }))?
-        ),
+        Format::Json => println!("{}", serde_json::to_string_pretty(&study_json(&st, z0))?),
         Format::Table => {
             print!("{}", table(&st, z0));
             if !cli.quiet {

@@ -8,12 +8,8 @@ use crate::sweep_control::{check_outcomes, regime_warning, resume_precheck, Cont
 use anyhow::Result;
 use rotordyn::analysis::steady::Outcome;
 
-// what the bindings use from here
-pub use crate::artefacts::sweep::{
-    meta, plot_coordinates, table, RunInfo, SweepPlan, SweepRun, HEADER,
-};
-pub use crate::artefacts::COORDS;
-pub use crate::sweep_control::{execute, execute_with, plan};
+use crate::artefacts::sweep::{plot_coordinates, table, SweepRun};
+use crate::sweep_control::{execute_with, plan};
 
 pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     let ctx = super::setup(cli)?;
@@ -34,7 +30,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
             eprintln!("warning: {w}");
         }
     }
-    let total = plan.grid.len() * plan.dirs.len();
+    let total = plan.total_points();
     if run.interrupted {
         return Err(crate::interrupt::Interrupted(format!(
             "interrupted: {} of {total} points done and kept in {}; continue with the same \
@@ -47,13 +43,18 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     check_outcomes(&run.points, args.strict)
 }
 
-fn report_run(cli: &Cli, ctx: &RunContext, plan: &SweepPlan, run: &SweepRun) -> Result<()> {
+fn report_run(
+    cli: &Cli,
+    ctx: &RunContext,
+    plan: &rotordyn::analysis::sweep::SweepOptions,
+    run: &SweepRun,
+) -> Result<()> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());
     let (result, meta, wall) = (&run.points, &run.meta, run.wall_s);
-    let dirs = &plan.dirs;
-    let n = plan.grid.len();
-    let (from, to) = (plan.grid[0] / w1, plan.grid[n - 1] / w1);
+    let dirs = &plan.directions;
+    let n = plan.omegas_rad_s.len();
+    let (from, to) = (plan.omegas_rad_s[0] / w1, plan.omegas_rad_s[n - 1] / w1);
     let counts = |o: &str| {
         result
             .iter()

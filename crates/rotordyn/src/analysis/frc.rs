@@ -23,6 +23,7 @@
 //! parameter by ω₁ for the arclength.
 
 use super::observe::{Flow, Observer, Progress};
+use super::options::{positive, InvalidOption};
 use crate::model::drive::DrivenRotor;
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
@@ -125,13 +126,8 @@ pub enum FrcError {
         failed_at_bar: Vec<f64>,
     },
     /// An option outside its range (the engine field is named).
-    #[error("{field}: {reason}")]
-    InvalidOption {
-        /// The field of the options struct.
-        field: &'static str,
-        /// Why, with the value.
-        reason: String,
-    },
+    #[error(transparent)]
+    InvalidOption(#[from] InvalidOption),
 }
 
 impl FrcError {
@@ -158,14 +154,9 @@ impl RotorHbm {
                 return Err(FrcError::RotatingCage);
             }
         }
-        let unbalance = system.spec().unbalance_eccentricity_m > 0.0;
-        let support = system
-            .spec()
-            .support_acceleration_m_s2
-            .iter()
-            .any(|a| *a != 0.0);
+        let support = system.support_vibration_active();
         match sweep {
-            FrcSweep::Frequency if unbalance && system.spin() != 0.0 => {
+            FrcSweep::Frequency if system.unbalance_active() => {
                 return Err(FrcError::JointExcitationNotLocked)
             }
             FrcSweep::Spin if support => return Err(FrcError::SpinSweepWithSupport),
@@ -954,23 +945,12 @@ impl Default for HarmonicConvergence {
 impl HarmonicConvergence {
     /// Checks the ranges; the error names the field.
     pub fn validate(&self) -> Result<(), FrcError> {
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
-            return Err(FrcError::InvalidOption {
-                field: "tolerance",
-                reason: format!("must be a positive finite number, got {}", self.tolerance),
-            });
-        }
+        positive("tolerance", self.tolerance)?;
         if self.max_harmonics == 0 {
-            return Err(FrcError::InvalidOption {
-                field: "max_harmonics",
-                reason: "must be at least 1, got 0".into(),
-            });
+            return Err(InvalidOption::new("max_harmonics", "must be at least 1, got 0").into());
         }
         if self.increment == 0 {
-            return Err(FrcError::InvalidOption {
-                field: "increment",
-                reason: "must be at least 1, got 0".into(),
-            });
+            return Err(InvalidOption::new("increment", "must be at least 1, got 0").into());
         }
         Ok(())
     }

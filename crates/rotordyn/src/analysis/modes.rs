@@ -95,6 +95,19 @@ pub struct Mode {
     pub shape_vector: [c64; 5],
 }
 
+impl Mode {
+    /// The coordinate (q index) in which the mode moves most.
+    pub fn dominant_coordinate(&self) -> usize {
+        (0..5)
+            .max_by(|&a, &b| {
+                self.shape_vector[a]
+                    .norm()
+                    .total_cmp(&self.shape_vector[b].norm())
+            })
+            .unwrap_or(0)
+    }
+}
+
 /// All modes at one spin.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

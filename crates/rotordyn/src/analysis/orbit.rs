@@ -6,12 +6,13 @@
 //! fine spectrum, the labelled lines and the loops of both journals.
 
 use super::observe::{Observer, Progress};
+use super::options::InvalidOption;
 use super::steady::{
     window_length, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
 };
 use super::sweep::{sweep_direction, Direction, PointDone, Resume, Start, SweepPoint};
 use crate::model::system::RotorBearingSystem;
-use crate::numerics::small::Vec5;
+use crate::numerics::linalg::Vec5;
 use crate::numerics::spectrum::{amplitude_spectrum, peaks};
 
 /// A recorded steady time history.
@@ -356,14 +357,10 @@ impl Default for OrbitOptions {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum OrbitError {
-    /// An option out of its range (the field named as in [`OrbitOptions`]).
-    #[error("{field}: {reason}")]
-    Invalid {
-        /// The field of the options (or `omega_bar`, `approach_from`).
-        field: &'static str,
-        /// What is wrong.
-        reason: String,
-    },
+    /// An option out of its range (the field named as in [`OrbitOptions`], or `omega_bar`,
+    /// `approach_from`).
+    #[error(transparent)]
+    Invalid(#[from] InvalidOption),
     /// The steady-state computation or the recording failed.
     #[error("orbit at ω̄ = {omega_bar}: {message}")]
     Steady {
@@ -376,8 +373,8 @@ pub enum OrbitError {
 
 impl OrbitOptions {
     /// Checks the ranges of the options.
-    pub fn validate(&self) -> Result<(), OrbitError> {
-        let bad = |field, reason: String| Err(OrbitError::Invalid { field, reason });
+    pub fn validate(&self) -> Result<(), InvalidOption> {
+        let bad = |field, reason: String| Err(InvalidOption::new(field, reason));
         if !(64..=4_000_000).contains(&self.samples) {
             return bad(
                 "samples",
@@ -477,10 +474,11 @@ pub fn compute(
     let start = match approach {
         None => RunState::rest(system),
         Some((from, _)) if !(from.is_finite() && from > 0.0) => {
-            return Err(OrbitError::Invalid {
-                field: "approach_from",
-                reason: format!("must be a positive number, got {from}"),
-            })
+            return Err(InvalidOption::new(
+                "approach_from",
+                format!("must be a positive number, got {from}"),
+            )
+            .into())
         }
         Some((from, steps)) => {
             let steps = steps.max(1);
@@ -522,10 +520,11 @@ pub fn compute_from(
 ) -> Result<OrbitData, OrbitError> {
     opts.validate()?;
     if !(omega_bar.is_finite() && omega_bar > 0.0) {
-        return Err(OrbitError::Invalid {
-            field: "omega_bar",
-            reason: format!("must be a positive number, got {omega_bar}"),
-        });
+        return Err(InvalidOption::new(
+            "omega_bar",
+            format!("must be a positive number, got {omega_bar}"),
+        )
+        .into());
     }
     let w1 = system.omega1();
     let omega = omega_bar * w1;

@@ -108,12 +108,7 @@ pub fn periodic_part(system: &RotorBearingSystem) -> Option<RotorBearingSystem> 
     let mut spec = system.spec().clone();
     spec.unbalance_eccentricity_m = 0.0;
     let periodic = RotorBearingSystem::new(&spec).ok()?;
-    periodic
-        .spec()
-        .support_acceleration_m_s2
-        .iter()
-        .any(|a| *a != 0.0)
-        .then_some(periodic)
+    periodic.support_vibration_active().then_some(periodic)
 }
 
 /// The stages of the report, in the order they run.
@@ -471,32 +466,27 @@ pub fn run(
         data.sweep = Some(run_sweep(system, &opts.sweep, &mut point)?);
         w.finished(ReportStage::Sweep, &data);
     }
-    if data.sweep.is_some() && data.modes.is_some() {
+    if let (Some(swept), Some(modes)) = (&data.sweep, &data.modes) {
         if w.begin(ReportStage::Resonances) {
-            if let (Some(swept), Some(modes)) = (&data.sweep, &data.modes) {
-                let found = resonance_stage(system, opts, &swept.points, modes, &mut w)?;
-                data.paper_comparison = Some(compare(
-                    &found,
-                    &swept.points,
-                    &modes.modes,
-                    system.omega1(),
-                    &opts.resonances.resonance,
-                ));
-                data.resonances = Some(found);
-            }
+            let found = resonance_stage(system, opts, &swept.points, modes, &mut w)?;
+            data.paper_comparison = Some(compare(
+                &found,
+                &swept.points,
+                &modes.modes,
+                system.omega1(),
+                &opts.resonances.resonance,
+            ));
+            data.resonances = Some(found);
             w.finished(ReportStage::Resonances, &data);
         }
         if w.begin(ReportStage::PaperOrbits) {
-            if let Some(swept) = &data.sweep {
-                let mut orbit =
-                    |o: &PaperOrbit, p: Progress<'_>| w.see(ReportEvent::PaperOrbit(o), p);
-                data.paper_orbits = Some(paper_orbits(
-                    system,
-                    &swept.points,
-                    &opts.paper_orbits,
-                    &mut orbit,
-                ));
-            }
+            let mut orbit = |o: &PaperOrbit, p: Progress<'_>| w.see(ReportEvent::PaperOrbit(o), p);
+            data.paper_orbits = Some(paper_orbits(
+                system,
+                &swept.points,
+                &opts.paper_orbits,
+                &mut orbit,
+            ));
             w.finished(ReportStage::PaperOrbits, &data);
         }
     }
@@ -559,12 +549,7 @@ fn torus_stage<O: for<'a> Observer<ReportEvent<'a>> + ?Sized>(
     let Some(torus) = &opts.torus else {
         return StageResult::Skipped(Skip::NotRequested);
     };
-    let support = system
-        .spec()
-        .support_acceleration_m_s2
-        .iter()
-        .any(|a| *a != 0.0);
-    if !(system.unbalance_active() && support) {
+    if !(system.unbalance_active() && system.support_vibration_active()) {
         return StageResult::Skipped(Skip::NotJointExcitation);
     }
     let mut point = |p: &TorusPoint, pr: Progress<'_>| w.see(ReportEvent::Torus(p), pr);

@@ -793,12 +793,7 @@ impl SteadyStateRunner {
         let sys = &self.form.system;
         let spin = sys.spin();
         let unbalance = sys.unbalance_active();
-        let support = sys
-            .system()
-            .excitation()
-            .support_force_n
-            .iter()
-            .any(|f| *f != 0.0);
+        let support = sys.system().support_vibration_active();
         let tw = window_length(spin, omega, unbalance, &self.opts);
         let slow = (2.0 * PI / omega).max(if unbalance { 2.0 * PI / spin } else { 0.0 });
         let kind = if !unbalance {

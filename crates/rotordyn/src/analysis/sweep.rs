@@ -32,6 +32,14 @@ impl Direction {
             Direction::Down => "down",
         }
     }
+
+    /// The stage name of its loop in [`Progress`]: `sweep up`, `sweep down`.
+    pub fn stage(self) -> &'static str {
+        match self {
+            Direction::Up => "sweep up",
+            Direction::Down => "sweep down",
+        }
+    }
 }
 
 /// Where each point starts.
@@ -42,6 +50,16 @@ pub enum Start {
     Continue,
     /// From rest in the static equilibrium (independent points).
     Rest,
+}
+
+impl Start {
+    /// `continue` or `rest`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Start::Continue => "continue",
+            Start::Rest => "rest",
+        }
+    }
 }
 
 /// One computed point of a sweep.
@@ -92,16 +110,6 @@ impl Resume {
             direction,
             next_index: 0,
             state: RunState::rest(system),
-        }
-    }
-}
-
-impl Direction {
-    /// The stage name of its loop in [`Progress`]: `sweep up`, `sweep down`.
-    pub fn stage(self) -> &'static str {
-        match self {
-            Direction::Up => "sweep up",
-            Direction::Down => "sweep down",
         }
     }
 }
@@ -168,23 +176,19 @@ pub struct Swept {
     pub stopped: bool,
 }
 
-/// Runs `directions` over the ascending grid `omegas` (rad/s): `Up` in the given order, `Down`
-/// reversed, each from where `resume` says (index 0 at rest when not listed). With `parallel`
+/// Runs `opts.directions` over the ascending grid `opts.omegas_rad_s`: `Up` in the given order,
+/// `Down` reversed, each from where `opts.resume` says (index 0 at rest when not listed). With
+/// `opts.parallel`
 /// the directions run at once on their own threads; `observer` is called on the caller's
 /// thread in the order the points finish, and a [`Flow::Stop`] stops every direction after the
 /// point it is computing (those points still reach the observer, whose answer is then ignored).
 /// Each direction is sequential, so the points do not depend on `parallel`.
-#[allow(clippy::too_many_arguments)]
 fn sweep_observed(
     system: &RotorBearingSystem,
-    omegas: &[f64],
-    directions: &[Direction],
-    start: Start,
-    opts: SteadyOptions,
-    parallel: bool,
-    resume: &[Resume],
+    opts: &SweepOptions,
     observer: &mut (impl Observer<PointDone> + ?Sized),
 ) -> Swept {
+    let (omegas, start, steady) = (&opts.omegas_rad_s, opts.start, opts.steady);
     let grid = |d: Direction| -> Vec<f64> {
         match d {
             Direction::Up => omegas.to_vec(),
@@ -192,17 +196,17 @@ fn sweep_observed(
         }
     };
     let from = |d: Direction| -> Resume {
-        resume
+        opts.resume
             .iter()
             .find(|r| r.direction == d)
             .copied()
             .unwrap_or(Resume::rest(system, d))
     };
-    let mut dirs = directions.to_vec();
+    let mut dirs = opts.directions.clone();
     dirs.sort();
     dirs.dedup();
     let mut stopped = false;
-    let mut all: Vec<SweepPoint> = if parallel && dirs.len() > 1 {
+    let mut all: Vec<SweepPoint> = if opts.parallel && dirs.len() > 1 {
         let stop = AtomicBool::new(false);
         let (tx, rx) = std::sync::mpsc::channel::<(PointDone, usize)>();
         std::thread::scope(|scope| {
@@ -220,7 +224,7 @@ fn sweep_observed(
                                 Flow::Continue
                             }
                         };
-                        sweep_direction(system, &g, start, opts, &r, &mut relay)
+                        sweep_direction(system, &g, start, steady, &r, &mut relay)
                     })
                 })
                 .collect();
@@ -253,7 +257,7 @@ fn sweep_observed(
                 system,
                 &grid(d),
                 start,
-                opts,
+                steady,
                 &from(d),
                 &mut watch,
             ));
@@ -411,16 +415,7 @@ pub fn run_sweep(
     observer: &mut (impl Observer<PointDone> + ?Sized),
 ) -> Result<Swept, InvalidOption> {
     opts.validate()?;
-    Ok(sweep_observed(
-        system,
-        &opts.omegas_rad_s,
-        &opts.directions,
-        opts.start,
-        opts.steady,
-        opts.parallel,
-        &opts.resume,
-        observer,
-    ))
+    Ok(sweep_observed(system, opts, observer))
 }
 
 #[cfg(test)]

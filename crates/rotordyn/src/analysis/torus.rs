@@ -12,6 +12,7 @@
 //! must not depend on time).
 
 use super::observe::{Flow, Observer, Progress};
+use super::options::InvalidOption;
 use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
@@ -122,14 +123,10 @@ pub enum TorusError {
         "quasi-periodic harmonic balance needs a fixed cage (PairSpec::cage = Cage::Fixed): a rotating cage adds a third, ball-pass frequency; the time-domain sweep (analysis::sweep) computes that case"
     )]
     RotatingCage,
-    /// An option outside its range (the engine field is named).
-    #[error("{reason}")]
-    InvalidOption {
-        /// The field of [`TorusOptions`].
-        field: &'static str,
-        /// Why, with the value.
-        reason: String,
-    },
+    /// An option outside its range (the field of [`TorusOptions`], or `omega_bars`); the
+    /// message is the reason alone.
+    #[error("{}", .0.reason)]
+    InvalidOption(InvalidOption),
     /// The continuation could not start.
     #[error("quasi-periodic continuation failed: {0}")]
     Continuation(#[from] ContinuationError),
@@ -149,7 +146,7 @@ impl TorusError {
     pub fn is_input_error(&self) -> bool {
         matches!(
             self,
-            TorusError::RotatingCage | TorusError::InvalidOption { .. }
+            TorusError::RotatingCage | TorusError::InvalidOption(_)
         )
     }
 }
@@ -309,19 +306,19 @@ impl TorusOptions {
     /// [`TorusError::InvalidOption`].
     pub fn validate(&self) -> Result<(), TorusError> {
         if self.oversampling < 3 {
-            return Err(TorusError::InvalidOption {
-                field: "oversampling",
-                reason: format!(
+            return Err(TorusError::InvalidOption(InvalidOption::new(
+                "oversampling",
+                format!(
                     "oversampling must be at least 3 (the Hertz law is not smooth), got {}",
                     self.oversampling
                 ),
-            });
+            )));
         }
         if !(self.from_bar > 0.0 && self.to_bar > self.from_bar && self.to_bar.is_finite()) {
-            return Err(TorusError::InvalidOption {
-                field: "from_bar",
-                reason: format!("need 0 < from < to, got {}, {}", self.from_bar, self.to_bar),
-            });
+            return Err(TorusError::InvalidOption(InvalidOption::new(
+                "from_bar",
+                format!("need 0 < from < to, got {}, {}", self.from_bar, self.to_bar),
+            )));
         }
         Ok(())
     }
@@ -968,10 +965,10 @@ impl TorusStudy {
             TorusRange::Continuation => self.torus.validate(),
             TorusRange::Points(list) => {
                 if list.is_empty() || list.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
-                    return Err(TorusError::InvalidOption {
-                        field: "omega_bars",
-                        reason: format!("need positive finite ω̄, got {list:?}"),
-                    });
+                    return Err(TorusError::InvalidOption(InvalidOption::new(
+                        "omega_bars",
+                        format!("need positive finite ω̄, got {list:?}"),
+                    )));
                 }
                 points_options(&self.torus, list).validate()
             }

@@ -18,3 +18,7 @@ pub mod rotor;
 pub mod system;
 
 pub use error::{Field, ModelError};
+
+/// Names of the generalised coordinates `q = [x1, y1, x2, y2, z]` as the seed paper writes
+/// them: the journal centres at bearings A and B, and the axial displacement.
+pub const COORDINATE_NAMES: [&str; 5] = ["xA", "yA", "xB", "yB", "zA"];

@@ -391,7 +391,7 @@ fn resolve_preload(
     Ok(state)
 }
 
-/// The dotted configuration key of a preload.
+/// The field of the spec a preload is given by.
 fn preload_key(preload: Preload) -> Field {
     match preload {
         Preload::ForceN(_) => Field::PreloadForce,

@@ -262,6 +262,13 @@ impl RotorBearingSystem {
     pub fn unbalance_active(&self) -> bool {
         self.spec.unbalance_eccentricity_m > 0.0 && self.spin != 0.0
     }
+    /// Whether the supports vibrate (a non-zero support acceleration amplitude).
+    pub fn support_vibration_active(&self) -> bool {
+        self.spec
+            .support_acceleration_m_s2
+            .iter()
+            .any(|a| *a != 0.0)
+    }
     /// Reference frequency ω₁ (rad/s): the lowest undamped natural frequency at Ω = 0.
     pub fn omega1(&self) -> f64 {
         self.omega1

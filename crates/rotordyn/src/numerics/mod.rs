@@ -17,11 +17,3 @@ pub mod spectrum;
 pub mod stability;
 
 pub use problem::SecondOrderSystem;
-
-/// The former home of the 5×5 helpers and the symmetric eigensolvers, now in [`linalg`]; kept
-/// so that existing `numerics::small::…` paths still resolve.
-#[doc(hidden)]
-pub mod small {
-    pub use super::linalg::eigen::{generalized_symmetric_eigenvalues, symmetric_eigen};
-    pub use super::linalg::mat5::*;
-}

@@ -16,7 +16,7 @@ use crate::artefacts::frc::FrcWriter;
 use crate::artefacts::orbit::write_files;
 use crate::artefacts::resonances::{table, write_figures, write_table};
 use crate::artefacts::sweep::SweepWriter;
-use crate::artefacts::sweep::{write_run, RunInfo, SweepPlan, SweepRun};
+use crate::artefacts::sweep::{write_run, RunInfo, SweepRun};
 use crate::artefacts::torus::beside_sweep_chart;
 use crate::artefacts::torus::TorusWriter;
 use crate::artefacts::COORDS;
@@ -82,18 +82,12 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
 /// The report's options from the configuration: the configured sweep (both directions in
 /// parallel with two threads or more), the configured Campbell range, `--threads` for the
 /// resonance study.
-fn options(ctx: &Context, cli: &Cli, plan: &SweepPlan) -> ReportOptions {
+fn options(ctx: &Context, cli: &Cli, plan: &SweepOptions) -> ReportOptions {
     let s = &ctx.system;
-    let threads = cli
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()));
+    let threads = cli.threads();
     let sweep = SweepOptions {
-        omegas_rad_s: plan.grid.clone(),
-        directions: plan.dirs.clone(),
-        start: plan.start,
-        steady: plan.opts,
         parallel: threads >= 2,
-        resume: Vec::new(),
+        ..plan.clone()
     };
     let mut opts = ReportOptions::new(s, sweep);
     let cc = &ctx.loaded.config.campbell;
@@ -147,7 +141,7 @@ pub(super) struct Streams {
 pub(super) struct StageFiles<'a> {
     ctx: &'a Context,
     cli: &'a Cli,
-    plan: &'a SweepPlan,
+    plan: &'a SweepOptions,
     opts: &'a ReportOptions,
     light: bool,
     modes: Option<ModalResult>,
@@ -165,7 +159,7 @@ impl<'a> StageFiles<'a> {
     fn new(
         ctx: &'a Context,
         cli: &'a Cli,
-        plan: &'a SweepPlan,
+        plan: &'a SweepOptions,
         opts: &'a ReportOptions,
         light: bool,
     ) -> Self {
@@ -275,13 +269,11 @@ impl<'a> StageFiles<'a> {
         modes: &ModalResult,
     ) -> Result<SweepRun> {
         let (plan, cli) = (self.plan, self.cli);
-        let total = plan.grid.len() * plan.dirs.len();
+        let total = plan.total_points();
         let (points, complete) = writer.finish(Vec::new(), swept.points.clone(), total)?;
         let info = RunInfo {
             wall_s,
-            threads: cli
-                .threads
-                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get())),
+            threads: cli.threads(),
             complete,
             resumed: false,
         };
@@ -411,7 +403,7 @@ fn resonance_title(r: &Resonance) -> String {
 fn print_result(
     cli: &Cli,
     ctx: &Context,
-    plan: &SweepPlan,
+    plan: &SweepOptions,
     written: &Written,
     summary: &serde_json::Value,
 ) -> Result<()> {
@@ -428,9 +420,9 @@ fn print_result(
             println!();
             println!(
                 "Resonances of the sweep (ω̄ {:.4}…{:.4}, {} points, up and down):",
-                plan.grid[0] / w1,
-                plan.grid[plan.grid.len() - 1] / w1,
-                plan.grid.len()
+                plan.omegas_rad_s[0] / w1,
+                plan.omegas_rad_s[plan.omegas_rad_s.len() - 1] / w1,
+                plan.omegas_rad_s.len()
             );
             print!("{}", table(&written.found, z0));
             println!();

@@ -6,21 +6,6 @@ use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
-use std::sync::Once;
-
-static FONT: Once = Once::new();
-
-fn register_font() {
-    FONT.call_once(|| {
-        // the same embedded font as the line charts (plot.rs), for machines without fonts
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            dejavu::sans::regular(),
-        );
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
-    });
-}
 
 /// A heat map on a rectilinear grid.
 #[derive(Debug, Clone)]
@@ -85,30 +70,7 @@ fn colour(t: f64) -> RGBColor {
 impl HeatMap {
     /// Writes `<stem>.svg` and `<stem>.png`.
     pub fn save(&self, stem: &Path, size: (u32, u32)) -> Result<()> {
-        register_font();
-        let with_ext = |ext: &str| {
-            let mut name = stem.as_os_str().to_os_string();
-            name.push(ext);
-            std::path::PathBuf::from(name)
-        };
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-            self.draw(&root)?;
-            root.present().map_err(|e| anyhow!("SVG map: {e}"))?;
-        }
-        crate::output::write_atomic(&with_ext(".svg"), svg.as_bytes())?;
-        let png = with_ext(".png");
-        crate::output::will_write(&png)?;
-        let tmp = with_ext(".partial.png");
-        {
-            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-            self.draw(&root)?;
-            root.present()
-                .map_err(|e| anyhow!("PNG map {}: {e}", png.display()))?;
-        }
-        std::fs::rename(&tmp, &png)?;
-        Ok(())
+        crate::plot::save_figure(stem, size, "map", |r| self.draw(r), |r| self.draw(r))
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>

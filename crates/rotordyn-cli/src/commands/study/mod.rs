@@ -16,7 +16,7 @@ use crate::config::{self, ConfigError};
 use crate::output::Format;
 use anyhow::{Context, Result};
 use files::{finish, shard_name, shard_range, Plan, PlanKey, ShardFile, Stream, SHARD_KIND};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use point::{Invocation, PointOutcome, PointResult};
 use rotordyn::analysis::observe::{Flow, Progress, StopOn};
 use sha2::{Digest, Sha256};
@@ -243,19 +243,7 @@ fn prepare_folder(cli: &Cli, unsharded: bool, total: usize) -> Result<()> {
 
 /// The study's progress bar (hidden with `--quiet` or off a terminal).
 fn progress_bar(cli: &Cli, len: usize) -> ProgressBar {
-    let bar = if cli.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(len as u64)
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} study [{bar:30}] {pos}/{len} points, {elapsed} elapsed, eta {eta} {msg}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-    );
-    bar
+    crate::progress::points_bar("study", len, cli.quiet || !std::io::stderr().is_terminal())
 }
 
 /// Runs the points of `range`, streaming their rows into `study.csv.partial` (unsharded), with

@@ -59,13 +59,6 @@ impl ModeBand {
     /// A mode whose main resonance shows the shift `shift` at p2p `peak_p2p_m` of its
     /// dominant coordinate.
     pub fn new(m: &Mode, shift: f64, peak_p2p_m: f64) -> Self {
-        let coordinate = (0..5)
-            .max_by(|&a, &b| {
-                m.shape_vector[a]
-                    .norm()
-                    .total_cmp(&m.shape_vector[b].norm())
-            })
-            .unwrap_or(0);
         ModeBand {
             index: m.index,
             omega_bar: m.omega_bar,
@@ -74,7 +67,7 @@ impl ModeBand {
             whirl: m.whirl,
             vector: m.shape_vector,
             shift,
-            coordinate,
+            coordinate: m.dominant_coordinate(),
             peak_p2p_m,
         }
     }
@@ -337,7 +330,7 @@ mod tests {
     use crate::analysis::modes::modal_analysis;
     use crate::analysis::resonance::tones::{project, tone_set};
     use crate::model::system::{RotorBearingSystem, SystemSpec};
-    use crate::numerics::small::Vec5;
+    use crate::numerics::linalg::Vec5;
 
     struct Case {
         bands: Vec<ModeBand>,

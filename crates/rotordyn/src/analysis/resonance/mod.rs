@@ -86,15 +86,9 @@ impl Default for ResonanceOptions {
     }
 }
 
-/// An option of the identification out of its range.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field}: {reason}")]
-pub struct InvalidOption {
-    /// The field, as named in [`ResonanceOptions`] or [`StudyOptions`].
-    pub field: &'static str,
-    /// What is wrong.
-    pub reason: String,
-}
+/// An option of the identification out of its range (the field named as in
+/// [`ResonanceOptions`] or [`StudyOptions`]).
+pub use crate::analysis::options::InvalidOption;
 
 impl ResonanceOptions {
     /// Checks the ranges.
@@ -103,10 +97,10 @@ impl ResonanceOptions {
             if ok {
                 Ok(())
             } else {
-                Err(InvalidOption {
+                Err(InvalidOption::new(
                     field,
-                    reason: format!("must be {range}, got {v}"),
-                })
+                    format!("must be {range}, got {v}"),
+                ))
             }
         };
         check(

@@ -14,6 +14,7 @@ use super::study::ResonanceStudy;
 use super::{Kind, ResonanceOptions};
 use crate::analysis::modes::Mode;
 use crate::analysis::sweep::{Direction, SweepPoint};
+use crate::model::COORDINATE_NAMES;
 
 /// The paper's entries `(mode, n)`.
 pub const PAPER_LIST: [(usize, usize); 9] = [
@@ -83,7 +84,6 @@ pub fn compare(
     omega1: f64,
     opts: &ResonanceOptions,
 ) -> Vec<PaperRow> {
-    const COORDS: [&str; 5] = ["xA", "yA", "xB", "yB", "zA"];
     let range = points
         .iter()
         .map(|p| p.result.omega_rad_s / omega1)
@@ -158,7 +158,7 @@ pub fn compare(
                 range.0, range.1
             )
         } else {
-            why_not(study, points, lin, omega1, opts, &COORDS)
+            why_not(study, points, lin, omega1, opts)
         };
         rows.push(PaperRow {
             paper,
@@ -221,8 +221,8 @@ fn why_not(
     lin: f64,
     omega1: f64,
     opts: &ResonanceOptions,
-    coords: &[&str; 5],
 ) -> String {
+    let coords = &COORDINATE_NAMES;
     let near = |x: f64| (x - lin).abs() <= 0.05 * lin;
     if let Some(f) = study
         .resonances

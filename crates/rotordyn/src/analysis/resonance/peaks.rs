@@ -206,13 +206,7 @@ pub fn mode_shift(
     omega1: f64,
     max_shift: f64,
 ) -> (f64, f64) {
-    let c = (0..5)
-        .max_by(|&a, &b| {
-            m.shape_vector[a]
-                .norm()
-                .total_cmp(&m.shape_vector[b].norm())
-        })
-        .unwrap_or(0);
+    let c = m.dominant_coordinate();
     let (mut lo, mut hi) = (
         m.omega_bar * (1.0 - max_shift),
         m.omega_bar * (1.0 + max_shift),

@@ -9,7 +9,7 @@ use super::{character_of, hysteretic_character, Character, InvalidOption, Kind, 
 use super::{Label, ResonanceOptions};
 use crate::analysis::modes::Mode;
 use crate::analysis::observe::{Flow, Observer, Progress};
-use crate::analysis::orbit::{compute_from, OrbitData, OrbitError, OrbitOptions};
+use crate::analysis::orbit::{compute_from, OrbitData, OrbitOptions};
 use crate::analysis::sweep::{Direction, SweepPoint};
 use crate::model::system::RotorBearingSystem;
 use std::collections::BTreeMap;
@@ -42,18 +42,12 @@ impl StudyOptions {
     /// Checks the ranges of all options.
     pub fn validate(&self) -> Result<(), InvalidOption> {
         self.resonance.validate()?;
-        self.orbit.validate().map_err(|e| match e {
-            OrbitError::Invalid { field, reason } => InvalidOption { field, reason },
-            other => InvalidOption {
-                field: "orbit",
-                reason: other.to_string(),
-            },
-        })?;
+        self.orbit.validate()?;
         if !(1..=1024).contains(&self.threads) {
-            return Err(InvalidOption {
-                field: "threads",
-                reason: format!("must be between 1 and 1024, got {}", self.threads),
-            });
+            return Err(InvalidOption::new(
+                "threads",
+                format!("must be between 1 and 1024, got {}", self.threads),
+            ));
         }
         Ok(())
     }
@@ -208,10 +202,7 @@ pub fn study(
                 n.label.map(|l| l.text()).unwrap_or_default(),
                 n.omega_bar
             );
-            r.note = Some(match r.note.take() {
-                Some(t) => format!("{t}; {inside}"),
-                None => inside,
-            });
+            append_note(&mut r.note, inside);
         }
     }
     Ok(ResonanceStudy {
@@ -221,6 +212,14 @@ pub fn study(
         probes: wanted.len(),
         stopped,
     })
+}
+
+/// Adds `text` to a resonance's note, after what it says already.
+fn append_note(note: &mut Option<String>, text: String) {
+    *note = Some(match note.take() {
+        Some(n) => format!("{n}; {text}"),
+        None => text,
+    });
 }
 
 struct Probed {
@@ -328,10 +327,7 @@ fn name(
                 .collect::<Vec<_>>()
                 .join(", ")
         );
-        r.note = Some(match r.note.take() {
-            Some(n) => format!("{n}; {also}"),
-            None => also,
-        });
+        append_note(&mut r.note, also);
     }
     Found {
         resonance: r,

@@ -9,7 +9,7 @@
 //! one of lower order is kept and the others are recorded as its aliases (at a locked ratio
 //! `ω/Ω = p/q` several combinations are the same frequency).
 
-use crate::numerics::small::Vec5;
+use crate::numerics::linalg::Vec5;
 use faer::c64;
 
 /// A combination tone `(n/q)·ω + m·Ω`: `q = 1` a harmonic or combination of the support

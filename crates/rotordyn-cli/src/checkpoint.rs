@@ -194,21 +194,28 @@ impl Checkpoint {
     /// (`restored`, when resuming), replacing an earlier file.
     pub fn create(dir: &Path, fingerprint: &Value, restored: &[Restored]) -> Result<Self> {
         let path = dir.join(STATE_FILE);
-        crate::output::will_write(&path)?;
         let mut text = serde_json::to_string(&json!({ "fingerprint": fingerprint }))?;
         text.push('\n');
         for r in restored {
             text.push_str(&line(&r.point, &r.carry, &r.row)?);
         }
-        // a temporary file renamed into place: the old checkpoint stays whole until then
-        let tmp = crate::output::temp_path(&path);
-        std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
-        std::fs::rename(&tmp, &path)
-            .with_context(|| format!("cannot move {} into place", path.display()))?;
-        let file = std::fs::OpenOptions::new()
-            .append(true)
-            .open(&path)
-            .with_context(|| format!("cannot append to {}", path.display()))?;
+        // a temporary file renamed into place (the old checkpoint stays whole until then),
+        // appended to through the same handle: never reopened by name, so never through a link
+        crate::folder::prepare(&path)?;
+        let tmp = crate::folder::write::unique_temp(&path);
+        let mut file = crate::folder::write::create_fresh(&tmp)?;
+        let moved = file
+            .write_all(text.as_bytes())
+            .with_context(|| format!("cannot write {}", tmp.display()))
+            .and_then(|()| {
+                std::fs::rename(&tmp, &path)
+                    .with_context(|| format!("cannot move {} into place", path.display()))
+            });
+        if moved.is_err() {
+            let _ = std::fs::remove_file(&tmp);
+        }
+        moved?;
+        crate::folder::record(&path, None)?;
         Ok(Checkpoint {
             file: Mutex::new(file),
         })

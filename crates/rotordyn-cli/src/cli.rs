@@ -32,6 +32,9 @@ pub struct Cli {
     /// No progress display or notes on standard error.
     #[arg(long, global = true)]
     pub quiet: bool,
+    /// When another run is writing into --out: wait for it to end instead of refusing.
+    #[arg(long, global = true)]
+    pub wait: bool,
     /// Worker threads for parallel work (default: all cores).
     #[arg(long, global = true, value_name = "N", allow_negative_numbers = true,
           value_parser = ucount::<1, 1024>)]

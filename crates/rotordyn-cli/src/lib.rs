@@ -7,8 +7,10 @@ pub mod checkpoint;
 pub mod cli;
 pub mod commands;
 pub mod config;
+pub mod folder;
 pub mod interrupt;
 pub mod output;
+pub mod parent_watch;
 pub mod pipe;
 pub mod plot;
 pub mod progress;
@@ -36,10 +38,11 @@ pub fn run(cli: cli::Cli) -> anyhow::Result<()> {
 }
 
 /// The binary: parses the process's arguments, runs the command and maps its error to the exit
-/// status (0 success, 2 bad input, 130 interrupted, 141 standard output closed, 1 any other
-/// failure).
+/// status (0 success, 2 bad input, 130 interrupted, 141 standard output or error a closed
+/// pipe, 1 any other failure).
 pub fn main_entry() -> ExitCode {
     pipe::install();
+    parent_watch::install();
     let cli = cli::Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

@@ -46,16 +46,25 @@ pub fn save_figure(
         root.present().map_err(|e| anyhow!("SVG {what}: {e}"))?;
     }
     crate::output::write_atomic(&svg_path, text.as_bytes())?;
-    crate::output::will_write(&png_path)?;
-    let tmp = with_ext(".partial.png");
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
     {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
         png(&root)?;
         root.present()
             .map_err(|e| anyhow!("PNG {what} {}: {e}", png_path.display()))?;
     }
-    std::fs::rename(&tmp, &png_path)?;
-    Ok(())
+    crate::output::write_atomic(&png_path, &encode_png(&rgb, size)?)
+}
+
+/// PNG bytes of an RGB buffer: the encoder and settings plotters' own `save` uses, so the
+/// files are the same, written through [`crate::output::write_atomic`] (never through a link).
+fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>> {
+    use image::ImageEncoder;
+    let mut bytes = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut bytes)
+        .write_image(rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| anyhow!("PNG encoding: {e}"))?;
+    Ok(bytes)
 }
 
 /// How a series is drawn.

@@ -217,54 +217,109 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     let p = dir.path();
     let out = p.join("o");
     std::fs::create_dir(&out).unwrap();
-    // a folder of an earlier report (no manifest: an older version), plus a file of the user
-    for f in [
+    // a folder without a manifest (an older version's, or the user's): files with the names
+    // this tool gives its outputs, and a file of the user's
+    let old = [
         "summary.json",
         "resonance_2.2500.csv",
         "resonance_2.2500.svg",
         "orbit_0.9858_spectrum.png",
         "sweep.json",
+        "sweep_notes.csv",
+        "index.html",
         "frc.csv",
-    ] {
+    ];
+    for f in old {
         std::fs::write(out.join(f), "old").unwrap();
     }
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
-    let r = rotordyn(&["--quiet", "campbell", "--points", "5", "--out", "o"], p);
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    assert_eq!(
-        files(&out),
+    let r = rotordyn(&["campbell", "--points", "5", "--out", "o"], p);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    // nothing is removed, and the run says what it left
+    assert!(err.contains("has no rotordyn manifest"), "{err}");
+    let mut expected: Vec<String> = old.iter().map(|s| s.to_string()).collect();
+    expected.extend(
         [
             "campbell.csv",
             "campbell.png",
             "campbell.svg",
             "manifest.json",
-            "notes.txt"
+            "notes.txt",
         ]
+        .map(String::from),
     );
+    expected.sort();
+    assert_eq!(files(&out), expected);
+    for f in old {
+        assert_eq!(std::fs::read_to_string(out.join(f)).unwrap(), "old", "{f}");
+    }
     let m = run_entry(&out.join("manifest.json"), "campbell");
     assert_eq!(m["complete"], true);
+    // each file is recorded with its size and SHA-256
+    let csv = std::fs::read(out.join("campbell.csv")).unwrap();
+    assert_eq!(m["written"]["campbell.csv"]["bytes"], csv.len() as u64);
+    assert_eq!(
+        m["written"]["campbell.csv"]["sha256"]
+            .as_str()
+            .unwrap()
+            .len(),
+        64
+    );
 
-    // with a manifest: a rerun of a command removes exactly the files listed for its earlier
-    // run that it does not write again
-    std::fs::write(out.join("resonance_1.0000.csv"), "listed").unwrap();
+    // with a manifest: a rerun removes the files listed for its earlier run that it does not
+    // write again, only while they are as that run wrote them
+    let listed_as_written = "written by an earlier run";
+    std::fs::write(out.join("resonance_1.0000.csv"), listed_as_written).unwrap();
+    std::fs::write(out.join("resonance_1.5000.csv"), "edited since").unwrap();
+    std::fs::write(out.join("resonance_2.0000.csv"), "listed, no record").unwrap();
     std::fs::write(out.join("resonance_3.0000.csv"), "not listed: not ours").unwrap();
+    let sha = |text: &str| {
+        let out = Command::new("sha256sum")
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .spawn()
+            .and_then(|mut c| {
+                use std::io::Write;
+                c.stdin.take().unwrap().write_all(text.as_bytes())?;
+                c.wait_with_output()
+            })
+            .unwrap();
+        String::from_utf8_lossy(&out.stdout)[..64].to_string()
+    };
     let mut manifest = json(&out.join("manifest.json"));
     for r in manifest["runs"].as_array_mut().unwrap() {
-        r["files"]
-            .as_array_mut()
-            .unwrap()
-            .push("resonance_1.0000.csv".into());
+        for f in [
+            "resonance_1.0000.csv",
+            "resonance_1.5000.csv",
+            "resonance_2.0000.csv",
+        ] {
+            r["files"].as_array_mut().unwrap().push(f.into());
+        }
+        r["written"]["resonance_1.0000.csv"] = serde_json::json!({
+            "bytes": listed_as_written.len(), "sha256": sha(listed_as_written) });
+        r["written"]["resonance_1.5000.csv"] = serde_json::json!({
+            "bytes": 12, "sha256": sha("as written!!") });
     }
     std::fs::write(out.join("manifest.json"), manifest.to_string()).unwrap();
-    let r = rotordyn(&["--quiet", "campbell", "--points", "5", "--out", "o"], p);
-    assert!(r.status.success());
+    let r = rotordyn(&["campbell", "--points", "5", "--out", "o"], p);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
     let left = files(&out);
     assert!(
         !left.contains(&"resonance_1.0000.csv".to_string()),
         "{left:?}"
     );
-    assert!(left.contains(&"resonance_3.0000.csv".to_string()));
-    assert!(left.contains(&"notes.txt".to_string()));
+    for kept in [
+        "resonance_1.5000.csv",
+        "resonance_2.0000.csv",
+        "resonance_3.0000.csv",
+        "notes.txt",
+    ] {
+        assert!(left.contains(&kept.to_string()), "{kept}: {left:?}");
+    }
+    assert!(err.contains("changed since it wrote them"), "{err}");
+    assert!(err.contains("resonance_1.5000.csv"), "{err}");
     // another command keeps the campbell run's files; the manifest lists both runs
     assert!(run_sweep(p, "o", &["--direction", "up"]).status.success());
     let left = files(&out);
@@ -273,7 +328,7 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     let m = json(&out.join("manifest.json"));
     assert_eq!(m["latest"], "sweep");
     assert_eq!(m["runs"].as_array().unwrap().len(), 2);
-    // every file of the folder but the user's is listed, by exactly one run
+    // every file a run listed is on disk, listed by exactly one run
     let mut listed: Vec<String> = m["runs"]
         .as_array()
         .unwrap()
@@ -282,18 +337,41 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
         .map(|f| f.as_str().unwrap().to_string())
         .collect();
     listed.sort();
-    let mut ours = left.clone();
-    ours.retain(|f| !["manifest.json", "notes.txt", "resonance_3.0000.csv"].contains(&f.as_str()));
-    assert_eq!(listed, ours);
+    let before = listed.len();
+    listed.dedup();
+    assert_eq!(listed.len(), before, "{listed:?}");
+    for f in &listed {
+        assert!(left.contains(f), "{f} listed, not on disk");
+    }
+    assert!(listed.contains(&"sweep.csv".to_string()));
 
     // a manifest names files of its own folder only: a hostile one cannot delete elsewhere
     std::fs::write(p.join("victim.txt"), "keep me").unwrap();
     let hostile = serde_json::json!({"tool": "rotordyn", "runs": [{"command": "campbell",
-        "complete": true, "files": ["../victim.txt", "/etc/passwd", "..", "."]}]});
+        "complete": true, "files": ["../victim.txt", "/etc/passwd", "..", ".", "notes.txt"],
+        "written": {"../victim.txt": {"bytes": 7, "sha256": sha("keep me")}}}]});
     std::fs::write(out.join("manifest.json"), hostile.to_string()).unwrap();
     let r = rotordyn(&["--quiet", "campbell", "--points", "5", "--out", "o"], p);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert!(p.join("victim.txt").exists());
+    // nor a file inside it that it has no record of
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
+
+    // a `manifest.json` that is not this tool's is refused, not replaced
+    std::fs::write(out.join("manifest.json"), "{\"my\": \"own notes\"}").unwrap();
+    let before = files(&out);
+    let r = rotordyn(&["--quiet", "campbell", "--points", "5", "--out", "o"], p);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("manifest.json"));
+    assert_eq!(
+        std::fs::read_to_string(out.join("manifest.json")).unwrap(),
+        "{\"my\": \"own notes\"}"
+    );
+    assert_eq!(files(&out), before);
+    std::fs::remove_file(out.join("manifest.json")).unwrap();
 
     // a configuration error writes and removes nothing
     let before = files(&out);

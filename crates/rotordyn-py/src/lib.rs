@@ -234,6 +234,7 @@ fn base_cli(config: Option<PathBuf>, set: Vec<String>, threads: Option<usize>) -
         out: PathBuf::from("rotordyn-out"),
         format: rotordyn_cli::output::Format::Json,
         quiet: true,
+        wait: false,
         threads,
         command: None,
     }

@@ -6,7 +6,7 @@ use super::COORDS;
 use crate::output::{csv_row, csv_string, write_atomic};
 use crate::plot::{Chart, LineStyle, Series};
 use crate::table::{Cell, Kind, Table};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use rotordyn::analysis::frc::{
     bifurcation_name, branch_end_name, Frc, FrcOptions, FrcPoint, FrcStep, FrcSweep,
     StabilityMethod, StartMethod,
@@ -115,7 +115,7 @@ pub struct FrcWriter {
     path: PathBuf,
     partial: PathBuf,
     file: Option<std::fs::File>,
-    io_error: Option<std::io::Error>,
+    io_error: Option<anyhow::Error>,
     spinner: crate::progress::Spinner,
     quiet: bool,
     sweep: FrcSweep,
@@ -154,15 +154,10 @@ impl FrcWriter {
         }
     }
 
-    fn open_partial(&self) -> std::io::Result<std::fs::File> {
+    fn open_partial(&self) -> Result<std::fs::File> {
         std::fs::create_dir_all(&self.out)?;
-        crate::output::will_write(&self.partial).map_err(std::io::Error::other)?;
-        let mut f = std::fs::File::create(&self.partial)?;
-        f.write_all(
-            csv_string(&HEADER, &[])
-                .map_err(std::io::Error::other)?
-                .as_bytes(),
-        )?;
+        let mut f = crate::output::create_stream(&self.partial)?;
+        f.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
         Ok(f)
     }
 
@@ -184,7 +179,7 @@ impl FrcWriter {
             .map_err(std::io::Error::other)
             .and_then(|l| f.write_all(l.as_bytes()))
         {
-            self.io_error.get_or_insert(e);
+            self.io_error.get_or_insert(e.into());
         }
         self.total += 1;
         self.progress(p);
@@ -235,7 +230,7 @@ impl FrcWriter {
     ) -> Result<()> {
         self.spinner.finish();
         if let Some(e) = self.io_error {
-            return Err(e).with_context(|| format!("writing {}", self.path.display()));
+            return Err(e.context(format!("writing {}", self.path.display())));
         }
         let wall = self.spinner.elapsed_s();
         let (w1, z0) = (self.w1, self.z0);

@@ -191,9 +191,7 @@ impl SweepWriter {
         std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
         let csv_path = out.join("sweep.csv");
         let partial_path = crate::output::temp_path(&csv_path);
-        crate::output::will_write(&partial_path)?;
-        let mut file = std::fs::File::create(&partial_path)
-            .with_context(|| format!("cannot write {}", partial_path.display()))?;
+        let mut file = crate::output::create_stream(&partial_path)?;
         let restored_rows: Vec<Vec<String>> = restored.iter().map(|r| r.row.clone()).collect();
         file.write_all(csv_string(&HEADER, &restored_rows)?.as_bytes())?;
         let checkpoint = fingerprint

@@ -149,8 +149,7 @@ impl TorusWriter {
     pub fn create(s: &RotorBearingSystem, out: &Path, stem: &str, quiet: bool) -> Result<Self> {
         std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
         let path = out.join(format!("{stem}.csv"));
-        let mut file = std::fs::File::create(&path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        let mut file = crate::output::create_stream(&path)?;
         file.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
         let bar = if quiet {
             indicatif::ProgressBar::hidden()

@@ -193,6 +193,9 @@ pub fn run(cli: Cli) -> Result<()> {
         };
         crate::output::start_run(&cli.out, name, keep);
     }
+    crate::folder::set_quiet(cli.quiet);
+    crate::folder::lock::set_wait(cli.wait);
+    crate::folder::claim()?;
     match &cli.command {
         Some(Command::Init { file, force }) => init::run(file, *force, cli.quiet),
         Some(Command::Check) => check::run_check(&cli),

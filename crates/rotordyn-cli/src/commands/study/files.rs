@@ -137,9 +137,7 @@ impl Stream {
     /// Starts `study.csv.partial` in `out`.
     pub fn create(out: &Path) -> Result<Self> {
         let path = crate::output::temp_path(&out.join("study.csv"));
-        crate::output::will_write(&path)?;
-        let file = std::fs::File::create(&path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        let file = crate::output::create_stream(&path)?;
         Ok(Stream {
             file,
             header_written: false,

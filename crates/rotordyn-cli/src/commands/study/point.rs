@@ -139,7 +139,12 @@ pub fn run(
     hash: &str,
 ) -> Result<Ran> {
     let dir = folder(out, index);
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    // real folders: a link planted at `points/` or a point's folder would lead the point's
+    // files outside --out
+    if let Some(points) = dir.parent() {
+        crate::folder::write::create_dir(points)?;
+    }
+    crate::folder::write::create_dir(&dir)?;
     let record = dir.join(POINT_FILE);
     if record.is_file() {
         std::fs::remove_file(&record)
@@ -148,11 +153,21 @@ pub fn run(
     let exe = std::env::current_exe().context("cannot find the rotordyn executable")?;
     let args = inv.args(study, base, index, out);
     let t0 = std::time::Instant::now();
-    let output = Command::new(&exe)
+    // the child watches its standard input and exits when it closes: when this process ends,
+    // however it ends (`kill -9` included), the point's computation ends with it
+    let mut child = Command::new(&exe)
         .args(&args)
-        .stdin(Stdio::null())
-        .output()
+        .env(crate::parent_watch::ENV, "1")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
         .with_context(|| format!("cannot run {}", exe.display()))?;
+    let lifeline = child.stdin.take();
+    let output = child
+        .wait_with_output()
+        .with_context(|| format!("cannot run {}", exe.display()))?;
+    drop(lifeline);
     let wall_s = t0.elapsed().as_secs_f64();
     let stderr = String::from_utf8_lossy(&output.stderr).to_string();
     if !stderr.is_empty() {

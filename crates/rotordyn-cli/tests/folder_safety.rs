@@ -325,6 +325,21 @@ fn a_run_killed_at_any_moment_leaves_a_manifest_that_lists_only_files_on_disk() 
     let _ = child.kill();
     child.wait().unwrap();
     assert_manifest_true(&p.join("s"));
+    // a report, killed while its first stages write their files
+    for (i, delay_ms) in [0u64, 30, 300].iter().enumerate() {
+        let out = format!("r{i}");
+        let mut child = spawn(&["--quiet", "report", "--light", "--out", &out], p);
+        wait_until("the report writes its first files", || {
+            p.join(&out).join("manifest.json").exists()
+        });
+        std::thread::sleep(Duration::from_millis(*delay_ms));
+        if child.try_wait().unwrap().is_none() {
+            kills += 1;
+        }
+        let _ = child.kill();
+        child.wait().unwrap();
+        assert_manifest_true(&p.join(&out));
+    }
     assert!(kills > 0, "no run was killed while writing");
 }
 

@@ -100,6 +100,21 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
     assert!(err(&r).contains("symbolic link"), "{}", err(&r));
     unchanged();
 
+    // the checkpoint, which a sweep writes whole and then appends to: replaced, not followed
+    std::fs::create_dir(p.join("k")).unwrap();
+    link(&victim, &p.join("k/sweep.state.jsonl"));
+    let r = rotordyn(&strs(&sweep("k", "2")), p);
+    assert!(r.status.success(), "{}", err(&r));
+    unchanged();
+
+    // the report's streamed sweep table
+    std::fs::create_dir(p.join("r")).unwrap();
+    link(&victim, &p.join("r/sweep.csv.partial"));
+    let r = rotordyn(&["--quiet", "report", "--light", "--out", "r"], p);
+    assert_eq!(r.status.code(), Some(2), "{}", err(&r));
+    assert!(err(&r).contains("symbolic link"), "{}", err(&r));
+    unchanged();
+
     // the harmonic balance's partial file
     std::fs::create_dir(p.join("f")).unwrap();
     link(&victim, &p.join("f/frc.csv.partial"));
@@ -284,61 +299,48 @@ fn a_killed_study_takes_its_running_point_with_it() {
     }
 }
 
+/// Runs `args` with `--out out`, kills it (`kill -9`) `delay_ms` after its manifest appears
+/// and checks that the manifest lists only files on disk; whether it was still running.
+fn kill_while_writing(p: &Path, args: &[&str], out: &str, delay_ms: u64) -> bool {
+    let mut all = args.to_vec();
+    all.extend(["--out", out]);
+    let mut child = spawn(&all, p);
+    let started = Instant::now();
+    while !p.join(out).join("manifest.json").exists()
+        && started.elapsed() < Duration::from_secs(60)
+        && child.try_wait().unwrap().is_none()
+    {
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    std::thread::sleep(Duration::from_millis(delay_ms));
+    let running = child.try_wait().unwrap().is_none();
+    let _ = child.kill();
+    child.wait().unwrap();
+    assert_manifest_true(&p.join(out));
+    running
+}
+
 #[test]
 fn a_run_killed_at_any_moment_leaves_a_manifest_that_lists_only_files_on_disk() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();
-    // campbell writes nine files in a burst (three per figure, the CSV, the manifest): kill
-    // it at moments spread over that burst, and a sweep with plots of every coordinate
-    let campbell = ["--quiet", "campbell", "--points", "9", "--out"];
+    // campbell writes its files in a burst (three per figure, the CSV, the manifest): kills at
+    // moments spread over that burst; a sweep with plots of every coordinate; a report while
+    // its first stages write their files
     let mut kills = 0;
     for (i, delay_ms) in [0u64, 5, 10, 20, 40, 80, 160].iter().enumerate() {
-        let out = format!("c{i}");
-        let mut args: Vec<&str> = campbell.to_vec();
-        args.push(&out);
-        let mut child = spawn(&args, p);
-        let started = Instant::now();
-        while !p.join(&out).join("manifest.json").exists()
-            && started.elapsed() < Duration::from_secs(30)
-            && child.try_wait().unwrap().is_none()
-        {
-            std::thread::sleep(Duration::from_millis(1));
-        }
-        std::thread::sleep(Duration::from_millis(*delay_ms));
-        if child.try_wait().unwrap().is_none() {
-            kills += 1;
-        }
-        let _ = child.kill();
-        child.wait().unwrap();
-        assert_manifest_true(&p.join(&out));
+        let campbell = ["--quiet", "campbell", "--points", "9"];
+        kills += kill_while_writing(p, &campbell, &format!("c{i}"), *delay_ms) as usize;
     }
-    let mut child = spawn(
-        &[
-            "--quiet", "sweep", "--from", "0.5", "--to", "0.8", "--points", "4", "--plot", "all",
-            "--out", "s",
-        ],
-        p,
-    );
-    wait_until("the sweep writes its plots", || {
-        p.join("s/sweep_xA.svg").exists() || p.join("s/sweep.json").exists()
-    });
-    let _ = child.kill();
-    child.wait().unwrap();
-    assert_manifest_true(&p.join("s"));
-    // a report, killed while its first stages write their files
+    let sweep = [
+        "--quiet", "sweep", "--from", "0.5", "--to", "0.8", "--points", "4", "--plot", "all",
+    ];
+    for (i, delay_ms) in [100u64, 1000].iter().enumerate() {
+        kills += kill_while_writing(p, &sweep, &format!("s{i}"), *delay_ms) as usize;
+    }
     for (i, delay_ms) in [0u64, 30, 300].iter().enumerate() {
-        let out = format!("r{i}");
-        let mut child = spawn(&["--quiet", "report", "--light", "--out", &out], p);
-        wait_until("the report writes its first files", || {
-            p.join(&out).join("manifest.json").exists()
-        });
-        std::thread::sleep(Duration::from_millis(*delay_ms));
-        if child.try_wait().unwrap().is_none() {
-            kills += 1;
-        }
-        let _ = child.kill();
-        child.wait().unwrap();
-        assert_manifest_true(&p.join(&out));
+        let report = ["--quiet", "report", "--light"];
+        kills += kill_while_writing(p, &report, &format!("r{i}"), *delay_ms) as usize;
     }
     assert!(kills > 0, "no run was killed while writing");
 }

@@ -185,6 +185,25 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
     assert!(err(&r).contains("points"), "{}", err(&r));
     assert_eq!(std::fs::read_dir(&elsewhere).unwrap().count(), 0);
+
+    // the tidying of an earlier, larger grid's point folders removes the study's own only:
+    // not a folder of the user's named like a point, nor a linked one
+    let pts = p.join("sq/points");
+    std::fs::create_dir_all(pts.join("000050")).unwrap();
+    std::fs::write(pts.join("000050/notes.txt"), "mine").unwrap();
+    std::fs::create_dir_all(elsewhere.join("000001")).unwrap();
+    std::fs::write(elsewhere.join("000001/data.txt"), "mine").unwrap();
+    link(&elsewhere, &pts.join("000051"));
+    std::fs::create_dir_all(pts.join("000052")).unwrap();
+    std::fs::write(pts.join("000052/point.json"), "{}").unwrap();
+    let r = rotordyn(&["--quiet", "study", "s.toml", "--out", "sq"], p);
+    assert!(r.status.success(), "{}", err(&r));
+    assert!(pts.join("000050/notes.txt").exists());
+    assert!(elsewhere.join("000001/data.txt").exists());
+    assert!(
+        !pts.join("000052").exists(),
+        "the study's own stale point stays"
+    );
 }
 
 #[test]

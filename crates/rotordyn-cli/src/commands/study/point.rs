@@ -58,9 +58,17 @@ pub fn folder(out: &Path, index: usize) -> PathBuf {
 
 /// Removes the point folders of `out` whose index is `total` or more: what an earlier run of a
 /// larger grid left there, which no row of this study describes. Folders whose name is not a
-/// point index are left alone.
+/// point index, links, and folders that hold neither a point record nor a manifest of this
+/// tool are left alone; a link planted as `points/` itself is an error (it would lead the
+/// removal outside `--out`).
 pub fn prune_beyond(out: &Path, total: usize) -> std::io::Result<Vec<usize>> {
     let dir = out.join("points");
+    if crate::folder::write::is_link(&dir) {
+        return Err(std::io::Error::other(format!(
+            "{}: is a symbolic link; a study's point folders must be inside --out",
+            dir.display()
+        )));
+    }
     let mut removed = Vec::new();
     let entries = match std::fs::read_dir(&dir) {
         Ok(e) => e,
@@ -77,7 +85,10 @@ pub fn prune_beyond(out: &Path, total: usize) -> std::io::Result<Vec<usize>> {
         else {
             continue;
         };
-        if index >= total && entry.file_type()?.is_dir() {
+        let ours = |d: &Path| {
+            d.join(POINT_FILE).is_file() || matches!(crate::folder::manifest::read(d), Ok(Some(_)))
+        };
+        if index >= total && entry.file_type()?.is_dir() && ours(&entry.path()) {
             std::fs::remove_dir_all(entry.path())?;
             removed.push(index);
         }

@@ -147,6 +147,7 @@ pub fn plan(ctx: &RunContext, args: &SweepArgs) -> Result<SweepOptions> {
     let w1 = s.omega1();
     let grid: Vec<f64> = match &args.omega_bars {
         Some(list) => {
+            crate::validate::list_len("--omega-bars", list.len())?;
             if list.is_empty() || list.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
                 return Err(ConfigError(format!(
                     "--omega-bars: need positive finite values, got {list:?}"

@@ -323,6 +323,59 @@ pub fn grid_check(
     Ok(())
 }
 
+/// The most values one list may hold, wherever it is given: `--omega-bars` (of `sweep`,
+/// `resonances`, `report` and `frc --method qp`, and the bindings' `omega_bars=`, which go
+/// through the same plan), a list in a study's `[study.options]` and a `[study.vary]` list or
+/// range. As many as `--points` may ask for.
+pub const MAX_LIST: usize = 100_000;
+
+/// The most points a study's grid may have (the product of its `[study.vary]` value counts):
+/// the point folders are named by six digits (`points/000000` … `points/999999`), and every
+/// point is a process of its own.
+pub const MAX_STUDY_POINTS: usize = 1_000_000;
+
+/// A list of `len` values given as `name` must hold at most [`MAX_LIST`].
+pub fn list_len(name: &str, len: usize) -> Result<(), ConfigError> {
+    if len > MAX_LIST {
+        return Err(ConfigError(format!(
+            "{name}: {len} values, more than the limit of {MAX_LIST}"
+        )));
+    }
+    Ok(())
+}
+
+/// The number of points of a grid whose keys (`(name, number of values)`, in order) vary
+/// together: the product of the counts, computed without overflow, at most [`MAX_STUDY_POINTS`];
+/// the error names every key with its count and the limit. `what` names the grid
+/// (`study.vary`).
+pub fn grid_size(what: &str, keys: &[(&str, usize)]) -> Result<usize, ConfigError> {
+    let total = keys
+        .iter()
+        .try_fold(1usize, |acc, (_, n)| acc.checked_mul(*n));
+    match total {
+        Some(t) if t <= MAX_STUDY_POINTS => Ok(t),
+        _ => {
+            let shown = match total {
+                Some(t) => t.to_string(),
+                // past usize, the order of magnitude
+                None => format!(
+                    "about {:.3e}",
+                    keys.iter().map(|(_, n)| *n as f64).product::<f64>()
+                ),
+            };
+            let each: Vec<String> = keys
+                .iter()
+                .map(|(k, n)| format!("{k} ({n} values)"))
+                .collect();
+            Err(ConfigError(format!(
+                "{what}: the grid has {shown} points, more than the limit of {MAX_STUDY_POINTS}: \
+                 {}; vary fewer values or split the study",
+                each.join(" × ")
+            )))
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Command-line options: clap value parsers, so that a bad value is a usage error (exit 2) that
 // names the flag, before anything runs.

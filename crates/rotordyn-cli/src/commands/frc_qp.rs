@@ -98,6 +98,7 @@ pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Ve
     }
     let bars = match &q.omega_bars {
         Some(list) => {
+            crate::validate::list_len("--omega-bars", list.len())?;
             if args.from.is_some() || args.to.is_some() {
                 return Err(ConfigError(
                     "--omega-bars: give either --omega-bars or --from/--to, not both".into(),

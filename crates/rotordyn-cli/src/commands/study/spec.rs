@@ -18,7 +18,7 @@
 //! Shards are contiguous blocks of this order.
 
 use crate::config::ConfigError;
-use crate::validate::{Kind, RULES};
+use crate::validate::{Kind, MAX_LIST, RULES};
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 use std::fmt;
@@ -49,7 +49,8 @@ impl Analysis {
         }
     }
 
-    fn parse(s: &str) -> Option<Self> {
+    /// The analysis named `s` (`sweep`, `frc`, `orbit`, `modes`).
+    pub fn parse(s: &str) -> Option<Self> {
         Some(match s {
             "sweep" => Analysis::Sweep,
             "frc" => Analysis::Frc,
@@ -103,8 +104,13 @@ pub struct Study {
 
 impl Study {
     /// Number of study points (the product of the value counts; 1 without varied keys).
+    /// A parsed study has at most [`MAX_STUDY_POINTS`](crate::validate::MAX_STUDY_POINTS);
+    /// the product saturates rather than wrap.
     pub fn len(&self) -> usize {
-        self.vary.iter().map(|v| v.values.len()).product()
+        self.vary
+            .iter()
+            .try_fold(1usize, |acc, v| acc.checked_mul(v.values.len()))
+            .unwrap_or(usize::MAX)
     }
 
     /// The value index of every varied key at point `index` of the canonical order (last key
@@ -252,6 +258,13 @@ pub fn parse(text: &str, base: &toml::Table) -> Result<Study, ConfigError> {
         }
         vary.push(parse_vary(key, value, base)?);
     }
+    let names: Vec<String> = vary.iter().map(|v| vary_key(&v.key)).collect();
+    let counts: Vec<(&str, usize)> = names
+        .iter()
+        .zip(&vary)
+        .map(|(n, v)| (n.as_str(), v.values.len()))
+        .collect();
+    crate::validate::grid_size("study.vary", &counts)?;
     Ok(Study {
         analysis,
         options: s.options.0,
@@ -323,6 +336,7 @@ fn parse_vary(key: &str, value: &Value, base: &toml::Table) -> Result<Vary, Conf
             if items.is_empty() {
                 return Err(err(format!("{name}: the list of values is empty")));
             }
+            crate::validate::list_len(&name, items.len())?;
             items
                 .iter()
                 .enumerate()
@@ -347,10 +361,10 @@ fn parse_vary(key: &str, value: &Value, base: &toml::Table) -> Result<Vary, Conf
             let from = number(&format!("{name}.from"), field("from")?)?;
             let to = number(&format!("{name}.to"), field("to")?)?;
             let points = match field("points")? {
-                Value::Integer(n) if *n >= 1 && *n <= 100_000 => *n as usize,
+                Value::Integer(n) if *n >= 1 && *n as u64 <= MAX_LIST as u64 => *n as usize,
                 Value::Integer(n) => {
                     return Err(err(format!(
-                        "{name}.points: must be between 1 and 100000, got {n}"
+                        "{name}.points: must be between 1 and {MAX_LIST}, got {n}"
                     )))
                 }
                 other => {
@@ -516,6 +530,7 @@ fn option_args(
                 if items.is_empty() {
                     return Err(err(format!("{key}: the list is empty")));
                 }
+                crate::validate::list_len(&key, items.len())?;
                 items
                     .iter()
                     .map(scalar)

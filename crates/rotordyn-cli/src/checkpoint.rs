@@ -28,26 +28,71 @@ fn hex(v: f64) -> Value {
     Value::String(format!("{:016x}", v.to_bits()))
 }
 
-fn unhex(v: &Value) -> Option<f64> {
-    u64::from_str_radix(v.as_str()?, 16)
-        .ok()
+/// A decoding error: the field (`result.p2p_m[2]`) and what is wrong with it.
+type Bad = (String, String);
+
+fn bad(field: &str, why: &str) -> Bad {
+    (field.to_string(), why.to_string())
+}
+
+/// `v[key]` of an object, as the field `at.key`.
+fn get<'a>(v: &'a Value, at: &str, key: &str) -> Result<(&'a Value, String), Bad> {
+    let field = if at.is_empty() {
+        key.to_string()
+    } else {
+        format!("{at}.{key}")
+    };
+    match v.as_object().and_then(|o| o.get(key)) {
+        Some(x) => Ok((x, field)),
+        None => Err(bad(&field, "missing")),
+    }
+}
+
+fn unhex(v: &Value, field: &str) -> Result<f64, Bad> {
+    v.as_str()
+        .filter(|s| s.len() == 16)
+        .and_then(|s| u64::from_str_radix(s, 16).ok())
         .map(f64::from_bits)
+        .ok_or_else(|| bad(field, "not the 16 hex digits of a number"))
 }
 
 fn hexes(v: &[f64]) -> Value {
     Value::Array(v.iter().map(|x| hex(*x)).collect())
 }
 
-fn unhexes<const N: usize>(v: &Value) -> Option<[f64; N]> {
-    let a = v.as_array()?;
-    if a.len() != N {
-        return None;
-    }
+fn unhexes<const N: usize>(v: &Value, field: &str) -> Result<[f64; N], Bad> {
+    let a = v
+        .as_array()
+        .filter(|a| a.len() == N)
+        .ok_or_else(|| bad(field, &format!("not a list of {N} numbers")))?;
     let mut out = [0.0; N];
-    for (o, x) in out.iter_mut().zip(a) {
-        *o = unhex(x)?;
+    for (i, (o, x)) in out.iter_mut().zip(a).enumerate() {
+        *o = unhex(x, &format!("{field}[{i}]"))?;
     }
-    Some(out)
+    Ok(out)
+}
+
+/// `v[key]` decoded by `f`.
+fn field<T>(
+    v: &Value,
+    at: &str,
+    key: &str,
+    f: impl Fn(&Value, &str) -> Result<T, Bad>,
+) -> Result<T, Bad> {
+    let (x, name) = get(v, at, key)?;
+    f(x, &name)
+}
+
+fn count(v: &Value, field: &str) -> Result<usize, Bad> {
+    v.as_u64()
+        .and_then(|n| usize::try_from(n).ok())
+        .ok_or_else(|| bad(field, "not a whole number ≥ 0"))
+}
+
+fn text(v: &Value, field: &str) -> Result<String, Bad> {
+    v.as_str()
+        .map(str::to_string)
+        .ok_or_else(|| bad(field, "not a string"))
 }
 
 fn encode_state(s: &RunState) -> Value {
@@ -60,16 +105,13 @@ fn encode_state(s: &RunState) -> Value {
     })
 }
 
-fn decode_state(v: &Value) -> Option<RunState> {
-    Some(RunState {
-        t: unhex(&v["t"])?,
-        y: unhexes::<10>(&v["y"])?,
-        support_phase: unhex(&v["support_phase"])?,
-        omega: unhex(&v["omega"])?,
-        step_hint_s: match &v["step_hint_s"] {
-            Value::Null => None,
-            h => Some(unhex(h)?),
-        },
+fn decode_state(v: &Value, at: &str) -> Result<RunState, Bad> {
+    Ok(RunState {
+        t: field(v, at, "t", unhex)?,
+        y: field(v, at, "y", unhexes::<10>)?,
+        support_phase: field(v, at, "support_phase", unhex)?,
+        omega: field(v, at, "omega", unhex)?,
+        step_hint_s: field(v, at, "step_hint_s", opt_unhex)?,
     })
 }
 
@@ -77,10 +119,10 @@ fn opt_hex(v: Option<f64>) -> Value {
     v.map_or(Value::Null, hex)
 }
 
-fn opt_unhex(v: &Value) -> Option<Option<f64>> {
+fn opt_unhex(v: &Value, field: &str) -> Result<Option<f64>, Bad> {
     match v {
-        Value::Null => Some(None),
-        h => Some(Some(unhex(h)?)),
+        Value::Null => Ok(None),
+        h => Ok(Some(unhex(h, field)?)),
     }
 }
 
@@ -100,31 +142,36 @@ fn encode_diagnostics(d: &Diagnostics) -> Value {
     })
 }
 
-fn decode_diagnostics(v: &Value) -> Option<Diagnostics> {
-    let method = match v["method"].as_str()? {
-        "shooting" => Method::Shooting,
-        "transient" => Method::Transient,
-        "torus" => Method::Torus,
-        _ => return None,
-    };
-    let stability = match (&v["stable"], opt_unhex(&v["max_multiplier"])?) {
-        (Value::Bool(stable), Some(max_multiplier)) => Some(OrbitStability {
+fn decode_diagnostics(v: &Value, at: &str) -> Result<Diagnostics, Bad> {
+    let method = field(v, at, "method", |m, f| match m.as_str() {
+        Some("shooting") => Ok(Method::Shooting),
+        Some("transient") => Ok(Method::Transient),
+        Some("torus") => Ok(Method::Torus),
+        _ => Err(bad(f, "not shooting, transient or torus")),
+    })?;
+    let max_multiplier = field(v, at, "max_multiplier", opt_unhex)?;
+    let stability = field(v, at, "stable", |s, f| match (s, max_multiplier) {
+        (Value::Bool(stable), Some(max_multiplier)) => Ok(Some(OrbitStability {
             stable: *stable,
             max_multiplier,
-        }),
-        _ => None,
-    };
-    Some(Diagnostics {
+        })),
+        (Value::Null, None) => Ok(None),
+        _ => Err(bad(f, "does not go with max_multiplier")),
+    })?;
+    Ok(Diagnostics {
         method,
-        error_m: unhexes::<5>(&v["error_m"])?,
-        error_estimate: unhex(&v["error_estimate"])?,
+        error_m: field(v, at, "error_m", unhexes::<5>)?,
+        error_estimate: field(v, at, "error_estimate", unhex)?,
         stability,
-        phases: v["phases"].as_u64()? as usize,
-        phase_spread: opt_unhex(&v["phase_spread"])?,
-        phase_resolution_deg: opt_unhex(&v["phase_resolution_deg"])?,
-        decay_rate_1_s: unhex(&v["decay_rate_1_s"])?,
-        min_time_s: unhex(&v["min_time_s"])?,
-        note: v["note"].as_str().map(str::to_string),
+        phases: field(v, at, "phases", count)?,
+        phase_spread: field(v, at, "phase_spread", opt_unhex)?,
+        phase_resolution_deg: field(v, at, "phase_resolution_deg", opt_unhex)?,
+        decay_rate_1_s: field(v, at, "decay_rate_1_s", unhex)?,
+        min_time_s: field(v, at, "min_time_s", unhex)?,
+        note: field(v, at, "note", |n, f| match n {
+            Value::Null => Ok(None),
+            n => text(n, f).map(Some),
+        })?,
     })
 }
 
@@ -152,27 +199,28 @@ fn encode_result(r: &SteadyResult) -> Value {
     })
 }
 
-fn decode_result(v: &Value) -> Option<SteadyResult> {
-    let outcome = match v["outcome"].as_str()? {
-        "steady" => Outcome::Steady,
-        "not_steady" => Outcome::NotSteady,
-        "failed" => Outcome::Failed(Failure::Recorded(v["message"].as_str()?.to_string())),
-        _ => return None,
-    };
-    Some(SteadyResult {
-        omega_rad_s: unhex(&v["omega_rad_s"])?,
-        p2p_m: unhexes::<5>(&v["p2p_m"])?,
-        min_m: unhexes::<5>(&v["min_m"])?,
-        max_m: unhexes::<5>(&v["max_m"])?,
-        mean_m: unhexes::<5>(&v["mean_m"])?,
-        rms_m: unhexes::<5>(&v["rms_m"])?,
+fn decode_result(v: &Value, at: &str) -> Result<SteadyResult, Bad> {
+    let message = field(v, at, "message", text)?;
+    let outcome = field(v, at, "outcome", |o, f| match o.as_str() {
+        Some("steady") => Ok(Outcome::Steady),
+        Some("not_steady") => Ok(Outcome::NotSteady),
+        Some("failed") => Ok(Outcome::Failed(Failure::Recorded(message.clone()))),
+        _ => Err(bad(f, "not steady, not_steady or failed")),
+    })?;
+    Ok(SteadyResult {
+        omega_rad_s: field(v, at, "omega_rad_s", unhex)?,
+        p2p_m: field(v, at, "p2p_m", unhexes::<5>)?,
+        min_m: field(v, at, "min_m", unhexes::<5>)?,
+        max_m: field(v, at, "max_m", unhexes::<5>)?,
+        mean_m: field(v, at, "mean_m", unhexes::<5>)?,
+        rms_m: field(v, at, "rms_m", unhexes::<5>)?,
         outcome,
-        windows: v["windows"].as_u64()? as usize,
-        window_s: unhex(&v["window_s"])?,
-        simulated_s: unhex(&v["simulated_s"])?,
-        rhs_evaluations: v["rhs_evaluations"].as_u64()? as usize,
-        end: decode_state(&v["end"])?,
-        diagnostics: decode_diagnostics(&v["diagnostics"])?,
+        windows: field(v, at, "windows", count)?,
+        window_s: field(v, at, "window_s", unhex)?,
+        simulated_s: field(v, at, "simulated_s", unhex)?,
+        rhs_evaluations: field(v, at, "rhs_evaluations", count)?,
+        end: field(v, at, "end", decode_state)?,
+        diagnostics: field(v, at, "diagnostics", decode_diagnostics)?,
     })
 }
 
@@ -195,8 +243,7 @@ impl Checkpoint {
     pub fn create(dir: &Path, fingerprint: &Value, restored: &[Restored]) -> Result<Self> {
         let path = dir.join(STATE_FILE);
         crate::output::will_write(&path)?;
-        let mut text = serde_json::to_string(&json!({ "fingerprint": fingerprint }))?;
-        text.push('\n');
+        let mut text = head_line(fingerprint)?;
         for r in restored {
             text.push_str(&line(&r.point, &r.carry, &r.row)?);
         }
@@ -223,15 +270,30 @@ impl Checkpoint {
     }
 }
 
+/// The first line of the checkpoint: the fingerprint and `sha256`, the
+/// [`content_sha`](crate::digest::content_sha) of the line without it.
+fn head_line(fingerprint: &Value) -> Result<String> {
+    let mut v = json!({ "fingerprint": fingerprint });
+    v["sha256"] = Value::String(crate::digest::content_sha(&v));
+    let mut s = serde_json::to_string(&v)?;
+    s.push('\n');
+    Ok(s)
+}
+
+/// One line of the checkpoint: the point, its carry and row, and `sha256`, the
+/// [`content_sha`](crate::digest::content_sha) of the line without it.
 fn line(p: &SweepPoint, carry: &RunState, row: &[String]) -> Result<String> {
-    let mut s = serde_json::to_string(&json!({
+    let mut v = json!({
         "direction": p.direction.as_str(),
         "index": p.index,
         "wall_s": p.wall_s,
         "row": row,
         "result": encode_result(&p.result),
         "carry": encode_state(carry),
-    }))?;
+    });
+    let sha = crate::digest::content_sha(&v);
+    v["sha256"] = Value::String(sha);
+    let mut s = serde_json::to_string(&v)?;
     s.push('\n');
     Ok(s)
 }
@@ -247,9 +309,12 @@ pub struct Restored {
     pub row: Vec<String>,
 }
 
-/// Reads the checkpoint of `dir` for a run with `fingerprint`: the finished points (per
-/// direction the longest run of indices from 0) and where each direction resumes. A missing
-/// checkpoint or one of another run is the user's error (exit 2).
+/// Reads the checkpoint of `dir` for a run with `fingerprint`: the finished points and where
+/// each direction resumes. The file is untrusted input: a missing checkpoint, one of another
+/// run, and a line that is not one the run wrote (unreadable, not matching its content hash, a
+/// field that is not what it should be, a point out of its direction's order or outside the
+/// grid) are the user's error (exit 2) naming the file, the line and the field. Only a last line
+/// without its end of line, cut short by a kill, is left out.
 pub fn read(
     dir: &Path,
     fingerprint: &Value,
@@ -263,82 +328,152 @@ pub fn read(
             STATE_FILE
         ))
     })?;
-    let mut lines = text.lines();
+    // every line the run finished writing: the last without its newline was cut short
+    let mut lines: Vec<&str> = text.split('\n').collect();
+    lines.pop();
     let head: Value = lines
-        .next()
+        .first()
         .and_then(|l| serde_json::from_str(l).ok())
+        .filter(|h: &Value| h.get("fingerprint").is_some())
         .ok_or_else(|| ConfigError(format!("--resume: {} is not a checkpoint", path.display())))?;
-    let saved = &head["fingerprint"];
-    if saved != fingerprint {
-        let differs: Vec<&str> = [
-            "config",
-            "grid_rad_s",
-            "directions",
-            "start",
-            "steady",
-            "header",
-        ]
-        .into_iter()
-        .filter(|k| saved[*k] != fingerprint[*k])
-        .collect();
-        return Err(ConfigError(format!(
-            "--resume: the sweep in {} was run with other settings ({} differ); give the same \
-             configuration and options, or run without --resume",
-            dir.display(),
-            differs.join(", ")
+    let mut saved = head;
+    check_sha(&mut saved).map_err(|(field, why)| {
+        ConfigError(format!(
+            "--resume: {}: line 1: {field}: {why} (not as the sweep wrote it); run without \
+             --resume to start over",
+            path.display()
         ))
-        .into());
-    }
-    let mut restored: Vec<Restored> = Vec::new();
-    for l in lines {
-        // a line cut short by a kill, or anything else unreadable, ends the usable record
-        let Ok(v) = serde_json::from_str::<Value>(l) else {
-            break;
+    })?;
+    same_run(dir, &saved["fingerprint"], fingerprint)?;
+    let grid = fingerprint["grid_rad_s"].as_array().map_or(0, Vec::len);
+    let width = fingerprint["header"].as_array().map_or(0, Vec::len);
+    let mut kept: Vec<Restored> = Vec::new();
+    let mut resume: Vec<Resume> = Vec::new();
+    for (k, l) in lines.iter().enumerate().skip(1) {
+        let wrong = |(field, why): Bad| {
+            ConfigError(format!(
+                "--resume: {}: line {}: {field}: {why} (not as the sweep wrote it); run without \
+                 --resume to start over",
+                path.display(),
+                k + 1
+            ))
         };
-        let parsed = (|| {
-            let direction = direction_of(v["direction"].as_str()?)?;
-            let index = v["index"].as_u64()? as usize;
-            let row = v["row"]
-                .as_array()?
-                .iter()
-                .map(|c| c.as_str().map(str::to_string))
-                .collect::<Option<Vec<_>>>()?;
-            Some(Restored {
-                point: SweepPoint {
-                    direction,
-                    index,
-                    result: decode_result(&v["result"])?,
-                    wall_s: v["wall_s"].as_f64().unwrap_or(0.0),
-                },
-                carry: decode_state(&v["carry"])?,
-                row,
-            })
-        })();
-        match parsed {
-            Some(r) => restored.push(r),
-            None => break,
+        let r = restore(l, grid, width).map_err(wrong)?;
+        let dir_str = r.point.direction.as_str();
+        let wanted = fingerprint["directions"]
+            .as_array()
+            .is_some_and(|d| d.iter().any(|x| x.as_str() == Some(dir_str)));
+        if !wanted {
+            return Err(wrong(bad("direction", "not a direction of this sweep")).into());
         }
+        let next = kept
+            .iter()
+            .filter(|o| o.point.direction == r.point.direction)
+            .count();
+        if r.point.index != next {
+            let why = format!(
+                "{}, the {dir_str} sweep's next point is {next}",
+                r.point.index
+            );
+            return Err(wrong(bad("index", &why)).into());
+        }
+        kept.push(r);
     }
-    let mut kept = Vec::new();
-    let mut resume = Vec::new();
     for d in [Direction::Up, Direction::Down] {
-        let mut next = 0;
-        let mut carry = rest;
-        for r in restored.iter().filter(|r| r.point.direction == d) {
-            if r.point.index != next {
-                break;
-            }
-            next += 1;
-            carry = r.carry;
-            kept.push(r.clone());
-        }
+        let mine: Vec<&Restored> = kept.iter().filter(|r| r.point.direction == d).collect();
         resume.push(Resume {
             direction: d,
-            next_index: next,
-            state: carry,
+            next_index: mine.len(),
+            state: mine.last().map_or(rest, |r| r.carry),
         });
     }
     Ok((kept, resume))
+}
+
+/// The checkpoint's fingerprint must be this run's (`--resume` with other settings is refused,
+/// naming the settings that differ).
+fn same_run(dir: &Path, saved: &Value, fingerprint: &Value) -> Result<(), ConfigError> {
+    if saved == fingerprint {
+        return Ok(());
+    }
+    let differs: Vec<&str> = [
+        "config",
+        "grid_rad_s",
+        "directions",
+        "start",
+        "steady",
+        "header",
+    ]
+    .into_iter()
+    .filter(|k| saved.get(*k) != fingerprint.get(*k))
+    .collect();
+    Err(ConfigError(format!(
+        "--resume: the sweep in {} was run with other settings ({} differ); give the same \
+         configuration and options, or run without --resume",
+        dir.display(),
+        differs.join(", ")
+    )))
+}
+
+/// Takes the `sha256` out of a line's object and checks the rest against it.
+fn check_sha(v: &mut Value) -> Result<(), Bad> {
+    let sha = match v.as_object_mut().map(|o| o.remove("sha256")) {
+        None => return Err(bad("(line)", "not an object")),
+        Some(None) => return Err(bad("sha256", "missing")),
+        Some(Some(s)) => s,
+    };
+    let fits = sha.as_str().is_some_and(crate::digest::is_sha)
+        && sha.as_str() == Some(crate::digest::content_sha(v).as_str());
+    if !fits {
+        return Err(bad("sha256", "the line does not match its content hash"));
+    }
+    Ok(())
+}
+
+/// One point's line: JSON that matches its content hash, a point of the grid (`grid` points)
+/// with a row of `width` cells, its result and carry.
+fn restore(line: &str, grid: usize, width: usize) -> Result<Restored, Bad> {
+    let mut v: Value =
+        serde_json::from_str(line).map_err(|e| bad("(line)", &format!("not JSON: {e}")))?;
+    check_sha(&mut v)?;
+    let direction = field(&v, "", "direction", |d, f| {
+        d.as_str()
+            .and_then(direction_of)
+            .ok_or_else(|| bad(f, "not up or down"))
+    })?;
+    let index = field(&v, "", "index", count)?;
+    if index >= grid {
+        return Err(bad(
+            "index",
+            &format!("{index}, the grid has {grid} points"),
+        ));
+    }
+    let row = field(&v, "", "row", |r, f| {
+        let cells = r
+            .as_array()
+            .filter(|a| a.len() == width)
+            .ok_or_else(|| bad(f, &format!("not a list of {width} cells")))?;
+        cells
+            .iter()
+            .enumerate()
+            .map(|(i, c)| text(c, &format!("{f}[{i}]")))
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    let wall_s = field(&v, "", "wall_s", |w, f| {
+        w.as_f64()
+            .filter(|w| w.is_finite() && *w >= 0.0)
+            .ok_or_else(|| bad(f, "not a time in seconds"))
+    })?;
+    Ok(Restored {
+        point: SweepPoint {
+            direction,
+            index,
+            result: field(&v, "", "result", decode_result)?,
+            wall_s,
+        },
+        carry: field(&v, "", "carry", decode_state)?,
+        row,
+    })
 }
 
 #[cfg(test)]
@@ -365,7 +500,7 @@ mod tests {
             omega: f64::NAN,
             step_hint_s: Some(1.0e-5 / 3.0),
         };
-        let d = decode_state(&encode_state(&s)).unwrap();
+        let d = decode_state(&encode_state(&s), "carry").unwrap();
         assert_eq!(d.t.to_bits(), s.t.to_bits());
         assert_eq!(d.omega.to_bits(), s.omega.to_bits());
         for (a, b) in d.y.iter().zip(&s.y) {
@@ -405,6 +540,6 @@ mod tests {
                 note: Some("shooting converged after 0.1 s of marching".into()),
             },
         };
-        assert_eq!(decode_result(&encode_result(&r)).unwrap(), r);
+        assert_eq!(decode_result(&encode_result(&r), "result").unwrap(), r);
     }
 }

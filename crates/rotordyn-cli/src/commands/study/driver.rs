@@ -6,6 +6,7 @@ use super::point::{self, Invocation, PointResult, Ran};
 use super::spec::Study;
 use anyhow::Result;
 use rotordyn::analysis::observe::{Flow, Observer, Progress};
+use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::Path;
 
@@ -21,8 +22,9 @@ pub struct Job<'a> {
     pub out: &'a Path,
     /// The configuration hash.
     pub hash: &'a str,
-    /// Keep points finished by an earlier run of the same hash (`--resume`).
-    pub resume: bool,
+    /// The points finished by an earlier run of the same hash that `--resume` keeps, read and
+    /// checked before anything ran ([`kept_points`]).
+    pub kept: &'a BTreeMap<usize, PointResult>,
 }
 
 /// Why the loop ended.
@@ -66,12 +68,7 @@ pub fn run_points(
         end: End::Finished,
     };
     for index in range {
-        let kept = if job.resume {
-            point::recorded(job.out, index, job.hash)
-        } else {
-            None
-        };
-        let result = match kept {
+        let result = match job.kept.get(&index).cloned() {
             Some(r) => {
                 p.reused += 1;
                 r
@@ -101,4 +98,22 @@ pub fn run_points(
         }
     }
     Ok(p)
+}
+
+/// The points of `range` that `--resume` keeps: every `point.json` of the range read and
+/// checked ([`point::recorded`]) before anything runs or is written, so that a bad record stops
+/// the study (exit 2) with the folder as it was.
+pub fn kept_points(
+    study: &Study,
+    out: &Path,
+    range: Range<usize>,
+    hash: &str,
+) -> Result<BTreeMap<usize, PointResult>, crate::config::ConfigError> {
+    let mut kept = BTreeMap::new();
+    for index in range {
+        if let Some(r) = point::recorded(study, out, index, hash)? {
+            kept.insert(index, r);
+        }
+    }
+    Ok(kept)
 }

@@ -17,6 +17,7 @@ pub const ORDER: &str = "Cartesian product of study.vary in the order the study 
 
 /// One varied key of a plan.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PlanKey {
     /// The key as written.
     pub key: String,
@@ -40,6 +41,7 @@ impl PlanKey {
 /// Everything the files of a study depend on besides its points: the study file and the merged
 /// configuration, and their hash. Every shard carries it; the merge checks they agree.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Plan {
     /// `rotordyn` version that ran it.
     pub version: String,
@@ -61,6 +63,7 @@ pub struct Plan {
 
 /// A shard file: block `shard` of `shards` of the canonical order, with its finished points.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ShardFile {
     /// Always `rotordyn-study-shard`.
     pub kind: String,
@@ -78,6 +81,9 @@ pub struct ShardFile {
     pub plan: Plan,
     /// The block's points, in order.
     pub points: Vec<PointResult>,
+    /// SHA-256 of the JSON of `points` ([`content_sha`](super::trust::content_sha)): what
+    /// `rotordyn merge` checks them against.
+    pub points_sha256: String,
 }
 
 /// The kind tag of shard files.
@@ -301,7 +307,7 @@ pub fn finish(out: &Path, plan: &Plan, points: &[PointResult]) -> Result<serde_j
 }
 
 /// The varied values of point `index` of the canonical order (last key fastest).
-fn grid_values(plan: &Plan, index: usize) -> Vec<f64> {
+pub fn grid_values(plan: &Plan, index: usize) -> Vec<f64> {
     let mut rest = index;
     let mut v = vec![0.0; plan.vary.len()];
     for (k, key) in plan.vary.iter().enumerate().rev() {

@@ -6,12 +6,13 @@
 //! otherwise the missing and the duplicated ones are listed and nothing is written (exit 2),
 //! and so is a shard of another study (another hash or N).
 
-use super::files::{finish, shard_name, shard_range, ShardFile, SHARD_KIND};
+use super::files::{finish, grid_values, shard_name, shard_range, ShardFile, SHARD_KIND};
 use super::point::PointOutcome;
+use super::{trust, MAX_SHARDS};
 use crate::cli::Cli;
 use crate::config::ConfigError;
 use crate::output::Format;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -26,7 +27,7 @@ fn user(msg: String) -> anyhow::Error {
     ConfigError(msg).into()
 }
 
-/// Reads every shard file of `dir`, in name order.
+/// Reads every shard file of `dir`, in name order, each checked whole ([`check_shard`]).
 fn read_shards(dir: &Path) -> Result<Vec<(String, ShardFile)>> {
     let entries = std::fs::read_dir(dir)
         .map_err(|e| user(format!("{}: cannot read the folder: {e}", dir.display())))?;
@@ -47,20 +48,115 @@ fn read_shards(dir: &Path) -> Result<Vec<(String, ShardFile)>> {
         .into_iter()
         .map(|n| {
             let path = dir.join(&n);
+            let shown = path.display().to_string();
             let text = std::fs::read_to_string(&path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            let shard: ShardFile = serde_json::from_str(&text)
-                .map_err(|e| user(format!("{}: not a shard file: {e}", path.display())))?;
+                .map_err(|e| user(format!("{shown}: cannot read the shard file: {e}")))?;
+            let mut de = serde_json::Deserializer::from_str(&text);
+            let shard: ShardFile = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+                let field = e.path().to_string();
+                user(format!("{shown}: not a shard file: {field}: {}", e.inner()))
+            })?;
             if shard.kind != SHARD_KIND {
                 return Err(user(format!(
-                    "{}: not a shard file (kind `{}`)",
-                    path.display(),
-                    shard.kind
+                    "{shown}: not a shard file (kind `{}`)",
+                    shard.kind.escape_debug()
                 )));
             }
+            check_shard(&shown, &shard)?;
             Ok((n, shard))
         })
         .collect()
+}
+
+/// A shard file read back, before anything of it is used: its index and count, its plan (see
+/// [`trust::check_plan`]), its block of the canonical order, its points against their content
+/// hash and each point against the plan (see [`trust::check_point`]), and one header.
+fn check_shard(file: &str, s: &ShardFile) -> Result<(), ConfigError> {
+    let bad = |field: &str, why: String| ConfigError(format!("{file}: {field}: {why}"));
+    if !trust::is_sha(&s.hash) {
+        return Err(bad("hash", "not a SHA-256 (64 hex digits)".into()));
+    }
+    if s.shards == 0 || s.shards > MAX_SHARDS {
+        return Err(bad(
+            "shards",
+            format!("{}, need 1 to {MAX_SHARDS}", s.shards),
+        ));
+    }
+    if s.shard == 0 || s.shard > s.shards {
+        return Err(bad("shard", format!("{}, need 1 to {}", s.shard, s.shards)));
+    }
+    trust::check_plan(file, "plan", &s.plan)?;
+    if s.plan.hash != s.hash {
+        return Err(bad("hash", "not the hash of its plan".into()));
+    }
+    let want = shard_range(s.shard, s.shards, s.plan.points);
+    if (s.first, s.end) != (want.start, want.end) {
+        return Err(bad(
+            "first",
+            format!(
+                "block {}…{}, shard {}/{} of {} points is {}…{}",
+                s.first, s.end, s.shard, s.shards, s.plan.points, want.start, want.end
+            ),
+        ));
+    }
+    if s.points.len() != want.len() {
+        return Err(bad(
+            "points",
+            format!("{} points, its block has {}", s.points.len(), want.len()),
+        ));
+    }
+    if !trust::is_sha(&s.points_sha256) || trust::content_sha(&s.points) != s.points_sha256 {
+        return Err(bad(
+            "points_sha256",
+            "the points do not match their content hash (the file was edited or damaged)".into(),
+        ));
+    }
+    let mut header: Option<&Vec<String>> = None;
+    for (k, (p, index)) in s.points.iter().zip(want).enumerate() {
+        let values = grid_values(&s.plan, index);
+        let expect = trust::Expect {
+            index,
+            values: &values,
+            hash: &s.hash,
+            orbit: s.plan.analysis == "orbit",
+        };
+        trust::check_point(file, &format!("points[{k}]"), p, &expect)?;
+        match header {
+            Some(h) if !p.header.is_empty() && h != &p.header => {
+                return Err(bad(
+                    &format!("points[{k}].header"),
+                    "other columns than the points before".into(),
+                ))
+            }
+            None if !p.header.is_empty() => header = Some(&p.header),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// The analysis's columns of every shard (of its points that have rows) are the same.
+fn same_columns(shards: &[(String, ShardFile)]) -> Result<(), ConfigError> {
+    let first_header = |s: &ShardFile| {
+        s.points
+            .iter()
+            .find(|p| !p.header.is_empty())
+            .map(|p| p.header.clone())
+    };
+    let mut seen: Option<(&str, Vec<String>)> = None;
+    for (name, s) in shards {
+        let Some(h) = first_header(s) else { continue };
+        match &seen {
+            Some((other, h0)) if *h0 != h => {
+                return Err(ConfigError(format!(
+                    "{name}: points: the analysis's columns differ from those of {other}"
+                )))
+            }
+            Some(_) => {}
+            None => seen = Some((name, h)),
+        }
+    }
+    Ok(())
 }
 
 /// `rotordyn merge DIR`.
@@ -164,6 +260,7 @@ pub fn run(cli: &Cli, args: &MergeArgs) -> Result<()> {
         }
         points.extend(s.points.iter().cloned());
     }
+    same_columns(&shards)?;
     crate::output::start_run(dir, "study", &[]);
     let meta = finish(dir, &plan, &points)?;
     let failed: Vec<String> = points

@@ -10,6 +10,7 @@ pub mod merge;
 pub mod point;
 pub mod spec;
 pub mod summary;
+pub mod trust;
 
 use crate::cli::Cli;
 use crate::config::{self, ConfigError};
@@ -19,7 +20,6 @@ use files::{finish, shard_name, shard_range, Plan, PlanKey, ShardFile, Stream, S
 use indicatif::ProgressBar;
 use point::{Invocation, PointOutcome, PointResult};
 use rotordyn::analysis::observe::{Flow, Progress, StopOn};
-use sha2::{Digest, Sha256};
 use spec::Study;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -39,7 +39,10 @@ pub struct StudyArgs {
     pub resume: bool,
 }
 
-/// Parses `i/N` (1 ≤ i ≤ N).
+/// The most shards a study may be cut into.
+pub const MAX_SHARDS: usize = 100_000;
+
+/// Parses `i/N` (1 ≤ i ≤ N ≤ [`MAX_SHARDS`]).
 pub fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
     let bad = |why: &str| {
         ConfigError(format!(
@@ -60,8 +63,8 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
     if n == 0 || i == 0 || i > n {
         return Err(bad("out of range"));
     }
-    if n > 100_000 {
-        return Err(bad("N is above 100000"));
+    if n > MAX_SHARDS {
+        return Err(bad(&format!("N is above {MAX_SHARDS}")));
     }
     Ok((i, n))
 }
@@ -70,12 +73,7 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
 /// (analysis, options, command line, varied keys and values) and the merged configuration.
 pub fn plan(study: &Study, table: &toml::Table) -> Result<Plan> {
     let config = serde_json::to_value(table)?;
-    let canonical = serde_json::to_string(&serde_json::json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "study": study.to_json(),
-        "config": config,
-    }))?;
-    let hash = format!("{:x}", Sha256::digest(canonical.as_bytes()));
+    let hash = trust::study_hash(env!("CARGO_PKG_VERSION"), &study.to_json(), &config);
     Ok(Plan {
         version: env!("CARGO_PKG_VERSION").to_string(),
         hash,
@@ -172,8 +170,13 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
     for index in 0..total {
         preflight(&study, table, &inv, out, index)?;
     }
-    let plan = plan(&study, table)?;
     let range = shard.map_or(0..total, |(i, n)| shard_range(i, n, total));
+    let plan = plan(&study, table)?;
+    let kept = if args.resume {
+        driver::kept_points(&study, out, range.clone(), &plan.hash)?
+    } else {
+        Default::default()
+    };
     prepare_folder(cli, shard.is_none(), total)?;
     let job = driver::Job {
         study: &study,
@@ -181,7 +184,7 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
         inv: &inv,
         out,
         hash: &plan.hash,
-        resume: args.resume,
+        kept: &kept,
     };
     let ran = run_range(cli, &job, &plan, range.clone(), shard.is_none())?;
     let interrupted = match ran.end {
@@ -341,6 +344,7 @@ fn write_results(
                 end: range.end,
                 plan: plan.clone(),
                 points: done.to_vec(),
+                points_sha256: trust::content_sha(done),
             };
             let path = out.join(shard_name(i, n));
             crate::output::write_atomic(&path, serde_json::to_string(&file)?.as_bytes())?;

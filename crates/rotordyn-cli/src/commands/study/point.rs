@@ -7,6 +7,7 @@
 //! study down), and a point folder that holds exactly what the command writes.
 
 use super::spec::{set_arg, Analysis, Study};
+use crate::config::ConfigError;
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -203,16 +204,82 @@ pub fn run(
         wall_s,
         hash: hash.to_string(),
     };
-    crate::output::write_atomic(&record, serde_json::to_string(&result)?.as_bytes())?;
+    crate::output::write_atomic(&record, record_text(&result)?.as_bytes())?;
     Ok(Ran::Done(Box::new(result)))
 }
 
+/// What `point.json` holds: the point's result and the SHA-256 of its JSON
+/// ([`content_sha`](super::trust::content_sha)), which `--resume` checks it against.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Record {
+    result: PointResult,
+    sha256: String,
+}
+
+/// The text of `point.json` for `result`: the result with its content hash.
+pub fn record_text(result: &PointResult) -> Result<String> {
+    let record = Record {
+        result: result.clone(),
+        sha256: super::trust::content_sha(result),
+    };
+    Ok(serde_json::to_string(&record)?)
+}
+
 /// The finished result of point `index` of the study `hash` recorded in its folder, if any and
-/// successful (what `--resume` keeps).
-pub fn recorded(out: &Path, index: usize, hash: &str) -> Option<PointResult> {
-    let text = std::fs::read_to_string(folder(out, index).join(POINT_FILE)).ok()?;
-    let r: PointResult = serde_json::from_str(&text).ok()?;
-    (r.hash == hash && r.study_index == index && r.outcome == PointOutcome::Ok).then_some(r)
+/// successful (what `--resume` keeps): `None` without a record, for a point of another study
+/// (another hash) and for a failed point, which run again. A record that is not one, does not
+/// match its content hash or does not describe point `index` of `study` is the user's error
+/// (exit 2) naming the file and the field.
+pub fn recorded(
+    study: &Study,
+    out: &Path,
+    index: usize,
+    hash: &str,
+) -> Result<Option<PointResult>, ConfigError> {
+    let path = folder(out, index).join(POINT_FILE);
+    let shown = path.display().to_string();
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(ConfigError(format!("{shown}: cannot read it: {e}"))),
+    };
+    let r = parse_record(&shown, &text)?;
+    if r.hash != hash || r.outcome != PointOutcome::Ok {
+        return Ok(None);
+    }
+    let values = study.values(index);
+    let want = super::trust::Expect {
+        index,
+        values: &values,
+        hash,
+        orbit: study.analysis == Analysis::Orbit,
+    };
+    super::trust::check_point(&shown, "result", &r, &want)?;
+    Ok(Some(r))
+}
+
+/// The result in the text of a `point.json` (`file`, for messages), checked against its
+/// content hash.
+fn parse_record(file: &str, text: &str) -> Result<PointResult, ConfigError> {
+    let redo = "remove it to run the point again, or run without --resume";
+    let mut de = serde_json::Deserializer::from_str(text);
+    let record: Record = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let field = e.path().to_string();
+        ConfigError(format!(
+            "{file}: not a point record: {field}: {}; {redo}",
+            e.inner()
+        ))
+    })?;
+    let fits = super::trust::is_sha(&record.sha256)
+        && super::trust::content_sha(&record.result) == record.sha256;
+    if !fits {
+        return Err(ConfigError(format!(
+            "{file}: sha256: the result does not match its content hash (the file was edited \
+             or damaged); {redo}"
+        )));
+    }
+    Ok(record.result)
 }
 
 /// The orbit's spectral lines (`orbit_X_lines.csv` or `orbit_X_qp_lines.csv`) in a point folder.

@@ -514,3 +514,207 @@ fn an_orbit_study_has_the_spectral_lines_as_rows_and_the_p2p_in_its_summary() {
         largest
     );
 }
+
+/// A study file varying `keys` (name, number of values) over ranges, of `analysis`.
+fn grid_study(analysis: &str, options: &str, keys: &[(&str, usize)]) -> String {
+    let mut text = format!("[study]\nanalysis = \"{analysis}\"\n{options}[study.vary]\n");
+    for (k, n) in keys {
+        text.push_str(&format!(
+            "\"{k}\" = {{ from = 1.0, to = 2.0, points = {n} }}\n"
+        ));
+    }
+    text
+}
+
+#[test]
+fn a_grid_beyond_the_limit_is_refused_before_anything_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let keys = [
+        "rotor.disk_mass_kg",
+        "excitation.spin_bar",
+        "damping.coefficient_n_s_m",
+        "rotor.shaft_length_m",
+    ];
+    // 65536⁴ = 2^64 points wrapped to 0 before; 1000³ = 10^9 was not refused
+    let cases = [
+        keys.map(|k| (k, 65_536)).to_vec(),
+        keys[..3].iter().map(|k| (*k, 1000)).collect(),
+    ];
+    for (i, grid) in cases.iter().enumerate() {
+        let file = format!("g{i}.toml");
+        std::fs::write(p.join(&file), grid_study("modes", "", grid)).unwrap();
+        let t0 = std::time::Instant::now();
+        let (code, err) = fails(&["study", &file, "--out", "o"], p);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            t0.elapsed().as_secs() < 10,
+            "the refusal took {:?}",
+            t0.elapsed()
+        );
+        assert!(
+            err.contains("study.vary") && err.contains("more than the limit of 1000000"),
+            "{err}"
+        );
+        for (k, n) in grid {
+            assert!(
+                err.contains(&format!("study.vary.\"{k}\" ({n} values)")),
+                "{err}"
+            );
+        }
+        assert!(!p.join("o").exists(), "something was written");
+    }
+    // the limit itself is a grid: one shard of it runs, checking only its own first point
+    let limit = [(keys[0], 1000), (keys[1], 1000)];
+    std::fs::write(p.join("l.toml"), grid_study("modes", "", &limit)).unwrap();
+    let out = ok(
+        &[
+            "study",
+            "l.toml",
+            "--out",
+            "l",
+            "--shard",
+            "1/100000",
+            "--no-precheck",
+            "--quiet",
+        ],
+        p,
+    );
+    assert!(out.contains("study points 0…9 of 1000000"), "{out}");
+    assert!(out.contains("10 done"), "{out}");
+}
+
+#[test]
+fn every_list_is_limited_to_100000_values() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let many = |n: usize| vec!["2.0"; n].join(", ");
+    let cases = [
+        (
+            format!(
+                "[study]\nanalysis = \"modes\"\n[study.vary]\n\"rotor.disk_mass_kg\" = [{}]\n",
+                (0..100_001)
+                    .map(|i| format!("{}.0", 8 + i))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            "study.vary.\"rotor.disk_mass_kg\": 100001 values, more than the limit of 100000",
+        ),
+        (
+            grid_study("modes", "", &[("rotor.disk_mass_kg", 100_001)]),
+            "study.vary.\"rotor.disk_mass_kg\".points: must be between 1 and 100000",
+        ),
+        (
+            format!(
+                "[study]\nanalysis = \"sweep\"\n[study.options]\nomega_bars = [{}]\n",
+                many(100_001)
+            ),
+            "study.options.omega_bars: 100001 values, more than the limit of 100000",
+        ),
+    ];
+    for (i, (text, want)) in cases.iter().enumerate() {
+        let file = format!("l{i}.toml");
+        std::fs::write(p.join(&file), text).unwrap();
+        let (code, err) = fails(&["study", &file, "--out", "o"], p);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(want), "{want}: {err}");
+        assert!(!p.join("o").exists());
+    }
+    // --omega-bars on the command line (two arguments: one may hold only 128 KiB)
+    let half = vec!["2"; 50_000].join(",");
+    let rest = |n: usize| vec!["2"; n].join(",");
+    for cmd in [&["sweep"][..], &["frc", "--method", "qp"], &["resonances"]] {
+        let mut args: Vec<&str> = vec!["--out", "o"];
+        args.extend(cmd);
+        let over = rest(50_001);
+        args.extend(["--omega-bars", &half, "--omega-bars", &over]);
+        let (code, err) = fails(&args, p);
+        assert_eq!(code, 2, "{cmd:?}: {err}");
+        assert!(
+            err.contains("--omega-bars: 100001 values, more than the limit of 100000"),
+            "{cmd:?}: {err}"
+        );
+        assert!(!p.join("o").exists());
+    }
+    // 100000 pass the limit (and meet the next check)
+    let full = rest(50_000);
+    let (code, err) = fails(
+        &[
+            "--out",
+            "o",
+            "frc",
+            "--method",
+            "qp",
+            "--from",
+            "1",
+            "--omega-bars",
+            &half,
+            "--omega-bars",
+            &full,
+        ],
+        p,
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("give either --omega-bars or --from/--to"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_precheck_says_how_far_it_got_and_can_be_left_to_the_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(
+        p.join("g.toml"),
+        grid_study("modes", "", &[("rotor.disk_mass_kg", 50)]),
+    )
+    .unwrap();
+    let run = |extra: &[&str], every: &str| {
+        let mut args = vec!["study", "g.toml", "--out", "o", "--shard", "1/50"];
+        args.extend(extra);
+        let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+            .args(&args)
+            .env("ROTORDYN_PRECHECK_EVERY_MS", every)
+            .current_dir(p)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stderr).to_string()
+    };
+    // a line as often as asked (here after every point), none when quick
+    let err = run(&[], "0");
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("study: checking the points before running: "))
+        .collect();
+    assert_eq!(lines.len(), 50, "{err}");
+    assert!(lines[49].contains("50 of 50"), "{err}");
+    assert!(!run(&[], "60000").contains("checking the points"));
+    assert!(!run(&["--quiet"], "0").contains("checking the points"));
+    assert!(run(&["--no-precheck"], "0").contains("checking the points before running: 1 of 1"));
+
+    // skipped, a point the model refuses stops the study when it comes, exit 2 naming it
+    std::fs::write(
+        p.join("b.toml"),
+        "[study]\nanalysis = \"modes\"\n[study.vary]\n\"bearing.ball_count\" = [7, 8, 40]\n",
+    )
+    .unwrap();
+    let (code, err) = fails(&["study", "b.toml", "--out", "b", "--quiet"], p);
+    assert_eq!(code, 2, "{err}");
+    assert!(!p.join("b").exists(), "the pre-check let something run");
+    let (code, err) = fails(
+        &["study", "b.toml", "--out", "b", "--quiet", "--no-precheck"],
+        p,
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("study point 2 (bearing.ball_count = 40)"),
+        "{err}"
+    );
+    assert!(p.join("b/points/000001/point.json").is_file());
+}

@@ -37,6 +37,11 @@ pub struct StudyArgs {
     /// the others.
     #[arg(long)]
     pub resume: bool,
+    /// Check only the first point (of the shard's block) before running, not every point of
+    /// the study: each other point is checked by its own command when it runs, and one it
+    /// refuses stops the study then (exit 2).
+    #[arg(long)]
+    pub no_precheck: bool,
 }
 
 /// The most shards a study may be cut into.
@@ -166,11 +171,14 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
     let inv = invocation(cli);
     let out = &cli.out;
     let total = study.len();
-    // every point of the whole study, so that every shard of a bad study fails alike, at once
-    for index in 0..total {
-        preflight(&study, table, &inv, out, index)?;
-    }
     let range = shard.map_or(0..total, |(i, n)| shard_range(i, n, total));
+    let checks = if args.no_precheck {
+        range.start..range.end.min(range.start + 1)
+    } else {
+        // every point of the whole study, so that every shard of a bad study fails alike
+        0..total
+    };
+    precheck(cli, &study, table, &inv, checks)?;
     let plan = plan(&study, table)?;
     let kept = if args.resume {
         driver::kept_points(&study, out, range.clone(), &plan.hash)?
@@ -203,6 +211,43 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
         interrupted,
     };
     say_how_it_ended(cli, &plan, &end, &ran.done, &written)
+}
+
+/// How often (ms) the pre-check says how far it got, when it lasts; the environment variable
+/// `ROTORDYN_PRECHECK_EVERY_MS` sets another interval (the tests' knob, for a line per point).
+const PRECHECK_EVERY_MS: u64 = 2000;
+
+/// Checks the points `indices` before anything runs ([`preflight`]); unless `--quiet`, a line
+/// on standard error every [`PRECHECK_EVERY_MS`] while it lasts (nothing when it is quick).
+fn precheck(
+    cli: &Cli,
+    study: &Study,
+    table: &toml::Table,
+    inv: &Invocation,
+    indices: std::ops::Range<usize>,
+) -> Result<()> {
+    let every = std::time::Duration::from_millis(
+        std::env::var("ROTORDYN_PRECHECK_EVERY_MS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(PRECHECK_EVERY_MS),
+    );
+    let t0 = std::time::Instant::now();
+    let mut last = t0;
+    let n = indices.len();
+    for (k, index) in indices.enumerate() {
+        preflight(study, table, inv, &cli.out, index)?;
+        if !cli.quiet && last.elapsed() >= every {
+            last = std::time::Instant::now();
+            eprintln!(
+                "study: checking the points before running: {} of {n} ({:.0} s; --no-precheck \
+                 checks each as it runs instead)",
+                k + 1,
+                t0.elapsed().as_secs_f64()
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The global options every point's command is given: `--config`, the `--set`s, `--threads`.

@@ -324,8 +324,8 @@ pub fn grid_check(
 }
 
 /// The most values one list may hold, wherever it is given: `--omega-bars` (of `sweep`,
-/// `resonances`, `report` and `frc --method qp`, and the bindings' `omega_bars=`, which go
-/// through the same plan), a list in a study's `[study.options]` and a `[study.vary]` list or
+/// `resonances` and `frc --method qp`, and the bindings' `omega_bars=`, which go through the
+/// same plan), a list in a study's `[study.options]` and a `[study.vary]` list or
 /// range. As many as `--points` may ask for.
 pub const MAX_LIST: usize = 100_000;
 

@@ -707,3 +707,22 @@ fn fuzzed_checkpoints_resume_or_are_refused_by_name() {
     }
     assert!(refusals > 15, "{refusals} refusals");
 }
+
+#[test]
+fn merge_of_one_shard_of_100000_lists_twenty_missing_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
+    ok(
+        &[
+            "study", "m.toml", "--out", "sh", "--shard", "1/100000", "--quiet",
+        ],
+        p,
+    );
+    let err = refused(&["merge", "sh"], p, "sh", &["missing shard(s) of 100000"]);
+    assert!(
+        err.contains("21 (shard-0021-of-100000.json), … (99979 more)"),
+        "{err}"
+    );
+    assert!(err.len() < 2000, "{} bytes of message", err.len());
+}

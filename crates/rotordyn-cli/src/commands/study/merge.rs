@@ -159,6 +159,68 @@ fn same_columns(shards: &[(String, ShardFile)]) -> Result<(), ConfigError> {
     Ok(())
 }
 
+/// The most missing shards a message lists by name.
+const LISTED: usize = 20;
+
+/// Every shard `1…n` of the study is there exactly once (`by_index`: the files of each index);
+/// otherwise the missing, duplicated and out-of-range ones, and what to do.
+fn check_complete(
+    dir: &Path,
+    n: usize,
+    by_index: &BTreeMap<usize, Vec<&str>>,
+) -> Result<(), ConfigError> {
+    let missing: Vec<usize> = (1..=n).filter(|i| !by_index.contains_key(i)).collect();
+    // a long list is cut: N may be 100,000
+    let mut shown: Vec<String> = missing
+        .iter()
+        .take(LISTED)
+        .map(|&i| format!("{i} ({})", shard_name(i, n)))
+        .collect();
+    if missing.len() > LISTED {
+        shown.push(format!("… ({} more)", missing.len() - LISTED));
+    }
+    let duplicates: Vec<String> = by_index
+        .iter()
+        .filter(|(_, f)| f.len() > 1)
+        .map(|(i, f)| format!("{i} ({})", f.join(", ")))
+        .collect();
+    let out_of_range: Vec<String> = by_index
+        .iter()
+        .filter(|(i, _)| **i == 0 || **i > n)
+        .map(|(i, f)| format!("{i} ({})", f.join(", ")))
+        .collect();
+    if !missing.is_empty() || !duplicates.is_empty() || !out_of_range.is_empty() {
+        let mut parts = Vec::new();
+        if !missing.is_empty() {
+            parts.push(format!("missing shard(s) of {n}: {}", shown.join(", ")));
+        }
+        if !duplicates.is_empty() {
+            parts.push(format!("duplicate shard(s): {}", duplicates.join("; ")));
+        }
+        if !out_of_range.is_empty() {
+            parts.push(format!(
+                "shard(s) outside 1…{n}: {}",
+                out_of_range.join("; ")
+            ));
+        }
+        if !missing.is_empty() {
+            parts.push(format!(
+                "run each with `rotordyn study FILE --out {} --shard i/{n}`",
+                dir.display()
+            ));
+        }
+        if !duplicates.is_empty() || !out_of_range.is_empty() {
+            parts.push("remove the extra files".to_string());
+        }
+        return Err(ConfigError(format!(
+            "{}: cannot merge: {}",
+            dir.display(),
+            parts.join("; ")
+        )));
+    }
+    Ok(())
+}
+
 /// `rotordyn merge DIR`.
 pub fn run(cli: &Cli, args: &MergeArgs) -> Result<()> {
     let dir = &args.dir;
@@ -201,49 +263,7 @@ pub fn run(cli: &Cli, args: &MergeArgs) -> Result<()> {
         }
         by_index.entry(s.shard).or_default().push(name);
     }
-    let missing: Vec<String> = (1..=n)
-        .filter(|i| !by_index.contains_key(i))
-        .map(|i| format!("{i} ({})", shard_name(i, n)))
-        .collect();
-    let duplicates: Vec<String> = by_index
-        .iter()
-        .filter(|(_, f)| f.len() > 1)
-        .map(|(i, f)| format!("{i} ({})", f.join(", ")))
-        .collect();
-    let out_of_range: Vec<String> = by_index
-        .iter()
-        .filter(|(i, _)| **i == 0 || **i > n)
-        .map(|(i, f)| format!("{i} ({})", f.join(", ")))
-        .collect();
-    if !missing.is_empty() || !duplicates.is_empty() || !out_of_range.is_empty() {
-        let mut parts = Vec::new();
-        if !missing.is_empty() {
-            parts.push(format!("missing shard(s) of {n}: {}", missing.join(", ")));
-        }
-        if !duplicates.is_empty() {
-            parts.push(format!("duplicate shard(s): {}", duplicates.join("; ")));
-        }
-        if !out_of_range.is_empty() {
-            parts.push(format!(
-                "shard(s) outside 1…{n}: {}",
-                out_of_range.join("; ")
-            ));
-        }
-        if !missing.is_empty() {
-            parts.push(format!(
-                "run each with `rotordyn study FILE --out {} --shard i/{n}`",
-                dir.display()
-            ));
-        }
-        if !duplicates.is_empty() || !out_of_range.is_empty() {
-            parts.push("remove the extra files".to_string());
-        }
-        return Err(user(format!(
-            "{}: cannot merge: {}",
-            dir.display(),
-            parts.join("; ")
-        )));
-    }
+    check_complete(dir, n, &by_index)?;
     // each shard whole: its block of the canonical order, every point once
     let mut points = Vec::new();
     for (name, s) in &shards {

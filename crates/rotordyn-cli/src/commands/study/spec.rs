@@ -290,6 +290,57 @@ fn number(key: &str, v: &Value) -> Result<f64, ConfigError> {
     Ok(x)
 }
 
+/// The values of a range `{ from, to, points }` of `study.vary` (`name`): `points` evenly
+/// spaced from `from` to `to`, 1 … [`MAX_LIST`] of them.
+fn range_values(name: &str, t: &toml::Table) -> Result<Vec<f64>, ConfigError> {
+    for k in t.keys() {
+        if !["from", "to", "points"].contains(&k.as_str()) {
+            return Err(err(format!(
+                "{name}.{k}: unknown key; a range is {{ from, to, points }}"
+            )));
+        }
+    }
+    let field = |k: &str| {
+        t.get(k).ok_or_else(|| {
+            err(format!(
+                "{name}.{k}: missing; a range is {{ from, to, points }}"
+            ))
+        })
+    };
+    let from = number(&format!("{name}.from"), field("from")?)?;
+    let to = number(&format!("{name}.to"), field("to")?)?;
+    let points = match field("points")? {
+        Value::Integer(n) if *n >= 1 && *n as u64 <= MAX_LIST as u64 => *n as usize,
+        Value::Integer(n) => {
+            return Err(err(format!(
+                "{name}.points: must be between 1 and {MAX_LIST}, got {n}"
+            )))
+        }
+        other => {
+            return Err(err(format!(
+                "{name}.points: must be an integer, got {} `{other}`",
+                other.type_str()
+            )))
+        }
+    };
+    if points == 1 && from != to {
+        return Err(err(format!(
+            "{name}.points: 1 point needs from = to, got from = {from}, to = {to}"
+        )));
+    }
+    Ok((0..points)
+        .map(|i| {
+            if points == 1 {
+                from
+            } else {
+                from + (to - from) * i as f64 / (points - 1) as f64
+            }
+        })
+        .collect())
+}
+
+/// One `[study.vary]` entry: the key (a numeric configuration key, or an element of an array
+/// key) and its values (a list of at most [`MAX_LIST`], or a range), checked.
 fn parse_vary(key: &str, value: &Value, base: &toml::Table) -> Result<Vary, ConfigError> {
     let name = vary_key(key);
     // `path[i]`: one element of an array key
@@ -343,52 +394,7 @@ fn parse_vary(key: &str, value: &Value, base: &toml::Table) -> Result<Vary, Conf
                 .map(|(i, v)| number(&format!("{name}[{i}]"), v))
                 .collect::<Result<_, _>>()?
         }
-        Value::Table(t) => {
-            for k in t.keys() {
-                if !["from", "to", "points"].contains(&k.as_str()) {
-                    return Err(err(format!(
-                        "{name}.{k}: unknown key; a range is {{ from, to, points }}"
-                    )));
-                }
-            }
-            let field = |k: &str| {
-                t.get(k).ok_or_else(|| {
-                    err(format!(
-                        "{name}.{k}: missing; a range is {{ from, to, points }}"
-                    ))
-                })
-            };
-            let from = number(&format!("{name}.from"), field("from")?)?;
-            let to = number(&format!("{name}.to"), field("to")?)?;
-            let points = match field("points")? {
-                Value::Integer(n) if *n >= 1 && *n as u64 <= MAX_LIST as u64 => *n as usize,
-                Value::Integer(n) => {
-                    return Err(err(format!(
-                        "{name}.points: must be between 1 and {MAX_LIST}, got {n}"
-                    )))
-                }
-                other => {
-                    return Err(err(format!(
-                        "{name}.points: must be an integer, got {} `{other}`",
-                        other.type_str()
-                    )))
-                }
-            };
-            if points == 1 && from != to {
-                return Err(err(format!(
-                    "{name}.points: 1 point needs from = to, got from = {from}, to = {to}"
-                )));
-            }
-            (0..points)
-                .map(|i| {
-                    if points == 1 {
-                        from
-                    } else {
-                        from + (to - from) * i as f64 / (points - 1) as f64
-                    }
-                })
-                .collect()
-        }
+        Value::Table(t) => range_values(&name, t)?,
         other => {
             return Err(err(format!(
                 "{name}: must be a list of numbers or {{ from, to, points }}, got {} `{other}`",

@@ -726,3 +726,23 @@ fn merge_of_one_shard_of_100000_lists_twenty_missing_ones() {
     );
     assert!(err.len() < 2000, "{} bytes of message", err.len());
 }
+
+#[test]
+fn text_after_a_record_or_a_shard_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    two_shards(p);
+    copy_dir(&p.join("pristine"), &p.join("tail"));
+    let file = p.join("tail").join(SHARD1);
+    let mut text = std::fs::read_to_string(&file).unwrap();
+    text.push_str("{\"kind\":1}");
+    std::fs::write(&file, text).unwrap();
+    refused(&["merge", "tail"], p, "tail", &[SHARD1, "text after it"]);
+    std::fs::remove_dir_all(p.join("o")).ok();
+    finished_study(p);
+    let record = p.join(RECORD);
+    let mut text = std::fs::read_to_string(&record).unwrap();
+    text.push_str(" x");
+    std::fs::write(&record, text).unwrap();
+    refused(RESUME, p, "o", &[RECORD, "text after the record"]);
+}

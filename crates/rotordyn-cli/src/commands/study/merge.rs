@@ -56,6 +56,8 @@ fn read_shards(dir: &Path) -> Result<Vec<(String, ShardFile)>> {
                 let field = e.path().to_string();
                 user(format!("{shown}: not a shard file: {field}: {}", e.inner()))
             })?;
+            de.end()
+                .map_err(|e| user(format!("{shown}: not a shard file: text after it: {e}")))?;
             if shard.kind != SHARD_KIND {
                 return Err(user(format!(
                     "{shown}: not a shard file (kind `{}`)",

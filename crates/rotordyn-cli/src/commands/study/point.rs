@@ -271,6 +271,11 @@ fn parse_record(file: &str, text: &str) -> Result<PointResult, ConfigError> {
             e.inner()
         ))
     })?;
+    de.end().map_err(|e| {
+        ConfigError(format!(
+            "{file}: not a point record: text after the record: {e}; {redo}"
+        ))
+    })?;
     let fits = super::trust::is_sha(&record.sha256)
         && super::trust::content_sha(&record.result) == record.sha256;
     if !fits {

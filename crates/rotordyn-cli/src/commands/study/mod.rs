@@ -10,6 +10,7 @@ pub mod merge;
 pub mod point;
 pub mod spec;
 pub mod summary;
+pub mod trust;
 
 use crate::cli::Cli;
 use crate::config::{self, ConfigError};
@@ -19,7 +20,6 @@ use files::{finish, shard_name, shard_range, Plan, PlanKey, ShardFile, Stream, S
 use indicatif::ProgressBar;
 use point::{Invocation, PointOutcome, PointResult};
 use rotordyn::analysis::observe::{Flow, Progress, StopOn};
-use sha2::{Digest, Sha256};
 use spec::Study;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -37,9 +37,17 @@ pub struct StudyArgs {
     /// the others.
     #[arg(long)]
     pub resume: bool,
+    /// Check only the first point (of the shard's block) before running, not every point of
+    /// the study: each other point is checked by its own command when it runs, and one it
+    /// refuses stops the study then (exit 2).
+    #[arg(long)]
+    pub no_precheck: bool,
 }
 
-/// Parses `i/N` (1 ≤ i ≤ N).
+/// The most shards a study may be cut into.
+pub const MAX_SHARDS: usize = 100_000;
+
+/// Parses `i/N` (1 ≤ i ≤ N ≤ [`MAX_SHARDS`]).
 pub fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
     let bad = |why: &str| {
         ConfigError(format!(
@@ -60,8 +68,8 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
     if n == 0 || i == 0 || i > n {
         return Err(bad("out of range"));
     }
-    if n > 100_000 {
-        return Err(bad("N is above 100000"));
+    if n > MAX_SHARDS {
+        return Err(bad(&format!("N is above {MAX_SHARDS}")));
     }
     Ok((i, n))
 }
@@ -70,12 +78,7 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
 /// (analysis, options, command line, varied keys and values) and the merged configuration.
 pub fn plan(study: &Study, table: &toml::Table) -> Result<Plan> {
     let config = serde_json::to_value(table)?;
-    let canonical = serde_json::to_string(&serde_json::json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "study": study.to_json(),
-        "config": config,
-    }))?;
-    let hash = format!("{:x}", Sha256::digest(canonical.as_bytes()));
+    let hash = trust::study_hash(env!("CARGO_PKG_VERSION"), &study.to_json(), &config);
     Ok(Plan {
         version: env!("CARGO_PKG_VERSION").to_string(),
         hash,
@@ -168,12 +171,20 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
     let inv = invocation(cli);
     let out = &cli.out;
     let total = study.len();
-    // every point of the whole study, so that every shard of a bad study fails alike, at once
-    for index in 0..total {
-        preflight(&study, table, &inv, out, index)?;
-    }
-    let plan = plan(&study, table)?;
     let range = shard.map_or(0..total, |(i, n)| shard_range(i, n, total));
+    let checks = if args.no_precheck {
+        range.start..range.end.min(range.start + 1)
+    } else {
+        // every point of the whole study, so that every shard of a bad study fails alike
+        0..total
+    };
+    precheck(cli, &study, table, &inv, checks)?;
+    let plan = plan(&study, table)?;
+    let kept = if args.resume {
+        driver::kept_points(&study, out, range.clone(), &plan.hash)?
+    } else {
+        Default::default()
+    };
     prepare_folder(cli, shard.is_none(), total)?;
     let job = driver::Job {
         study: &study,
@@ -181,7 +192,7 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
         inv: &inv,
         out,
         hash: &plan.hash,
-        resume: args.resume,
+        kept: &kept,
     };
     let ran = run_range(cli, &job, &plan, range.clone(), shard.is_none())?;
     let interrupted = match ran.end {
@@ -200,6 +211,43 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
         interrupted,
     };
     say_how_it_ended(cli, &plan, &end, &ran.done, &written)
+}
+
+/// How often (ms) the pre-check says how far it got, when it lasts; the environment variable
+/// `ROTORDYN_PRECHECK_EVERY_MS` sets another interval (the tests' knob, for a line per point).
+const PRECHECK_EVERY_MS: u64 = 2000;
+
+/// Checks the points `indices` before anything runs ([`preflight`]); unless `--quiet`, a line
+/// on standard error every [`PRECHECK_EVERY_MS`] while it lasts (nothing when it is quick).
+fn precheck(
+    cli: &Cli,
+    study: &Study,
+    table: &toml::Table,
+    inv: &Invocation,
+    indices: std::ops::Range<usize>,
+) -> Result<()> {
+    let every = std::time::Duration::from_millis(
+        std::env::var("ROTORDYN_PRECHECK_EVERY_MS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(PRECHECK_EVERY_MS),
+    );
+    let t0 = std::time::Instant::now();
+    let mut last = t0;
+    let n = indices.len();
+    for (k, index) in indices.enumerate() {
+        preflight(study, table, inv, &cli.out, index)?;
+        if !cli.quiet && last.elapsed() >= every {
+            last = std::time::Instant::now();
+            eprintln!(
+                "study: checking the points before running: {} of {n} ({:.0} s; --no-precheck \
+                 checks each as it runs instead)",
+                k + 1,
+                t0.elapsed().as_secs_f64()
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The global options every point's command is given: `--config`, the `--set`s, `--threads`.
@@ -345,6 +393,7 @@ fn write_results(
                 end: range.end,
                 plan: plan.clone(),
                 points: done.to_vec(),
+                points_sha256: trust::content_sha(done),
             };
             let path = out.join(shard_name(i, n));
             crate::output::write_atomic(&path, serde_json::to_string(&file)?.as_bytes())?;

@@ -91,9 +91,25 @@ fn checked<T>(
     parse(&value.to_string()).map_err(|e| config_err(format!("{name}: {e}")))
 }
 
+/// Deepest nesting of lists and dicts accepted in an override value (the configuration's
+/// deepest key, `excitation.support_acceleration_m_s2`, is one list; 32 leaves room for any
+/// table a key path may take). A list that contains itself ends here too.
+const MAX_OVERRIDE_DEPTH: usize = 32;
+
+/// Most elements of one list (or entries of one dict) accepted in an override value: the
+/// tool's largest lists, `sweep.points` and `--points`, have at most 100,000 elements.
+const MAX_OVERRIDE_LEN: usize = 100_000;
+
 /// A Python value as a TOML value (for `overrides`): bool, int, float, str, list/tuple, dict,
-/// and NumPy scalars and arrays (through `tolist()`).
+/// and NumPy scalars and arrays (through `tolist()`). Nesting is bounded by
+/// [`MAX_OVERRIDE_DEPTH`] (so a self-referential list is an error, not a stack overflow) and
+/// each list and dict by [`MAX_OVERRIDE_LEN`]; errors name `key`.
 fn to_toml(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    to_toml_at(key, v, 0)
+}
+
+/// [`to_toml`] of a value nested `depth` lists or dicts deep.
+fn to_toml_at(key: &str, v: &Bound<'_, PyAny>, depth: usize) -> PyResult<toml::Value> {
     // bool first: a Python bool is also an int
     if let Ok(b) = v.cast::<PyBool>() {
         return Ok(toml::Value::Boolean(b.is_true()));
@@ -110,12 +126,27 @@ fn to_toml(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
     if let Ok(s) = v.cast::<PyString>() {
         return Ok(toml::Value::String(s.extract::<String>()?));
     }
-    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+    let nested = v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>();
+    if nested || v.is_instance_of::<PyDict>() {
+        if depth >= MAX_OVERRIDE_DEPTH {
+            return Err(config_err(format!(
+                "{key}: lists and dicts nested more than {MAX_OVERRIDE_DEPTH} deep (or one \
+                 that contains itself)"
+            )));
+        }
+        let len = v.len()?;
+        if len > MAX_OVERRIDE_LEN {
+            return Err(config_err(format!(
+                "{key}: a list or dict of {len} elements; at most {MAX_OVERRIDE_LEN}"
+            )));
+        }
+    }
+    if nested {
         let items: Vec<Bound<'_, PyAny>> = v.try_iter()?.collect::<PyResult<_>>()?;
         return Ok(toml::Value::Array(
             items
                 .iter()
-                .map(|x| to_toml(key, x))
+                .map(|x| to_toml_at(key, x, depth + 1))
                 .collect::<PyResult<_>>()?,
         ));
     }
@@ -125,15 +156,27 @@ fn to_toml(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
             let k: String = k
                 .extract()
                 .map_err(|_| config_err(format!("{key}: table keys must be strings")))?;
-            t.insert(k, to_toml(key, &x)?);
+            t.insert(k, to_toml_at(key, &x, depth + 1)?);
         }
         return Ok(toml::Value::Table(t));
     }
-    // NumPy arrays and scalars: as the Python values they stand for
+    // NumPy arrays and scalars: as the Python values they stand for (an array's size is
+    // checked before `tolist()` builds it)
     if v.hasattr("tolist")? {
+        if let Some(size) = v
+            .getattr("size")
+            .ok()
+            .and_then(|s| s.extract::<usize>().ok())
+        {
+            if size > MAX_OVERRIDE_LEN {
+                return Err(config_err(format!(
+                    "{key}: an array of {size} elements; at most {MAX_OVERRIDE_LEN}"
+                )));
+            }
+        }
         let plain = v.call_method0("tolist")?;
         if !plain.is(v) && !plain.hasattr("tolist")? {
-            return to_toml(key, &plain);
+            return to_toml_at(key, &plain, depth);
         }
     }
     // other integers (objects with __index__), then other numbers

@@ -459,3 +459,50 @@ def test_ctrl_c_interrupts_a_long_sweep_promptly(system):
     assert delay <= elapsed < delay + 5.0, f"KeyboardInterrupt after {elapsed:.1f} s"
     r = system.sweep(omega_bars=[0.5], direction="up")
     assert r["steady"].tolist() == [True]
+
+# --- hostile overrides ------------------------------------------------------------------------
+
+
+def test_a_self_referential_override_is_a_config_error():
+    """A list that contains itself is bounded by the nesting depth: a ConfigError naming the
+    key, not a stack overflow of the interpreter."""
+    loop = [1.0]
+    loop.append(loop)
+    with pytest.raises(rotordyn.ConfigError, match=r"^excitation\.support_acceleration_m_s2: .*nested more than 32 deep"):
+        rotordyn.System(overrides={"excitation.support_acceleration_m_s2": loop})
+    d = {}
+    d["a"] = d
+    with pytest.raises(rotordyn.ConfigError, match=r"^gravity: .*nested more than 32 deep"):
+        rotordyn.System(overrides={"gravity": d})
+
+
+@pytest.mark.parametrize("kind", ["list", "dict"])
+def test_a_20000_deep_override_is_a_config_error(kind):
+    deep = 0.0
+    for _ in range(20_000):
+        deep = [deep] if kind == "list" else {"a": deep}
+    with pytest.raises(rotordyn.ConfigError, match=r"^preload\.force_n: .*nested more than 32 deep"):
+        rotordyn.System(overrides={"preload.force_n": deep})
+
+
+def test_nesting_at_the_bound_reaches_the_key_checks():
+    # 32 levels convert (the configuration then refuses the value by its type, naming the key)
+    deep = 1.0
+    for _ in range(32):
+        deep = [deep]
+    with pytest.raises(rotordyn.ConfigError, match=r"^excitation\.support_acceleration_m_s2") as e:
+        rotordyn.System(overrides={"excitation.support_acceleration_m_s2": deep})
+    assert "nested" not in str(e.value)
+    with pytest.raises(rotordyn.ConfigError, match="nested more than 32 deep"):
+        rotordyn.System(overrides={"excitation.support_acceleration_m_s2": [deep]})
+
+
+def test_a_long_override_list_is_a_config_error():
+    key = "excitation.support_acceleration_m_s2"
+    for long in ([0.0] * 100_001, tuple([0.0] * 100_001), np.zeros(100_001), {str(i): 0 for i in range(100_001)}):
+        with pytest.raises(rotordyn.ConfigError, match=rf"^{key}: .*100001 elements; at most 100000"):
+            rotordyn.System(overrides={key: long})
+    # 100,000 elements convert; the key's own check then wants 5
+    with pytest.raises(rotordyn.ConfigError, match=rf"^{key}") as e:
+        rotordyn.System(overrides={key: [0.0] * 100_000})
+    assert "at most 100000" not in str(e.value)

@@ -194,8 +194,10 @@ pub struct FrcArgs {
     /// What is swept (ignored with --lock-ratio).
     #[arg(long, value_enum, default_value_t = FrcSweepArg::Frequency)]
     pub sweep: FrcSweepArg,
-    /// Both excitations with ω = r·Ω (r = p/q or a decimal), swept together in ω̄.
-    #[arg(long)]
+    /// Both excitations with ω = r·Ω (r = p/q or a decimal), swept together in ω̄. A value
+    /// with a leading `-` is taken as the value (`--lock-ratio -1` is refused by the ratio's
+    /// own check, naming the flag, not by the parser as an unknown argument).
+    #[arg(long, allow_hyphen_values = true)]
     pub lock_ratio: Option<String>,
     /// First value of the swept variable (ω̄, or Ω̄ for --sweep spin; default sweep.omega_bar_from).
     #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]

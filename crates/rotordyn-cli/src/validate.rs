@@ -138,7 +138,7 @@ pub const RULES: &[Rule] = &[
     // [rotor]
     real("rotor.shaft_length_m", Range::closed(1e-3, 100.0), "m, a rotor between 1 mm and 100 m"),
     real("rotor.shaft_diameter_m", Range::closed(1e-4, 10.0), "m"),
-    real("rotor.shaft_density_kg_m3", Range::closed(100.0, 1e5), "kg/m³, solid materials"),
+    real("rotor.shaft_density_kg_m3", Range::closed(500.0, 23_000.0), "kg/m³, the densities of solids: light woods ≈ 500 to osmium ≈ 22,590"),
     real("rotor.disk_position_m", Range::closed(0.0, 100.0), "m, between the bearings"),
     real("rotor.disk_mass_kg", Range::closed(1e-6, 1e6), "kg"),
     real("rotor.disk_diametral_inertia_kg_m2", Range::closed(1e-12, 1e6), "kg·m²"),

@@ -204,6 +204,27 @@ const IMPOSSIBLE: &[(&str, &str)] = &[
     ("campbell.spin_bar_to=0", "campbell.spin_bar_to"),
     ("campbell.points=1", "campbell.points"),
     ("rotor.shaft_lenght_m=1", "shaft_lenght_m"),
+    // issue 22: a shaft wider than the inner race it passes through (R1 = 16 mm)
+    ("rotor.shaft_diameter_m=0.04", "rotor.shaft_diameter_m"),
+    ("rotor.shaft_diameter_m=0.1", "rotor.shaft_diameter_m"),
+    // …one that leaves the inner ring a wall of 1 mm under the groove (< 0.2 dB = 2.3 mm)
+    ("rotor.shaft_diameter_m=0.030", "rotor.shaft_diameter_m"),
+    // a disk with Ip > 2 Id (no rigid body: perpendicular-axis theorem)
+    (
+        "rotor.disk_polar_inertia_kg_m2=0.3",
+        "rotor.disk_polar_inertia_kg_m2",
+    ),
+    (
+        "rotor.disk_polar_inertia_kg_m2=0.2001",
+        "rotor.disk_polar_inertia_kg_m2",
+    ),
+    // densities of no solid: 1e5 (beyond osmium) and 100 kg/m³ (below any wood)
+    ("rotor.shaft_density_kg_m3=1e5", "rotor.shaft_density_kg_m3"),
+    (
+        "rotor.shaft_density_kg_m3=23500",
+        "rotor.shaft_density_kg_m3",
+    ),
+    ("rotor.shaft_density_kg_m3=100", "rotor.shaft_density_kg_m3"),
 ];
 
 /// Numerical options: the command line before the flag, the flag, its bad values.
@@ -303,6 +324,12 @@ const OPTIONS: &[(&[&str], &str, &[&str])] = &[
         &["abc", "-1", "nan", "inf", "1e300"],
     ),
     (&["campbell"], "--points", &["abc", "-1", "0", "1", "1e9"]),
+    // issue 22: a negative ratio reaches the ratio's check (not clap's "unexpected argument")
+    (
+        &["frc"],
+        "--lock-ratio",
+        &["-1", "-0.5", "-1/2", "0", "1/0", "abc", "nan", "inf"],
+    ),
     (
         &["check"],
         "--threads",
@@ -469,6 +496,82 @@ fn legal_values_next_to_the_limits_are_accepted() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
+}
+
+/// Runs `rotordyn --quiet [--set s]… check` in `dir`: (exit status, standard error).
+fn check_with(sets: &[&str], dir: &Path) -> (Option<i32>, String) {
+    let mut args = vec!["--quiet"];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    args.push("check");
+    let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        .args(&args)
+        .current_dir(dir)
+        .output()
+        .expect("run rotordyn");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn the_physical_bounds_of_the_rotor_say_why_and_admit_the_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    // the default (d = 25 mm in R1 = 16 mm, Ip = 2·Id exactly, steel) is accepted
+    assert_eq!(check_with(&[], p), (Some(0), String::new()));
+    // at the bounds: a ring wall of 0.2 dB (d/2 = R1 − 2.302 mm), a thin disk with rounded
+    // inertias (Ip = 2·Id within 1e-9), osmium and a light wood
+    for sets in [
+        &["rotor.shaft_diameter_m=0.02739"][..],
+        &["rotor.disk_polar_inertia_kg_m2=0.20000000001"],
+        &[
+            "rotor.disk_diametral_inertia_kg_m2=0.05",
+            "rotor.disk_polar_inertia_kg_m2=0.1",
+        ],
+        &["rotor.shaft_density_kg_m3=22590"],
+        &["rotor.shaft_density_kg_m3=500"],
+    ] {
+        let (code, err) = check_with(sets, p);
+        assert_eq!(code, Some(0), "{sets:?}: {err}");
+    }
+    // beyond them: exit 2, the key, the reason with the numbers
+    for (sets, key, why) in [
+        (
+            &["rotor.shaft_diameter_m=0.04"][..],
+            "rotor.shaft_diameter_m",
+            "does not fit in the inner rings: its radius d/2 = 0.02 m",
+        ),
+        (
+            &["rotor.shaft_diameter_m=0.0274"],
+            "rotor.shaft_diameter_m",
+            "R1 − 0.2·dB = 0.013698 m",
+        ),
+        (
+            &[
+                "rotor.disk_diametral_inertia_kg_m2=0.05",
+                "rotor.disk_polar_inertia_kg_m2=0.2",
+            ],
+            "rotor.disk_polar_inertia_kg_m2",
+            "Ip ≤ 2·Id (perpendicular-axis theorem",
+        ),
+        (
+            &["rotor.shaft_density_kg_m3=1e5"],
+            "rotor.shaft_density_kg_m3",
+            "[500, 23000] (kg/m³, the densities of solids",
+        ),
+    ] {
+        let (code, err) = check_with(sets, p);
+        assert_eq!(code, Some(2), "{sets:?}: {err}");
+        assert!(
+            err.starts_with(&format!("error: {key}: ")),
+            "{sets:?}: {err}"
+        );
+        assert!(err.contains(why), "{sets:?}: `{why}` not in {err}");
+    }
+    assert!(std::fs::read_dir(p).unwrap().next().is_none());
 }
 
 #[test]

@@ -506,3 +506,23 @@ def test_a_long_override_list_is_a_config_error():
     with pytest.raises(rotordyn.ConfigError, match=rf"^{key}") as e:
         rotordyn.System(overrides={key: [0.0] * 100_000})
     assert "at most 100000" not in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "key, value, why",
+    [
+        ("rotor.shaft_diameter_m", 0.04, "does not fit in the inner rings"),
+        ("rotor.shaft_diameter_m", 0.1, "does not fit in the inner rings"),
+        ("rotor.disk_polar_inertia_kg_m2", 0.3, "perpendicular-axis theorem"),
+        ("rotor.shaft_density_kg_m3", 1e5, "densities of solids"),
+    ],
+)
+def test_physically_impossible_rotors_are_config_errors(tmp_path, key, value, why):
+    with pytest.raises(rotordyn.ConfigError, match=rf"^{key}: .*{why}") as e:
+        rotordyn.System(overrides={key: value})
+    assert str(e.value) == cli_error(tmp_path, "--set", f"{key}={value}", "check")
+
+
+def test_a_negative_lock_ratio_names_the_argument(system):
+    with pytest.raises(rotordyn.ConfigError, match=r"^lock_ratio: expected a positive ratio"):
+        system.frc(lock_ratio="-1")

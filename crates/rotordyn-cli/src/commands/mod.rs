@@ -143,6 +143,9 @@ pub fn check_options(cli: &Cli) -> Result<(), ConfigError> {
         }
     }
     if let Some(Command::Frc(a)) = &cli.command {
+        if let Some(r) = &a.lock_ratio {
+            frc::parse_ratio(r)?;
+        }
         if a.harmonic_tolerance.is_some() && a.max_harmonics < a.harmonics {
             return Err(ConfigError(format!(
                 "--max-harmonics: must be ≥ --harmonics = {}, got {}",

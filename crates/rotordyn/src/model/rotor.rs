@@ -19,6 +19,7 @@
 //! - G. Genta, *Dynamics of Rotating Systems*, Springer 2005, §4.2 (gyroscopic moments).
 
 use super::error::{positive, Field, ModelError};
+use super::limits;
 use crate::numerics::linalg::{Mat5, ZERO5};
 
 /// Geometry and inertia of the shaft and its disk (SI units).
@@ -78,6 +79,7 @@ impl Rotor {
             geometry.disk_diametral_inertia_kg_m2,
         )?;
         positive(Field::DiskPolarInertia, geometry.disk_polar_inertia_kg_m2)?;
+        check_physical(&geometry)?;
         let zd = geometry.disk_position_m;
         if !zd.is_finite() || !(0.0..=l).contains(&zd) {
             return Err(ModelError::invalid(
@@ -141,6 +143,37 @@ impl Rotor {
         2.0 * g.shaft_density_kg_m3 * self.shaft_second_moment_m4() * g.shaft_length_m
             + g.disk_polar_inertia_kg_m2
     }
+}
+
+/// The bounds of a real body on positive values: the shaft's density (kg/m³) within those of
+/// solids ([`limits::SHAFT_DENSITY_KG_M3`]) and the disk's polar inertia at most twice its
+/// diametral inertia (kg·m², perpendicular-axis theorem, within
+/// [`limits::INERTIA_RATIO_TOLERANCE`]).
+fn check_physical(g: &RotorGeometry) -> Result<(), ModelError> {
+    let rho = g.shaft_density_kg_m3;
+    let (lo, hi) = limits::SHAFT_DENSITY_KG_M3;
+    if !(lo..=hi).contains(&rho) {
+        return Err(ModelError::invalid(
+            Field::ShaftDensity,
+            format!(
+                "must lie within the densities of solids, [{lo}, {hi}] kg/m³ (light woods to \
+                 osmium, 22590 kg/m³), got {rho} kg/m³"
+            ),
+        ));
+    }
+    let (ip, id) = (g.disk_polar_inertia_kg_m2, g.disk_diametral_inertia_kg_m2);
+    if ip > 2.0 * id * (1.0 + limits::INERTIA_RATIO_TOLERANCE) {
+        return Err(ModelError::invalid(
+            Field::DiskPolarInertia,
+            format!(
+                "a rigid disk has Ip ≤ 2·Id (perpendicular-axis theorem; a thin disk has \
+                 Ip = 2·Id): got Ip = {ip} kg·m² > 2·Id = {} kg·m², with the diametral \
+                 inertia Id = {id} kg·m²",
+                2.0 * id
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn derive_matrices(g: &RotorGeometry) -> (Mat5, Mat5) {

@@ -8,9 +8,10 @@
 //! frequency and phase) as a [`DrivenRotor`](super::drive::DrivenRotor), which implements
 //! [`SecondOrderSystem`](crate::numerics::SecondOrderSystem).
 
-use super::bearing::BallBearing;
+use super::bearing::{BallBearing, BallBearingSpec};
 use super::error::{finite, non_negative, Field, ModelError};
 use super::excitation::Excitation;
+use super::limits;
 use super::pair::{LinearSupport, PairSpec, PreloadState, PreloadedPair};
 use super::rotor::{Rotor, RotorGeometry};
 use crate::numerics::linalg::{
@@ -133,13 +134,48 @@ pub struct RotorBearingSystem {
     omega1: f64,
 }
 
+/// The shaft must pass through the inner rings with a ring left around it: its radius `d/2`
+/// (m) at most the inner race radius `R1` less the thinnest ring wall under the groove,
+/// [`limits::MIN_INNER_RING_WALL_TO_BALL_DIAMETER`] ball diameters (`d/2 ≤ R1 − 0.2 dB`). The
+/// paper's case (d = 25 mm, R1 = 16 mm, dB = 11.51 mm) leaves 3.5 mm against the 2.3 mm needed.
+/// Values that are not positive are left to the checks of their own fields.
+fn shaft_fits_the_bore(rotor: &RotorGeometry, bearing: &BallBearingSpec) -> Result<(), ModelError> {
+    let (d, r1, db) = (
+        rotor.shaft_diameter_m,
+        bearing.inner_race_radius_m,
+        bearing.ball_diameter_m,
+    );
+    if !(d > 0.0 && r1 > 0.0 && db > 0.0) {
+        return Ok(());
+    }
+    let wall = limits::MIN_INNER_RING_WALL_TO_BALL_DIAMETER * db;
+    let bore = r1 - wall;
+    if d / 2.0 > bore {
+        return Err(ModelError::invalid(
+            Field::ShaftDiameter,
+            format!(
+                "the shaft does not fit in the inner rings: its radius d/2 = {} m must not \
+                 exceed the inner race radius R1 = {r1} m less a ring wall of {} ball \
+                 diameters (dB = {db} m), R1 − {}·dB = {bore:.6} m",
+                d / 2.0,
+                limits::MIN_INNER_RING_WALL_TO_BALL_DIAMETER,
+                limits::MIN_INNER_RING_WALL_TO_BALL_DIAMETER,
+            ),
+        ));
+    }
+    Ok(())
+}
+
 impl RotorBearingSystem {
     /// Validates and assembles the system (see the module docs).
     pub fn new(spec: &SystemSpec) -> Result<Self, ModelError> {
         let rotor = Rotor::new(spec.rotor.clone())?;
         let l = rotor.geometry().shaft_length_m;
         let support = match &spec.bearing {
-            BearingSpec::Ball(pair) => Support::Ball(PreloadedPair::new(pair, l)?),
+            BearingSpec::Ball(pair) => {
+                shaft_fits_the_bore(&spec.rotor, &pair.bearing)?;
+                Support::Ball(PreloadedPair::new(pair, l)?)
+            }
             BearingSpec::Linear {
                 radial_stiffness_n_m,
                 axial_stiffness_n_m,

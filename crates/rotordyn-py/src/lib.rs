@@ -24,9 +24,10 @@ use rotordyn_cli::config::{self, DirectionCfg, StartCfg};
 use rotordyn_cli::sweep_control;
 use rotordyn_cli::table::{Table, Values};
 use rotordyn_cli::validate;
+use std::cell::{Cell, RefCell};
 use std::ffi::CString;
 use std::path::PathBuf;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 create_exception!(
     rotordyn,
@@ -328,35 +329,82 @@ const ORBIT_FLAGS: &[(&str, &str)] = &[
 ];
 
 /// An observer that lets Ctrl-C through a long computation: after every item (a sweep point,
-/// an FRC point, a recomputed steady state) it briefly takes the GIL and runs Python's signal
-/// handlers; when one raises (`KeyboardInterrupt` for SIGINT) it stops the loop and keeps the
-/// exception, which [`Interrupt::check`] raises when the call returns.
-#[derive(Default)]
+/// an FRC point, a torus point or its stability, a recomputed steady state) it briefly takes
+/// the GIL and runs Python's signal handlers; when one raises (`KeyboardInterrupt` for SIGINT)
+/// it stops the loop and keeps the exception, which [`Interrupt::check`] raises when the call
+/// returns. As a [`Pulse`] (between the integration steps of one long item, an orbit's record)
+/// it does the same at most every [`PULSE_INTERVAL`]. The calls come on the thread that called
+/// into the bindings, Python's main thread for Ctrl-C (signal handlers run only there).
 struct Interrupt {
-    raised: Option<PyErr>,
+    raised: RefCell<Option<PyErr>>,
+    last: Cell<Instant>,
 }
 
-impl<T: ?Sized> Observer<T> for Interrupt {
-    fn item(&mut self, _: &T, _: Progress<'_>) -> Flow {
-        if self.raised.is_none() {
-            self.raised = Python::attach(|py| py.check_signals()).err();
-        }
-        if self.raised.is_some() {
-            Flow::Stop
-        } else {
-            Flow::Continue
+/// Shortest time between two checks of Python's signals from a pulse (a GIL round trip costs
+/// microseconds; an integration step a few).
+const PULSE_INTERVAL: Duration = Duration::from_millis(20);
+
+impl Default for Interrupt {
+    fn default() -> Self {
+        Interrupt {
+            raised: RefCell::new(None),
+            last: Cell::new(Instant::now()),
         }
     }
 }
 
 impl Interrupt {
+    /// Runs Python's signal handlers (once one has raised, no more): whether to go on.
+    fn poll(&self) -> Flow {
+        if self.raised.borrow().is_none() {
+            self.last.set(Instant::now());
+            if let Err(e) = Python::attach(|py| py.check_signals()) {
+                *self.raised.borrow_mut() = Some(e);
+            }
+        }
+        if self.raised.borrow().is_some() {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    }
+
+    /// [`Interrupt::poll`] when [`PULSE_INTERVAL`] has passed since the last check.
+    fn beat(&self) -> Flow {
+        if self.raised.borrow().is_some() {
+            Flow::Stop
+        } else if self.last.get().elapsed() >= PULSE_INTERVAL {
+            self.poll()
+        } else {
+            Flow::Continue
+        }
+    }
+
+    /// Whether a signal handler has raised.
+    fn raised(&self) -> bool {
+        self.raised.borrow().is_some()
+    }
+
     /// The exception that stopped the call, else `result`.
     fn check<T>(self, result: PyResult<T>) -> PyResult<T> {
-        match self.raised {
+        match self.raised.into_inner() {
             Some(e) => Err(e),
             None => result,
         }
     }
+}
+
+impl<T: ?Sized> Observer<T> for Interrupt {
+    fn item(&mut self, _: &T, _: Progress<'_>) -> Flow {
+        self.poll()
+    }
+}
+
+/// After a computation, before its result is built: a signal that came after the last check
+/// (e.g. during the last integration step) raises here, as `KeyboardInterrupt`, rather than in
+/// the middle of building the result.
+fn finished(py: Python<'_>) -> PyResult<()> {
+    py.check_signals()
 }
 
 /// The `threads` keyword argument, checked as `--threads` is.
@@ -588,6 +636,7 @@ impl System {
             ))
         });
         let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, SWEEP_FLAGS)))?;
+        finished(py)?;
         result_dict(py, &table, meta)
     }
 
@@ -623,7 +672,7 @@ impl System {
             let plan = sweep_control::plan(ctx, &args)?;
             let s = &ctx.system;
             let (points, _) = sweep_points(ctx, &plan, threads, &mut interrupt)?;
-            if interrupt.raised.is_some() {
+            if interrupt.raised() {
                 return Ok(serde_json::Value::Null);
             }
             let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
@@ -642,6 +691,7 @@ impl System {
             ))
         });
         let v = interrupt.check(done.map_err(|e| to_py_err(e, SWEEP_FLAGS)))?;
+        finished(py)?;
         json_to_py(py, &v)
     }
 
@@ -752,6 +802,7 @@ impl System {
             .into()),
         };
         let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, FRC_FLAGS)))?;
+        finished(py)?;
         result_dict(py, &table, meta)
     }
 
@@ -797,24 +848,30 @@ impl System {
             .steady_options(s.reference_length_m())
             .map_err(|e| to_py_err(e.into(), ORBIT_FLAGS))?;
         let mut interrupt = Interrupt::default();
-        let done = py.detach(|| -> anyhow::Result<_> {
+        // a `&mut` crosses into the detached closure (an `Interrupt` is `Send`, not `Sync`)
+        let it = &mut interrupt;
+        let done = py.detach(move || -> anyhow::Result<_> {
             let orbit_opts = rotordyn::analysis::orbit::OrbitOptions {
                 steady: opts,
                 samples,
                 plot_periods,
                 ..Default::default()
             };
-            // Ctrl-C ends the approach; the record itself is one integration
-            let d = rotordyn::analysis::orbit::compute(
+            // Ctrl-C ends the approach after a point, the steady state and the record within
+            // a step (the pulse)
+            let i: &Interrupt = it;
+            let d = rotordyn::analysis::orbit::compute_pulsed(
                 s,
                 omega_bar,
                 approach,
                 &orbit_opts,
-                &mut interrupt,
+                &mut |_: &SweepPoint, _: Progress<'_>| i.poll(),
+                &mut || i.beat(),
             )?;
             Ok((orbit_files::table(s, &d), orbit_files::info(s, &d, &[])))
         });
         let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, ORBIT_FLAGS)))?;
+        finished(py)?;
         result_dict(py, &table, meta)
     }
 
@@ -935,6 +992,14 @@ fn frc_torus(
 /// after the point it is computing and raises `KeyboardInterrupt`.
 #[pymodule]
 fn _rotordyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // NumPy's C API is looked up on the first array, by running Python code (the version
+    // check), and `numpy` panics if that raises: a Ctrl-C pending at the end of a process's
+    // first computation became a `PanicException`. Looked up here, at import, once and for
+    // all, with the imports it needs made first so that an interrupt raises from them.
+    m.py().import("numpy")?;
+    m.py().import("numpy.lib")?;
+    m.py().check_signals()?;
+    drop(PyArray1::<f64>::zeros(m.py(), 0, false));
     m.add_class::<System>()?;
     m.add("ConfigError", m.py().get_type::<ConfigError>())?;
     m.add("RotordynError", m.py().get_type::<RotordynError>())?;

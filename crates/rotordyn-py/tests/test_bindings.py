@@ -460,6 +460,7 @@ def test_ctrl_c_interrupts_a_long_sweep_promptly(system):
     r = system.sweep(omega_bars=[0.5], direction="up")
     assert r["steady"].tolist() == [True]
 
+
 # --- hostile overrides ------------------------------------------------------------------------
 
 
@@ -526,3 +527,77 @@ def test_physically_impossible_rotors_are_config_errors(tmp_path, key, value, wh
 def test_a_negative_lock_ratio_names_the_argument(system):
     with pytest.raises(rotordyn.ConfigError, match=r"^lock_ratio: expected a positive ratio"):
         system.frc(lock_ratio="-1")
+
+
+# --- Ctrl-C in the long calls -----------------------------------------------------------------
+
+# a fresh interpreter: its first computation (NumPy's API is looked up on the first array), a
+# long orbit, interrupted by SIGINT from a timer; prints how it ended and the latency (s)
+FIRST_CALL = """
+import os, signal, sys, threading, time
+import rotordyn
+# a torus point marched through 200 windows (a tolerance it never meets): about 10 s
+s = rotordyn.System(overrides={"sweep.steady_tolerance": 1e-12, "sweep.max_windows": 200})
+delay = float(sys.argv[1])
+timer = threading.Timer(delay, os.kill, args=(os.getpid(), signal.SIGINT))
+start = time.monotonic()
+timer.start()
+try:
+    s.orbit(0.6180339887, samples=4096)
+    print("finished", time.monotonic() - start - delay)
+except KeyboardInterrupt:
+    print("interrupted", time.monotonic() - start - delay)
+"""
+
+
+def test_ctrl_c_interrupts_the_first_orbit_of_a_process_promptly():
+    """SIGINT during the first orbit() of a process raises KeyboardInterrupt (not a
+    PanicException) within a second, in the middle of its steady state: the orbit would take
+    about ten seconds."""
+    delay = 1.0
+    p = subprocess.run([sys.executable, "-c", FIRST_CALL, str(delay)], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    how, latency = p.stdout.split()
+    assert how == "interrupted", f"the orbit ended before the signal ({p.stdout})"
+    print(f"orbit: KeyboardInterrupt {float(latency):.3f} s after SIGINT")
+    assert 0.0 <= float(latency) < 1.0, f"KeyboardInterrupt {latency} s after SIGINT"
+    assert "PanicException" not in p.stderr
+
+
+def interrupt_after(delay, call):
+    """Runs `call` with SIGINT sent after `delay` s; the latency (s) of its KeyboardInterrupt."""
+    timer = threading.Timer(delay, os.kill, args=(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            call()
+    finally:
+        timer.cancel()
+    return time.monotonic() - start - delay
+
+
+def test_ctrl_c_interrupts_the_torus_continuation_promptly(system):
+    """SIGINT during frc(method="qp") over the default range (minutes) raises
+    KeyboardInterrupt within a second: the continuation reports every point."""
+    latency = interrupt_after(1.5, lambda: system.frc(method="qp"))
+    print(f"torus continuation: KeyboardInterrupt {latency:.3f} s after SIGINT")
+    assert 0.0 <= latency < 1.0, f"KeyboardInterrupt {latency:.2f} s after SIGINT"
+
+
+def test_ctrl_c_interrupts_the_torus_stability_promptly(system):
+    """SIGINT during the stability pass of a list of torus points (the points are solved in
+    well under the delay, their Lyapunov exponents take many seconds) raises
+    KeyboardInterrupt within a second: the pass reports every evaluation."""
+    bars = [0.3 + 0.01 * i for i in range(60)]
+    start = time.monotonic()
+    system.frc(method="qp", omega_bars=bars, stability=False)
+    solve = time.monotonic() - start
+    start = time.monotonic()
+    system.frc(method="qp", omega_bars=bars[:12])
+    stability = 5 * (time.monotonic() - start) - solve  # about, for the 60 points
+    delay = 1.5 * solve + 0.3
+    assert delay + 1.0 < solve + stability, f"points {solve:.1f} s, stability {stability:.1f} s: too short to tell"
+    latency = interrupt_after(delay, lambda: system.frc(method="qp", omega_bars=bars))
+    print(f"torus stability: KeyboardInterrupt {latency:.3f} s after SIGINT at {delay:.2f} s (points solved in {solve:.2f} s)")
+    assert 0.0 <= latency < 1.5, f"KeyboardInterrupt {latency:.2f} s after SIGINT"

@@ -280,3 +280,90 @@ fn the_torus_study_names_a_bad_option_and_a_stop_keeps_the_points_done() {
     let full = torus_study(&s, &TorusStudy::points(quick, &list), &mut Quiet).unwrap();
     assert_eq!(full.points[..2], curve.points[..]);
 }
+
+#[test]
+fn a_continuation_reports_every_point_as_found_and_stops_within_a_step() {
+    use rotordyn::analysis::observe::{Flow, Progress};
+    use rotordyn::analysis::torus::{StabilitySource, TorusPoint, STABILITY_STAGE};
+    use rotordyn::numerics::continuation::StopReason;
+    let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    // stability at every point: seven evaluations, on two threads or more
+    let opts = TorusOptions {
+        from_bar: 0.3,
+        to_bar: 0.6,
+        stability_stride: 1,
+        threads: TorusOptions::default().threads.max(2),
+        ..TorusOptions::default()
+    };
+    // the whole range: every point once at stage `torus`, then every evaluated one again
+    let mut found = Vec::new();
+    let mut evaluated = 0;
+    let mut watch = |p: &TorusPoint, pr: Progress<'_>| {
+        if pr.stage == STABILITY_STAGE {
+            assert!(p.stable.is_some() || p.time_check.is_some(), "{p:?}");
+            evaluated += 1;
+        } else {
+            assert_eq!(pr.stage, "torus");
+            assert_eq!(p.index, found.len());
+            found.push(p.omega_rad_s);
+        }
+        Flow::Continue
+    };
+    let full = torus_study(&s, &TorusStudy::continuation(opts.clone()), &mut watch).unwrap();
+    assert_eq!(full.stop, StopReason::ReachedEnd);
+    assert!(full.points.len() > 4, "{} points", full.points.len());
+    let lyapunov = full
+        .points
+        .iter()
+        .filter(|p| p.stability_source == Some(StabilitySource::Lyapunov))
+        .count();
+    let checked = full
+        .points
+        .iter()
+        .filter(|p| p.time_check.is_some())
+        .count();
+    assert_eq!(found.len(), full.points.len());
+    assert_eq!(evaluated, lyapunov + checked);
+    // a stop at the third point ends the continuation there (not at the end of its segment);
+    // those three points are the full run's, stability included
+    let mut seen = 0;
+    let mut three = |_: &TorusPoint, pr: Progress<'_>| {
+        seen += 1;
+        if pr.stage == "torus" && pr.done == 3 {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    };
+    let part = torus_study(&s, &TorusStudy::continuation(opts.clone()), &mut three).unwrap();
+    assert_eq!(part.stop, StopReason::ObserverStopped);
+    assert_eq!(part.points.len(), 3);
+    assert_eq!(part.points[..2], full.points[..2]);
+    assert_eq!(part.points[2].omega_rad_s, full.points[2].omega_rad_s);
+    assert_eq!(part.points[2].p2p_m, full.points[2].p2p_m);
+    // a stop at the first stability evaluation: no further point is evaluated
+    let mut first = |_: &TorusPoint, pr: Progress<'_>| {
+        if pr.stage == STABILITY_STAGE {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    };
+    let cut = torus_study(&s, &TorusStudy::continuation(opts), &mut first).unwrap();
+    assert_eq!(cut.stop, StopReason::ObserverStopped);
+    assert_eq!(cut.points.len(), full.points.len());
+    let evaluated = |c: &rotordyn::analysis::torus::TorusCurve| {
+        c.points
+            .iter()
+            .filter(|p| p.stability_source == Some(StabilitySource::Lyapunov))
+            .count()
+    };
+    // the workers finish the points they are on, and start no other
+    assert!(
+        evaluated(&cut) >= 1 && evaluated(&cut) < evaluated(&full),
+        "{} of {} evaluated",
+        evaluated(&cut),
+        evaluated(&full)
+    );
+    assert!(cut.points.iter().all(|p| p.time_check.is_none()));
+}

@@ -10,7 +10,7 @@ use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::observe::{Flow, Progress};
 use rotordyn::analysis::torus::{
-    torus_study, Quality, TorusCurve, TorusOptions, TorusPoint, TorusStudy,
+    torus_study, Quality, TorusCurve, TorusOptions, TorusPoint, TorusStudy, STABILITY_STAGE,
 };
 use rotordyn::numerics::qphbm::Truncation;
 use std::path::Path;
@@ -159,8 +159,11 @@ pub fn execute(
         None => TorusStudy::continuation(opts.clone()),
     };
     let mut writer = TorusWriter::create(s, out, stem, cli.quiet)?;
-    let mut observer = |p: &TorusPoint, _: Progress<'_>| {
-        writer.point(p);
+    let mut observer = |p: &TorusPoint, progress: Progress<'_>| {
+        // the stability pass reports each point again: it is streamed already
+        if progress.stage != STABILITY_STAGE {
+            writer.point(p);
+        }
         Flow::Continue
     };
     let curve = torus_study(s, &study, &mut observer).map_err(crate::wording::torus_error)?;

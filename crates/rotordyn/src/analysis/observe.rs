@@ -74,6 +74,28 @@ impl<T: ?Sized> Observer<T> for Quiet {
     }
 }
 
+/// A long item's sign of life: called between the steps of one item (the accepted steps of an
+/// integration), it answers whether to go on; [`Flow::Stop`] abandons the item in progress.
+/// Where an observer sees items seconds apart, a pulse lets a caller stop within a step (a
+/// Ctrl-C during an orbit's record). Any `FnMut() -> Flow` closure is one; [`Quiet`] never
+/// stops. A pulse must not change the numbers: it only watches.
+pub trait Pulse {
+    /// Called between steps; [`Flow::Stop`] abandons the item.
+    fn beat(&mut self) -> Flow;
+}
+
+impl<F: FnMut() -> Flow> Pulse for F {
+    fn beat(&mut self) -> Flow {
+        self()
+    }
+}
+
+impl Pulse for Quiet {
+    fn beat(&mut self) -> Flow {
+        Flow::Continue
+    }
+}
+
 /// An observer that stops when a flag is raised (a signal handler's), passing items on to
 /// `inner` first.
 pub struct StopOn<'f, O> {

@@ -5,7 +5,7 @@
 //! sweep, or started from a given state to stay on a branch), a record of it long enough for a
 //! fine spectrum, the labelled lines and the loops of both journals.
 
-use super::observe::{Observer, Progress};
+use super::observe::{Observer, Progress, Pulse, Quiet};
 use super::options::InvalidOption;
 use super::steady::{
     window_length, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
@@ -31,7 +31,9 @@ pub struct Orbit {
 
 /// Computes the steady state at `omega` (rad/s) from `start`, then records `duration` seconds
 /// sampled at `samples` uniform instants (on the dense output). Fails if the steady-state
-/// computation or the recording failed.
+/// computation or the recording failed. `pulse` is called after every accepted step of both
+/// (a stop fails the record at once, with [`super::steady::Failure::Stopped`]'s message); it does not change
+/// a record it lets finish.
 pub fn record_orbit(
     system: &RotorBearingSystem,
     omega: f64,
@@ -39,10 +41,11 @@ pub fn record_orbit(
     opts: SteadyOptions,
     duration: Option<f64>,
     samples: usize,
+    pulse: &mut dyn Pulse,
 ) -> Result<Orbit, String> {
     assert!(samples >= 2, "an orbit needs at least two samples");
     let mut runner = SteadyStateRunner::new(system, opts);
-    let steady = runner.run(omega, start);
+    let steady = runner.run_pulsed(omega, start, pulse);
     if let Outcome::Failed(m) = &steady.outcome {
         return Err(m.to_string());
     }
@@ -56,18 +59,24 @@ pub fn record_orbit(
     let mut next = 0usize;
     let mut buf = [0.0; 10];
     runner
-        .integrate_observed(&mut t, &mut y, duration, |step| {
-            while next < samples {
-                let ts = t0 + next as f64 * dt;
-                if ts > step.t() {
-                    break;
+        .integrate_observed(
+            &mut t,
+            &mut y,
+            duration,
+            |step| {
+                while next < samples {
+                    let ts = t0 + next as f64 * dt;
+                    if ts > step.t() {
+                        break;
+                    }
+                    step.eval(ts, &mut buf);
+                    times.push(ts);
+                    q.push(std::array::from_fn(|i| buf[i]));
+                    next += 1;
                 }
-                step.eval(ts, &mut buf);
-                times.push(ts);
-                q.push(std::array::from_fn(|i| buf[i]));
-                next += 1;
-            }
-        })
+            },
+            pulse,
+        )
         .map_err(|e| e.to_string())?;
     Ok(Orbit {
         steady,
@@ -469,6 +478,26 @@ pub fn compute(
     opts: &OrbitOptions,
     observer: &mut impl Observer<SweepPoint>,
 ) -> Result<OrbitData, OrbitError> {
+    compute_pulsed(system, omega_bar, approach, opts, observer, &mut Quiet)
+}
+
+/// [`compute`], with `pulse` called after every accepted step of the orbit's steady state and
+/// record (the approach's points go to `observer`): a stop fails the orbit at once
+/// ([`OrbitError::Steady`] with [`super::steady::Failure::Stopped`]'s message), so that a caller can stop
+/// within a step what is otherwise one long item. The pulse does not change the orbit of a
+/// run it lets finish.
+///
+/// # Errors
+///
+/// As [`compute`].
+pub fn compute_pulsed(
+    system: &RotorBearingSystem,
+    omega_bar: f64,
+    approach: Option<(f64, usize)>,
+    opts: &OrbitOptions,
+    observer: &mut impl Observer<SweepPoint>,
+    pulse: &mut dyn Pulse,
+) -> Result<OrbitData, OrbitError> {
     opts.validate()?;
     let w1 = system.omega1();
     let start = match approach {
@@ -506,7 +535,7 @@ pub fn compute(
                 .map_or(RunState::rest(system), |p| p.result.end)
         }
     };
-    compute_from(system, omega_bar, &start, opts)
+    compute_from_pulsed(system, omega_bar, &start, opts, pulse)
 }
 
 /// The orbit at `omega_bar` starting from `start` (e.g. a sweep point's end state, to stay on
@@ -517,6 +546,17 @@ pub fn compute_from(
     omega_bar: f64,
     start: &RunState,
     opts: &OrbitOptions,
+) -> Result<OrbitData, OrbitError> {
+    compute_from_pulsed(system, omega_bar, start, opts, &mut Quiet)
+}
+
+/// [`compute_from`] with a pulse (see [`compute_pulsed`]).
+fn compute_from_pulsed(
+    system: &RotorBearingSystem,
+    omega_bar: f64,
+    start: &RunState,
+    opts: &OrbitOptions,
+    pulse: &mut dyn Pulse,
 ) -> Result<OrbitData, OrbitError> {
     opts.validate()?;
     if !(omega_bar.is_finite() && omega_bar > 0.0) {
@@ -541,6 +581,7 @@ pub fn compute_from(
         opts.steady,
         Some(opts.windows * tw),
         opts.samples,
+        pulse,
     )
     .map_err(|message| OrbitError::Steady { omega_bar, message })?;
     let period = 2.0 * std::f64::consts::PI / omega;

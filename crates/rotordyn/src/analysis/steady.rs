@@ -44,6 +44,7 @@
 //! window. NaN/Inf, a step-size underflow or a displacement beyond `displacement_bound_m` fail
 //! the point (the sweep goes on from the last good state).
 
+use super::observe::{Flow, Pulse, Quiet};
 use super::options::{non_negative, positive, InvalidOption};
 use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::system::RotorBearingSystem;
@@ -274,6 +275,9 @@ pub enum Failure {
         /// What failed there.
         source: Box<Failure>,
     },
+    /// The caller's pulse stopped the run ([`crate::analysis::observe::Pulse`]).
+    #[error("stopped by the caller")]
+    Stopped,
     /// A failure read back from a record (a checkpoint), known by its message only.
     #[error("{0}")]
     Recorded(String),
@@ -620,6 +624,35 @@ enum Kind {
     Torus,
 }
 
+impl Kind {
+    /// The kind of a point at support frequency `omega` and spin `spin` (rad/s), with the
+    /// unbalance and the support vibration active or not: periodic with one excitation, locked
+    /// when the ratio is `p/q` with `q ≤ lock_max_denominator` and a common period within
+    /// `max_window_periods` periods of the slower excitation, a torus otherwise.
+    fn of(omega: f64, spin: f64, unbalance: bool, support: bool, opts: &SteadyOptions) -> Self {
+        if !unbalance {
+            return Kind::Periodic {
+                period: 2.0 * PI / omega,
+                lock: None,
+            };
+        }
+        if !support {
+            return Kind::Periodic {
+                period: 2.0 * PI / spin,
+                lock: None,
+            };
+        }
+        let slow = (2.0 * PI / omega).max(2.0 * PI / spin);
+        match locked_ratio(omega, spin, opts.max_window_periods * slow) {
+            Some((_, q)) if q <= opts.lock_max_denominator => Kind::Periodic {
+                period: q as f64 * 2.0 * PI / spin,
+                lock: Some(q),
+            },
+            _ => Kind::Torus,
+        }
+    }
+}
+
 /// The exact ratio `ω/Ω = p/q` (to 1e-9), if its common period is at most `max_len` (s).
 fn locked_ratio(omega: f64, spin: f64, max_len: f64) -> Option<(u64, u64)> {
     let r = omega / spin;
@@ -708,6 +741,28 @@ fn relative_error(e: &Vec5, p2p: &Vec5, floor: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// How a window differs from the one before: the changes of its maxima and minima and, with a
+/// stroboscopic `section`, the position-equivalent change of the state at its end (m; zero
+/// without); `w_ref` (rad/s) weighs the velocities.
+fn window_change(
+    ext: &Extrema,
+    prev: &Extrema,
+    y: &[f64; 10],
+    y_prev: &[f64; 10],
+    section: bool,
+    w_ref: f64,
+) -> (Vec5, Vec5, Vec5) {
+    let d_max: Vec5 = std::array::from_fn(|i| (ext.max[i] - prev.max[i]).abs());
+    let d_min: Vec5 = std::array::from_fn(|i| (ext.min[i] - prev.min[i]).abs());
+    let d_sec: Vec5 = if section {
+        let dy: [f64; 10] = std::array::from_fn(|i| y[i] - y_prev[i]);
+        state_error(&dy, w_ref)
+    } else {
+        [0.0; 5]
+    };
+    (d_max, d_min, d_sec)
+}
+
 /// A point's position-equivalent size of a state difference: `|Δq_i| + |Δv_i| / w`.
 fn state_error(dy: &[f64], w: f64) -> Vec5 {
     std::array::from_fn(|i| dy[i].abs() + dy[5 + i].abs() / w)
@@ -783,6 +838,18 @@ impl SteadyStateRunner {
     /// Steady response at `omega` (rad/s) from `start`. The support phase is chosen so that
     /// `sin(ωt + ψ)` continues `start`'s excitation without a jump.
     pub fn run(&mut self, omega: f64, start: &RunState) -> SteadyResult {
+        self.run_pulsed(omega, start, &mut Quiet)
+    }
+
+    /// [`SteadyStateRunner::run`], with `pulse` called after every accepted step of every
+    /// integration; when it stops, the run ends at once with [`Failure::Stopped`]. The pulse
+    /// does not change the result of a run it lets finish.
+    pub fn run_pulsed(
+        &mut self,
+        omega: f64,
+        start: &RunState,
+        pulse: &mut dyn Pulse,
+    ) -> SteadyResult {
         let phase = if start.omega.is_finite() {
             start.support_phase + (start.omega - omega) * start.t
         } else {
@@ -795,26 +862,7 @@ impl SteadyStateRunner {
         let unbalance = sys.unbalance_active();
         let support = sys.system().support_vibration_active();
         let tw = window_length(spin, omega, unbalance, &self.opts);
-        let slow = (2.0 * PI / omega).max(if unbalance { 2.0 * PI / spin } else { 0.0 });
-        let kind = if !unbalance {
-            Kind::Periodic {
-                period: 2.0 * PI / omega,
-                lock: None,
-            }
-        } else if !support {
-            Kind::Periodic {
-                period: 2.0 * PI / spin,
-                lock: None,
-            }
-        } else {
-            match locked_ratio(omega, spin, self.opts.max_window_periods * slow) {
-                Some((_, q)) if q <= self.opts.lock_max_denominator => Kind::Periodic {
-                    period: q as f64 * 2.0 * PI / spin,
-                    lock: Some(q),
-                },
-                _ => Kind::Torus,
-            }
-        };
+        let kind = Kind::of(omega, spin, unbalance, support, &self.opts);
         let q_start: Vec5 = std::array::from_fn(|i| start.y[i]);
         let sigma = slowest_decay_rate(sys, start.t, &q_start);
         let min_time = if sigma > 0.0 && sigma.is_finite() {
@@ -829,7 +877,10 @@ impl SteadyStateRunner {
             // Newton from the state the sweep brings; where it fails (a guess outside its
             // basin), march a time constant closer and try again.
             for attempt in 0..3 {
-                match self.shoot_family(omega, phase, period, lock, &from, tw, sigma, min_time) {
+                let shot = self.shoot_family(
+                    omega, phase, period, lock, &from, tw, sigma, min_time, pulse,
+                );
+                match shot {
                     Ok(mut r) => {
                         r.simulated_s += from.t - start.t;
                         r.rhs_evaluations = self.form.evaluations + self.map.evaluations() - evals0;
@@ -847,7 +898,7 @@ impl SteadyStateRunner {
                 let advance = (min_time.min(1e3 * period) / period).ceil().max(1.0) * period;
                 let (mut t, mut y) = (from.t, from.y);
                 if self
-                    .integrate_span(&mut t, &mut y, advance, |_| {})
+                    .integrate_span(&mut t, &mut y, advance, |_| {}, pulse)
                     .is_err()
                 {
                     from = *start;
@@ -873,7 +924,7 @@ impl SteadyStateRunner {
             Some(p) if min_time.is_finite() => tw.max((min_time / 8.0 / p).ceil() * p),
             _ => tw,
         };
-        let mut r = self.march(omega, phase, &from, tw, section, sigma, min_time);
+        let mut r = self.march(omega, phase, &from, tw, section, sigma, min_time, pulse);
         r.simulated_s += from.t - start.t;
         if let Kind::Torus = kind {
             r.diagnostics.method = Method::Torus;
@@ -927,16 +978,16 @@ impl SteadyStateRunner {
         tw: f64,
         sigma: f64,
         min_time: f64,
+        pulse: &mut dyn Pulse,
     ) -> Result<SteadyResult, Failure> {
-        let phases = match lock {
-            Some(q) => (360.0 / (q as f64 * self.opts.phase_resolution_deg))
+        let phases = lock.map_or(1, |q| {
+            (360.0 / (q as f64 * self.opts.phase_resolution_deg))
                 .ceil()
-                .max(1.0) as usize,
-            None => 1,
-        };
+                .max(1.0) as usize
+        });
         let w_ref = 2.0 * PI / period;
         self.map.set_step_hint(self.last_h);
-        let first = self.shoot(start.t, period, &start.y, None, w_ref)?;
+        let first = self.shoot(start.t, period, &start.y, None, w_ref, pulse)?;
         let stability = OrbitStability {
             stable: first.orbit.max_multiplier() < 1.0,
             max_multiplier: first.orbit.max_multiplier(),
@@ -955,14 +1006,11 @@ impl SteadyStateRunner {
         let mut p2p_max = p2p_min;
         let mut chord = first.orbit.monodromy.clone();
         let mut guess = first.orbit.y0.clone();
-        let dpsi = match lock {
-            Some(q) => 2.0 * PI / (q as f64 * phases as f64),
-            None => 0.0,
-        };
+        let dpsi = lock.map_or(0.0, |q| 2.0 * PI / (q as f64 * phases as f64));
         for j in 1..phases {
             self.set_support(omega, phase + j as f64 * dpsi);
             let shot = self
-                .shoot(start.t, period, &guess, Some(&chord), w_ref)
+                .shoot(start.t, period, &guess, Some(&chord), w_ref, pulse)
                 .map_err(|e| Failure::RelativePhase {
                     phase: j,
                     phases,
@@ -1028,6 +1076,7 @@ impl SteadyStateRunner {
         guess: &[f64],
         chord: Option<&[f64]>,
         w_ref: f64,
+        pulse: &mut dyn Pulse,
     ) -> Result<Shot, Failure> {
         let bound = self.opts.displacement_bound_m;
         let (tol, floor) = (self.opts.tolerance, self.opts.error_floor);
@@ -1038,6 +1087,7 @@ impl SteadyStateRunner {
         };
         let ext = std::cell::RefCell::new(Extrema::new(&guess[..5]));
         let mut accepted: Option<(Extrema, Vec5)> = None;
+        let mut stopped = false;
         let orbit = self.map.solve(
             t0,
             period,
@@ -1047,6 +1097,10 @@ impl SteadyStateRunner {
             |y| *ext.borrow_mut() = Extrema::new(&y[..5]),
             |step| {
                 if step.y()[..5].iter().any(|q| q.abs() > bound) {
+                    return Control::Stop;
+                }
+                if pulse.beat() == Flow::Stop {
+                    stopped = true;
                     return Control::Stop;
                 }
                 ext.borrow_mut().add_step(step);
@@ -1061,7 +1115,11 @@ impl SteadyStateRunner {
                 }
                 ok
             },
-        )?;
+        );
+        let orbit = match orbit {
+            Err(_) if stopped => return Err(Failure::Stopped),
+            other => other?,
+        };
         let (ext, error) = accepted.expect("an accepted orbit has its extremes");
         Ok(Shot { orbit, ext, error })
     }
@@ -1078,6 +1136,7 @@ impl SteadyStateRunner {
         section: Option<f64>,
         sigma: f64,
         min_time: f64,
+        pulse: &mut dyn Pulse,
     ) -> SteadyResult {
         let (tol, floor) = (self.opts.tolerance, self.opts.error_floor);
         let rho_model = (-sigma * tw).exp();
@@ -1093,20 +1152,13 @@ impl SteadyStateRunner {
         let mut good = (t, y);
         while windows < self.opts.max_windows {
             windows += 1;
-            match self.window(&mut t, &mut y, tw) {
+            match self.window(&mut t, &mut y, tw, pulse) {
                 Ok(ext) => {
                     good = (t, y);
                     last = ext;
                     if let Some((prev, y_prev)) = &previous {
-                        let d_max: Vec5 = std::array::from_fn(|i| (ext.max[i] - prev.max[i]).abs());
-                        let d_min: Vec5 = std::array::from_fn(|i| (ext.min[i] - prev.min[i]).abs());
-                        let d_sec: Vec5 = match section {
-                            Some(_) => {
-                                let dy: [f64; 10] = std::array::from_fn(|i| y[i] - y_prev[i]);
-                                state_error(&dy, w_ref)
-                            }
-                            None => [0.0; 5],
-                        };
+                        let (d_max, d_min, d_sec) =
+                            window_change(&ext, prev, &y, y_prev, section.is_some(), w_ref);
                         let change = (0..5)
                             .map(|i| d_max[i] + d_min[i] + d_sec[i])
                             .fold(0.0, f64::max);
@@ -1172,32 +1224,45 @@ impl SteadyStateRunner {
     }
 
     /// Integrates `duration` seconds from `(t, y)` (updated in place), calling `f` on every
-    /// accepted step; the run's settings and failure checks apply.
+    /// accepted step, then `pulse` (a stop ends the integration with [`Failure::Stopped`]);
+    /// the run's settings and failure checks apply.
     pub fn integrate_observed(
         &mut self,
         t: &mut f64,
         y: &mut [f64; 10],
         duration: f64,
         mut f: impl FnMut(&DenseStep<'_>),
+        pulse: &mut dyn Pulse,
     ) -> Result<(), Failure> {
-        self.integrate_span(t, y, duration, |s| f(s)).map(|_| ())
+        self.integrate_span(t, y, duration, |s| f(s), pulse)
+            .map(|_| ())
     }
 
-    fn window(&mut self, t: &mut f64, y: &mut [f64; 10], tw: f64) -> Result<Extrema, Failure> {
+    fn window(
+        &mut self,
+        t: &mut f64,
+        y: &mut [f64; 10],
+        tw: f64,
+        pulse: &mut dyn Pulse,
+    ) -> Result<Extrema, Failure> {
         let mut ext = Extrema::new(&y[..5]);
-        self.integrate_span(t, y, tw, |step| ext.add_step(step))?;
+        self.integrate_span(t, y, tw, |step| ext.add_step(step), pulse)?;
         Ok(ext)
     }
 
+    /// Integrates `duration` s from `(t, y)`, `on_step` then `pulse` after every accepted
+    /// step; a displacement beyond the bound or a stopping pulse ends it with its failure.
     fn integrate_span(
         &mut self,
         t: &mut f64,
         y: &mut [f64; 10],
         duration: f64,
         mut on_step: impl FnMut(&DenseStep<'_>),
+        pulse: &mut dyn Pulse,
     ) -> Result<(), Failure> {
         let bound = self.opts.displacement_bound_m;
         let mut beyond: Option<(f64, usize, f64)> = None;
+        let mut stopped = false;
         self.integrator.options_mut().h_initial = self.last_h;
         let t0 = *t;
         let result = self
@@ -1209,8 +1274,15 @@ impl SteadyStateRunner {
                     return Control::Stop;
                 }
                 on_step(step);
+                if pulse.beat() == Flow::Stop {
+                    stopped = true;
+                    return Control::Stop;
+                }
                 Control::Continue
             });
+        if stopped {
+            return Err(Failure::Stopped);
+        }
         match result {
             Ok(stats) => {
                 if let Some((tb, i, v)) = beyond {

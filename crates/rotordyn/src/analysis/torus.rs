@@ -27,6 +27,7 @@ use crate::numerics::qphbm::lyapunov::{
 };
 use crate::numerics::qphbm::{QuasiPeriodicBalance, QuasiPeriodicallyForced, Truncation};
 use crate::numerics::SecondOrderSystem;
+use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
 
 /// The rotor as a quasi-periodically forced system.
@@ -392,6 +393,66 @@ pub struct TorusCurve {
     pub stability_changes: Vec<(f64, TorusEvent)>,
 }
 
+/// What turns converged coefficients into a [`TorusPoint`] besides the balance: the quality
+/// limits, the load norm of the fine-grid test and ω₁ (rad/s). Borrowed apart from the solver
+/// so that a point can be made inside the continuation's observer, on the balance it lends.
+struct PointScales<'a> {
+    opts: &'a TorusOptions,
+    load_norm: f64,
+    w1: f64,
+}
+
+impl PointScales<'_> {
+    /// A point from converged coefficients `x` at Ω₂ = `omega` (rad/s), stability not yet
+    /// evaluated. The balance's state after it is that of a residual at `omega`: the
+    /// continuation's next step is unchanged by it (its caches are keyed by Ω₂).
+    fn point(
+        &self,
+        qb: &mut QuasiPeriodicBalance<RotorQp>,
+        x: &[f64],
+        omega: f64,
+        residual: f64,
+        iterations: usize,
+    ) -> TorusPoint {
+        let n = 5;
+        let set = qb.set().clone();
+        let env = envelope(&set, n, x, self.opts.envelope_accuracy);
+        let p2p = env.peak_to_peak();
+        let cond = qb.conditioning(x, omega);
+        let quality = if cond.pivot_ratio < self.opts.pivot_tolerance {
+            Quality::IllConditioned
+        } else if cond.fine_residual > self.opts.fine_tolerance * self.load_norm {
+            Quality::Aliased
+        } else if cond.shell_share > self.opts.shell_tolerance {
+            Quality::Truncated
+        } else {
+            Quality::Ok
+        };
+        TorusPoint {
+            index: 0,
+            segment: 0,
+            omega_rad_s: omega,
+            spin_rad_s: qb.omega1(),
+            p2p_m: std::array::from_fn(|i| p2p[i]),
+            envelope_error_m: env.error_bound.iter().fold(0.0, |a: f64, b| a.max(*b)),
+            stable: None,
+            max_lyapunov: None,
+            stability_source: None,
+            time_check: None,
+            event: None,
+            residual,
+            fine_residual: cond.fine_residual,
+            iterations,
+            harmonics: set.len(),
+            harmonic_share: cond.shell_share,
+            min_divisor_bar: cond.min_divisor / self.w1,
+            pivot_ratio: cond.pivot_ratio,
+            quality,
+            x: x.to_vec(),
+        }
+    }
+}
+
 /// The solver for one rotor configuration: balance, scales, options.
 pub struct TorusSolver {
     qb: QuasiPeriodicBalance<RotorQp>,
@@ -461,42 +522,12 @@ impl TorusSolver {
 
     /// A point from converged coefficients (stability not yet evaluated).
     fn point(&mut self, x: &[f64], omega: f64, residual: f64, iterations: usize) -> TorusPoint {
-        let n = 5;
-        let set = self.qb.set().clone();
-        let env = envelope(&set, n, x, self.opts.envelope_accuracy);
-        let p2p = env.peak_to_peak();
-        let cond = self.qb.conditioning(x, omega);
-        let quality = if cond.pivot_ratio < self.opts.pivot_tolerance {
-            Quality::IllConditioned
-        } else if cond.fine_residual > self.opts.fine_tolerance * self.load_norm {
-            Quality::Aliased
-        } else if cond.shell_share > self.opts.shell_tolerance {
-            Quality::Truncated
-        } else {
-            Quality::Ok
+        let scales = PointScales {
+            opts: &self.opts,
+            load_norm: self.load_norm,
+            w1: self.w1,
         };
-        TorusPoint {
-            index: 0,
-            segment: 0,
-            omega_rad_s: omega,
-            spin_rad_s: self.qb.omega1(),
-            p2p_m: std::array::from_fn(|i| p2p[i]),
-            envelope_error_m: env.error_bound.iter().fold(0.0, |a: f64, b| a.max(*b)),
-            stable: None,
-            max_lyapunov: None,
-            stability_source: None,
-            time_check: None,
-            event: None,
-            residual,
-            fine_residual: cond.fine_residual,
-            iterations,
-            harmonics: set.len(),
-            harmonic_share: cond.shell_share,
-            min_divisor_bar: cond.min_divisor / self.w1,
-            pivot_ratio: cond.pivot_ratio,
-            quality,
-            x: x.to_vec(),
-        }
+        scales.point(&mut self.qb, x, omega, residual, iterations)
     }
 
     fn failed_point(&self, omega: f64) -> TorusPoint {
@@ -580,39 +611,132 @@ impl TorusSolver {
     }
 }
 
+/// The stage of the observer's reports of the stability pass: each point again, with its
+/// Lyapunov exponents (or time check) filled in, as they are evaluated. A caller that writes
+/// the points as they are found skips these (it has written the point already).
+pub const STABILITY_STAGE: &str = "torus stability";
+
 /// Lyapunov exponents at the points `idx`, on up to `threads` threads (each with its own copy
-/// of the balance).
+/// of the balance), in any order; `on_done` sees each as it is finished, on the calling
+/// thread, and [`Flow::Stop`] lets the workers start no further point (true in the result:
+/// some points were not evaluated). The exponents do not depend on the order.
+#[allow(clippy::type_complexity)]
 fn evaluate_batch(
     solver: &TorusSolver,
     points: &[TorusPoint],
     idx: &[usize],
-) -> Vec<(usize, Option<LyapunovSpectrum>)> {
+    on_done: &mut dyn FnMut(usize, Option<&LyapunovSpectrum>) -> Flow,
+) -> (Vec<(usize, Option<LyapunovSpectrum>)>, bool) {
     let threads = solver.opts.threads.max(1).min(idx.len().max(1));
     let chunk = idx.len().div_ceil(threads).max(1);
     let opts = solver.opts.lyapunov;
+    let stop = AtomicBool::new(false);
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, Option<LyapunovSpectrum>)>();
     std::thread::scope(|scope| {
-        let handles: Vec<_> = idx
-            .chunks(chunk)
-            .map(|part| {
-                let mut qb = solver.qb.clone();
-                scope.spawn(move || {
-                    part.iter()
-                        .map(|&i| {
-                            let p = &points[i];
-                            let sp = (!p.x.is_empty())
-                                .then(|| torus_lyapunov(&mut qb, &p.x, p.omega_rad_s, &opts).ok())
-                                .flatten();
-                            (i, sp)
-                        })
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().expect("stability worker panicked"))
-            .collect()
+        for part in idx.chunks(chunk) {
+            let mut qb = solver.qb.clone();
+            let (tx, stop) = (tx.clone(), &stop);
+            scope.spawn(move || {
+                for &i in part {
+                    if stop.load(Ordering::Relaxed) {
+                        break;
+                    }
+                    let p = &points[i];
+                    let sp = (!p.x.is_empty())
+                        .then(|| torus_lyapunov(&mut qb, &p.x, p.omega_rad_s, &opts).ok())
+                        .flatten();
+                    // the receiver lives until every worker has ended
+                    let _ = tx.send((i, sp));
+                }
+            });
+        }
+        drop(tx);
+        let mut out = Vec::with_capacity(idx.len());
+        let mut stopped = false;
+        for (i, sp) in rx {
+            if !stopped && on_done(i, sp.as_ref()) == Flow::Stop {
+                stopped = true;
+                stop.store(true, Ordering::Relaxed);
+            }
+            out.push((i, sp));
+        }
+        (out, stopped)
     })
+}
+
+/// Reports point `i` of `points` with the stability of `sp` filled in (a copy) to the
+/// observer, at stage [`STABILITY_STAGE`] with `done` evaluations so far.
+fn report_stability(
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+    points: &[TorusPoint],
+    i: usize,
+    sp: Option<&LyapunovSpectrum>,
+    done: usize,
+) -> Flow {
+    let mut p = points[i].clone();
+    if let Some(s) = sp {
+        p.stable = Some(s.stable);
+        p.max_lyapunov = Some(s.max);
+        p.stability_source = Some(StabilitySource::Lyapunov);
+    }
+    let progress = Progress {
+        stage: STABILITY_STAGE,
+        done,
+        total: None,
+    };
+    observer.item(&p, progress)
+}
+
+/// The time checks at the points `at` (in order, at most `solver.opts.time_checks` of them,
+/// skipping points already checked or without a solution), each reported to the observer at
+/// stage [`STABILITY_STAGE`]; false when the observer stopped them.
+fn time_checks(
+    solver: &mut TorusSolver,
+    points: &mut [TorusPoint],
+    at: &[usize],
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+) -> bool {
+    let mut done = 0;
+    for &k in at {
+        if done >= solver.opts.time_checks || k >= points.len() {
+            break;
+        }
+        if points[k].time_check.is_none() && !points[k].x.is_empty() {
+            points[k].time_check = solver.time_check(&points[k]);
+            done += 1;
+            let progress = Progress {
+                stage: STABILITY_STAGE,
+                done,
+                total: None,
+            };
+            if observer.item(&points[k], progress) == Flow::Stop {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// The time checks of a list of points: at each of the points `at`, each reported to the
+/// observer at stage [`STABILITY_STAGE`]; false when the observer stopped them.
+fn time_checks_all(
+    solver: &mut TorusSolver,
+    points: &mut [TorusPoint],
+    at: &[usize],
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+) -> bool {
+    for (done, &k) in at.iter().enumerate() {
+        points[k].time_check = solver.time_check(&points[k]);
+        let progress = Progress {
+            stage: STABILITY_STAGE,
+            done: done + 1,
+            total: None,
+        };
+        if observer.item(&points[k], progress) == Flow::Stop {
+            return false;
+        }
+    }
+    true
 }
 
 /// Fills in stability: Lyapunov exponents on every `stability_stride`-th point, the last, and
@@ -624,7 +748,8 @@ fn stability_pass(
     solver: &mut TorusSolver,
     points: &mut [TorusPoint],
     folds: &[bool],
-) -> Vec<(f64, TorusEvent)> {
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+) -> (Vec<(f64, TorusEvent)>, bool) {
     let n = points.len();
     let mut spectra: Vec<Option<LyapunovSpectrum>> = vec![None; n];
     let mut evaluated = vec![false; n];
@@ -642,8 +767,16 @@ fn stability_pass(
     first.dedup();
     let mut batch = first;
     let verdict = |s: &Option<LyapunovSpectrum>| s.as_ref().map(|s| s.stable);
-    while !batch.is_empty() {
-        for (i, sp) in evaluate_batch(solver, points, &batch) {
+    let mut reported = 0;
+    let mut stopped = false;
+    while !batch.is_empty() && !stopped {
+        let mut report = |i: usize, sp: Option<&LyapunovSpectrum>| {
+            reported += 1;
+            report_stability(observer, points, i, sp, reported)
+        };
+        let (found, stop) = evaluate_batch(solver, points, &batch, &mut report);
+        stopped = stop;
+        for (i, sp) in found {
             evaluated[i] = true;
             spectra[i] = sp;
         }
@@ -698,30 +831,84 @@ fn stability_pass(
         }
         last = Some(k);
     }
-    let mut done = 0;
-    for &k in &checks {
-        if done >= solver.opts.time_checks || k >= n {
-            break;
-        }
-        if points[k].time_check.is_none() && !points[k].x.is_empty() {
-            points[k].time_check = solver.time_check(&points[k]);
-            done += 1;
-        }
+    if !stopped {
+        stopped = !time_checks(solver, points, &checks, observer);
     }
-    changes
+    (changes, stopped)
+}
+
+/// One segment of the continuation from `x0` at ω̄ = `start` to `opts.to_bar`, numbered
+/// `segment`: each point is made, appended to `found` (points, and whether each is a fold) and
+/// reported as it is found (stage `torus`), so that a stop is prompt. The segment ends early
+/// where the branch runs back far below where it came from (a spurious loop of an
+/// under-resolved torus, or an isola) or stays truncated. Returns why the branch stopped, and
+/// whether the observer stopped it.
+fn trace_segment(
+    solver: &mut TorusSolver,
+    opts: &TorusOptions,
+    (x0, start): (&[f64], f64),
+    segment: usize,
+    found: (&mut Vec<TorusPoint>, &mut Vec<bool>),
+    observer: &mut (impl Observer<TorusPoint> + ?Sized),
+) -> (Result<StopReason, ContinuationError>, bool) {
+    let (points, folds) = found;
+    let w1 = solver.w1;
+    let copts = solver.continuation_options(start, opts.to_bar, 1);
+    let seg_start = points.len();
+    let scales = PointScales {
+        opts,
+        load_norm: solver.load_norm,
+        w1,
+    };
+    let mut farthest = f64::NEG_INFINITY;
+    let backtrack = opts.max_backtrack * w1;
+    let mut flagged_run = 0;
+    let mut stopped = false;
+    let branch = trace(&mut solver.qb, x0, &copts, |qb, p| {
+        farthest = farthest.max(p.lambda);
+        if qb.shell_share(&p.x) > opts.shell_tolerance {
+            flagged_run += 1;
+        } else {
+            flagged_run = 0;
+        }
+        let mut tp = scales.point(qb, &p.x, p.lambda, p.residual_norm, p.iterations);
+        tp.index = points.len();
+        tp.segment = segment;
+        if p.fold.is_some() {
+            tp.event = Some(TorusEvent::Fold);
+        }
+        if points.len() == seg_start && segment > 0 {
+            tp.event = Some(TorusEvent::Restart);
+        }
+        let progress = Progress {
+            stage: "torus",
+            done: points.len() + 1,
+            total: None,
+        };
+        stopped |= observer.item(&tp, progress) == Flow::Stop;
+        points.push(tp);
+        folds.push(p.fold.is_some());
+        if stopped || p.lambda < farthest - backtrack || flagged_run >= opts.max_truncated_run {
+            ObserverControl::Stop
+        } else {
+            ObserverControl::Continue
+        }
+    });
+    (branch.map(|b| b.stop), stopped)
 }
 
 /// Continues the torus over `opts.from_bar … opts.to_bar` at the configured spin, restarting
 /// past a failed step (the gap is reported); the observer sees every point as it is found
-/// (stage `torus`; stability is filled in afterwards in the result), and [`Flow::Stop`] ends
-/// the run after the segment being reported, with [`TorusCurve::stop`] =
-/// [`StopReason::ObserverStopped`].
+/// (stage `torus`), then, with stability, every point whose Lyapunov exponents are evaluated
+/// (stage [`STABILITY_STAGE`]). [`Flow::Stop`] ends the run after the point reported, with
+/// [`TorusCurve::stop`] = [`StopReason::ObserverStopped`]; the stability of the points found
+/// is still evaluated, unless the stop came during that evaluation (the points not yet
+/// evaluated then keep `stable: None`, or the verdict of an evaluated point before them).
 fn continue_curve(
     system: &RotorBearingSystem,
     opts: &TorusOptions,
     observer: &mut (impl Observer<TorusPoint> + ?Sized),
 ) -> Result<TorusCurve, TorusError> {
-    let mut stopped = false;
     let mut solver = TorusSolver::new(system, opts)?;
     let w1 = solver.w1;
     let mut points: Vec<TorusPoint> = Vec::new();
@@ -743,63 +930,21 @@ fn continue_curve(
             start = next;
             continue;
         };
-        let copts = solver.continuation_options(start, opts.to_bar, 1);
         let seg_start = points.len();
-        let branch = {
-            let solver_ref = &mut solver;
-            let mut seg_points: Vec<(Vec<f64>, f64, f64, usize, bool)> = Vec::new();
-            let mut farthest = f64::NEG_INFINITY;
-            let backtrack = opts.max_backtrack * w1;
-            let mut flagged_run = 0;
-            let result = trace(&mut solver_ref.qb, &x0, &copts, |qb, p| {
-                farthest = farthest.max(p.lambda);
-                if qb.shell_share(&p.x) > opts.shell_tolerance {
-                    flagged_run += 1;
-                } else {
-                    flagged_run = 0;
-                }
-                seg_points.push((
-                    p.x.clone(),
-                    p.lambda,
-                    p.residual_norm,
-                    p.iterations,
-                    p.fold.is_some(),
-                ));
-                // a branch running back far below where it came from is a spurious loop of
-                // an under-resolved torus (or an isola): end the segment there
-                if p.lambda < farthest - backtrack || flagged_run >= opts.max_truncated_run {
-                    ObserverControl::Stop
-                } else {
-                    ObserverControl::Continue
-                }
-            });
-            for (x, l, r, it, fold) in seg_points {
-                let mut tp = solver_ref.point(&x, l, r, it);
-                tp.index = points.len();
-                tp.segment = segment;
-                if fold {
-                    tp.event = Some(TorusEvent::Fold);
-                }
-                if points.len() == seg_start && segment > 0 {
-                    tp.event = Some(TorusEvent::Restart);
-                }
-                let progress = Progress {
-                    stage: "torus",
-                    done: points.len() + 1,
-                    total: None,
-                };
-                stopped |= observer.item(&tp, progress) == Flow::Stop;
-                points.push(tp);
-                folds.push(fold);
-            }
-            result
-        };
+        let (branch, stopped) = trace_segment(
+            &mut solver,
+            opts,
+            (&x0, start),
+            segment,
+            (&mut points, &mut folds),
+            observer,
+        );
         stop = match branch {
             _ if stopped && !points.is_empty() => {
                 stop = StopReason::ObserverStopped;
                 break;
             }
-            Ok(b) => b.stop,
+            Ok(reason) => reason,
             Err(e) if points.is_empty() => return Err(TorusError::Continuation(e)),
             Err(_) => StopReason::StepTooSmall { at: start * w1 },
         };
@@ -831,7 +976,11 @@ fn continue_curve(
         });
     }
     let stability_changes = if opts.stability {
-        stability_pass(&mut solver, &mut points, &folds)
+        let (changes, stopped) = stability_pass(&mut solver, &mut points, &folds, observer);
+        if stopped {
+            stop = StopReason::ObserverStopped;
+        }
+        changes
     } else {
         Vec::new()
     };
@@ -893,7 +1042,13 @@ fn solve_points(
     }
     if o.stability {
         let all: Vec<usize> = (0..points.len()).collect();
-        for (i, sp) in evaluate_batch(&solver, &points, &all) {
+        let mut reported = 0;
+        let mut report = |i: usize, sp: Option<&LyapunovSpectrum>| {
+            reported += 1;
+            report_stability(observer, &points, i, sp, reported)
+        };
+        let (found, stopped) = evaluate_batch(&solver, &points, &all, &mut report);
+        for (i, sp) in found {
             if let Some(s) = sp {
                 let p = &mut points[i];
                 p.stable = Some(s.stable);
@@ -901,8 +1056,10 @@ fn solve_points(
                 p.stability_source = Some(StabilitySource::Lyapunov);
             }
         }
-        for p in points.iter_mut().take(o.time_checks) {
-            p.time_check = solver.time_check(p);
+        // the first points, as many as `time_checks` (those without a solution count)
+        let first: Vec<usize> = (0..points.len().min(o.time_checks)).collect();
+        if stopped || !time_checks_all(&mut solver, &mut points, &first, observer) {
+            stop = StopReason::ObserverStopped;
         }
     }
     let failed = points.iter().filter(|p| p.x.is_empty()).count();

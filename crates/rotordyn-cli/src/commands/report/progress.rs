@@ -11,6 +11,7 @@ use anyhow::Result;
 use rotordyn::analysis::frc::FrcSweep;
 use rotordyn::analysis::observe::{Flow, Observer, Progress};
 use rotordyn::analysis::report::{ReportData, ReportEvent, ReportOptions, ReportStage};
+use rotordyn::analysis::torus::STABILITY_STAGE;
 use rotordyn::model::system::RotorBearingSystem;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -161,6 +162,8 @@ impl<'a> ReportProgress<'a> {
                     w.step(step, tol);
                 }
             }
+            // the stability pass reports each point again: it is written already
+            ReportEvent::Torus(_) if progress.stage == STABILITY_STAGE => {}
             ReportEvent::Torus(p) => {
                 if self.torus.is_none() {
                     self.torus = Some(TorusWriter::create(

@@ -459,3 +459,145 @@ def test_ctrl_c_interrupts_a_long_sweep_promptly(system):
     assert delay <= elapsed < delay + 5.0, f"KeyboardInterrupt after {elapsed:.1f} s"
     r = system.sweep(omega_bars=[0.5], direction="up")
     assert r["steady"].tolist() == [True]
+
+
+# --- hostile overrides ------------------------------------------------------------------------
+
+
+def test_a_self_referential_override_is_a_config_error():
+    """A list that contains itself is bounded by the nesting depth: a ConfigError naming the
+    key, not a stack overflow of the interpreter."""
+    loop = [1.0]
+    loop.append(loop)
+    with pytest.raises(rotordyn.ConfigError, match=r"^excitation\.support_acceleration_m_s2: .*nested more than 32 deep"):
+        rotordyn.System(overrides={"excitation.support_acceleration_m_s2": loop})
+    d = {}
+    d["a"] = d
+    with pytest.raises(rotordyn.ConfigError, match=r"^gravity: .*nested more than 32 deep"):
+        rotordyn.System(overrides={"gravity": d})
+
+
+@pytest.mark.parametrize("kind", ["list", "dict"])
+def test_a_20000_deep_override_is_a_config_error(kind):
+    deep = 0.0
+    for _ in range(20_000):
+        deep = [deep] if kind == "list" else {"a": deep}
+    with pytest.raises(rotordyn.ConfigError, match=r"^preload\.force_n: .*nested more than 32 deep"):
+        rotordyn.System(overrides={"preload.force_n": deep})
+
+
+def test_nesting_at_the_bound_reaches_the_key_checks():
+    # 32 levels convert (the configuration then refuses the value by its type, naming the key)
+    deep = 1.0
+    for _ in range(32):
+        deep = [deep]
+    with pytest.raises(rotordyn.ConfigError, match=r"^excitation\.support_acceleration_m_s2") as e:
+        rotordyn.System(overrides={"excitation.support_acceleration_m_s2": deep})
+    assert "nested" not in str(e.value)
+    with pytest.raises(rotordyn.ConfigError, match="nested more than 32 deep"):
+        rotordyn.System(overrides={"excitation.support_acceleration_m_s2": [deep]})
+
+
+def test_a_long_override_list_is_a_config_error():
+    key = "excitation.support_acceleration_m_s2"
+    for long in ([0.0] * 100_001, tuple([0.0] * 100_001), np.zeros(100_001), {str(i): 0 for i in range(100_001)}):
+        with pytest.raises(rotordyn.ConfigError, match=rf"^{key}: .*100001 elements; at most 100000"):
+            rotordyn.System(overrides={key: long})
+    # 100,000 elements convert; the key's own check then wants 5
+    with pytest.raises(rotordyn.ConfigError, match=rf"^{key}") as e:
+        rotordyn.System(overrides={key: [0.0] * 100_000})
+    assert "at most 100000" not in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "key, value, why",
+    [
+        ("rotor.shaft_diameter_m", 0.04, "does not fit in the inner rings"),
+        ("rotor.shaft_diameter_m", 0.1, "does not fit in the inner rings"),
+        ("rotor.disk_polar_inertia_kg_m2", 0.3, "perpendicular-axis theorem"),
+        ("rotor.shaft_density_kg_m3", 1e5, "densities of solids"),
+    ],
+)
+def test_physically_impossible_rotors_are_config_errors(tmp_path, key, value, why):
+    with pytest.raises(rotordyn.ConfigError, match=rf"^{key}: .*{why}") as e:
+        rotordyn.System(overrides={key: value})
+    assert str(e.value) == cli_error(tmp_path, "--set", f"{key}={value}", "check")
+
+
+def test_a_negative_lock_ratio_names_the_argument(system):
+    with pytest.raises(rotordyn.ConfigError, match=r"^lock_ratio: expected a positive ratio"):
+        system.frc(lock_ratio="-1")
+
+
+# --- Ctrl-C in the long calls -----------------------------------------------------------------
+
+# a fresh interpreter: its first computation (NumPy's API is looked up on the first array), a
+# long orbit, interrupted by SIGINT from a timer; prints how it ended and the latency (s)
+FIRST_CALL = """
+import os, signal, sys, threading, time
+import rotordyn
+# a torus point marched through 200 windows (a tolerance it never meets): about 10 s
+s = rotordyn.System(overrides={"sweep.steady_tolerance": 1e-12, "sweep.max_windows": 200})
+delay = float(sys.argv[1])
+timer = threading.Timer(delay, os.kill, args=(os.getpid(), signal.SIGINT))
+start = time.monotonic()
+timer.start()
+try:
+    s.orbit(0.6180339887, samples=4096)
+    print("finished", time.monotonic() - start - delay)
+except KeyboardInterrupt:
+    print("interrupted", time.monotonic() - start - delay)
+"""
+
+
+def test_ctrl_c_interrupts_the_first_orbit_of_a_process_promptly():
+    """SIGINT during the first orbit() of a process raises KeyboardInterrupt (not a
+    PanicException) within a second, in the middle of its steady state: the orbit would take
+    about ten seconds."""
+    delay = 1.0
+    p = subprocess.run([sys.executable, "-c", FIRST_CALL, str(delay)], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    how, latency = p.stdout.split()
+    assert how == "interrupted", f"the orbit ended before the signal ({p.stdout})"
+    print(f"orbit: KeyboardInterrupt {float(latency):.3f} s after SIGINT")
+    assert 0.0 <= float(latency) < 1.0, f"KeyboardInterrupt {latency} s after SIGINT"
+    assert "PanicException" not in p.stderr
+
+
+def interrupt_after(delay, call):
+    """Runs `call` with SIGINT sent after `delay` s; the latency (s) of its KeyboardInterrupt."""
+    timer = threading.Timer(delay, os.kill, args=(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            call()
+    finally:
+        timer.cancel()
+    return time.monotonic() - start - delay
+
+
+def test_ctrl_c_interrupts_the_torus_continuation_promptly(system):
+    """SIGINT during frc(method="qp") over the default range (minutes) raises
+    KeyboardInterrupt within a second: the continuation reports every point."""
+    latency = interrupt_after(1.5, lambda: system.frc(method="qp"))
+    print(f"torus continuation: KeyboardInterrupt {latency:.3f} s after SIGINT")
+    assert 0.0 <= latency < 1.0, f"KeyboardInterrupt {latency:.2f} s after SIGINT"
+
+
+def test_ctrl_c_interrupts_the_torus_stability_promptly(system):
+    """SIGINT during the stability pass of a list of torus points (the points are solved in
+    well under the delay, their Lyapunov exponents take many seconds) raises
+    KeyboardInterrupt within a second: the pass reports every evaluation."""
+    bars = [0.3 + 0.01 * i for i in range(60)]
+    start = time.monotonic()
+    system.frc(method="qp", omega_bars=bars, stability=False)
+    solve = time.monotonic() - start
+    start = time.monotonic()
+    system.frc(method="qp", omega_bars=bars[:12])
+    stability = 5 * (time.monotonic() - start) - solve  # about, for the 60 points
+    delay = 1.5 * solve + 0.3
+    assert delay + 1.0 < solve + stability, f"points {solve:.1f} s, stability {stability:.1f} s: too short to tell"
+    latency = interrupt_after(delay, lambda: system.frc(method="qp", omega_bars=bars))
+    print(f"torus stability: KeyboardInterrupt {latency:.3f} s after SIGINT at {delay:.2f} s (points solved in {solve:.2f} s)")
+    assert 0.0 <= latency < 1.5, f"KeyboardInterrupt {latency:.2f} s after SIGINT"

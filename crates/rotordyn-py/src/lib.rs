@@ -14,7 +14,7 @@ use pyo3::exceptions::{PyRuntimeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use rotordyn::analysis::observe::{Flow, Observer, Progress};
-use rotordyn::analysis::sweep::{run_sweep, SweepOptions, SweepPoint};
+use rotordyn::analysis::sweep::{run_sweep_pulsed, PointDone, SweepOptions, SweepPoint};
 use rotordyn_cli::artefacts::{
     frc as frc_files, orbit as orbit_files, sweep as sweep_files, torus as torus_files,
 };
@@ -483,7 +483,11 @@ fn sweep_points(
         parallel: threads >= 2,
         ..plan.clone()
     };
-    let mut points = run_sweep(&ctx.system, &study, interrupt)
+    // the signals are checked after every point and, while points compute, every 20 ms
+    let interrupt: &Interrupt = interrupt;
+    let mut observer = |_: &PointDone, _: Progress<'_>| interrupt.poll();
+    let mut pulse = || interrupt.beat();
+    let mut points = run_sweep_pulsed(&ctx.system, &study, &mut observer, &mut pulse)
         .map_err(|e| config::ConfigError(e.to_string()))?
         .points;
     points.sort_by_key(|p| (p.direction, p.index));

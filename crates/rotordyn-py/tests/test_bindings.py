@@ -461,6 +461,20 @@ def test_ctrl_c_interrupts_a_long_sweep_promptly(system):
     assert r["steady"].tolist() == [True]
 
 
+def test_ctrl_c_interrupts_a_single_long_sweep_point_within_a_second():
+    """A lightly damped case (C = 2 N·s/m): one sweep point from rest takes seconds. SIGINT in
+    its middle raises KeyboardInterrupt within a second, with one direction (the point runs on
+    the calling thread, which checks the signals between integration steps) and with both (the
+    points run on worker threads; the calling thread checks every 20 ms while it waits)."""
+    slow = rotordyn.System(overrides={"damping.coefficient_n_s_m": 2})
+    for direction in ("up", "both"):
+        latency = interrupt_after(
+            1.0, lambda: slow.sweep(omega_bars=[0.5], direction=direction)
+        )
+        print(f"sweep point ({direction}): KeyboardInterrupt {latency:.3f} s after SIGINT")
+        assert 0.0 <= latency < 1.0, f"{direction}: KeyboardInterrupt {latency:.2f} s after SIGINT"
+
+
 # --- hostile overrides ------------------------------------------------------------------------
 
 

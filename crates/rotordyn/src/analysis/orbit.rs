@@ -10,7 +10,7 @@ use super::options::InvalidOption;
 use super::steady::{
     window_length, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
 };
-use super::sweep::{sweep_direction, Direction, PointDone, Resume, Start, SweepPoint};
+use super::sweep::{sweep_direction_pulsed, Direction, PointDone, Resume, Start, SweepPoint};
 use crate::model::system::RotorBearingSystem;
 use crate::numerics::linalg::Vec5;
 use crate::numerics::spectrum::{amplitude_spectrum, peaks};
@@ -481,8 +481,9 @@ pub fn compute(
     compute_pulsed(system, omega_bar, approach, opts, observer, &mut Quiet)
 }
 
-/// [`compute`], with `pulse` called after every accepted step of the orbit's steady state and
-/// record (the approach's points go to `observer`): a stop fails the orbit at once
+/// [`compute`], with `pulse` called after every accepted step of the approach's points, the
+/// orbit's steady state and its record (the approach's points go to `observer`): a stop fails
+/// the orbit at once
 /// ([`OrbitError::Steady`] with [`super::steady::Failure::Stopped`]'s message), so that a caller can stop
 /// within a step what is otherwise one long item. The pulse does not change the orbit of a
 /// run it lets finish.
@@ -521,13 +522,14 @@ pub fn compute_pulsed(
                 };
                 observer.item(&p.point, progress)
             };
-            let pts = sweep_direction(
+            let pts = sweep_direction_pulsed(
                 system,
                 &grid,
                 Start::Continue,
                 opts.steady,
                 &Resume::rest(system, Direction::Up),
                 &mut relay,
+                pulse,
             );
             pts.iter()
                 .rev()

@@ -8,9 +8,9 @@
 //! result does not depend on the number of threads. Every finished point goes to an
 //! [`Observer`] with its carry ([`PointDone`]), which can stop the sweep and checkpoint it.
 
-use super::observe::{Flow, Observer, Progress};
+use super::observe::{Flow, Observer, Progress, Pulse, Quiet};
 use super::options::InvalidOption;
-use super::steady::{Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
+use super::steady::{Failure, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
 use crate::model::system::RotorBearingSystem;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -127,6 +127,22 @@ pub fn sweep_direction(
     resume: &Resume,
     observer: &mut (impl Observer<PointDone> + ?Sized),
 ) -> Vec<SweepPoint> {
+    sweep_direction_pulsed(system, omegas, start, opts, resume, observer, &mut Quiet)
+}
+
+/// [`sweep_direction`], with `pulse` called after every accepted integration step of every
+/// point: when it stops, the point in progress is abandoned (neither returned nor reported)
+/// and the direction ends there, so that a caller can stop within a step what is otherwise a
+/// long point. The pulse does not change a point it lets finish.
+pub fn sweep_direction_pulsed(
+    system: &RotorBearingSystem,
+    omegas: &[f64],
+    start: Start,
+    opts: SteadyOptions,
+    resume: &Resume,
+    observer: &mut (impl Observer<PointDone> + ?Sized),
+    pulse: &mut dyn Pulse,
+) -> Vec<SweepPoint> {
     let mut runner = SteadyStateRunner::new(system, opts);
     let rest = RunState::rest(system);
     let mut state = resume.state;
@@ -138,7 +154,10 @@ pub fn sweep_direction(
             Start::Rest => rest,
         };
         let clock = std::time::Instant::now();
-        let result = runner.run(omega, &from);
+        let result = runner.run_pulsed(omega, &from, pulse);
+        if matches!(result.outcome, Outcome::Failed(Failure::Stopped)) {
+            break;
+        }
         let wall_s = clock.elapsed().as_secs_f64();
         if !matches!(result.outcome, Outcome::Failed(_)) {
             state = result.end;
@@ -187,91 +206,151 @@ fn sweep_observed(
     system: &RotorBearingSystem,
     opts: &SweepOptions,
     observer: &mut (impl Observer<PointDone> + ?Sized),
+    pulse: &mut dyn Pulse,
 ) -> Swept {
-    let (omegas, start, steady) = (&opts.omegas_rad_s, opts.start, opts.steady);
-    let grid = |d: Direction| -> Vec<f64> {
-        match d {
-            Direction::Up => omegas.to_vec(),
-            Direction::Down => omegas.iter().rev().copied().collect(),
-        }
-    };
-    let from = |d: Direction| -> Resume {
-        opts.resume
-            .iter()
-            .find(|r| r.direction == d)
-            .copied()
-            .unwrap_or(Resume::rest(system, d))
-    };
+    let omegas = &opts.omegas_rad_s;
     let mut dirs = opts.directions.clone();
     dirs.sort();
     dirs.dedup();
-    let mut stopped = false;
-    let mut all: Vec<SweepPoint> = if opts.parallel && dirs.len() > 1 {
-        let stop = AtomicBool::new(false);
-        let (tx, rx) = std::sync::mpsc::channel::<(PointDone, usize)>();
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = dirs
+    let legs: Vec<Leg> = dirs
+        .iter()
+        .map(|&d| Leg {
+            grid: match d {
+                Direction::Up => omegas.to_vec(),
+                Direction::Down => omegas.iter().rev().copied().collect(),
+            },
+            resume: opts
+                .resume
                 .iter()
-                .map(|&d| {
-                    let (tx, stop, g, r) = (tx.clone(), &stop, grid(d), from(d));
-                    scope.spawn(move || {
-                        let mut relay = |p: &PointDone, progress: Progress<'_>| {
-                            // the receiver lives until every worker is joined
-                            let _ = tx.send((p.clone(), progress.total.unwrap_or(0)));
-                            if stop.load(Ordering::Relaxed) {
-                                Flow::Stop
-                            } else {
-                                Flow::Continue
-                            }
-                        };
-                        sweep_direction(system, &g, start, steady, &r, &mut relay)
-                    })
-                })
-                .collect();
-            drop(tx);
-            for (p, total) in rx {
-                let progress = Progress {
-                    stage: p.point.direction.stage(),
-                    done: p.point.index + 1,
-                    total: Some(total),
-                };
-                if observer.item(&p, progress) == Flow::Stop && !stopped {
-                    stopped = true;
-                    stop.store(true, Ordering::Relaxed);
-                }
-            }
-            handles
-                .into_iter()
-                .flat_map(|h| h.join().expect("sweep thread panicked"))
-                .collect()
+                .find(|r| r.direction == d)
+                .copied()
+                .unwrap_or(Resume::rest(system, d)),
         })
+        .collect();
+    let (mut all, stopped) = if opts.parallel && legs.len() > 1 {
+        sweep_parallel(system, opts, &legs, observer, pulse)
     } else {
-        let mut all = Vec::new();
-        for &d in &dirs {
-            let mut watch = |p: &PointDone, progress: Progress<'_>| {
-                let flow = observer.item(p, progress);
-                stopped |= flow == Flow::Stop;
-                flow
-            };
-            all.extend(sweep_direction(
-                system,
-                &grid(d),
-                start,
-                steady,
-                &from(d),
-                &mut watch,
-            ));
-            if stopped {
-                break;
-            }
-        }
-        all
+        sweep_sequential(system, opts, &legs, observer, pulse)
     };
     all.sort_by_key(|p| (p.direction, p.index));
     Swept {
         points: all,
         stopped,
     }
+}
+
+/// One direction of a sweep: its grid in computation order and where it starts.
+struct Leg {
+    grid: Vec<f64>,
+    resume: Resume,
+}
+
+/// The directions one after another on the caller's thread; whether a stop came.
+fn sweep_sequential(
+    system: &RotorBearingSystem,
+    opts: &SweepOptions,
+    legs: &[Leg],
+    observer: &mut (impl Observer<PointDone> + ?Sized),
+    pulse: &mut dyn Pulse,
+) -> (Vec<SweepPoint>, bool) {
+    let mut all = Vec::new();
+    let mut stopped = false;
+    for leg in legs {
+        let mut watch = |p: &PointDone, progress: Progress<'_>| {
+            let flow = observer.item(p, progress);
+            stopped |= flow == Flow::Stop;
+            flow
+        };
+        let mut pulsed = false;
+        let mut beat = || {
+            let flow = pulse.beat();
+            pulsed |= flow == Flow::Stop;
+            flow
+        };
+        all.extend(sweep_direction_pulsed(
+            system,
+            &leg.grid,
+            opts.start,
+            opts.steady,
+            &leg.resume,
+            &mut watch,
+            &mut beat,
+        ));
+        stopped |= pulsed;
+        if stopped {
+            break;
+        }
+    }
+    (all, stopped)
+}
+
+/// The directions at once, each on its own thread; the observer and the pulse on the
+/// caller's thread (the pulse every [`PULSE_WAIT`] of waiting for a point); whether a stop
+/// came.
+fn sweep_parallel(
+    system: &RotorBearingSystem,
+    opts: &SweepOptions,
+    legs: &[Leg],
+    observer: &mut (impl Observer<PointDone> + ?Sized),
+    pulse: &mut dyn Pulse,
+) -> (Vec<SweepPoint>, bool) {
+    let (start, steady) = (opts.start, opts.steady);
+    let mut stopped = false;
+    let stop = AtomicBool::new(false);
+    let (tx, rx) = std::sync::mpsc::channel::<(PointDone, usize)>();
+    let all = std::thread::scope(|scope| {
+        let handles: Vec<_> = legs
+            .iter()
+            .map(|leg| {
+                let (tx, stop) = (tx.clone(), &stop);
+                scope.spawn(move || {
+                    let flow = || {
+                        if stop.load(Ordering::Relaxed) {
+                            Flow::Stop
+                        } else {
+                            Flow::Continue
+                        }
+                    };
+                    let mut relay = |p: &PointDone, progress: Progress<'_>| {
+                        // the receiver lives until every worker is joined
+                        let _ = tx.send((p.clone(), progress.total.unwrap_or(0)));
+                        flow()
+                    };
+                    let mut beat = flow;
+                    let (g, r) = (&leg.grid, &leg.resume);
+                    sweep_direction_pulsed(system, g, start, steady, r, &mut relay, &mut beat)
+                })
+            })
+            .collect();
+        drop(tx);
+        loop {
+            let (p, total) = match rx.recv_timeout(PULSE_WAIT) {
+                Ok(item) => item,
+                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                    if !stopped && pulse.beat() == Flow::Stop {
+                        stopped = true;
+                        stop.store(true, Ordering::Relaxed);
+                    }
+                    continue;
+                }
+                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
+            };
+            let progress = Progress {
+                stage: p.point.direction.stage(),
+                done: p.point.index + 1,
+                total: Some(total),
+            };
+            if observer.item(&p, progress) == Flow::Stop && !stopped {
+                stopped = true;
+                stop.store(true, Ordering::Relaxed);
+            }
+        }
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("sweep thread panicked"))
+            .collect()
+    });
+    (all, stopped)
 }
 
 /// The sweep as a study: the grid, the directions, where points start, the steady-state
@@ -414,8 +493,31 @@ pub fn run_sweep(
     opts: &SweepOptions,
     observer: &mut (impl Observer<PointDone> + ?Sized),
 ) -> Result<Swept, InvalidOption> {
+    run_sweep_pulsed(system, opts, observer, &mut Quiet)
+}
+
+/// How long the caller's thread waits for a finished point before it calls the pulse of
+/// [`run_sweep_pulsed`].
+const PULSE_WAIT: std::time::Duration = std::time::Duration::from_millis(20);
+
+/// [`run_sweep`], with `pulse` called on the caller's thread while points compute: after every
+/// accepted integration step of a sequential sweep, every 20 ms of waiting for a point of a
+/// parallel one. When it stops, the points in progress are abandoned (not returned or
+/// reported), and [`Swept::stopped`] says so: a caller (an interactive front end) can stop
+/// within a step what is otherwise a long point. The pulse does not change the points of a
+/// sweep it lets finish.
+///
+/// # Errors
+///
+/// As [`run_sweep`].
+pub fn run_sweep_pulsed(
+    system: &RotorBearingSystem,
+    opts: &SweepOptions,
+    observer: &mut (impl Observer<PointDone> + ?Sized),
+    pulse: &mut dyn Pulse,
+) -> Result<Swept, InvalidOption> {
     opts.validate()?;
-    Ok(sweep_observed(system, opts, observer))
+    Ok(sweep_observed(system, opts, observer, pulse))
 }
 
 #[cfg(test)]
@@ -484,6 +586,92 @@ mod resume_tests {
         for (a, b) in joined.iter().zip(&whole.points) {
             assert_eq!((a.direction, a.index), (b.direction, b.index));
             assert_eq!(a.result, b.result, "{:?} {}", a.direction, a.index);
+        }
+    }
+}
+
+#[cfg(test)]
+mod pulse_tests {
+    use super::*;
+    use crate::analysis::observe::Quiet;
+    use crate::model::system::SystemSpec;
+    use std::time::{Duration, Instant};
+
+    /// The paper's case with little damping: a point from rest takes seconds (its transient
+    /// decays over about 2m/C).
+    fn slow_system() -> RotorBearingSystem {
+        let mut spec = SystemSpec::paper_default();
+        spec.damping_n_s_m = 2.0;
+        RotorBearingSystem::new(&spec).unwrap()
+    }
+
+    /// A pulse that stops once `after` has passed, counting its calls.
+    fn stop_after(after: Duration) -> impl FnMut() -> Flow {
+        let start = Instant::now();
+        move || {
+            if start.elapsed() >= after {
+                Flow::Stop
+            } else {
+                Flow::Continue
+            }
+        }
+    }
+
+    #[test]
+    fn a_pulse_stops_a_long_point_within_steps_sequential_or_parallel() {
+        let system = slow_system();
+        for parallel in [false, true] {
+            let mut opts = SweepOptions::from_omega_bars(&system, &[0.5, 0.6]);
+            opts.parallel = parallel;
+            let mut reported = 0;
+            let mut observer = |_: &PointDone, _: Progress<'_>| {
+                reported += 1;
+                Flow::Continue
+            };
+            let clock = Instant::now();
+            let swept = run_sweep_pulsed(
+                &system,
+                &opts,
+                &mut observer,
+                &mut stop_after(Duration::from_millis(100)),
+            )
+            .unwrap();
+            let wall = clock.elapsed();
+            assert!(swept.stopped, "parallel {parallel}");
+            // the points in progress are abandoned: nothing half-computed is reported
+            assert_eq!(swept.points.len(), reported, "parallel {parallel}");
+            assert!(swept.points.len() < 4, "parallel {parallel}");
+            assert!(
+                wall < Duration::from_millis(800),
+                "parallel {parallel}: stopped after {wall:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_pulse_that_lets_the_sweep_finish_changes_no_point() {
+        // support vibration only, a damping that makes each point take tens of milliseconds
+        // or more, so that a parallel sweep's caller waits (and beats) between points
+        let mut spec = SystemSpec::paper_default();
+        spec.unbalance_eccentricity_m = 0.0;
+        spec.damping_n_s_m = 20.0;
+        let system = RotorBearingSystem::new(&spec).unwrap();
+        for parallel in [false, true] {
+            let mut opts = SweepOptions::from_omega_bars(&system, &[0.5, 0.7]);
+            opts.parallel = parallel;
+            let plain = run_sweep(&system, &opts, &mut Quiet).unwrap();
+            let mut beats = 0usize;
+            let mut counting = || {
+                beats += 1;
+                Flow::Continue
+            };
+            let pulsed = run_sweep_pulsed(&system, &opts, &mut Quiet, &mut counting).unwrap();
+            assert!(beats > 0, "parallel {parallel}: the pulse never beat");
+            assert_eq!(plain.points.len(), pulsed.points.len());
+            for (a, b) in plain.points.iter().zip(&pulsed.points) {
+                assert_eq!(a.result.p2p_m, b.result.p2p_m, "parallel {parallel}");
+                assert_eq!(a.result.end, b.result.end, "parallel {parallel}");
+            }
         }
     }
 }

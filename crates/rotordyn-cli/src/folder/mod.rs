@@ -1,5 +1,5 @@
 //! The output folder of a run: one run at a time ([`lock`]), files created without following
-//! links ([`write`]), and a manifest ([`manifest`]) of what each command's latest run wrote.
+//! links ([`write`](mod@write)), and a manifest ([`manifest`]) of what each command's latest run wrote.
 //!
 //! What a run promises about the folder:
 //! - it writes only inside `--out`, never through a symbolic link planted there;

@@ -13,7 +13,12 @@ pub fn content_sha<T: Serialize + ?Sized>(v: &T) -> String {
     let text = serde_json::to_value(v)
         .and_then(|v| serde_json::to_string(&v))
         .unwrap_or_default();
-    format!("{:x}", Sha256::digest(text.as_bytes()))
+    sha256_hex(text.as_bytes())
+}
+
+/// SHA-256 of `bytes` as 64 lowercase hex digits.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    format!("{:x}", Sha256::digest(bytes))
 }
 
 /// Whether `s` is a SHA-256 in hex as the tool writes it (64 lowercase hex digits).

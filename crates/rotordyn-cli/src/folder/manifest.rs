@@ -8,8 +8,8 @@
 //! file name of the folder is ignored.
 
 use crate::config::ConfigError;
+use crate::digest::{is_sha, sha256_hex};
 use anyhow::Result;
-use sha2::{Digest, Sha256};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
@@ -49,14 +49,6 @@ impl Written {
     }
 }
 
-/// SHA-256 of `content` as 64 lower-case hex digits.
-pub fn sha256_hex(content: &[u8]) -> String {
-    Sha256::digest(content)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
-
 /// One command's latest run in a folder.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RunEntry {
@@ -76,10 +68,6 @@ fn plain_name(name: &str) -> bool {
         && name != ".."
         && !name.contains(['/', '\\', '\0'])
         && name.len() <= 255
-}
-
-fn is_hex64(s: &str) -> bool {
-    s.len() == 64 && s.bytes().all(|b| b.is_ascii_hexdigit())
 }
 
 impl RunEntry {
@@ -114,11 +102,8 @@ impl RunEntry {
         let record = |name: &str| -> Option<Written> {
             let w = written?.get(name)?;
             let bytes = w.get("bytes")?.as_u64()?;
-            let sha256 = w.get("sha256")?.as_str()?;
-            is_hex64(sha256).then(|| Written {
-                bytes,
-                sha256: sha256.to_ascii_lowercase(),
-            })
+            let sha256 = w.get("sha256")?.as_str()?.to_ascii_lowercase();
+            is_sha(&sha256).then_some(Written { bytes, sha256 })
         };
         Some(RunEntry {
             command: v.get("command")?.as_str()?.to_string(),

@@ -276,9 +276,6 @@ fn prepare_folder(cli: &Cli, unsharded: bool, total: usize) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     if unsharded {
         crate::folder::claim()?;
-        if crate::folder::write::is_link(&out.join("points")) {
-            return Err(crate::folder::write::link_refused(&out.join("points")));
-        }
         let stale = point::prune_beyond(out, total)
             .with_context(|| format!("cannot tidy {}", out.join("points").display()))?;
         if !stale.is_empty() && !cli.quiet {

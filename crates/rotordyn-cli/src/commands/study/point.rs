@@ -60,21 +60,19 @@ pub fn folder(out: &Path, index: usize) -> PathBuf {
 /// Removes the point folders of `out` whose index is `total` or more: what an earlier run of a
 /// larger grid left there, which no row of this study describes. Folders whose name is not a
 /// point index, links, and folders that hold neither a point record nor a manifest of this
-/// tool are left alone; a link planted as `points/` itself is an error (it would lead the
+/// tool are left alone; a link planted as `points/` itself is refused
+/// ([`link_refused`](crate::folder::write::link_refused), exit status 2: it would lead the
 /// removal outside `--out`).
-pub fn prune_beyond(out: &Path, total: usize) -> std::io::Result<Vec<usize>> {
+pub fn prune_beyond(out: &Path, total: usize) -> Result<Vec<usize>> {
     let dir = out.join("points");
     if crate::folder::write::is_link(&dir) {
-        return Err(std::io::Error::other(format!(
-            "{}: is a symbolic link; a study's point folders must be inside --out",
-            dir.display()
-        )));
+        return Err(crate::folder::write::link_refused(&dir));
     }
     let mut removed = Vec::new();
     let entries = match std::fs::read_dir(&dir) {
         Ok(e) => e,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(removed),
-        Err(e) => return Err(e),
+        Err(e) => return Err(e.into()),
     };
     for entry in entries {
         let entry = entry?;

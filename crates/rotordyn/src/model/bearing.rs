@@ -35,7 +35,10 @@
 //!   and roller bearings loaded in five degrees of freedom*, J. Tribology 111 (1989) 142–148.
 
 use super::error::{positive, Field, ModelError};
-use super::hertz::{contact_ellipse, contact_modulus, series, solve_point_contact, ContactEllipse};
+use super::hertz::{
+    contact_ellipse, contact_modulus, hertz_energy, hertz_load, hertz_load_and_stiffness, series,
+    solve_point_contact, ContactEllipse,
+};
 use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 use std::f64::consts::PI;
 
@@ -449,7 +452,7 @@ impl BallBearing {
     pub fn potential(&self, u: &Vec5, cage_angle: f64) -> f64 {
         self.ball_states(u, cage_angle)
             .iter()
-            .map(|b| 0.4 * self.kn * b.deformation_m.powf(2.5))
+            .map(|b| hertz_energy(self.kn, b.deformation_m))
             .sum()
     }
 
@@ -467,7 +470,7 @@ impl BallBearing {
                 BallState {
                     azimuth_rad: s.atan2(c).rem_euclid(2.0 * PI),
                     deformation_m: delta,
-                    load_n: self.kn * delta * delta.sqrt(),
+                    load_n: hertz_load(self.kn, delta),
                     contact_angle_rad: aa.atan2(ar),
                 }
             })
@@ -529,15 +532,14 @@ impl BallBearing {
                 continue;
             }
             let delta = excess / (a + self.a0_m);
-            let root = delta.sqrt();
-            let load = self.kn * delta * root;
+            let (load, load_slope) = hertz_load_and_stiffness(self.kn, delta);
             let inv_a = 1.0 / a;
             let (gr, ga) = (ar * inv_a, aa * inv_a);
             for i in 0..5 {
                 f[i] += load * (gr * er[i] + ga * ea[i]);
             }
             if WITH_K {
-                let c1 = 1.5 * self.kn * root - load * inv_a;
+                let c1 = load_slope - load * inv_a;
                 let c2 = load * inv_a;
                 let a_rr = c1 * gr * gr + c2;
                 let a_ra = c1 * gr * ga;

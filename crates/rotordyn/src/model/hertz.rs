@@ -185,6 +185,59 @@ pub fn contact_ellipse(
     }
 }
 
+/// The Hertz load–deflection law of one contact: `Q = K δ^{3/2}` for `δ > 0`, `Q = 0` otherwise
+/// (no tension), with `K` in N/m^1.5, `δ` in m and `Q` in N.
+///
+/// Evaluated as `K δ √δ` (one square root, no `powf`); every contact of the bearing models goes
+/// through this function or [`hertz_load_and_stiffness`].
+///
+/// ```
+/// use rotordyn::model::hertz::hertz_load;
+/// assert_eq!(hertz_load(1e10, 1e-6), 1e10 * 1e-9);
+/// assert_eq!(hertz_load(1e10, -1e-6), 0.0);
+/// ```
+///
+/// # References
+/// - K. L. Johnson, *Contact Mechanics*, Cambridge University Press 1985, eq. 4.40.
+#[inline(always)]
+pub fn hertz_load(k: f64, delta: f64) -> f64 {
+    if delta > 0.0 {
+        k * delta * delta.sqrt()
+    } else {
+        0.0
+    }
+}
+
+/// [`hertz_load`] and its derivative: `(Q, dQ/dδ) = (K δ^{3/2}, (3/2) K δ^{1/2})` for `δ > 0`,
+/// `(0, 0)` otherwise (N and N/m), sharing the square root.
+///
+/// ```
+/// use rotordyn::model::hertz::{hertz_load, hertz_load_and_stiffness};
+/// let (q, dq) = hertz_load_and_stiffness(1e10, 4e-6);
+/// assert_eq!(q, hertz_load(1e10, 4e-6));
+/// assert!((dq - 1.5 * 1e10 * 2e-3).abs() < 1e-6);
+/// ```
+#[inline(always)]
+pub fn hertz_load_and_stiffness(k: f64, delta: f64) -> (f64, f64) {
+    if delta > 0.0 {
+        let root = delta.sqrt();
+        (k * delta * root, 1.5 * k * root)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// The elastic energy stored by [`hertz_load`]: `U = ∫₀^δ Q dδ = (2/5) K δ^{5/2}` for `δ > 0`,
+/// 0 otherwise (J).
+#[inline]
+pub fn hertz_energy(k: f64, delta: f64) -> f64 {
+    if delta > 0.0 {
+        0.4 * k * delta.powf(2.5)
+    } else {
+        0.0
+    }
+}
+
 /// Two contacts carrying the same load in series: `δ = (Q/K₁)^{2/3} + (Q/K₂)^{2/3}`, so
 /// `K = (K₁^{-2/3} + K₂^{-2/3})^{-3/2}`.
 pub fn series(k1: f64, k2: f64) -> f64 {
@@ -194,6 +247,26 @@ pub fn series(k1: f64, k2: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The law's derivative and energy by central finite differences, and no tension.
+    #[test]
+    fn hertz_law_derivative_and_energy_by_finite_differences() {
+        let k = 1.2e10;
+        for delta in [1e-7, 3e-6, 2e-5] {
+            let h = 1e-4 * delta;
+            let (q, dq) = hertz_load_and_stiffness(k, delta);
+            assert_eq!(q, hertz_load(k, delta));
+            let fd = (hertz_load(k, delta + h) - hertz_load(k, delta - h)) / (2.0 * h);
+            assert!((fd / dq - 1.0).abs() < 1e-7, "dQ/dδ {dq} vs {fd}");
+            let fd = (hertz_energy(k, delta + h) - hertz_energy(k, delta - h)) / (2.0 * h);
+            assert!((fd / q - 1.0).abs() < 1e-7, "dU/dδ {fd} vs Q {q}");
+            assert!((q / (k * delta.powf(1.5)) - 1.0).abs() < 1e-15);
+        }
+        for delta in [0.0, -1e-9, -1.0] {
+            assert_eq!(hertz_load_and_stiffness(k, delta), (0.0, 0.0));
+            assert_eq!(hertz_energy(k, delta), 0.0);
+        }
+    }
 
     /// Harris's form of the ellipticity equation, `F(ρ) = ((k²+1)E − 2K)/((k²−1)E)`, solved by
     /// plain bisection with elliptic integrals by Gauss–Legendre quadrature: independent of

@@ -23,6 +23,7 @@
 
 use super::bearing::{BallBearing, BallBearingSpec};
 use super::error::{finite, positive, Field, ModelError};
+use super::hertz::hertz_load;
 use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 
 /// How the preload is given.
@@ -212,7 +213,7 @@ impl PreloadedPair {
                 let (ar, aa) = (a0c + dr, a0s + da);
                 let a = (ar * ar + aa * aa).sqrt();
                 let delta = excess / (a + a0);
-                let load_over_a = kn * delta * delta.sqrt() / a;
+                let load_over_a = hertz_load(kn, delta) / a;
                 let (p, qa) = (load_over_a * ar, load_over_a * aa);
                 acc[0] += p * c;
                 acc[1] += p * s;
@@ -353,7 +354,7 @@ fn resolve_preload(
                 } else {
                     b.hertz_at(a).combined
                 };
-                n * kn * b.thrust_deformation_m(a).powf(1.5) * a.sin()
+                n * hertz_load(kn, b.thrust_deformation_m(a)) * a.sin()
             };
             let (mut lo, mut hi) = (af, std::f64::consts::FRAC_PI_2 - 1e-9);
             if thrust(bearing, hi) < fa {
@@ -379,7 +380,7 @@ fn resolve_preload(
     let kn = bearing.hertz_at(alpha).combined;
     bearing.set_kn(kn);
     let delta = bearing.thrust_deformation_m(alpha);
-    let q0 = bearing.kn() * delta.powf(1.5);
+    let q0 = hertz_load(bearing.kn(), delta);
     let state = PreloadState {
         force_n: n * q0 * alpha.sin(),
         axial_approach_m: bearing.thrust_approach_m(alpha),
@@ -666,14 +667,14 @@ mod tests {
             for _ in 0..100 {
                 let mid = 0.5 * (lo + hi);
                 let kn = b.hertz_at(mid).combined;
-                if n * kn * b.thrust_deformation_m(mid).powf(1.5) * mid.sin() < f {
+                if n * hertz_load(kn, b.thrust_deformation_m(mid)) * mid.sin() < f {
                     lo = mid;
                 } else {
                     hi = mid;
                 }
             }
             let kn = b.hertz_at(lo).combined;
-            let q = kn * b.thrust_deformation_m(lo).powf(1.5);
+            let q = hertz_load(kn, b.thrust_deformation_m(lo));
             b.contact_ellipses_at(lo, q).0.max_pressure_pa
         };
         let (mut lo, mut hi) = (100.0_f64, 1e6_f64);

@@ -91,8 +91,12 @@ pub struct HarmonicBalance<S: PeriodicallyForced> {
     forcing_scale: f64,
     frequency_derivative: FrequencyDerivative,
     cached_omega: Option<f64>,
+    /// The mass matrix `M` (row-major `n × n`) at the cached frequency.
     mass: Vec<f64>,
-    damping: Vec<f64>,
+    /// The whole velocity matrix `D` of `M q̈ + D q̇ + f = p` (row-major `n × n`): damping
+    /// plus the gyroscopic terms `Ω G`, from [`crate::numerics::SecondOrderSystem::velocity_matrix`] at the
+    /// cached frequency.
+    velocity_matrix: Vec<f64>,
     forcing: Vec<f64>,
     q_samples: Vec<f64>,
     f_samples: Vec<f64>,
@@ -131,7 +135,7 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
             frequency_derivative: FrequencyDerivative::PhaseOnly,
             cached_omega: None,
             mass: vec![0.0; n * n],
-            damping: vec![0.0; n * n],
+            velocity_matrix: vec![0.0; n * n],
             forcing: vec![0.0; m],
             q_samples: vec![0.0; ns * n],
             f_samples: vec![0.0; ns * n],
@@ -248,10 +252,11 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
         self.system
     }
 
-    /// `M` and `D` (row-major) at `Ω`, after setting the system's frequency.
+    /// `M` and the velocity matrix `D` (damping plus gyroscopic terms, row-major) at `Ω`, after
+    /// setting the system's frequency.
     pub fn linear_matrices(&mut self, omega: f64) -> (&[f64], &[f64]) {
         self.update_frequency(omega);
-        (&self.mass, &self.damping)
+        (&self.mass, &self.velocity_matrix)
     }
 
     fn update_frequency(&mut self, omega: f64) {
@@ -260,7 +265,7 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
         }
         self.system.set_frequency(omega);
         self.system.mass(&mut self.mass);
-        self.system.velocity_matrix(&mut self.damping);
+        self.system.velocity_matrix(&mut self.velocity_matrix);
         let n = self.n;
         let w = self.base_frequency(omega);
         for j in 0..self.aft.samples() {
@@ -290,7 +295,7 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
                 let mut rc = 0.0;
                 let mut rs = 0.0;
                 for j in 0..n {
-                    let (mij, dij) = (self.mass[i * n + j], self.damping[i * n + j]);
+                    let (mij, dij) = (self.mass[i * n + j], self.velocity_matrix[i * n + j]);
                     let (xc, xs) = (x[c0 + j], x[s0 + j]);
                     rc += a * mij * xc + b * dij * xs;
                     rs += a * mij * xs - b * dij * xc;
@@ -394,7 +399,7 @@ impl<S: PeriodicallyForced> HarmonicBalance<S> {
             let (c0, s0) = (cos_index(k) * n, sin_index(k) * n);
             for i in 0..n {
                 for j in 0..n {
-                    let (mij, dij) = (self.mass[i * n + j], self.damping[i * n + j]);
+                    let (mij, dij) = (self.mass[i * n + j], self.velocity_matrix[i * n + j]);
                     jx[(c0 + i) * m + c0 + j] -= wk * wk * mij;
                     jx[(c0 + i) * m + s0 + j] += wk * dij;
                     jx[(s0 + i) * m + c0 + j] -= wk * dij;

@@ -86,8 +86,12 @@ pub struct QuasiPeriodicBalance<S: QuasiPeriodicallyForced> {
     omega1: f64,
     residual_scale: f64,
     cached_omega2: Option<f64>,
+    /// The mass matrix `M` (row-major `n × n`) at the cached frequency.
     mass: Vec<f64>,
-    damping: Vec<f64>,
+    /// The whole velocity matrix `D` of `M q̈ + D q̇ + f = p` (row-major `n × n`): damping
+    /// plus the gyroscopic terms `Ω G`, from [`crate::numerics::SecondOrderSystem::velocity_matrix`] at the
+    /// cached frequency.
+    velocity_matrix: Vec<f64>,
     forcing: Vec<f64>,
     q_samples: Vec<f64>,
     f_samples: Vec<f64>,
@@ -137,7 +141,7 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
             residual_scale: 1.0,
             cached_omega2: None,
             mass: vec![0.0; n * n],
-            damping: vec![0.0; n * n],
+            velocity_matrix: vec![0.0; n * n],
             forcing: vec![0.0; n * nc],
             q_samples: vec![0.0; np * n],
             f_samples: vec![0.0; np * n],
@@ -204,10 +208,10 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
         k[0] as f64 * self.omega1 + k[1] as f64 * omega2
     }
 
-    /// `M` and `D` (row-major) at `Ω₂`.
+    /// `M` and the velocity matrix `D` (damping plus gyroscopic terms, row-major) at `Ω₂`.
     pub fn linear_matrices(&mut self, omega2: f64) -> (&[f64], &[f64]) {
         self.update(omega2);
-        (&self.mass, &self.damping)
+        (&self.mass, &self.velocity_matrix)
     }
 
     fn update(&mut self, omega2: f64) {
@@ -216,7 +220,7 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
         }
         self.system.set_frequencies([self.omega1, omega2]);
         self.system.mass(&mut self.mass);
-        self.system.velocity_matrix(&mut self.damping);
+        self.system.velocity_matrix(&mut self.velocity_matrix);
         let n = self.n;
         for j in 0..self.aft.points() {
             let th = self.aft.phase(j);
@@ -243,7 +247,7 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
             for i in 0..n {
                 let (mut rc, mut rs) = (0.0, 0.0);
                 for j in 0..n {
-                    let (mij, dij) = (self.mass[i * n + j], self.damping[i * n + j]);
+                    let (mij, dij) = (self.mass[i * n + j], self.velocity_matrix[i * n + j]);
                     let (xc, xs) = (x[c0 + j], x[s0 + j]);
                     rc += a * mij * xc + b * dij * xs;
                     rs += a * mij * xs - b * dij * xc;
@@ -329,7 +333,7 @@ impl<S: QuasiPeriodicallyForced> QuasiPeriodicBalance<S> {
             let (c0, s0) = (cos_index(h) * n, sin_index(h) * n);
             for i in 0..n {
                 for j in 0..n {
-                    let (mij, dij) = (self.mass[i * n + j], self.damping[i * n + j]);
+                    let (mij, dij) = (self.mass[i * n + j], self.velocity_matrix[i * n + j]);
                     jx[(c0 + i) * m + c0 + j] -= w * w * mij;
                     jx[(c0 + i) * m + s0 + j] += w * dij;
                     jx[(s0 + i) * m + c0 + j] -= w * dij;

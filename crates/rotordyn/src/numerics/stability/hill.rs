@@ -115,7 +115,8 @@ pub struct HillSpectrum {
 /// Solves Hill's quadratic eigenproblem.
 ///
 /// `jx` is the unscaled HB Jacobian (row-major, `m × m`, `m = n(2H+1)`), `mass` and
-/// `damping` are `M`, `D` (row-major `n × n`), `omega_base` is `ω = Ω/ν`.
+/// `velocity_matrix` are `M` and `D` (damping plus gyroscopic terms, row-major `n × n`),
+/// `omega_base` is `ω = Ω/ν`.
 ///
 /// # Errors
 ///
@@ -123,7 +124,7 @@ pub struct HillSpectrum {
 pub fn hill_spectrum(
     jx: &[f64],
     mass: &[f64],
-    damping: &[f64],
+    velocity_matrix: &[f64],
     n: usize,
     harmonics: usize,
     omega_base: f64,
@@ -133,7 +134,7 @@ pub fn hill_spectrum(
     let m = n * nc;
     assert_eq!(jx.len(), m * m);
     assert_eq!(mass.len(), n * n);
-    assert_eq!(damping.len(), n * n);
+    assert_eq!(velocity_matrix.len(), n * n);
     // M⁻¹ column by column.
     let minv = crate::numerics::linalg::inverse(mass, n).ok_or(StabilityError::SingularMass)?;
     // Δ1 = blkdiag(D) + 2 M ∇ (row-major m × m).
@@ -141,7 +142,7 @@ pub fn hill_spectrum(
     for b in 0..nc {
         for i in 0..n {
             for j in 0..n {
-                d1[(b * n + i) * m + b * n + j] = damping[i * n + j];
+                d1[(b * n + i) * m + b * n + j] = velocity_matrix[i * n + j];
             }
         }
     }
@@ -278,9 +279,9 @@ pub fn hill_stability<S: PeriodicallyForced>(
     let scale = hb.residual_scale();
     jx.iter_mut().for_each(|v| *v *= scale);
     let w = hb.base_frequency(omega);
-    let (mass, damping) = hb.linear_matrices(omega);
-    let (mass, damping) = (mass.to_vec(), damping.to_vec());
-    let spectrum = hill_spectrum(&jx, &mass, &damping, n, hb.harmonics(), w)?;
+    let (mass, velocity_matrix) = hb.linear_matrices(omega);
+    let (mass, velocity_matrix) = (mass.to_vec(), velocity_matrix.to_vec());
+    let spectrum = hill_spectrum(&jx, &mass, &velocity_matrix, n, hb.harmonics(), w)?;
     let exponents = select_exponents(&spectrum, 2 * n, w, options.rule);
     Ok(FloquetSpectrum::from_exponents(
         exponents,

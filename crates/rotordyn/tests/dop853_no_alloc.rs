@@ -63,3 +63,39 @@ fn integrate_does_not_allocate() {
     assert!(stats.n_accepted > 50 && sum.is_finite());
     assert_eq!(after - before, 0, "allocations during integrate");
 }
+
+/// The shared first-order form allocates nothing in its right-hand side: the rotor's
+/// fixed-size fast path (time marching) and the generic form with its variational part
+/// (shooting, Floquet by monodromy).
+#[test]
+fn first_order_forms_do_not_allocate() {
+    use rotordyn::model::drive::DrivenRotor;
+    use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
+    use rotordyn::numerics::integrate::second_order::{FixedFirstOrderForm, Summation};
+    use rotordyn::numerics::integrate::FirstOrderForm;
+
+    let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    let mut fixed = FixedFirstOrderForm::<DrivenRotor, 5>::new(DrivenRotor::configured(&system));
+    let mut generic =
+        FirstOrderForm::with_summation(DrivenRotor::configured(&system), Summation::Premultiplied);
+    generic.set_variational(true);
+    let mut y = vec![0.0; 110];
+    y[..10].copy_from_slice(&[1e-6, -2e-6, 3e-6, 1e-6, 2e-6, 0.0, 1e-3, 0.0, -1e-3, 0.0]);
+    for i in 0..10 {
+        y[10 + 11 * i] = 1.0;
+    }
+    let mut dy = vec![0.0; 110];
+    let before = allocations();
+    for k in 0..100 {
+        let t = 1e-4 * k as f64;
+        fixed.rhs(t, &y[..10], &mut dy[..10]);
+        generic.rhs(t, &y, &mut dy);
+    }
+    let after = allocations();
+    assert!(dy.iter().all(|v| v.is_finite()));
+    assert_eq!(
+        after - before,
+        0,
+        "allocations in the first-order forms' rhs"
+    );
+}

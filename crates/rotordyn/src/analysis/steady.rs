@@ -48,10 +48,9 @@ use super::observe::{Flow, Pulse, Quiet};
 use super::options::{non_negative, positive, InvalidOption};
 use crate::model::drive::{Drive, DrivenRotor};
 use crate::model::system::RotorBearingSystem;
-use crate::numerics::integrate::{
-    Control, DenseStep, Dop853, Dop853Options, IntegrateError, OdeSystem,
-};
-use crate::numerics::linalg::{Mat5, Vec5};
+use crate::numerics::integrate::second_order::FixedFirstOrderForm;
+use crate::numerics::integrate::{Control, DenseStep, Dop853, Dop853Options, IntegrateError};
+use crate::numerics::linalg::Vec5;
 use crate::numerics::shooting::{PeriodMap, PeriodicOrbit, ShootingError, ShootingOptions};
 use std::f64::consts::PI;
 use thiserror::Error;
@@ -552,67 +551,9 @@ fn velocity_zero(
     0.5 * (a + b)
 }
 
-/// The rotor in first-order form `y = [q, q̇]`, `ẏ = [q̇, M⁻¹(Q(t) − D q̇ − K(q, t))]`, on
-/// fixed-size arrays (the generic [`crate::numerics::integrate::FirstOrderForm`] does the same
-/// on slices for any [`crate::numerics::SecondOrderSystem`]).
-#[derive(Debug, Clone)]
-struct RotorOde {
-    system: DrivenRotor,
-    mass_inverse: Mat5,
-    velocity: Mat5,
-    evaluations: usize,
-}
-
-impl RotorOde {
-    fn new(system: DrivenRotor) -> Self {
-        let mut ode = RotorOde {
-            system,
-            mass_inverse: [[0.0; 5]; 5],
-            velocity: [[0.0; 5]; 5],
-            evaluations: 0,
-        };
-        ode.refresh();
-        ode
-    }
-
-    fn refresh(&mut self) {
-        let mut m = [0.0; 25];
-        crate::numerics::linalg::flatten_into(self.system.system().mass_matrix(), &mut m);
-        let inv =
-            crate::numerics::linalg::inverse(&m, 5).expect("the mass matrix is positive definite");
-        for (i, row) in self.mass_inverse.iter_mut().enumerate() {
-            row.copy_from_slice(&inv[5 * i..5 * i + 5]);
-        }
-        self.velocity = self.system.velocity_matrix5();
-    }
-}
-
-impl OdeSystem for RotorOde {
-    fn dim(&self) -> usize {
-        10
-    }
-
-    #[inline]
-    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        self.evaluations += 1;
-        let q: &Vec5 = y[..5].try_into().expect("state of 10");
-        let v: &Vec5 = y[5..10].try_into().expect("state of 10");
-        let f = self.system.force5(t, q);
-        let p = self.system.excitation5(t);
-        let mut load = [0.0; 5];
-        for i in 0..5 {
-            let d = &self.velocity[i];
-            load[i] =
-                p[i] - f[i] - (d[0] * v[0] + d[1] * v[1] + d[2] * v[2] + d[3] * v[3] + d[4] * v[4]);
-        }
-        dydt[..5].copy_from_slice(v);
-        for i in 0..5 {
-            let m = &self.mass_inverse[i];
-            dydt[5 + i] =
-                m[0] * load[0] + m[1] * load[1] + m[2] * load[2] + m[3] * load[3] + m[4] * load[4];
-        }
-    }
-}
+/// The rotor in first-order form `y = [q, q̇]`, `ẏ = [q̇, M⁻¹(Q(t) − K(q, t) − D q̇)]`: the
+/// shared form's fixed-size fast path.
+type RotorOde = FixedFirstOrderForm<DrivenRotor, 5>;
 
 /// What the excitation of one point is.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -821,11 +762,11 @@ impl SteadyStateRunner {
 
     /// The system being integrated.
     pub fn system(&self) -> &RotorBearingSystem {
-        self.form.system.system()
+        self.form.system().system()
     }
 
     fn set_support(&mut self, omega: f64, phase: f64) {
-        for sys in [&mut self.form.system, self.map.system_mut()] {
+        for sys in [self.form.system_mut(), self.map.system_mut()] {
             let drive = Drive {
                 support_frequency_rad_s: omega,
                 support_phase_rad: phase,
@@ -857,7 +798,7 @@ impl SteadyStateRunner {
         };
         self.set_support(omega, phase);
         self.last_h = start.step_hint_s;
-        let sys = &self.form.system;
+        let sys = self.form.system();
         let spin = sys.spin();
         let unbalance = sys.unbalance_active();
         let support = sys.system().support_vibration_active();
@@ -870,7 +811,7 @@ impl SteadyStateRunner {
         } else {
             f64::INFINITY
         };
-        let evals0 = self.form.evaluations + self.map.evaluations();
+        let evals0 = self.form.force_evaluations + self.map.evaluations();
         let mut note = None;
         let mut from = *start;
         if let (Kind::Periodic { period, lock }, true) = (kind, self.opts.shooting) {
@@ -883,7 +824,8 @@ impl SteadyStateRunner {
                 match shot {
                     Ok(mut r) => {
                         r.simulated_s += from.t - start.t;
-                        r.rhs_evaluations = self.form.evaluations + self.map.evaluations() - evals0;
+                        r.rhs_evaluations =
+                            self.form.force_evaluations + self.map.evaluations() - evals0;
                         if attempt > 0 {
                             r.diagnostics.note = Some(format!(
                                 "shooting converged after {:.4} s of marching",
@@ -932,7 +874,7 @@ impl SteadyStateRunner {
             r.diagnostics.phase_resolution_deg = Some(phase_gap_deg(omega, spin, n));
         }
         r.diagnostics.note = note;
-        r.rhs_evaluations = self.form.evaluations + self.map.evaluations() - evals0;
+        r.rhs_evaluations = self.form.force_evaluations + self.map.evaluations() - evals0;
         r
     }
 

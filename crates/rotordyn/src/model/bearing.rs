@@ -36,8 +36,8 @@
 
 use super::error::{positive, Field, ModelError};
 use super::hertz::{
-    contact_ellipse, contact_modulus, hertz_energy, hertz_load, hertz_load_and_stiffness, series,
-    solve_point_contact, ContactEllipse,
+    contact_ellipse, contact_modulus, hertz_energy, hertz_load,
+    hertz_load_and_stiffness_in_contact, series, solve_point_contact, ContactEllipse,
 };
 use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 use std::f64::consts::PI;
@@ -158,111 +158,140 @@ fn max_balls(dm: f64, db: f64) -> usize {
         .unwrap_or(0)
 }
 
+/// The checks of the ball and groove data in the order of the fields: positive radii, ball
+/// diameter and modulus, Poisson's ratio in (−1, 0.5), at least 3 balls, a groove larger than
+/// the ball and conforming to it. Returns `(R1, RK, dB)` (m).
+fn checked_ball_and_groove(spec: &BallBearingSpec) -> Result<(f64, f64, f64), ModelError> {
+    let r1 = positive(Field::InnerRaceRadius, spec.inner_race_radius_m)?;
+    let rk = positive(Field::GrooveRadius, spec.groove_radius_m)?;
+    let db = positive(Field::BallDiameter, spec.ball_diameter_m)?;
+    positive(Field::YoungsModulus, spec.youngs_modulus_pa)?;
+    let nu = spec.poisson_ratio;
+    if !nu.is_finite() || nu <= -1.0 || nu >= 0.5 {
+        return Err(ModelError::invalid(
+            Field::PoissonRatio,
+            format!("must lie in (−1, 0.5), got {nu}"),
+        ));
+    }
+    if spec.ball_count < 3 {
+        return Err(ModelError::invalid(
+            Field::BallCount,
+            format!(
+                "a bearing needs at least 3 balls to centre its rings, got {}",
+                spec.ball_count
+            ),
+        ));
+    }
+    if rk <= db / 2.0 {
+        return Err(ModelError::invalid(
+            Field::GrooveRadius,
+            format!(
+                "the groove radius RK = {rk} m must exceed the ball radius dB/2 = {} m",
+                db / 2.0
+            ),
+        ));
+    }
+    if rk > super::limits::MAX_CONFORMITY * db {
+        return Err(ModelError::invalid(
+            Field::GrooveRadius,
+            format!(
+                "the groove radius RK = {rk} m is {:.3} ball diameters; an angular-contact \
+                 groove conforms to the ball (RK/dB between 0.5 and {}, in practice 0.515 … \
+                 0.58)",
+                rk / db,
+                super::limits::MAX_CONFORMITY
+            ),
+        ));
+    }
+    Ok((r1, rk, db))
+}
+
+/// The outer-race radius `R2` in use (m) and how the free contact angle was read: `R2` of the
+/// data, or the radius that gives the stated free contact angle for `A0 = 2 RK − dB`.
+fn outer_race_radius(
+    spec: &BallBearingSpec,
+    r1: f64,
+    db: f64,
+    a0: f64,
+) -> Result<(f64, ContactAngleInterpretation), ModelError> {
+    Ok(match spec.free_contact_angle_deg {
+        None => (
+            positive(Field::OuterRaceRadius, spec.outer_race_radius_m)?,
+            ContactAngleInterpretation::FreeAngleFromGeometry,
+        ),
+        Some(deg) => {
+            if !deg.is_finite() || !(0.0..90.0).contains(&deg) {
+                return Err(ModelError::invalid(
+                    Field::FreeContactAngle,
+                    format!("must lie in [0, 90) degrees, got {deg}"),
+                ));
+            }
+            let pd = 2.0 * a0 * (1.0 - deg.to_radians().cos());
+            (
+                r1 + db + pd / 2.0,
+                ContactAngleInterpretation::GivenFreeAngleOuterRadiusAdjusted,
+            )
+        }
+    })
+}
+
+/// The diametral clearance `Pd = 2 (R2 − R1 − dB)` (m, a rounding-level negative clamped to 0)
+/// and the free contact angle `α° = acos(1 − Pd/(2 A0))` (rad).
+fn clearance_and_free_angle(r1: f64, r2: f64, db: f64, a0: f64) -> Result<(f64, f64), ModelError> {
+    let pd = 2.0 * (r2 - r1 - db);
+    if pd < -1e-15 {
+        return Err(ModelError::invalid(
+            Field::OuterRaceRadius,
+            format!(
+                "negative diametral clearance Pd = 2 (R2 − R1 − dB) = {pd:.4e} m: the balls do \
+                 not fit between the races"
+            ),
+        ));
+    }
+    let pd = pd.max(0.0);
+    let cos_af = 1.0 - pd / (2.0 * a0);
+    if cos_af <= 0.0 {
+        return Err(ModelError::invalid(
+            Field::OuterRaceRadius,
+            format!(
+                "the clearance Pd = {pd:.4e} m exceeds 2·A0 = {:.4e} m: no contact angle \
+                 below 90° exists",
+                2.0 * a0
+            ),
+        ));
+    }
+    Ok((pd, cos_af.acos()))
+}
+
+/// The balls must fit on the pitch circle `dm`: the chord between neighbours, `dm sin(π/N)`,
+/// must exceed the ball diameter (checked before the azimuth tables are allocated).
+fn check_balls_fit(n: usize, db: f64, dm: f64) -> Result<(), ModelError> {
+    let chord = dm * (PI / n as f64).sin();
+    if chord.is_nan() || chord <= db {
+        return Err(ModelError::invalid(
+            Field::BallCount,
+            format!(
+                "{n} balls of dB = {db} m do not fit on the pitch circle dm = {dm:.6} m: the \
+                 chord between neighbours dm·sin(π/N) = {chord:.4e} m must exceed dB \
+                 (at most {} balls)",
+                max_balls(dm, db)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 impl BallBearing {
     /// Validates the data and derives the geometry. The Hertz constant is evaluated at the
     /// free contact angle until [`BallBearing::set_kn`] or the preload solver sets it at the
     /// loaded angle.
     pub fn new(spec: BallBearingSpec) -> Result<Self, ModelError> {
-        let r1 = positive(Field::InnerRaceRadius, spec.inner_race_radius_m)?;
-        let rk = positive(Field::GrooveRadius, spec.groove_radius_m)?;
-        let db = positive(Field::BallDiameter, spec.ball_diameter_m)?;
-        positive(Field::YoungsModulus, spec.youngs_modulus_pa)?;
-        let nu = spec.poisson_ratio;
-        if !nu.is_finite() || nu <= -1.0 || nu >= 0.5 {
-            return Err(ModelError::invalid(
-                Field::PoissonRatio,
-                format!("must lie in (−1, 0.5), got {nu}"),
-            ));
-        }
-        if spec.ball_count < 3 {
-            return Err(ModelError::invalid(
-                Field::BallCount,
-                format!(
-                    "a bearing needs at least 3 balls to centre its rings, got {}",
-                    spec.ball_count
-                ),
-            ));
-        }
-        if rk <= db / 2.0 {
-            return Err(ModelError::invalid(
-                Field::GrooveRadius,
-                format!(
-                    "the groove radius RK = {rk} m must exceed the ball radius dB/2 = {} m",
-                    db / 2.0
-                ),
-            ));
-        }
-        if rk > super::limits::MAX_CONFORMITY * db {
-            return Err(ModelError::invalid(
-                Field::GrooveRadius,
-                format!(
-                    "the groove radius RK = {rk} m is {:.3} ball diameters; an angular-contact \
-                     groove conforms to the ball (RK/dB between 0.5 and {}, in practice 0.515 … \
-                     0.58)",
-                    rk / db,
-                    super::limits::MAX_CONFORMITY
-                ),
-            ));
-        }
+        let (r1, rk, db) = checked_ball_and_groove(&spec)?;
         let a0 = 2.0 * rk - db;
-        let (r2, interpretation) = match spec.free_contact_angle_deg {
-            None => (
-                positive(Field::OuterRaceRadius, spec.outer_race_radius_m)?,
-                ContactAngleInterpretation::FreeAngleFromGeometry,
-            ),
-            Some(deg) => {
-                if !deg.is_finite() || !(0.0..90.0).contains(&deg) {
-                    return Err(ModelError::invalid(
-                        Field::FreeContactAngle,
-                        format!("must lie in [0, 90) degrees, got {deg}"),
-                    ));
-                }
-                let pd = 2.0 * a0 * (1.0 - deg.to_radians().cos());
-                (
-                    r1 + db + pd / 2.0,
-                    ContactAngleInterpretation::GivenFreeAngleOuterRadiusAdjusted,
-                )
-            }
-        };
-        let pd = 2.0 * (r2 - r1 - db);
-        if pd < -1e-15 {
-            return Err(ModelError::invalid(
-                Field::OuterRaceRadius,
-                format!(
-                    "negative diametral clearance Pd = 2 (R2 − R1 − dB) = {pd:.4e} m: the balls do \
-                     not fit between the races"
-                ),
-            ));
-        }
-        let pd = pd.max(0.0);
-        let cos_af = 1.0 - pd / (2.0 * a0);
-        if cos_af <= 0.0 {
-            return Err(ModelError::invalid(
-                Field::OuterRaceRadius,
-                format!(
-                    "the clearance Pd = {pd:.4e} m exceeds 2·A0 = {:.4e} m: no contact angle \
-                     below 90° exists",
-                    2.0 * a0
-                ),
-            ));
-        }
-        let af = cos_af.acos();
+        let (r2, interpretation) = outer_race_radius(&spec, r1, db, a0)?;
+        let (pd, af) = clearance_and_free_angle(r1, r2, db, a0)?;
         let n = spec.ball_count;
-        // the balls must fit on the pitch circle: the chord between neighbours, dm sin(π/N),
-        // must exceed the ball diameter (checked before the azimuth tables are allocated)
-        let dm = r1 + r2;
-        let chord = dm * (PI / n as f64).sin();
-        if chord.is_nan() || chord <= db {
-            return Err(ModelError::invalid(
-                Field::BallCount,
-                format!(
-                    "{n} balls of dB = {db} m do not fit on the pitch circle dm = {dm:.6} m: the \
-                     chord between neighbours dm·sin(π/N) = {chord:.4e} m must exceed dB \
-                     (at most {} balls)",
-                    max_balls(dm, db)
-                ),
-            ));
-        }
+        check_balls_fit(n, db, r1 + r2)?;
         let (sin_phi, cos_phi) = (0..n)
             .map(|j| (2.0 * PI * j as f64 / n as f64).sin_cos())
             .unzip();
@@ -532,7 +561,7 @@ impl BallBearing {
                 continue;
             }
             let delta = excess / (a + self.a0_m);
-            let (load, load_slope) = hertz_load_and_stiffness(self.kn, delta);
+            let (load, load_slope) = hertz_load_and_stiffness_in_contact(self.kn, delta);
             let inv_a = 1.0 / a;
             let (gr, ga) = (ar * inv_a, aa * inv_a);
             for i in 0..5 {

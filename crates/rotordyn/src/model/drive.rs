@@ -8,6 +8,7 @@
 //! [`SecondOrderSystem`] the solvers integrate.
 
 use super::system::RotorBearingSystem;
+use crate::numerics::integrate::second_order::FixedSizeSystem;
 use crate::numerics::linalg::{flatten_into, Mat5, Vec5};
 use crate::numerics::SecondOrderSystem;
 
@@ -114,6 +115,18 @@ impl DrivenRotor {
             d.support_phase_rad,
             t,
         )
+    }
+}
+
+/// The allocation-free fixed-size evaluation used by time marching.
+impl FixedSizeSystem<5> for DrivenRotor {
+    #[inline]
+    fn restoring_force_fixed(&self, t: f64, q: &Vec5) -> Vec5 {
+        self.force5(t, q)
+    }
+    #[inline]
+    fn excitation_fixed(&self, t: f64) -> Vec5 {
+        self.excitation5(t)
     }
 }
 

@@ -186,10 +186,10 @@ pub fn contact_ellipse(
 }
 
 /// The Hertz load–deflection law of one contact: `Q = K δ^{3/2}` for `δ > 0`, `Q = 0` otherwise
-/// (no tension), with `K` in N/m^1.5, `δ` in m and `Q` in N.
+/// (no tension), with `K` in N/m^1.5, `δ` in m and `Q` in N. A NaN deflection gives NaN.
 ///
-/// Evaluated as `K δ √δ` (one square root, no `powf`); every contact of the bearing models goes
-/// through this function or [`hertz_load_and_stiffness`].
+/// Evaluated as `K δ √δ` (one square root, no `powf`) by [`hertz_load_in_contact`]; every
+/// contact of the bearing models goes through these functions.
 ///
 /// ```
 /// use rotordyn::model::hertz::hertz_load;
@@ -201,40 +201,45 @@ pub fn contact_ellipse(
 /// - K. L. Johnson, *Contact Mechanics*, Cambridge University Press 1985, eq. 4.40.
 #[inline(always)]
 pub fn hertz_load(k: f64, delta: f64) -> f64 {
-    if delta > 0.0 {
-        k * delta * delta.sqrt()
-    } else {
+    if delta <= 0.0 {
         0.0
+    } else {
+        hertz_load_in_contact(k, delta)
     }
 }
 
-/// [`hertz_load`] and its derivative: `(Q, dQ/dδ) = (K δ^{3/2}, (3/2) K δ^{1/2})` for `δ > 0`,
-/// `(0, 0)` otherwise (N and N/m), sharing the square root.
+/// [`hertz_load`] for a contact known to be closed (`δ > 0`, established by the caller, as the
+/// force kernels do before they evaluate the ball): `Q = K δ √δ`, without the branch.
+#[inline(always)]
+pub fn hertz_load_in_contact(k: f64, delta: f64) -> f64 {
+    debug_assert!(!(delta <= 0.0), "an open contact: δ = {delta}");
+    k * delta * delta.sqrt()
+}
+
+/// [`hertz_load_in_contact`] and its derivative: `(Q, dQ/dδ) = (K δ^{3/2}, (3/2) K δ^{1/2})`
+/// (N and N/m) for a closed contact `δ > 0`, sharing the square root.
 ///
 /// ```
-/// use rotordyn::model::hertz::{hertz_load, hertz_load_and_stiffness};
-/// let (q, dq) = hertz_load_and_stiffness(1e10, 4e-6);
+/// use rotordyn::model::hertz::{hertz_load, hertz_load_and_stiffness_in_contact};
+/// let (q, dq) = hertz_load_and_stiffness_in_contact(1e10, 4e-6);
 /// assert_eq!(q, hertz_load(1e10, 4e-6));
 /// assert!((dq - 1.5 * 1e10 * 2e-3).abs() < 1e-6);
 /// ```
 #[inline(always)]
-pub fn hertz_load_and_stiffness(k: f64, delta: f64) -> (f64, f64) {
-    if delta > 0.0 {
-        let root = delta.sqrt();
-        (k * delta * root, 1.5 * k * root)
-    } else {
-        (0.0, 0.0)
-    }
+pub fn hertz_load_and_stiffness_in_contact(k: f64, delta: f64) -> (f64, f64) {
+    debug_assert!(!(delta <= 0.0), "an open contact: δ = {delta}");
+    let root = delta.sqrt();
+    (k * delta * root, 1.5 * k * root)
 }
 
 /// The elastic energy stored by [`hertz_load`]: `U = ∫₀^δ Q dδ = (2/5) K δ^{5/2}` for `δ > 0`,
 /// 0 otherwise (J).
 #[inline]
 pub fn hertz_energy(k: f64, delta: f64) -> f64 {
-    if delta > 0.0 {
-        0.4 * k * delta.powf(2.5)
-    } else {
+    if delta <= 0.0 {
         0.0
+    } else {
+        0.4 * k * delta.powf(2.5)
     }
 }
 
@@ -254,8 +259,9 @@ mod tests {
         let k = 1.2e10;
         for delta in [1e-7, 3e-6, 2e-5] {
             let h = 1e-4 * delta;
-            let (q, dq) = hertz_load_and_stiffness(k, delta);
+            let (q, dq) = hertz_load_and_stiffness_in_contact(k, delta);
             assert_eq!(q, hertz_load(k, delta));
+            assert_eq!(q, hertz_load_in_contact(k, delta));
             let fd = (hertz_load(k, delta + h) - hertz_load(k, delta - h)) / (2.0 * h);
             assert!((fd / dq - 1.0).abs() < 1e-7, "dQ/dδ {dq} vs {fd}");
             let fd = (hertz_energy(k, delta + h) - hertz_energy(k, delta - h)) / (2.0 * h);
@@ -263,9 +269,13 @@ mod tests {
             assert!((q / (k * delta.powf(1.5)) - 1.0).abs() < 1e-15);
         }
         for delta in [0.0, -1e-9, -1.0] {
-            assert_eq!(hertz_load_and_stiffness(k, delta), (0.0, 0.0));
+            assert_eq!(hertz_load(k, delta), 0.0);
             assert_eq!(hertz_energy(k, delta), 0.0);
         }
+        assert!(
+            hertz_load(k, f64::NAN).is_nan(),
+            "a NaN state is not hidden"
+        );
     }
 
     /// Harris's form of the ellipticity equation, `F(ρ) = ((k²+1)E − 2K)/((k²−1)E)`, solved by

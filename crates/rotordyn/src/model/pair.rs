@@ -23,7 +23,7 @@
 
 use super::bearing::{BallBearing, BallBearingSpec};
 use super::error::{finite, positive, Field, ModelError};
-use super::hertz::hertz_load;
+use super::hertz::{hertz_load, hertz_load_in_contact};
 use crate::numerics::linalg::{Mat5, Vec5, ZERO5};
 
 /// How the preload is given.
@@ -213,7 +213,7 @@ impl PreloadedPair {
                 let (ar, aa) = (a0c + dr, a0s + da);
                 let a = (ar * ar + aa * aa).sqrt();
                 let delta = excess / (a + a0);
-                let load_over_a = hertz_load(kn, delta) / a;
+                let load_over_a = hertz_load_in_contact(kn, delta) / a;
                 let (p, qa) = (load_over_a * ar, load_over_a * aa);
                 acc[0] += p * c;
                 acc[1] += p * s;

@@ -27,9 +27,12 @@
 //!   ch. 7.1–7.3 (shooting, monodromy matrix).
 //! * A. H. Nayfeh, B. Balachandran, *Applied Nonlinear Dynamics*, Wiley 1995, ch. 6.
 
-use crate::numerics::integrate::{Control, DenseStep, Dop853, Dop853Options, IntegrateError};
+use crate::numerics::integrate::second_order::Summation;
+use crate::numerics::integrate::{
+    Control, DenseStep, Dop853, Dop853Options, FirstOrderForm, IntegrateError,
+};
 use crate::numerics::linalg::DenseLu;
-use crate::numerics::{integrate::OdeSystem, SecondOrderSystem};
+use crate::numerics::SecondOrderSystem;
 use faer::{c64, Mat};
 
 /// Settings of the shooting iteration.
@@ -132,119 +135,12 @@ impl PeriodicOrbit {
     }
 }
 
-/// The state equations, optionally with the variational equations, of a second-order system.
-struct Flow<S: SecondOrderSystem> {
-    system: S,
-    n: usize,
-    tangent: bool,
-    minv: Vec<f64>,
-    minv_d: Vec<f64>,
-    force: Vec<f64>,
-    load: Vec<f64>,
-    k: Vec<f64>,
-    minv_k: Vec<f64>,
-    evaluations: usize,
-}
-
-impl<S: SecondOrderSystem> Flow<S> {
-    fn new(system: S) -> Self {
-        let n = system.dim();
-        let mut f = Flow {
-            system,
-            n,
-            tangent: false,
-            minv: vec![0.0; n * n],
-            minv_d: vec![0.0; n * n],
-            force: vec![0.0; n],
-            load: vec![0.0; n],
-            k: vec![0.0; n * n],
-            minv_k: vec![0.0; n * n],
-            evaluations: 0,
-        };
-        f.refresh();
-        f
-    }
-
-    fn refresh(&mut self) {
-        let n = self.n;
-        let mut mass = vec![0.0; n * n];
-        let mut d = vec![0.0; n * n];
-        self.system.mass(&mut mass);
-        self.system.velocity_matrix(&mut d);
-        self.minv = crate::numerics::linalg::inverse(&mass, n).expect("singular mass matrix");
-        for i in 0..n {
-            for j in 0..n {
-                self.minv_d[i * n + j] = (0..n).map(|l| self.minv[i * n + l] * d[l * n + j]).sum();
-            }
-        }
-    }
-}
-
-impl<S: SecondOrderSystem> OdeSystem for Flow<S> {
-    fn dim(&self) -> usize {
-        if self.tangent {
-            2 * self.n + 4 * self.n * self.n
-        } else {
-            2 * self.n
-        }
-    }
-
-    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        self.evaluations += 1;
-        let n = self.n;
-        let nn = 2 * n;
-        let (q, v) = (&y[..n], &y[n..nn]);
-        if self.tangent {
-            self.system
-                .restoring_force_and_stiffness(t, q, &mut self.force, &mut self.k);
-        } else {
-            self.system.restoring_force(t, q, &mut self.force);
-        }
-        self.system.excitation(t, &mut self.load);
-        for i in 0..n {
-            self.load[i] -= self.force[i];
-        }
-        dydt[..n].copy_from_slice(v);
-        for i in 0..n {
-            let mut a = 0.0;
-            for j in 0..n {
-                a += self.minv[i * n + j] * self.load[j] - self.minv_d[i * n + j] * v[j];
-            }
-            dydt[n + i] = a;
-        }
-        if !self.tangent {
-            return;
-        }
-        for i in 0..n {
-            for j in 0..n {
-                let mut a = 0.0;
-                for l in 0..n {
-                    a += self.minv[i * n + l] * self.k[l * n + j];
-                }
-                self.minv_k[i * n + j] = a;
-            }
-        }
-        let phi = &y[nn..];
-        let dphi = &mut dydt[nn..];
-        // top rows: Φ̇_top = Φ_bottom; bottom rows: −M⁻¹K Φ_top − M⁻¹D Φ_bottom
-        dphi[..n * nn].copy_from_slice(&phi[n * nn..]);
-        for i in 0..n {
-            for c in 0..nn {
-                let mut a = 0.0;
-                for l in 0..n {
-                    a -= self.minv_k[i * n + l] * phi[l * nn + c]
-                        + self.minv_d[i * n + l] * phi[(n + l) * nn + c];
-                }
-                dphi[(n + i) * nn + c] = a;
-            }
-        }
-    }
-}
-
 /// The period map of a second-order system, with and without its Jacobian; owns the
 /// integrators and work storage, so repeated solves allocate little.
 pub struct PeriodMap<S: SecondOrderSystem> {
-    flow: Flow<S>,
+    /// The state and variational equations (the shared first-order form, summed as
+    /// [`Summation::Premultiplied`]).
+    form: FirstOrderForm<S>,
     plain: Dop853,
     tangent: Dop853,
     work: Vec<f64>,
@@ -262,7 +158,7 @@ impl<S: SecondOrderSystem> PeriodMap<S> {
             ..Default::default()
         };
         PeriodMap {
-            flow: Flow::new(system),
+            form: FirstOrderForm::with_summation(system, Summation::Premultiplied),
             plain: Dop853::new(nn, o(options.rtol, options.atol)),
             tangent: Dop853::new(
                 nn + nn * nn,
@@ -275,22 +171,22 @@ impl<S: SecondOrderSystem> PeriodMap<S> {
 
     /// The system.
     pub fn system(&self) -> &S {
-        &self.flow.system
+        self.form.system()
     }
 
     /// The system, mutably; call [`PeriodMap::refresh`] after changing `M` or `D`.
     pub fn system_mut(&mut self) -> &mut S {
-        &mut self.flow.system
+        self.form.system_mut()
     }
 
     /// Recomputes `M⁻¹` and `M⁻¹D`.
     pub fn refresh(&mut self) {
-        self.flow.refresh();
+        self.form.refresh();
     }
 
     /// Right-hand-side evaluations so far (state and tangent alike).
     pub fn evaluations(&self) -> usize {
-        self.flow.evaluations
+        self.form.force_evaluations
     }
 
     /// Sets the first trial step of the next integration (s).
@@ -312,11 +208,11 @@ impl<S: SecondOrderSystem> PeriodMap<S> {
         y: &mut [f64],
         observer: impl FnMut(&DenseStep<'_>) -> Control,
     ) -> Result<bool, IntegrateError> {
-        self.flow.tangent = false;
+        self.form.set_variational(false);
         self.plain.options_mut().h_initial = self.last_h;
         let stats = self
             .plain
-            .integrate(&mut self.flow, t0, y, t0 + duration, observer)?;
+            .integrate(&mut self.form, t0, y, t0 + duration, observer)?;
         if stats.last_h > 0.0 {
             self.last_h = Some(stats.last_h);
         }
@@ -334,7 +230,7 @@ impl<S: SecondOrderSystem> PeriodMap<S> {
         mut observer: impl FnMut(&[f64]) -> Control,
     ) -> Result<bool, IntegrateError> {
         let nn = y0.len();
-        self.flow.tangent = true;
+        self.form.set_variational(true);
         self.work.fill(0.0);
         self.work[..nn].copy_from_slice(y0);
         for i in 0..nn {
@@ -343,10 +239,10 @@ impl<S: SecondOrderSystem> PeriodMap<S> {
         self.tangent.options_mut().h_initial = self.last_h;
         let stats = self
             .tangent
-            .integrate(&mut self.flow, t0, &mut self.work, t0 + period, |s| {
+            .integrate(&mut self.form, t0, &mut self.work, t0 + period, |s| {
                 observer(&s.y()[..nn])
             });
-        self.flow.tangent = false;
+        self.form.set_variational(false);
         let stats = stats?;
         y_end.copy_from_slice(&self.work[..nn]);
         phi.copy_from_slice(&self.work[nn..]);

@@ -1,6 +1,7 @@
 //! Time integration: the first-order ODE trait and the Dormand–Prince 8(5,3) integrator with
-//! dense output, plus the adapter that turns a [`SecondOrderSystem`](super::SecondOrderSystem)
-//! into a first-order one.
+//! dense output, plus the one first-order form of a
+//! [`SecondOrderSystem`](super::SecondOrderSystem) ([`second_order`]: state and variational
+//! part, with a fixed-size fast path) that marching, shooting, Floquet and Lyapunov share.
 
 pub mod dop853;
 pub mod ode;
@@ -8,4 +9,4 @@ pub mod second_order;
 
 pub use dop853::{Control, DenseStep, Dop853, Dop853Options, IntegrateError, Stats};
 pub use ode::OdeSystem;
-pub use second_order::FirstOrderForm;
+pub use second_order::{FirstOrderForm, FixedFirstOrderForm, LinearPart, Summation};

@@ -33,8 +33,8 @@ use super::balance::QuasiPeriodicBalance;
 use super::envelope::state_at;
 use super::forced::QuasiPeriodicallyForced;
 use super::lattice::{cos_index, sin_index, HarmonicSet};
+use crate::numerics::integrate::second_order::{LinearPart, Summation};
 use crate::numerics::integrate::{Control, Dop853, Dop853Options, FirstOrderForm, OdeSystem};
-use crate::numerics::linalg::inverse;
 use crate::numerics::problem::SecondOrderSystem;
 
 /// Settings of [`torus_lyapunov`] and [`torus_time_check`].
@@ -119,7 +119,7 @@ pub enum LyapunovError {
 }
 
 /// The variational equations `Ẏ = A(t) Y` along the torus (state: the `2n × 2n` matrix `Y`,
-/// column-major).
+/// column-major), with `A` from the shared first-order form ([`LinearPart`]).
 struct Variational<S> {
     system: S,
     n: usize,
@@ -127,8 +127,7 @@ struct Variational<S> {
     x: Vec<f64>,
     omega: [f64; 2],
     phase2: f64,
-    mass_inverse: Vec<f64>,
-    minv_d: Vec<f64>,
+    linear: LinearPart,
     q: Vec<f64>,
     f: Vec<f64>,
     k: Vec<f64>,
@@ -170,24 +169,14 @@ impl<S: SecondOrderSystem> OdeSystem for Variational<S> {
         self.system
             .restoring_force_and_stiffness(0.0, &self.q, &mut self.f, &mut self.k);
         self.evaluations += 1;
-        for i in 0..n {
-            for j in 0..n {
-                self.minv_k[i * n + j] = (0..n)
-                    .map(|l| self.mass_inverse[i * n + l] * self.k[l * n + j])
-                    .sum();
-            }
-        }
+        self.linear.minv_times(&self.k, &mut self.minv_k);
         for c in 0..2 * n {
-            let col = &y[c * 2 * n..(c + 1) * 2 * n];
-            let out = &mut dydt[c * 2 * n..(c + 1) * 2 * n];
-            let (u, v) = col.split_at(n);
-            out[..n].copy_from_slice(v);
+            let col = c * 2 * n;
+            dydt[col..col + n].copy_from_slice(&y[col + n..col + 2 * n]);
             for i in 0..n {
-                let mut a = 0.0;
-                for j in 0..n {
-                    a += self.minv_k[i * n + j] * u[j] + self.minv_d[i * n + j] * v[j];
-                }
-                out[n + i] = -a;
+                dydt[col + n + i] = self
+                    .linear
+                    .tangent_entry(&self.minv_k, i, y, col, col + n, 1);
             }
         }
     }
@@ -220,6 +209,23 @@ fn orthonormalise(y: &mut [f64], dim: usize, w: &[f64]) -> Vec<f64> {
     logs
 }
 
+/// Weights of the inner product of [`orthonormalise`]: 1 for displacements, `1/ω_ref²` for
+/// velocities, `ω_ref²` the largest diagonal entry of `M⁻¹K` at the torus mean `q0`.
+fn velocity_weights<S: SecondOrderSystem>(system: &S, linear: &LinearPart, q0: &[f64]) -> Vec<f64> {
+    let n = q0.len();
+    let mut weights = vec![1.0; 2 * n];
+    let (mut f0, mut k0) = (vec![0.0; n], vec![0.0; n * n]);
+    system.restoring_force_and_stiffness(0.0, q0, &mut f0, &mut k0);
+    let minv = linear.mass_inverse();
+    let w2 = (0..n)
+        .map(|i| (0..n).map(|l| minv[i * n + l] * k0[l * n + i]).sum::<f64>())
+        .fold(0.0f64, f64::max);
+    if w2.is_finite() && w2 > 0.0 {
+        weights[n..].iter_mut().for_each(|v| *v = 1.0 / w2);
+    }
+    weights
+}
+
 /// The Lyapunov exponents of the torus `x` of `qb` at `Ω₂ = omega2`.
 ///
 /// # Errors
@@ -232,17 +238,10 @@ pub fn torus_lyapunov<S: QuasiPeriodicallyForced + Clone>(
     opts: &LyapunovOptions,
 ) -> Result<LyapunovSpectrum, LyapunovError> {
     let n = qb.coordinates();
-    let (m, d) = {
+    let linear = {
         let (m, d) = qb.linear_matrices(omega2);
-        (m.to_vec(), d.to_vec())
+        LinearPart::new(m, d, n).ok_or(LyapunovError::SingularMass)?
     };
-    let mass_inverse = inverse(&m, n).ok_or(LyapunovError::SingularMass)?;
-    let minv_d: Vec<f64> = (0..n * n)
-        .map(|ij| {
-            let (i, j) = (ij / n, ij % n);
-            (0..n).map(|l| mass_inverse[i * n + l] * d[l * n + j]).sum()
-        })
-        .collect();
     let omega = [qb.omega1(), omega2];
     let mut var = Variational {
         system: qb.system().clone(),
@@ -251,8 +250,7 @@ pub fn torus_lyapunov<S: QuasiPeriodicallyForced + Clone>(
         x: x.to_vec(),
         omega,
         phase2: opts.phase2,
-        mass_inverse,
-        minv_d,
+        linear,
         q: vec![0.0; n],
         f: vec![0.0; n],
         k: vec![0.0; n * n],
@@ -264,24 +262,7 @@ pub fn torus_lyapunov<S: QuasiPeriodicallyForced + Clone>(
         evaluations: 0,
     };
     let dim = 2 * n;
-    // weights: 1 for displacements, 1/ω_ref² for velocities, ω_ref² the largest diagonal entry
-    // of M⁻¹K at the torus mean
-    let mut weights = vec![1.0; dim];
-    {
-        let (q0, mut f0, mut k0) = (x[..n].to_vec(), vec![0.0; n], vec![0.0; n * n]);
-        var.system
-            .restoring_force_and_stiffness(0.0, &q0, &mut f0, &mut k0);
-        let w2 = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|l| var.mass_inverse[i * n + l] * k0[l * n + i])
-                    .sum::<f64>()
-            })
-            .fold(0.0f64, f64::max);
-        if w2.is_finite() && w2 > 0.0 {
-            weights[n..].iter_mut().for_each(|v| *v = 1.0 / w2);
-        }
-    }
+    let weights = velocity_weights(&var.system, &var.linear, &x[..n]);
     let mut y = vec![0.0; dim * dim];
     for c in 0..dim {
         y[c * dim + c] = 1.0;
@@ -376,11 +357,14 @@ pub fn torus_time_check<S: QuasiPeriodicallyForced + Clone>(
     let set = qb.set().clone();
     let mut sys = qb.system().clone();
     sys.set_frequencies(omega);
-    let mut form = FirstOrderForm::new(TorusDriven {
-        system: sys,
-        omega,
-        phase2: opts.phase2,
-    });
+    let mut form = FirstOrderForm::with_summation(
+        TorusDriven {
+            system: sys,
+            omega,
+            phase2: opts.phase2,
+        },
+        Summation::ForceLast,
+    );
     let scale = x
         .iter()
         .fold(0.0f64, |a, v| a.max(v.abs()))

@@ -44,6 +44,7 @@ use faer::{c64, Mat};
 use crate::numerics::hbm::aft::{cos_index, sin_index};
 use crate::numerics::hbm::forced::PeriodicallyForced;
 use crate::numerics::hbm::harmonic_balance::HarmonicBalance;
+use crate::numerics::integrate::second_order::LinearPart;
 use crate::numerics::stability::floquet::FloquetSpectrum;
 use crate::numerics::stability::hill::StabilityError;
 
@@ -84,22 +85,16 @@ pub fn hbm_monodromy_matrix<S: PeriodicallyForced>(
 ) -> Result<Vec<f64>, StabilityError> {
     let n = hb.coordinates();
     assert_eq!(x.len(), hb.unknowns(), "x must have n(2H+1) entries");
-    let (mass, damping) = hb.linear_matrices(omega);
-    let (mass, damping) = (mass.to_vec(), damping.to_vec());
-    let minv = crate::numerics::linalg::inverse(&mass, n).ok_or(StabilityError::SingularMass)?;
-    let mut minv_d = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            minv_d[i * n + j] = (0..n).map(|l| minv[i * n + l] * damping[l * n + j]).sum();
-        }
-    }
+    let linear = {
+        let (mass, velocity_matrix) = hb.linear_matrices(omega);
+        LinearPart::new(mass, velocity_matrix, n).ok_or(StabilityError::SingularMass)?
+    };
     let setup = Setup {
         n,
         harmonics: hb.harmonics(),
         w: hb.base_frequency(omega),
         intervals: intervals.max(1),
-        minv,
-        minv_d,
+        linear,
     };
     macro_rules! fixed {
         ($($k:literal),*) => {
@@ -118,8 +113,8 @@ struct Setup {
     harmonics: usize,
     w: f64,
     intervals: usize,
-    minv: Vec<f64>,
-    minv_d: Vec<f64>,
+    /// `M⁻¹`, `D`, `M⁻¹D` of the shared first-order form.
+    linear: LinearPart,
 }
 
 impl Setup {
@@ -141,13 +136,12 @@ impl Setup {
         let nn = 2 * n;
         synthesize(x, n, self.harmonics, self.w * t, q);
         system.restoring_force_and_stiffness(t, q, f, k);
-        // M⁻¹K into f-free scratch: reuse the lower-left block of `a`
         a.fill(0.0);
         let mut norm: f64 = 0.0;
         for i in 0..n {
             let mut row = 0.0;
             for j in 0..n {
-                let mk: f64 = (0..n).map(|l| self.minv[i * n + l] * k[l * n + j]).sum();
+                let mk = self.linear.minv_k_entry(k, i, j);
                 a[(n + i) * nn + j] = -mk;
                 row += mk.abs();
             }
@@ -164,7 +158,7 @@ impl Setup {
             a[i * nn + n + i] = ws;
             for j in 0..n {
                 a[(n + i) * nn + j] /= ws;
-                a[(n + i) * nn + n + j] = -self.minv_d[i * n + j];
+                a[(n + i) * nn + n + j] = -self.linear.minv_d()[i * n + j];
             }
         }
         ws

@@ -4,6 +4,7 @@
 //! part, with a fixed-size fast path) that marching, shooting, Floquet and Lyapunov share.
 
 pub mod dop853;
+pub(crate) mod extremes;
 pub mod ode;
 pub mod second_order;
 

@@ -212,7 +212,10 @@ pub fn hertz_load(k: f64, delta: f64) -> f64 {
 /// force kernels do before they evaluate the ball): `Q = K δ √δ`, without the branch.
 #[inline(always)]
 pub fn hertz_load_in_contact(k: f64, delta: f64) -> f64 {
-    debug_assert!(delta > 0.0 || delta.is_nan(), "an open contact: δ = {delta}");
+    debug_assert!(
+        delta > 0.0 || delta.is_nan(),
+        "an open contact: δ = {delta}"
+    );
     k * delta * delta.sqrt()
 }
 
@@ -227,7 +230,10 @@ pub fn hertz_load_in_contact(k: f64, delta: f64) -> f64 {
 /// ```
 #[inline(always)]
 pub fn hertz_load_and_stiffness_in_contact(k: f64, delta: f64) -> (f64, f64) {
-    debug_assert!(delta > 0.0 || delta.is_nan(), "an open contact: δ = {delta}");
+    debug_assert!(
+        delta > 0.0 || delta.is_nan(),
+        "an open contact: δ = {delta}"
+    );
     let root = delta.sqrt();
     (k * delta * root, 1.5 * k * root)
 }

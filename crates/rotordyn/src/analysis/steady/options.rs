@@ -22,7 +22,7 @@ pub struct SteadyOptions {
     /// an estimate up to `tolerance` (a tenth of it when the observed decay between windows is
     /// not below 1, where the first-order estimate is not to be trusted); a shooting orbit is
     /// accepted at a tenth of it (the estimate is first order, the Newton iteration quadratic).
-    /// A point not within it after `max_windows` windows is [`Outcome::NotSteady`].
+    /// A point not within it after `max_windows` windows is [`Outcome::NotSteady`](super::Outcome::NotSteady).
     /// (serde and TOML: `steady_tolerance`)
     #[cfg_attr(feature = "serde", serde(rename = "steady_tolerance"))]
     pub tolerance: f64,

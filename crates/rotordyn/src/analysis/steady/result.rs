@@ -102,7 +102,7 @@ pub enum Outcome {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Failure {
-    /// A displacement left the bound [`SteadyOptions::displacement_bound_m`].
+    /// A displacement left the bound [`SteadyOptions::displacement_bound_m`](super::SteadyOptions::displacement_bound_m).
     #[error(
         "displacement q[{coordinate}] = {value_m:.3e} m beyond the bound {bound_m:.3e} m at t = {t_s:.6} s"
     )]

@@ -2,8 +2,8 @@
 //! leaves none of the earlier full run's behind, the manifest lists exactly the files there, and
 //! the report carries the paper's list and the resonance figures.
 
+use crate::support::{bin, files, tempdir};
 use std::path::Path;
-use std::process::Command;
 
 fn report(dir: &Path, light: bool) {
     let mut args = vec!["report"];
@@ -23,7 +23,7 @@ fn report(dir: &Path, light: bool) {
         "--set",
         "campbell.points=3",
     ]);
-    let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+    let out = bin()
         .args(&args)
         .current_dir(dir)
         .output()
@@ -45,21 +45,15 @@ fn is_history(name: &str) -> bool {
 
 #[test]
 fn a_light_rerun_leaves_no_time_history_and_a_true_manifest() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     report(dir.path(), false);
     let rep = dir.path().join("rep");
-    let names = |p: &Path| -> Vec<String> {
-        std::fs::read_dir(p)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().into_string().unwrap())
-            .collect()
-    };
     assert!(
-        names(&rep).iter().any(|n| is_history(n)),
+        files(&rep).iter().any(|n| is_history(n)),
         "the full report writes time histories"
     );
     report(dir.path(), true);
-    let files = names(&rep);
+    let files = files(&rep);
     let histories: Vec<&String> = files.iter().filter(|n| is_history(n)).collect();
     assert!(histories.is_empty(), "left behind: {histories:?}");
     for f in [
@@ -108,8 +102,8 @@ fn a_light_rerun_leaves_no_time_history_and_a_true_manifest() {
 #[test]
 fn a_report_killed_midway_keeps_the_files_of_every_stage_it_finished() {
     use std::io::{BufRead, BufReader};
-    let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+    let dir = tempdir();
+    let mut child = bin()
         .args([
             "report",
             "--out",

@@ -1,14 +1,13 @@
 //! Stable HB solutions against the steady state of a time integration.
 
-#[path = "hbm_common/mod.rs"]
-mod common;
+use crate::support;
 
 use rotordyn::numerics::reference::Duffing;
 use rotordyn::numerics::stability::hill::{hill_stability, HillOptions};
 
 #[test]
 fn stable_points_match_time_integration() {
-    let (mut hb, branch) = common::duffing_branch(7);
+    let (mut hb, branch) = support::duffing_branch(7);
     let mut worst: f64 = 0.0;
     let mut checked = 0;
     let mut hysteresis_pairs = 0;
@@ -25,7 +24,7 @@ fn stable_points_match_time_integration() {
             .map(|v| 1.02 * v)
             .collect();
         let sys: Duffing = *hb.system();
-        let td = common::steady_state_peak_to_peak(sys, p.lambda, &y0, 120)[0];
+        let td = support::steady_state_peak_to_peak(sys, p.lambda, &y0, 120)[0];
         let rel = (td - hb_ptp).abs() / td;
         worst = worst.max(rel);
         checked += 1;

@@ -3,6 +3,7 @@
 //! against the exact linear response, and Floquet verdicts against every-point Hill.
 #![allow(clippy::needless_range_loop)]
 
+use crate::support::support_only;
 use rotordyn::analysis::frc::{
     continue_frc_observed, BranchEnd, Frc, FrcOptions, FrcSweep, StabilityMethod, StartMethod,
 };
@@ -12,12 +13,6 @@ use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::linalg::DenseLu;
 
 /// The paper's case with the unbalance off (support vibration [0, 10, 0, 10, 5] m/s²).
-fn support_only() -> RotorBearingSystem {
-    let mut spec = SystemSpec::paper_default();
-    spec.unbalance_eccentricity_m = 0.0;
-    RotorBearingSystem::new(&spec).unwrap()
-}
-
 fn bar(f: &Frc, k: usize, w1: f64) -> f64 {
     f.points[k].omega_rad_s / w1
 }

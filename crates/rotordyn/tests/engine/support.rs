@@ -1,11 +1,14 @@
-//! Helpers shared by the integration tests.
-#![allow(dead_code)]
+//! What the engine's integration tests share: the reference Duffing oscillator and its traced
+//! primary resonance, the steady state of a second-order system by time integration (through
+//! the engine's one first-order form, [`FirstOrderForm`]), and the variants of the paper's case
+//! the tests run on.
 
+use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::continuation::{trace, Branch, ContinuationOptions, ObserverControl};
 use rotordyn::numerics::hbm::harmonic_balance::HarmonicBalance;
-use rotordyn::numerics::integrate::{Control, Dop853, Dop853Options, OdeSystem};
+use rotordyn::numerics::hbm::PeriodicallyForced;
+use rotordyn::numerics::integrate::{Control, Dop853, Dop853Options, FirstOrderForm};
 use rotordyn::numerics::reference::Duffing;
-use rotordyn::numerics::{hbm::PeriodicallyForced, SecondOrderSystem};
 
 /// The primary-resonance Duffing oscillator of the brief.
 pub fn duffing() -> Duffing {
@@ -27,50 +30,6 @@ pub fn duffing_branch(h: usize) -> (HarmonicBalance<Duffing>, Branch) {
     (hb, branch)
 }
 
-/// `y = [q, q̇]`, `ẏ = [q̇, M⁻¹(p − D q̇ − f)]` for systems with diagonal... general `M`
-/// (inverted here by Gauss–Jordan, small `n`).
-pub struct FirstOrder<S: SecondOrderSystem> {
-    pub system: S,
-    n: usize,
-    minv: Vec<f64>,
-    d: Vec<f64>,
-}
-
-impl<S: SecondOrderSystem> FirstOrder<S> {
-    pub fn new(system: S) -> Self {
-        let n = system.dim();
-        let mut m = vec![0.0; n * n];
-        let mut d = vec![0.0; n * n];
-        system.mass(&mut m);
-        system.velocity_matrix(&mut d);
-        let mf = faer::Mat::<f64>::from_fn(n, n, |i, j| m[i * n + j]);
-        use faer::linalg::solvers::DenseSolveCore;
-        let inv = mf.partial_piv_lu().inverse();
-        let minv = (0..n * n).map(|k| inv[(k / n, k % n)]).collect();
-        Self { system, n, minv, d }
-    }
-}
-
-impl<S: SecondOrderSystem> OdeSystem for FirstOrder<S> {
-    fn dim(&self) -> usize {
-        2 * self.n
-    }
-    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
-        let n = self.n;
-        let mut f = vec![0.0; n];
-        let mut p = vec![0.0; n];
-        self.system.restoring_force(t, &y[..n], &mut f);
-        self.system.excitation(t, &mut p);
-        for i in 0..n {
-            p[i] -= f[i] + (0..n).map(|j| self.d[i * n + j] * y[n + j]).sum::<f64>();
-        }
-        dy[..n].copy_from_slice(&y[n..]);
-        for i in 0..n {
-            dy[n + i] = (0..n).map(|j| self.minv[i * n + j] * p[j]).sum();
-        }
-    }
-}
-
 /// Integrates `periods` periods of `2π/Ω` from `y0` at `t = 0`, then returns the
 /// peak-to-peak value of each coordinate over one more period (dense output, 2000 samples).
 pub fn steady_state_peak_to_peak<S: PeriodicallyForced>(
@@ -81,7 +40,7 @@ pub fn steady_state_peak_to_peak<S: PeriodicallyForced>(
 ) -> Vec<f64> {
     system.set_frequency(omega);
     let n = system.dim();
-    let mut ode = FirstOrder::new(system);
+    let mut ode = FirstOrderForm::new(system);
     let period = 2.0 * std::f64::consts::PI / omega;
     let mut solver = Dop853::new(
         2 * n,
@@ -120,4 +79,29 @@ pub fn steady_state_peak_to_peak<S: PeriodicallyForced>(
         .unwrap();
     assert!(next >= samples, "dense sampling incomplete: {next}");
     hi.iter().zip(&lo).map(|(h, l)| h - l).collect()
+}
+
+/// The paper's case without its unbalance: the support vibration alone drives it, so the
+/// response is periodic at the support frequency.
+pub fn support_only_spec() -> SystemSpec {
+    let mut spec = SystemSpec::paper_default();
+    spec.unbalance_eccentricity_m = 0.0;
+    spec
+}
+
+/// [`support_only_spec`], assembled.
+pub fn support_only() -> RotorBearingSystem {
+    RotorBearingSystem::new(&support_only_spec()).unwrap()
+}
+
+/// The paper's rotor on linear bearings (radial 1.2e8 N/m, axial 4.0e7 N/m) with a support
+/// damping of 3000 N s/m: a linear system with a closed-form response.
+pub fn linear_spec() -> SystemSpec {
+    let mut spec = SystemSpec::paper_default();
+    spec.bearing = BearingSpec::Linear {
+        radial_stiffness_n_m: 1.2e8,
+        axial_stiffness_n_m: 4.0e7,
+    };
+    spec.damping_n_s_m = 3000.0;
+    spec
 }

@@ -2,55 +2,13 @@
 //! where the tool writes, a second run into the same folder, kills (`kill -9`) of a study and
 //! of writing runs, and closed standard streams.
 
+use crate::support::{
+    bin, lines, read_json as json, rotordyn, spawn, stderr as err, tempdir, wait_until, BIN,
+};
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-}
-
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    bin()
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn")
-}
-
-fn spawn(args: &[&str], dir: &Path) -> Child {
-    bin()
-        .args(args)
-        .current_dir(dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("run rotordyn")
-}
-
-fn err(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).to_string()
-}
-
-fn json(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-/// Waits (≤ 120 s) until `cond` holds.
-fn wait_until(what: &str, mut cond: impl FnMut() -> bool) {
-    let start = Instant::now();
-    while !cond() {
-        assert!(start.elapsed() < Duration::from_secs(120), "{what}");
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
-
-fn lines(path: &Path) -> usize {
-    std::fs::read_to_string(path)
-        .map(|s| s.lines().count())
-        .unwrap_or(0)
-}
 
 fn link(target: &Path, at: &Path) {
     std::os::unix::fs::symlink(target, at).unwrap();
@@ -85,7 +43,7 @@ fn assert_manifest_true(dir: &Path) {
 
 #[test]
 fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let victim = p.join("victim.txt");
     std::fs::write(&victim, "keep me").unwrap();
@@ -208,9 +166,9 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
 
 #[test]
 fn a_second_run_into_a_busy_folder_is_refused_and_wait_waits_for_the_first() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
-    let mut first = spawn(&strs(&sweep("o", "24")), p);
+    let mut first = spawn(&strs(&sweep("o", "24")), p, Stdio::null());
     wait_until("the first sweep streams rows", || {
         lines(&p.join("o/sweep.csv.partial")) >= 2
     });
@@ -289,7 +247,7 @@ fn a_killed_study_takes_its_running_point_with_it() {
         eprintln!("skipped: no /proc to see processes");
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // one point that runs for a minute: a long sweep
     std::fs::write(
@@ -298,7 +256,11 @@ fn a_killed_study_takes_its_running_point_with_it() {
          points = 400\ndirection = \"up\"\n[study.vary]\n\"excitation.spin_bar\" = [0.5]\n",
     )
     .unwrap();
-    let mut study = spawn(&["--quiet", "study", "s.toml", "--out", "o"], p);
+    let mut study = spawn(
+        &["--quiet", "study", "s.toml", "--out", "o"],
+        p,
+        Stdio::null(),
+    );
     let mut point = None;
     wait_until("the study starts its point", || {
         point = children(study.id()).first().map(|c| c.0);
@@ -323,7 +285,7 @@ fn a_killed_study_takes_its_running_point_with_it() {
 fn kill_while_writing(p: &Path, args: &[&str], out: &str, delay_ms: u64) -> bool {
     let mut all = args.to_vec();
     all.extend(["--out", out]);
-    let mut child = spawn(&all, p);
+    let mut child = spawn(&all, p, Stdio::null());
     let started = Instant::now();
     while !p.join(out).join("manifest.json").exists()
         && started.elapsed() < Duration::from_secs(60)
@@ -341,7 +303,7 @@ fn kill_while_writing(p: &Path, args: &[&str], out: &str, delay_ms: u64) -> bool
 
 #[test]
 fn a_run_killed_at_any_moment_leaves_a_manifest_that_lists_only_files_on_disk() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // campbell writes its files in a burst (three per figure, the CSV, the manifest): kills at
     // moments spread over that burst; a sweep with plots of every coordinate; a report while
@@ -366,14 +328,14 @@ fn a_run_killed_at_any_moment_leaves_a_manifest_that_lists_only_files_on_disk() 
 
 #[test]
 fn closed_standard_error_ends_quietly_and_never_lands_in_a_file() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // `2>&-`: the stream is not open at all; its messages must not go into an output file
     let closed = Command::new("sh")
         .arg("-c")
         .arg(format!(
             "'{}' sweep --from 0.5 --to 0.6 --points 2 --out o 2>&- >/dev/null",
-            env!("CARGO_BIN_EXE_rotordyn")
+            BIN
         ))
         .current_dir(p)
         .status()

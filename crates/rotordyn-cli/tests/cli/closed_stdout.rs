@@ -1,13 +1,14 @@
 //! `rotordyn check | head -0`: a reader that goes away ends the run quietly (status 141, no
 //! panic message), as `cat` would.
 
-use std::process::{Command, Stdio};
+use crate::support::{bin, tempdir};
+use std::process::Stdio;
 
 #[test]
 fn a_closed_standard_output_ends_the_run_without_a_panic() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     for args in [&["check"][..], &["modes", "--format", "json"][..]] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        let mut child = bin()
             .args(args)
             .current_dir(dir.path())
             .stdout(Stdio::piped())

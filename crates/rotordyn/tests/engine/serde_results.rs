@@ -12,6 +12,7 @@
 //! feature, so the workspace build has it (alone: `cargo test -p rotordyn --features serde`).
 #![cfg(feature = "serde")]
 
+use crate::support::{self, support_only};
 use rotordyn::analysis::campbell::{campbell_study, CampbellOptions};
 use rotordyn::analysis::frc::{
     converge, BranchEnd, FrcOptions, FrcStep, FrcSweep, HarmonicConvergence, StartMethod,
@@ -24,7 +25,7 @@ use rotordyn::analysis::sweep::{run_sweep, SweepOptions};
 use rotordyn::analysis::torus::{
     torus_study, Quality, StabilitySource, TorusEvent, TorusOptions, TorusStudy,
 };
-use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
+use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::continuation::StopReason;
 use rotordyn::numerics::qphbm::Truncation;
 use rotordyn::numerics::stability::bifurcation::Bifurcation;
@@ -43,20 +44,8 @@ fn round_trip<T: Serialize + DeserializeOwned + PartialEq + Debug>(v: &T) -> Str
     text
 }
 
-fn support_only() -> RotorBearingSystem {
-    let mut spec = SystemSpec::paper_default();
-    spec.unbalance_eccentricity_m = 0.0;
-    RotorBearingSystem::new(&spec).unwrap()
-}
-
 fn linear() -> RotorBearingSystem {
-    let mut spec = SystemSpec::paper_default();
-    spec.bearing = BearingSpec::Linear {
-        radial_stiffness_n_m: 1.2e8,
-        axial_stiffness_n_m: 4.0e7,
-    };
-    spec.damping_n_s_m = 3000.0;
-    RotorBearingSystem::new(&spec).unwrap()
+    RotorBearingSystem::new(&support::linear_spec()).unwrap()
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! With the `serde` feature, specs, options and outcomes survive a JSON round trip unchanged
-//! (field names as in Rust, or the TOML key where that differs: `tests/serde_spec.rs`).
+//! (field names as in Rust, or the TOML key where that differs: the `serde_spec` module).
 //! Floats come back bit for bit: the tests build serde_json with its `float_roundtrip`
 //! feature (a dev-dependency), without which its parser may be off by one ulp.
 #![cfg(feature = "serde")]

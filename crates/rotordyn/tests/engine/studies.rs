@@ -4,6 +4,7 @@
 //! convergence raises H only while the top harmonics are large; options name the bad field; an
 //! orbit's approach sweep reports its points and stops when told.
 
+use crate::support::{self, support_only};
 use rotordyn::analysis::campbell::{campbell, campbell_observed, campbell_study, CampbellOptions};
 use rotordyn::analysis::frc::{
     continue_frc_observed, converge, FrcOptions, FrcPoint, FrcStep, FrcSweep, HarmonicConvergence,
@@ -11,16 +12,11 @@ use rotordyn::analysis::frc::{
 use rotordyn::analysis::modes::{ModalResult, ModesOptions};
 use rotordyn::analysis::observe::{Flow, Progress, Quiet};
 use rotordyn::analysis::sweep::{run_sweep, Direction, PointDone, Resume, SweepOptions};
-use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
+use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
 
 /// Linear springs with both excitations: quick points (shooting at locked ratios, tori else).
 fn linear() -> RotorBearingSystem {
-    let mut spec = SystemSpec::paper_default();
-    spec.bearing = BearingSpec::Linear {
-        radial_stiffness_n_m: 1.2e8,
-        axial_stiffness_n_m: 4.0e7,
-    };
-    spec.damping_n_s_m = 3000.0;
+    let mut spec = support::linear_spec();
     spec.unbalance_eccentricity_m = 0.0;
     RotorBearingSystem::new(&spec).unwrap()
 }
@@ -139,12 +135,6 @@ fn a_stopped_campbell_diagram_is_the_start_of_the_full_one() {
         ..Default::default()
     };
     assert!(rotordyn::analysis::modes::modes_study(&s, &bad).is_err());
-}
-
-fn support_only() -> RotorBearingSystem {
-    let mut spec = SystemSpec::paper_default();
-    spec.unbalance_eccentricity_m = 0.0;
-    RotorBearingSystem::new(&spec).unwrap()
 }
 
 #[test]

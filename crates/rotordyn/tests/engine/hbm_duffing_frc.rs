@@ -1,15 +1,14 @@
 //! Duffing primary resonance: single-term analytic FRC at H = 1, convergence in H.
 
-#[path = "hbm_common/mod.rs"]
-mod common;
+use crate::support;
 
 use rotordyn::numerics::hbm::aft::{cos_index, sin_index};
 use rotordyn::numerics::hbm::harmonic_balance::HarmonicBalance;
 
 #[test]
 fn h1_branch_solves_the_single_term_frc() {
-    let (hb, branch) = common::duffing_branch(1);
-    let duff = common::duffing();
+    let (hb, branch) = support::duffing_branch(1);
+    let duff = support::duffing();
     let mut worst: f64 = 0.0;
     let mut middle = 0;
     for p in &branch.points {
@@ -40,7 +39,7 @@ fn h1_branch_solves_the_single_term_frc() {
 
 #[test]
 fn h1_fixed_frequency_solutions_on_all_three_branches() {
-    let duff = common::duffing();
+    let duff = support::duffing();
     let mut hb = HarmonicBalance::new(duff, 1, 2);
     let mut checked = 0;
     // Ω = 1.265 is within 0.005 of the upper fold, 1.117 near the lower fold.
@@ -63,8 +62,8 @@ fn h1_fixed_frequency_solutions_on_all_three_branches() {
 
 #[test]
 fn first_harmonic_converges_with_h() {
-    let (hb5, branch) = common::duffing_branch(5);
-    let mut hb9 = HarmonicBalance::new(common::duffing(), 9, 2);
+    let (hb5, branch) = support::duffing_branch(5);
+    let mut hb9 = HarmonicBalance::new(support::duffing(), 9, 2);
     let folds: Vec<f64> = branch.folds().map(|f| f.lambda).collect();
     assert_eq!(folds.len(), 2);
     let mut worst: f64 = 0.0;

@@ -1,36 +1,8 @@
 //! `rotordyn study` and `rotordyn merge` end to end, on small studies (cheap `modes`, a sweep
 //! of two ω̄ up).
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn")
-}
-
-fn ok(args: &[&str], dir: &Path) -> String {
-    let out = rotordyn(args, dir);
-    assert!(
-        out.status.success(),
-        "rotordyn {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-/// Exit code and standard error of a run expected to fail.
-fn fails(args: &[&str], dir: &Path) -> (i32, String) {
-    let out = rotordyn(args, dir);
-    assert!(!out.status.success(), "rotordyn {args:?} succeeded");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).to_string(),
-    )
-}
+use crate::support::{bin, fails, ok, read_json as json, tempdir};
+use std::process::Command;
 
 const SWEEP_STUDY: &str = r#"
 [study]
@@ -67,13 +39,9 @@ fn without_timing(v: &serde_json::Value) -> serde_json::Value {
     }
 }
 
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 #[test]
 fn shards_merged_equal_the_unsharded_run_and_rows_are_the_commands_rows() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     std::fs::write(p.join("s.toml"), SWEEP_STUDY).unwrap();
     ok(&["study", "s.toml", "--out", "full", "--quiet"], p);
@@ -154,7 +122,7 @@ fn shards_merged_equal_the_unsharded_run_and_rows_are_the_commands_rows() {
 
 #[test]
 fn the_grid_is_the_product_in_file_order_last_key_fastest() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
     ok(&["study", "m.toml", "--out", "o", "--quiet"], p);
@@ -201,7 +169,7 @@ fn the_grid_is_the_product_in_file_order_last_key_fastest() {
 
 #[test]
 fn missing_and_duplicate_shards_are_listed_and_nothing_is_merged() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
     for i in [1, 3] {
@@ -247,7 +215,7 @@ fn missing_and_duplicate_shards_are_listed_and_nothing_is_merged() {
 
 #[test]
 fn a_shard_of_another_study_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
     ok(
@@ -305,7 +273,7 @@ fn a_shard_of_another_study_is_refused() {
 
 #[test]
 fn a_resumed_study_keeps_the_finished_points() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
     ok(&["study", "m.toml", "--out", "o", "--quiet"], p);
@@ -319,7 +287,7 @@ fn a_resumed_study_keeps_the_finished_points() {
 
 #[test]
 fn a_smaller_study_in_the_same_folder_leaves_no_point_of_the_larger_one() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
     ok(&["study", "m.toml", "--out", "o", "--quiet"], p);
@@ -345,7 +313,7 @@ fn a_smaller_study_in_the_same_folder_leaves_no_point_of_the_larger_one() {
 
 #[test]
 fn a_failing_point_is_recorded_and_the_study_exits_1() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // two continuation points cannot cover the range: `frc` exits 1 after writing its rows
     std::fs::write(
@@ -381,7 +349,7 @@ fn a_failing_point_is_recorded_and_the_study_exits_1() {
 
 #[test]
 fn study_file_errors_exit_2_naming_the_key_before_anything_runs() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let cases: &[(&str, &str)] = &[
         ("[study]\nanalysis = \"swep\"\n", "study.analysis"),
@@ -431,7 +399,7 @@ fn study_file_errors_exit_2_naming_the_key_before_anything_runs() {
 
 #[test]
 fn an_interrupted_study_keeps_its_points_and_resumes_to_the_same_files() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let text = SWEEP_STUDY.replace(
         "\"excitation.spin_bar\" = [0.3, 0.5]",
@@ -439,7 +407,7 @@ fn an_interrupted_study_keeps_its_points_and_resumes_to_the_same_files() {
     );
     std::fs::write(p.join("s.toml"), text).unwrap();
     ok(&["study", "s.toml", "--out", "whole", "--quiet"], p);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+    let mut child = bin()
         .args(["study", "s.toml", "--out", "cut", "--quiet"])
         .current_dir(p)
         .stdout(std::process::Stdio::null())
@@ -486,7 +454,7 @@ fn an_interrupted_study_keeps_its_points_and_resumes_to_the_same_files() {
 
 #[test]
 fn an_orbit_study_has_the_spectral_lines_as_rows_and_the_p2p_in_its_summary() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     std::fs::write(
         p.join("o.toml"),
@@ -528,7 +496,7 @@ fn grid_study(analysis: &str, options: &str, keys: &[(&str, usize)]) -> String {
 
 #[test]
 fn a_grid_beyond_the_limit_is_refused_before_anything_is_written() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let keys = [
         "rotor.disk_mass_kg",
@@ -586,7 +554,7 @@ fn a_grid_beyond_the_limit_is_refused_before_anything_is_written() {
 
 #[test]
 fn every_list_is_limited_to_100000_values() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let many = |n: usize| vec!["2.0"; n].join(", ");
     let cases = [
@@ -663,7 +631,7 @@ fn every_list_is_limited_to_100000_values() {
 
 #[test]
 fn the_precheck_says_how_far_it_got_and_can_be_left_to_the_points() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     std::fs::write(
         p.join("g.toml"),
@@ -673,7 +641,7 @@ fn the_precheck_says_how_far_it_got_and_can_be_left_to_the_points() {
     let run = |extra: &[&str], every: &str| {
         let mut args = vec!["study", "g.toml", "--out", "o", "--shard", "1/50"];
         args.extend(extra);
-        let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        let out = bin()
             .args(&args)
             .env("ROTORDYN_PRECHECK_EVERY_MS", every)
             .current_dir(p)

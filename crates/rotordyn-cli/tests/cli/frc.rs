@@ -1,19 +1,10 @@
 //! `rotordyn frc --method hbm` end to end.
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn")
-}
+use crate::support::{rotordyn, tempdir};
 
 #[test]
 fn frc_writes_the_contract_columns_and_plots() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let out = rotordyn(
         &[
@@ -90,7 +81,7 @@ fn frc_writes_the_contract_columns_and_plots() {
 
 #[test]
 fn non_periodic_requests_name_the_lock_ratio_and_exit_2() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     for args in [vec!["frc"], vec!["frc", "--sweep", "spin"]] {
         let out = rotordyn(&args, p);
@@ -123,7 +114,7 @@ fn non_periodic_requests_name_the_lock_ratio_and_exit_2() {
 
 #[test]
 fn locked_ratio_and_spin_sweeps_run() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let out = rotordyn(
         &[
@@ -188,7 +179,7 @@ fn locked_ratio_and_spin_sweeps_run() {
 
 #[test]
 fn harmonic_tolerance_raises_h_until_the_top_harmonics_are_small() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let args = [
         "frc",
@@ -237,7 +228,7 @@ fn harmonic_tolerance_raises_h_until_the_top_harmonics_are_small() {
 
 #[test]
 fn a_range_crossed_by_a_fold_is_covered_and_said_so_in_frc_json() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let out = rotordyn(
         &[
@@ -294,7 +285,7 @@ fn a_range_crossed_by_a_fold_is_covered_and_said_so_in_frc_json() {
 
 #[test]
 fn partial_coverage_exits_non_zero_unless_allowed() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let args = [
         "frc",
@@ -337,7 +328,7 @@ fn partial_coverage_exits_non_zero_unless_allowed() {
 
 #[test]
 fn a_start_inside_the_soft_resonance_band_succeeds() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let out = rotordyn(
         &[

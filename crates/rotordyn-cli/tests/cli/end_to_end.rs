@@ -1,50 +1,11 @@
-//! The command-line tool end to end, as a user runs it.
+//! The command-line tool end to end, as a user runs it: the default command, `check`, `modes`,
+//! `init`, `--set`, `--config` and `campbell`.
 
-use serde_json::Value;
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .env("RUST_BACKTRACE", "1")
-        .output()
-        .expect("run rotordyn")
-}
-
-fn ok(args: &[&str], dir: &Path) -> String {
-    let out = rotordyn(args, dir);
-    assert!(
-        out.status.success(),
-        "rotordyn {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn json(args: &[&str], dir: &Path) -> Value {
-    serde_json::from_str(&ok(args, dir)).expect("valid JSON")
-}
-
-/// Asserts a user error: exit code 2, the key named on stderr, no panic, no backtrace.
-fn user_error(args: &[&str], dir: &Path, key: &str) {
-    let out = rotordyn(args, dir);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "rotordyn {args:?}: {err}");
-    assert!(
-        err.contains(key),
-        "rotordyn {args:?}: stderr does not name `{key}`: {err}"
-    );
-    assert!(
-        !err.contains("panicked") && !err.contains("stack backtrace"),
-        "{err}"
-    );
-}
+use crate::support::{ok, ok_json, tempdir, user_error};
 
 #[test]
 fn no_command_runs_the_report_on_the_paper_case() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     // a coarse grid keeps it short; without a command the report goes to rotordyn-out/
     let out = ok(
         &[
@@ -65,8 +26,8 @@ fn no_command_runs_the_report_on_the_paper_case() {
 
 #[test]
 fn check_json_carries_the_contract_keys_and_consistent_physics() {
-    let dir = tempfile::tempdir().unwrap();
-    let v = json(&["check", "--format", "json"], dir.path());
+    let dir = tempdir();
+    let v = ok_json(&["check", "--format", "json"], dir.path());
     for key in [
         "force_n",
         "axial_approach_m",
@@ -108,19 +69,19 @@ fn check_json_carries_the_contract_keys_and_consistent_physics() {
         assert!(m["damping_ratio"].as_f64().unwrap() > 0.0);
     }
     // modes --format json prints the same object
-    let m = json(&["modes", "--format", "json"], dir.path());
+    let m = ok_json(&["modes", "--format", "json"], dir.path());
     assert_eq!(m["modes"], v["modes"]);
 }
 
 #[test]
 fn init_writes_the_default_and_a_file_round_trips() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     ok(&["init", "my.toml"], dir.path());
     let text = std::fs::read_to_string(dir.path().join("my.toml")).unwrap();
     assert!(text.contains("contact_angle_deg = 15.0"));
     user_error(&["init", "my.toml"], dir.path(), "--force");
-    let a = json(&["modes", "--format", "json"], dir.path());
-    let b = json(
+    let a = ok_json(&["modes", "--format", "json"], dir.path());
+    let b = ok_json(
         &["--config", "my.toml", "modes", "--format", "json"],
         dir.path(),
     );
@@ -129,8 +90,8 @@ fn init_writes_the_default_and_a_file_round_trips() {
 
 #[test]
 fn set_overrides_and_replaces_the_other_preload_keys() {
-    let dir = tempfile::tempdir().unwrap();
-    let v = json(
+    let dir = tempdir();
+    let v = ok_json(
         &["check", "--format", "json", "--set", "preload.force_n=500"],
         dir.path(),
     );
@@ -138,12 +99,12 @@ fn set_overrides_and_replaces_the_other_preload_keys() {
     assert!(v["preload"]["contact_angle_deg"].as_f64().unwrap() > 15.0);
     // a file with a force key replaces the default's angle, and --set can replace it again
     std::fs::write(dir.path().join("f.toml"), "[preload]\nforce_n = 100.0\n").unwrap();
-    let v = json(
+    let v = ok_json(
         &["--config", "f.toml", "check", "--format", "json"],
         dir.path(),
     );
     assert!((v["preload"]["force_n"].as_f64().unwrap() - 100.0).abs() < 1e-6);
-    let v = json(
+    let v = ok_json(
         &[
             "--config",
             "f.toml",
@@ -157,7 +118,7 @@ fn set_overrides_and_replaces_the_other_preload_keys() {
     );
     assert!((v["preload"]["contact_angle_deg"].as_f64().unwrap() - 20.0).abs() < 1e-9);
     // spin in rad/s replaces spin_bar
-    let v = json(
+    let v = ok_json(
         &[
             "--set",
             "excitation.spin_rad_s=0",
@@ -172,13 +133,13 @@ fn set_overrides_and_replaces_the_other_preload_keys() {
 
 #[test]
 fn linear_bearings_and_gravity() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     user_error(
         &["--set", "bearing.model=\"linear\"", "modes"],
         dir.path(),
         "bearing.radial_stiffness_n_m",
     );
-    let v = json(
+    let v = ok_json(
         &[
             "--set",
             "bearing.model=\"linear\"",
@@ -196,7 +157,7 @@ fn linear_bearings_and_gravity() {
     let w1 = v["omega1_rad_s"].as_f64().unwrap();
     let m = v["rotor"]["total_mass_kg"].as_f64().unwrap();
     assert!((w1 - (3e7 / m).sqrt()).abs() < 1e-6 * w1);
-    let g = json(
+    let g = ok_json(
         &["--set", "gravity.enabled=true", "check", "--format", "json"],
         dir.path(),
     );
@@ -206,7 +167,7 @@ fn linear_bearings_and_gravity() {
 
 #[test]
 fn bad_configurations_name_the_key_and_exit_2() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let cases: &[(&str, &str)] = &[
         ("rotor.shaft_lenght_m=0.5", "shaft_lenght_m"),
@@ -265,9 +226,9 @@ fn bad_configurations_name_the_key_and_exit_2() {
 
 #[test]
 fn campbell_writes_csv_svg_and_png() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
-    let v = json(
+    let v = ok_json(
         &[
             "campbell",
             "--spin-bar-from",

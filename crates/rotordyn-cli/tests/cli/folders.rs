@@ -1,48 +1,16 @@
 //! Output folders that tell the truth, interrupted runs and resumed sweeps, exit statuses that
 //! mean something: end to end, with real signals.
 
+use crate::support::{files, lines, read_json as json, rotordyn, spawn, tempdir, wait_until};
 use serde_json::Value;
 use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
-use std::time::{Duration, Instant};
 
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn")
-}
-
-fn spawn(args: &[&str], dir: &Path) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run rotordyn")
-}
-
-fn json(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-/// Waits until `file` has at least `lines` lines.
-fn wait_for_lines(file: &Path, lines: usize) {
-    let start = Instant::now();
-    while std::fs::read_to_string(file)
-        .map(|s| s.lines().count())
-        .unwrap_or(0)
-        < lines
-    {
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "{} did not grow in time",
-            file.display()
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+/// Waits until `file` has at least `n` lines.
+fn wait_for_lines(file: &Path, n: usize) {
+    wait_until(&format!("{} did not grow in time", file.display()), || {
+        lines(file) >= n
+    });
 }
 
 /// The entry of `command` in the manifest at `path`.
@@ -86,18 +54,9 @@ fn run_sweep(dir: &Path, out: &str, extra: &[&str]) -> Output {
     rotordyn(&a.iter().map(String::as_str).collect::<Vec<_>>(), dir)
 }
 
-fn files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-        .collect();
-    v.sort();
-    v
-}
-
 #[test]
 fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let whole = run_sweep(p, "whole", &[]);
     assert!(whole.status.success());
@@ -105,7 +64,11 @@ fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
     assert_eq!(reference.lines().count(), 1 + 32);
 
     let a = sweep_args("cut", &[]);
-    let child = spawn(&a.iter().map(String::as_str).collect::<Vec<_>>(), p);
+    let child = spawn(
+        &a.iter().map(String::as_str).collect::<Vec<_>>(),
+        p,
+        Stdio::piped(),
+    );
     wait_for_lines(&p.join("cut/sweep.csv.partial"), 6);
     signal(&child, "-INT");
     let out = child.wait_with_output().unwrap();
@@ -163,7 +126,7 @@ fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
 
 #[test]
 fn a_killed_sweep_resumes_from_its_checkpoint_and_a_rerun_leaves_no_old_summary() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     assert!(run_sweep(p, "whole", &[]).status.success());
     let reference = std::fs::read_to_string(p.join("whole/sweep.csv")).unwrap();
@@ -172,7 +135,11 @@ fn a_killed_sweep_resumes_from_its_checkpoint_and_a_rerun_leaves_no_old_summary(
     assert!(p.join("k/sweep_zA.png").exists());
 
     let a = sweep_args("k", &[]);
-    let mut child = spawn(&a.iter().map(String::as_str).collect::<Vec<_>>(), p);
+    let mut child = spawn(
+        &a.iter().map(String::as_str).collect::<Vec<_>>(),
+        p,
+        Stdio::piped(),
+    );
     wait_for_lines(&p.join("k/sweep.state.jsonl"), 6);
     child.kill().unwrap();
     child.wait().unwrap();
@@ -213,7 +180,7 @@ fn a_killed_sweep_resumes_from_its_checkpoint_and_a_rerun_leaves_no_old_summary(
 
 #[test]
 fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let out = p.join("o");
     std::fs::create_dir(&out).unwrap();
@@ -392,7 +359,7 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
 
 #[test]
 fn a_sweep_whose_every_point_failed_exits_1_and_strict_fails_on_any() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // a displacement bound of 1 z0 under a strong support vibration fails points
     let all_fail = [
@@ -440,7 +407,7 @@ fn a_sweep_whose_every_point_failed_exits_1_and_strict_fails_on_any() {
 
 #[test]
 fn frc_streams_into_a_partial_file_and_a_rejected_case_writes_nothing() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // both excitations without a lock are quasi-periodic: rejected before any file
     let r = rotordyn(&["--quiet", "frc", "--harmonics", "5", "--out", "q"], p);
@@ -482,7 +449,7 @@ fn frc_streams_into_a_partial_file_and_a_rejected_case_writes_nothing() {
 
 #[test]
 fn a_sweep_beyond_the_contact_regime_warns() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let r = rotordyn(
         &[
             "--set",

@@ -2,24 +2,24 @@
 //! `FrcOptions::harmonics`); `rotordyn frc` words the same errors in the CLI's terms, its flags,
 //! keys and commands, exactly as before the engine's messages changed, and exits 2.
 
+use crate::support::{bin, stderr, tempdir};
 use std::path::Path;
-use std::process::Command;
 
 fn stderr_of(args: &[&str], dir: &Path) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+    let out = bin()
         .args(["--quiet", "--out", "o"])
         .args(args)
         .current_dir(dir)
         .output()
         .expect("run rotordyn");
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
     err
 }
 
 #[test]
 fn the_cli_words_the_engines_frc_errors_with_its_flags_and_keys() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let cases: [(&[&str], &str); 4] = [
         (

@@ -2,9 +2,7 @@
 //! the periodic orbits of the three branches of the primary resonance, their peak-to-peak
 //! values, and their Floquet stability (upper and lower stable, middle unstable).
 
-mod hbm_common;
-
-use hbm_common::duffing;
+use crate::support::duffing;
 use rotordyn::numerics::hbm::harmonic_balance::HarmonicBalance;
 use rotordyn::numerics::hbm::PeriodicallyForced;
 use rotordyn::numerics::integrate::Control;

@@ -1,7 +1,6 @@
 //! Hill's method against Floquet multipliers of the monodromy matrix.
 
-#[path = "hbm_common/mod.rs"]
-mod common;
+use crate::support;
 
 use faer::c64;
 use rotordyn::numerics::continuation::{trace, ContinuationOptions, ObserverControl};
@@ -50,7 +49,7 @@ fn linear_oscillator_exponents_are_exact() {
 
 #[test]
 fn hill_agrees_with_monodromy_on_the_duffing_branch() {
-    let (mut hb, branch) = common::duffing_branch(7);
+    let (mut hb, branch) = support::duffing_branch(7);
     let folds: Vec<f64> = branch.folds().map(|f| f.lambda).collect();
     let mut worst: [f64; 2] = [0.0; 2];
     let (mut n_stable, mut n_unstable) = (0, 0);

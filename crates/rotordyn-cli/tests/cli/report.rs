@@ -1,11 +1,12 @@
 //! `rotordyn report` end to end, checked as a person would: the files are there, the PNGs show
 //! axes and labels, and `index.html` renders in headless Chromium with its figures.
 
+use crate::support::{bin, tempdir};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn report(dir: &Path) -> PathBuf {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+    let out = bin()
         .args([
             "report",
             "--out",
@@ -61,7 +62,7 @@ fn chromium() -> Option<PathBuf> {
 
 #[test]
 fn report_writes_every_artefact_and_renders_in_a_browser() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let rep = report(dir.path());
     let mut expect = vec![
         "index.html",
@@ -181,7 +182,7 @@ fn report_writes_every_artefact_and_renders_in_a_browser() {
         );
         return;
     };
-    let profile = tempfile::tempdir().unwrap();
+    let profile = tempdir();
     let url = format!("file://{}", rep.join("index.html").display());
     let flags = [
         "--headless",

@@ -3,29 +3,12 @@
 //! `rotordyn sweep --resume`. Each repro of issue 22 must exit with 2, name the file and the
 //! field, print no panic and leave the folder exactly as it was.
 
+use crate::support::{bin, ok, read_json, rotordyn, tempdir};
 use serde_json::{json, Value};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn")
-}
-
-fn ok(args: &[&str], dir: &Path) -> String {
-    let out = rotordyn(args, dir);
-    assert!(
-        out.status.success(),
-        "rotordyn {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+use std::process::Command;
 
 /// Every file under `dir` with its bytes.
 fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
@@ -60,10 +43,6 @@ fn refused(args: &[&str], dir: &Path, folder: &str, names: &[&str]) -> String {
         "rotordyn {args:?} changed {folder}: {err}"
     );
     err
-}
-
-fn read_json(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 fn write_json(path: &Path, v: &Value) {
@@ -130,7 +109,7 @@ fn rehash_points(v: &mut Value) {
 
 #[test]
 fn merge_refuses_a_short_or_multibyte_hash() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     two_shards(p);
     let err = merge_refuses(p, "short", |v| v["hash"] = json!("abc"), "hash");
@@ -156,7 +135,7 @@ fn merge_refuses_a_short_or_multibyte_hash() {
 
 #[test]
 fn merge_refuses_an_emptied_value_list_and_absurd_counts() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     two_shards(p);
     merge_refuses(
@@ -186,7 +165,7 @@ fn merge_refuses_an_emptied_value_list_and_absurd_counts() {
 
 #[test]
 fn merge_refuses_a_grid_of_two_to_the_64_points() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     two_shards(p);
     // four keys of 65536 values: 2^64 points, which wrapped to 0 before
@@ -208,7 +187,7 @@ fn merge_refuses_a_grid_of_two_to_the_64_points() {
 
 #[test]
 fn merge_refuses_edited_rows_and_out_of_grid_indices() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     two_shards(p);
     // an edited row: the points no longer match their content hash
@@ -277,7 +256,7 @@ const RECORD: &str = "o/points/000001/point.json";
 
 #[test]
 fn resume_refuses_damaged_point_records() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let csv = finished_study(p);
     let record = p.join(RECORD);
@@ -339,7 +318,7 @@ pub fn interrupted_sweep(p: &Path, args: &[&str]) -> String {
         .collect();
     for _attempt in 0..10 {
         let _ = std::fs::remove_dir_all(p.join("cut"));
-        let mut child = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        let mut child = bin()
             .args(&cut)
             .current_dir(p)
             .stdout(std::process::Stdio::null())
@@ -377,7 +356,7 @@ pub const SWEEP: &[&str] = &[
 
 #[test]
 fn sweep_resume_refuses_a_damaged_checkpoint() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let reference = interrupted_sweep(p, SWEEP);
     let state = p.join("cut/sweep.state.jsonl");
@@ -600,7 +579,7 @@ fn property(
 
 #[test]
 fn fuzzed_shard_files_are_merged_or_refused_by_name() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     two_shards(p);
     let reference = std::fs::read(p.join("full/study.csv")).unwrap();
@@ -634,7 +613,7 @@ fn fuzzed_shard_files_are_merged_or_refused_by_name() {
 
 #[test]
 fn fuzzed_point_records_are_kept_rerun_or_refused_by_name() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let reference = finished_study(p);
     std::fs::rename(p.join("o"), p.join("pristine")).unwrap();
@@ -658,7 +637,7 @@ fn fuzzed_point_records_are_kept_rerun_or_refused_by_name() {
 
 #[test]
 fn fuzzed_checkpoints_resume_or_are_refused_by_name() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let reference = interrupted_sweep(p, SWEEP);
     std::fs::rename(p.join("cut"), p.join("pristine")).unwrap();
@@ -710,7 +689,7 @@ fn fuzzed_checkpoints_resume_or_are_refused_by_name() {
 
 #[test]
 fn merge_of_one_shard_of_100000_lists_twenty_missing_ones() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     std::fs::write(p.join("m.toml"), MODES_STUDY).unwrap();
     ok(
@@ -729,7 +708,7 @@ fn merge_of_one_shard_of_100000_lists_twenty_missing_ones() {
 
 #[test]
 fn text_after_a_record_or_a_shard_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     two_shards(p);
     copy_dir(&p.join("pristine"), &p.join("tail"));

@@ -1,14 +1,13 @@
 //! The hysteretic Duffing branch is traced through both folds without jumping.
 
-#[path = "hbm_common/mod.rs"]
-mod common;
+use crate::support;
 
 use rotordyn::numerics::stability::bifurcation::{detect, Bifurcation};
 use rotordyn::numerics::stability::hill::{hill_stability, HillOptions};
 
 #[test]
 fn two_folds_traced_and_located_at_the_analytic_frequencies() {
-    let (mut hb, branch) = common::duffing_branch(1);
+    let (mut hb, branch) = support::duffing_branch(1);
     assert_eq!(
         branch.stop,
         rotordyn::numerics::continuation::StopReason::ReachedEnd
@@ -21,7 +20,7 @@ fn two_folds_traced_and_located_at_the_analytic_frequencies() {
     let reversals = signs.windows(2).filter(|s| s[0] != s[1]).count();
     assert_eq!(reversals, 2, "λ direction changes: {reversals}");
     // Analytic folds of the single-term FRC (exact for H = 1).
-    let analytic = common::duffing().single_term_folds(0.5, 1.6, 1100);
+    let analytic = support::duffing().single_term_folds(0.5, 1.6, 1100);
     assert_eq!(analytic.len(), 2);
     let located: Vec<f64> = branch.folds().map(|f| f.lambda).collect();
     assert_eq!(located.len(), 2);
@@ -40,7 +39,7 @@ fn two_folds_traced_and_located_at_the_analytic_frequencies() {
     );
     // No jumping: consecutive points are close in the scaled variables, and within the
     // hysteresis interval the branch visits upper → middle → lower, never back.
-    let duff = common::duffing();
+    let duff = support::duffing();
     let mut last_branch = 2usize;
     for p in &branch.points {
         let a = hb.first_harmonic_amplitude(&p.x, 0);

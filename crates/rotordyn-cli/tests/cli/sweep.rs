@@ -1,32 +1,13 @@
 //! `rotordyn sweep` and `rotordyn orbit` end to end.
 
-use std::path::Path;
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
-
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn")
-}
-
-fn ok(args: &[&str], dir: &Path) -> String {
-    let out = rotordyn(args, dir);
-    assert!(
-        out.status.success(),
-        "rotordyn {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+use crate::support::{lines, ok, rotordyn, spawn, tempdir, wait_until};
+use std::process::Stdio;
 
 const HEADER: &str = "direction,index,omega_bar,omega_rad_s,p2p_xA,p2p_yA,p2p_xB,p2p_yB,p2p_zA,steady,outcome,windows,window_s,simulated_s,rhs_evaluations,method,error_estimate,stable,max_multiplier,phases,phase_spread,phase_resolution_deg,decay_rate_1_s,min_time_s,message";
 
 #[test]
 fn sweep_writes_csv_json_and_plots_and_does_not_depend_on_threads() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let args = |out: &str, threads: &str| {
         vec![
@@ -97,10 +78,10 @@ fn sweep_writes_csv_json_and_plots_and_does_not_depend_on_threads() {
 
 #[test]
 fn an_interrupted_sweep_leaves_a_valid_csv_of_the_points_done() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args([
+    let mut child = spawn(
+        &[
             "sweep",
             "--from",
             "0.3",
@@ -113,28 +94,13 @@ fn an_interrupted_sweep_leaves_a_valid_csv_of_the_points_done() {
             "--out",
             "run",
             "--quiet",
-        ])
-        .current_dir(p)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+        ],
+        p,
+        Stdio::null(),
+    );
     // rows stream into sweep.csv.partial, renamed sweep.csv when the run ends
     let csv = p.join("run/sweep.csv.partial");
-    let start = Instant::now();
-    loop {
-        let n = std::fs::read_to_string(&csv)
-            .map(|s| s.lines().count())
-            .unwrap_or(0);
-        if n >= 4 {
-            break;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "no rows written in time"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    wait_until("no rows written in time", || lines(&csv) >= 4);
     child.kill().unwrap();
     child.wait().unwrap();
     let text = std::fs::read_to_string(&csv).unwrap();
@@ -153,7 +119,7 @@ fn an_interrupted_sweep_leaves_a_valid_csv_of_the_points_done() {
 
 #[test]
 fn sweep_and_orbit_reject_bad_input() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     for (args, key) in [
         (vec!["sweep", "--from", "2", "--to", "1"], "--from"),
@@ -183,7 +149,7 @@ fn sweep_and_orbit_reject_bad_input() {
 
 #[test]
 fn orbit_at_a_super_resonance_makes_two_loops_per_period() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // ω̄₃/2 of the default case (mode 3, cylindrical forward, at ω̄₃ ≈ 2.26)
     let v: serde_json::Value = serde_json::from_str(&ok(

@@ -2,9 +2,9 @@
 //! binary: its resonances pinned by their labels (mode, order, kind), not by their digits, and
 //! the evidence each carries.
 
+use crate::support::{bin, tempdir};
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::Command;
 use std::sync::OnceLock;
 
 struct Run {
@@ -16,8 +16,8 @@ struct Run {
 fn run() -> &'static Run {
     static RUN: OnceLock<Run> = OnceLock::new();
     RUN.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        let dir = tempdir();
+        let out = bin()
             .args(["resonances", "--format", "json", "--quiet", "--out", "r"])
             .current_dir(dir.path())
             .output()

@@ -2,8 +2,7 @@
 //! the DOP853 monodromy (an independent integration of the orbit and its variational
 //! equations) and against Hill's method, on the reference problems and the rotor.
 
-#[path = "hbm_common/mod.rs"]
-mod common;
+use crate::support;
 
 use rotordyn::analysis::frc::{FrcSweep, RotorHbm};
 use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
@@ -59,7 +58,7 @@ where
 
 #[test]
 fn magnus_monodromy_matches_dop853_and_hill_on_the_duffing_branch() {
-    let (mut hb, branch) = common::duffing_branch(7);
+    let (mut hb, branch) = support::duffing_branch(7);
     let pts: Vec<(Vec<f64>, f64)> = branch
         .points
         .iter()

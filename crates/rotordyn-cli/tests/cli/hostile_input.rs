@@ -6,8 +6,8 @@
 //! The table of what is bad for which key is written here from the physics, independently of
 //! the tool's own rule table (`validate::RULES`).
 
+use crate::support::{bin, tempdir, user_error};
 use std::path::Path;
-use std::process::Command;
 
 /// Kinds of bad value for a real-valued key.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -337,64 +337,41 @@ const OPTIONS: &[(&[&str], &str, &[&str])] = &[
     ),
 ];
 
-/// Runs `args` in `dir`; asserts exit 2, `name` in the message, no panic.
-fn rejects(args: &[&str], dir: &Path, name: &str) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "rotordyn {args:?}: {err}");
-    assert!(
-        err.contains(name),
-        "rotordyn {args:?} does not name `{name}`: {err}"
-    );
-    assert!(
-        !err.contains("panicked"),
-        "rotordyn {args:?} panicked: {err}"
-    );
+/// One bad input: the arguments and the key or flag its message must name.
+type Case = (Vec<String>, String);
+
+/// `rotordyn --quiet --set SET CMD`, whose message must name `key`.
+fn set_case(set: String, cmd: &str, key: &str) -> Case {
+    (
+        vec!["--quiet".into(), "--set".into(), set, cmd.into()],
+        key.into(),
+    )
 }
 
-#[test]
-fn generated_bad_configurations_and_options_exit_2_naming_the_key() {
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path();
-    let mut cases: Vec<(Vec<String>, String)> = Vec::new();
+/// Every configuration key × its kinds of bad value, and the physically impossible bearings,
+/// read by `check` (it reads every section: what it accepts every command accepts).
+fn bad_configurations() -> Vec<Case> {
+    let mut cases = Vec::new();
     for (key, kinds) in REAL_KEYS {
         for k in *kinds {
-            let set = format!("{key}={}", value(*k));
-            // `check` reads every section: what it accepts every command accepts
-            cases.push((
-                vec!["--quiet".into(), "--set".into(), set, "check".into()],
-                key.to_string(),
-            ));
+            cases.push(set_case(format!("{key}={}", value(*k)), "check", key));
         }
     }
     for key in INT_KEYS {
         for v in INT_BAD {
-            cases.push((
-                vec![
-                    "--quiet".into(),
-                    "--set".into(),
-                    format!("{key}={v}"),
-                    "check".into(),
-                ],
-                key.to_string(),
-            ));
+            cases.push(set_case(format!("{key}={v}"), "check", key));
         }
     }
     for (set, key) in IMPOSSIBLE {
-        cases.push((
-            vec![
-                "--quiet".into(),
-                "--set".into(),
-                set.to_string(),
-                "check".into(),
-            ],
-            key.to_string(),
-        ));
+        cases.push(set_case(set.to_string(), "check", key));
     }
+    cases
+}
+
+/// Every numerical option × bad values, the sections each command reads (validated before
+/// anything else), and flags that do not apply or contradict each other.
+fn bad_options() -> Vec<Case> {
+    let mut cases = Vec::new();
     for (pre, flag, values) in OPTIONS {
         for v in *values {
             let mut a: Vec<String> = vec!["--quiet".into()];
@@ -404,7 +381,6 @@ fn generated_bad_configurations_and_options_exit_2_naming_the_key() {
             cases.push((a, flag.to_string()));
         }
     }
-    // the commands that read a section validate it before anything else, and name the key
     for cmd in ["sweep", "frc", "campbell", "report", "resonances", "modes"] {
         for (set, key) in [
             ("campbell.points=0", "campbell.points"),
@@ -412,13 +388,9 @@ fn generated_bad_configurations_and_options_exit_2_naming_the_key() {
             ("sweep.atol=1e300", "sweep.atol"),
             ("preload.force_n=1e9", "preload.force_n"),
         ] {
-            cases.push((
-                vec!["--quiet".into(), "--set".into(), set.into(), cmd.into()],
-                key.into(),
-            ));
+            cases.push(set_case(set.into(), cmd, key));
         }
     }
-    // flags that do not apply, and contradictory ranges, are named
     for (args, name) in [
         (&["resonances", "--resume"][..], "--resume"),
         (&["frc", "--from", "3", "--to", "2"][..], "--to"),
@@ -451,6 +423,15 @@ fn generated_bad_configurations_and_options_exit_2_naming_the_key() {
         a.extend(args.iter().map(|s| s.to_string()));
         cases.push((a, name.to_string()));
     }
+    cases
+}
+
+#[test]
+fn generated_bad_configurations_and_options_exit_2_naming_the_key() {
+    let dir = tempdir();
+    let p = dir.path();
+    let mut cases = bad_configurations();
+    cases.extend(bad_options());
     assert!(cases.len() >= 300, "{} cases", cases.len());
     eprintln!("{} bad inputs", cases.len());
     // two workers: the machine is shared
@@ -460,7 +441,7 @@ fn generated_bad_configurations_and_options_exit_2_naming_the_key() {
             s.spawn(move || {
                 for (args, name) in chunk {
                     let a: Vec<&str> = args.iter().map(String::as_str).collect();
-                    rejects(&a, p, name);
+                    user_error(&a, p, name);
                 }
             });
         }
@@ -473,7 +454,7 @@ fn generated_bad_configurations_and_options_exit_2_naming_the_key() {
 #[test]
 fn legal_values_next_to_the_limits_are_accepted() {
     // the checks must not reject what is physically fine: the limits are limits
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     for set in [
         "bearing.ball_count=11",
         "preload.force_n=3000",
@@ -485,7 +466,7 @@ fn legal_values_next_to_the_limits_are_accepted() {
         "bearing.poisson_ratio=0",
         "excitation.support_acceleration_m_s2=[0, -20, 0, 20, 0]",
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+        let out = bin()
             .args(["--quiet", "--set", set, "check"])
             .current_dir(dir.path())
             .output()
@@ -505,7 +486,7 @@ fn check_with(sets: &[&str], dir: &Path) -> (Option<i32>, String) {
         args.extend(["--set", s]);
     }
     args.push("check");
-    let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+    let out = bin()
         .args(&args)
         .current_dir(dir)
         .output()
@@ -518,7 +499,7 @@ fn check_with(sets: &[&str], dir: &Path) -> (Option<i32>, String) {
 
 #[test]
 fn the_physical_bounds_of_the_rotor_say_why_and_admit_the_default() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // the default (d = 25 mm in R1 = 16 mm, Ip = 2·Id exactly, steel) is accepted
     assert_eq!(check_with(&[], p), (Some(0), String::new()));
@@ -576,8 +557,8 @@ fn the_physical_bounds_of_the_rotor_say_why_and_admit_the_default() {
 
 #[test]
 fn a_legal_case_outside_the_regime_warns_on_stderr() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+    let dir = tempdir();
+    let out = bin()
         .args([
             "--set",
             "excitation.support_acceleration_m_s2=[0, 5000, 0, 0, 0]",
@@ -593,7 +574,7 @@ fn a_legal_case_outside_the_regime_warns_on_stderr() {
         "{err}"
     );
     // the default case is inside the regime: no warning
-    let out = Command::new(env!("CARGO_BIN_EXE_rotordyn"))
+    let out = bin()
         .args(["check"])
         .current_dir(dir.path())
         .output()

@@ -1,19 +1,10 @@
 //! `rotordyn frc --method qp` and `rotordyn orbit --method qp` end to end.
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn")
-}
+use crate::support::{rotordyn, tempdir};
 
 #[test]
 fn frc_qp_at_given_points_writes_the_contract_columns() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let out = rotordyn(
         &[
@@ -83,7 +74,7 @@ fn frc_qp_at_given_points_writes_the_contract_columns() {
 
 #[test]
 fn frc_qp_continues_a_short_curve() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let out = rotordyn(
         &[
@@ -115,7 +106,7 @@ fn frc_qp_continues_a_short_curve() {
 
 #[test]
 fn frc_qp_refuses_bad_flags_with_exit_code_2() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     for (args, needle) in [
         (
@@ -176,7 +167,7 @@ fn frc_qp_refuses_bad_flags_with_exit_code_2() {
 
 #[test]
 fn orbit_qp_writes_the_trajectory_on_the_torus() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let out = rotordyn(
         &[

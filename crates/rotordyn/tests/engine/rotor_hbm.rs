@@ -1,6 +1,7 @@
 //! Harmonic balance on the rotor against time integration, and its periodic cases.
 #![allow(clippy::needless_range_loop)]
 
+use crate::support;
 use rotordyn::analysis::frc::{continue_frc_observed, FrcError, FrcOptions, FrcSweep, RotorHbm};
 use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::steady::{Outcome, RunState, SteadyOptions, SteadyStateRunner};
@@ -11,8 +12,7 @@ use rotordyn::numerics::stability::hill::{hill_stability, HillOptions};
 use rotordyn::numerics::stability::monodromy::{monodromy, MonodromyOptions};
 
 fn support_only() -> RotorBearingSystem {
-    let mut spec = SystemSpec::paper_default();
-    spec.unbalance_eccentricity_m = 0.0;
+    let mut spec = support::support_only_spec();
     spec.support_acceleration_m_s2 = [0.0, 10.0, 0.0, 10.0, 0.0];
     RotorBearingSystem::new(&spec).unwrap()
 }

@@ -47,35 +47,45 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
     let p = dir.path();
     let victim = p.join("victim.txt");
     std::fs::write(&victim, "keep me").unwrap();
-    let unchanged = || assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep me");
+    links_at_streamed_files_are_refused(p, &victim);
+    links_at_whole_files_are_replaced(p, &victim);
+    links_in_a_study_are_refused_and_never_tidied(p, &victim);
+}
 
+/// The link target `victim` still holds what the test wrote.
+fn unchanged(victim: &Path) {
+    assert_eq!(std::fs::read_to_string(victim).unwrap(), "keep me");
+}
+
+/// Links to `victim` at files a run streams into (partial tables, the checkpoint).
+fn links_at_streamed_files_are_refused(p: &Path, victim: &Path) {
     // a streamed table's partial file: refused, exit 2, naming the link
     std::fs::create_dir(p.join("s")).unwrap();
-    link(&victim, &p.join("s/sweep.csv.partial"));
+    link(victim, &p.join("s/sweep.csv.partial"));
     let r = rotordyn(&strs(&sweep("s", "3")), p);
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
     assert!(err(&r).contains("sweep.csv.partial"), "{}", err(&r));
     assert!(err(&r).contains("symbolic link"), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
 
     // the checkpoint, which a sweep writes whole and then appends to: replaced, not followed
     std::fs::create_dir(p.join("k")).unwrap();
-    link(&victim, &p.join("k/sweep.state.jsonl"));
+    link(victim, &p.join("k/sweep.state.jsonl"));
     let r = rotordyn(&strs(&sweep("k", "2")), p);
     assert!(r.status.success(), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
 
     // the report's streamed sweep table
     std::fs::create_dir(p.join("r")).unwrap();
-    link(&victim, &p.join("r/sweep.csv.partial"));
+    link(victim, &p.join("r/sweep.csv.partial"));
     let r = rotordyn(&["--quiet", "report", "--light", "--out", "r"], p);
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
     assert!(err(&r).contains("symbolic link"), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
 
     // the harmonic balance's partial file
     std::fs::create_dir(p.join("f")).unwrap();
-    link(&victim, &p.join("f/frc.csv.partial"));
+    link(victim, &p.join("f/frc.csv.partial"));
     let r = rotordyn(
         &[
             "--quiet",
@@ -95,8 +105,11 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
         p,
     );
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
+}
 
+/// Links to `victim` at the temporary and final names of whole files, and as the manifest.
+fn links_at_whole_files_are_replaced(p: &Path, victim: &Path) {
     // links at every old temporary name and at the final names of a command that writes
     // whole files: the final names are replaced by files, the targets untouched
     std::fs::create_dir(p.join("c")).unwrap();
@@ -108,22 +121,25 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
         "campbell.csv",
         "campbell.png",
     ] {
-        link(&victim, &p.join("c").join(n));
+        link(victim, &p.join("c").join(n));
     }
     let r = rotordyn(&["--quiet", "campbell", "--points", "3", "--out", "c"], p);
     assert!(r.status.success(), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
     for n in ["campbell.csv", "campbell.png"] {
         let m = std::fs::symlink_metadata(p.join("c").join(n)).unwrap();
         assert!(m.is_file(), "{n} is a file now");
     }
     // a link as the manifest: refused (it is not a manifest this tool wrote)
     std::fs::create_dir(p.join("m")).unwrap();
-    link(&victim, &p.join("m/manifest.json"));
+    link(victim, &p.join("m/manifest.json"));
     let r = rotordyn(&["--quiet", "campbell", "--points", "3", "--out", "m"], p);
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
+}
 
+/// A study's partial table, its points folder and the tidying of an earlier grid's points.
+fn links_in_a_study_are_refused_and_never_tidied(p: &Path, victim: &Path) {
     // a study: its partial table, and a link planted as its points folder
     std::fs::write(
         p.join("s.toml"),
@@ -131,10 +147,10 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
     )
     .unwrap();
     std::fs::create_dir(p.join("st")).unwrap();
-    link(&victim, &p.join("st/study.csv.partial"));
+    link(victim, &p.join("st/study.csv.partial"));
     let r = rotordyn(&["--quiet", "study", "s.toml", "--out", "st"], p);
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
     let elsewhere = p.join("elsewhere");
     std::fs::create_dir(&elsewhere).unwrap();
     std::fs::create_dir(p.join("sp")).unwrap();

@@ -184,6 +184,46 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     let p = dir.path();
     let out = p.join("o");
     std::fs::create_dir(&out).unwrap();
+    without_a_manifest_nothing_is_removed(p, &out);
+    a_rerun_removes_its_earlier_files_while_unchanged(p, &out);
+    runs_of_two_commands_share_the_folder(p, &out);
+    a_hostile_or_foreign_manifest_removes_nothing(p, &out);
+    // a configuration error writes and removes nothing
+    let before = files(&out);
+    let bad = rotordyn(
+        &[
+            "--quiet",
+            "--set",
+            "sweep.atol=1e300",
+            "sweep",
+            "--out",
+            "o",
+        ],
+        p,
+    );
+    assert_eq!(bad.status.code(), Some(2));
+    assert_eq!(files(&out), before);
+}
+
+/// The SHA-256 of `text` in hex, by `sha256sum` (independent of the tool's own).
+fn sha(text: &str) -> String {
+    let out = Command::new("sha256sum")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .and_then(|mut c| {
+            use std::io::Write;
+            c.stdin.take().unwrap().write_all(text.as_bytes())?;
+            c.wait_with_output()
+        })
+        .unwrap();
+    String::from_utf8_lossy(&out.stdout)[..64].to_string()
+}
+
+/// A campbell run into `out` (in `p`), a folder without a manifest holding files named like
+/// this tool's outputs and one of the user's: it removes nothing, says so, and records what
+/// it wrote.
+fn without_a_manifest_nothing_is_removed(p: &Path, out: &Path) {
     // a folder without a manifest (an older version's, or the user's): files with the names
     // this tool gives its outputs, and a file of the user's
     let old = [
@@ -217,7 +257,7 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
         .map(String::from),
     );
     expected.sort();
-    assert_eq!(files(&out), expected);
+    assert_eq!(files(out), expected);
     for f in old {
         assert_eq!(std::fs::read_to_string(out.join(f)).unwrap(), "old", "{f}");
     }
@@ -233,7 +273,10 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
             .len(),
         64
     );
+}
 
+/// A rerun of campbell into `out` after `without_a_manifest_nothing_is_removed`.
+fn a_rerun_removes_its_earlier_files_while_unchanged(p: &Path, out: &Path) {
     // with a manifest: a rerun removes the files listed for its earlier run that it does not
     // write again, only while they are as that run wrote them
     let listed_as_written = "written by an earlier run";
@@ -241,19 +284,6 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     std::fs::write(out.join("resonance_1.5000.csv"), "edited since").unwrap();
     std::fs::write(out.join("resonance_2.0000.csv"), "listed, no record").unwrap();
     std::fs::write(out.join("resonance_3.0000.csv"), "not listed: not ours").unwrap();
-    let sha = |text: &str| {
-        let out = Command::new("sha256sum")
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .spawn()
-            .and_then(|mut c| {
-                use std::io::Write;
-                c.stdin.take().unwrap().write_all(text.as_bytes())?;
-                c.wait_with_output()
-            })
-            .unwrap();
-        String::from_utf8_lossy(&out.stdout)[..64].to_string()
-    };
     let mut manifest = json(&out.join("manifest.json"));
     for r in manifest["runs"].as_array_mut().unwrap() {
         for f in [
@@ -272,7 +302,7 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     let r = rotordyn(&["campbell", "--points", "5", "--out", "o"], p);
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(r.status.success(), "{err}");
-    let left = files(&out);
+    let left = files(out);
     assert!(
         !left.contains(&"resonance_1.0000.csv".to_string()),
         "{left:?}"
@@ -287,9 +317,13 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     }
     assert!(err.contains("changed since it wrote them"), "{err}");
     assert!(err.contains("resonance_1.5000.csv"), "{err}");
+}
+
+/// A sweep into the campbell run's `out`.
+fn runs_of_two_commands_share_the_folder(p: &Path, out: &Path) {
     // another command keeps the campbell run's files; the manifest lists both runs
     assert!(run_sweep(p, "o", &["--direction", "up"]).status.success());
-    let left = files(&out);
+    let left = files(out);
     assert!(left.contains(&"campbell.csv".to_string()), "{left:?}");
     assert!(left.contains(&"sweep.csv".to_string()), "{left:?}");
     let m = json(&out.join("manifest.json"));
@@ -311,7 +345,10 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
         assert!(left.contains(f), "{f} listed, not on disk");
     }
     assert!(listed.contains(&"sweep.csv".to_string()));
+}
 
+/// Manifests edited into `out`: one listing files outside the folder, one not this tool's.
+fn a_hostile_or_foreign_manifest_removes_nothing(p: &Path, out: &Path) {
     // a manifest names files of its own folder only: a hostile one cannot delete elsewhere
     std::fs::write(p.join("victim.txt"), "keep me").unwrap();
     let hostile = serde_json::json!({"tool": "rotordyn", "runs": [{"command": "campbell",
@@ -329,7 +366,7 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
 
     // a `manifest.json` that is not this tool's is refused, not replaced
     std::fs::write(out.join("manifest.json"), "{\"my\": \"own notes\"}").unwrap();
-    let before = files(&out);
+    let before = files(out);
     let r = rotordyn(&["--quiet", "campbell", "--points", "5", "--out", "o"], p);
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("manifest.json"));
@@ -337,24 +374,8 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
         std::fs::read_to_string(out.join("manifest.json")).unwrap(),
         "{\"my\": \"own notes\"}"
     );
-    assert_eq!(files(&out), before);
+    assert_eq!(files(out), before);
     std::fs::remove_file(out.join("manifest.json")).unwrap();
-
-    // a configuration error writes and removes nothing
-    let before = files(&out);
-    let bad = rotordyn(
-        &[
-            "--quiet",
-            "--set",
-            "sweep.atol=1e300",
-            "sweep",
-            "--out",
-            "o",
-        ],
-        p,
-    );
-    assert_eq!(bad.status.code(), Some(2));
-    assert_eq!(files(&out), before);
 }
 
 #[test]

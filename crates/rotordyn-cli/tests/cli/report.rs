@@ -64,6 +64,15 @@ fn chromium() -> Option<PathBuf> {
 fn report_writes_every_artefact_and_renders_in_a_browser() {
     let dir = tempdir();
     let rep = report(dir.path());
+    every_artefact_is_written(&rep);
+    the_summary_has_the_resonances_with_their_fields(&rep);
+    the_pngs_show_axes_and_labels(&rep);
+    let svgs = the_page_is_self_contained(&rep);
+    the_page_renders_in_chromium(dir.path(), &rep, svgs);
+}
+
+/// The report's files, each more than 100 bytes.
+fn every_artefact_is_written(rep: &Path) {
     let mut expect = vec![
         "index.html",
         "summary.json",
@@ -98,8 +107,10 @@ fn report_writes_every_artefact_and_renders_in_a_browser() {
         let m = std::fs::metadata(rep.join(f)).unwrap_or_else(|_| panic!("{f} missing"));
         assert!(m.len() > 100, "{f} is empty");
     }
+}
 
-    // summary.json: inputs, derived quantities and the resonances with their fields
+/// `summary.json`: inputs, derived quantities and the resonances with their fields.
+fn the_summary_has_the_resonances_with_their_fields(rep: &Path) {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(rep.join("summary.json")).unwrap()).unwrap();
     assert!(v["inputs"]["rotor"]["shaft_length_m"].is_number());
@@ -127,8 +138,10 @@ fn report_writes_every_artefact_and_renders_in_a_browser() {
             "{stem}.png missing"
         );
     }
+}
 
-    // PNGs show axes and labels: ink in the plot area, in the x-label band and in the y-label band
+/// Ink in the plot area, in the x-label band, in the y-label band and in the title band.
+fn the_pngs_show_axes_and_labels(rep: &Path) {
     for f in [
         "sweep_yB.png",
         "campbell.png",
@@ -156,8 +169,10 @@ fn report_writes_every_artefact_and_renders_in_a_browser() {
         );
         assert!(ink(&img, 0.2, 0.8, 0.0, 0.06) > 0.002, "{f}: no title");
     }
+}
 
-    // index.html is self-contained: figures inline, nothing fetched
+/// `index.html`: figures inline, nothing fetched, every section; its number of inline figures.
+fn the_page_is_self_contained(rep: &Path) -> usize {
     let html = std::fs::read_to_string(rep.join("index.html")).unwrap();
     let svgs = html.matches("<svg").count();
     assert!(svgs >= 10, "{svgs} inline figures");
@@ -176,6 +191,12 @@ fn report_writes_every_artefact_and_renders_in_a_browser() {
         assert!(html.contains(heading), "section {heading} missing");
     }
 
+    svgs
+}
+
+/// Headless Chromium (when installed) loads the page with all `svgs` figures and renders text
+/// and figures (a screenshot into `dir`).
+fn the_page_renders_in_chromium(dir: &Path, rep: &Path, svgs: usize) {
     let Some(browser) = chromium() else {
         eprintln!(
             "note: chromium is not installed; the browser check is skipped (.ci/run installs it)"
@@ -211,7 +232,7 @@ fn report_writes_every_artefact_and_renders_in_a_browser() {
         svgs,
         "the browser's document lost figures"
     );
-    let shot = dir.path().join("shot.png");
+    let shot = dir.join("shot.png");
     let status = Command::new(&browser)
         .args(flags)
         .arg(format!("--user-data-dir={}", profile.path().display()))

@@ -9,7 +9,8 @@ use rotordyn::analysis::frc::converge;
 use rotordyn::analysis::modes::modes_study;
 use rotordyn::analysis::observe::{Flow, Progress, Quiet};
 use rotordyn::analysis::report::{
-    paper_orbits, periodic_part, run, ReportEvent, ReportOptions, ReportStage, Skip, StageResult,
+    paper_orbits, periodic_part, run, ReportData, ReportEvent, ReportOptions, ReportStage, Skip,
+    StageResult,
 };
 use rotordyn::analysis::resonance::{compare, study};
 use rotordyn::analysis::sweep::{run_sweep, Direction, SweepOptions, SweepPoint};
@@ -57,6 +58,14 @@ fn strip(points: &[SweepPoint]) -> Vec<(String, usize, String)> {
 #[test]
 fn the_pipeline_equals_its_stages_run_one_by_one() {
     let (s, opts) = case();
+    let (report, items) = run_watched(&s, &opts);
+    the_first_stages_equal_their_calls(&s, &opts, &report, &items);
+    the_last_stages_equal_their_calls(&s, &opts, &report, &items);
+}
+
+/// The report of `s` with `opts`, watched: the stages begin in order, each after the one
+/// before ended with its result; the items seen per stage (by stage number).
+fn run_watched(s: &RotorBearingSystem, opts: &ReportOptions) -> (ReportData, [usize; 7]) {
     let mut stages = Vec::new();
     let mut finished = Vec::new();
     let mut items = [0usize; 7];
@@ -101,35 +110,38 @@ fn the_pipeline_equals_its_stages_run_one_by_one() {
         }
         Flow::Continue
     };
-    let report = run(&s, &opts, &mut watch).unwrap();
+    let report = run(s, opts, &mut watch).unwrap();
     assert_eq!(stages, ReportStage::ALL.to_vec());
     assert_eq!(finished, ReportStage::ALL.to_vec());
     assert_eq!(report.stopped, None);
 
+    (report, items)
+}
+
+/// Modes, Campbell, the sweep and the resonances of `report` against their engine calls.
+fn the_first_stages_equal_their_calls(
+    s: &RotorBearingSystem,
+    opts: &ReportOptions,
+    report: &ReportData,
+    items: &[usize; 7],
+) {
     // modes and Campbell
-    let modes = modes_study(&s, &opts.modes).unwrap();
+    let modes = modes_study(s, &opts.modes).unwrap();
     assert_eq!(report.modes.as_ref().unwrap(), &modes);
     let campbell = report.campbell.as_ref().unwrap();
-    assert_eq!(campbell.spins_rad_s, opts.campbell.spins_rad_s(&s));
+    assert_eq!(campbell.spins_rad_s, opts.campbell.spins_rad_s(s));
     assert_eq!(items[1], opts.campbell.points);
 
     // the sweep: the same points as run_sweep, every one seen
     let swept = report.sweep.as_ref().unwrap();
-    let alone = run_sweep(&s, &opts.sweep, &mut Quiet).unwrap();
+    let alone = run_sweep(s, &opts.sweep, &mut Quiet).unwrap();
     assert!(!swept.stopped);
     assert_eq!(swept.points.len(), 18);
     assert_eq!(items[2], 18);
     assert_eq!(strip(&swept.points), strip(&alone.points));
 
     // the resonances: resonance::study on those points, and the paper's list beside them
-    let found = study(
-        &s,
-        &swept.points,
-        &modes.modes,
-        &opts.resonances,
-        &mut Quiet,
-    )
-    .unwrap();
+    let found = study(s, &swept.points, &modes.modes, &opts.resonances, &mut Quiet).unwrap();
     let r = report.resonances.as_ref().unwrap();
     assert_eq!(r, &found);
     assert!(r.candidates > 0, "the coarse sweep has peaks");
@@ -146,15 +158,25 @@ fn the_pipeline_equals_its_stages_run_one_by_one() {
         format!("{:?}", report.paper_comparison.as_ref().unwrap()),
         format!("{rows:?}")
     );
+}
 
+/// The paper's orbits, the harmonic balance and the torus of `report` against their calls,
+/// from the same sweep states.
+fn the_last_stages_equal_their_calls(
+    s: &RotorBearingSystem,
+    opts: &ReportOptions,
+    report: &ReportData,
+    items: &[usize; 7],
+) {
+    let swept = report.sweep.as_ref().unwrap();
     // the paper's orbits from the same sweep states
-    let paper = paper_orbits(&s, &swept.points, &opts.paper_orbits, &mut Quiet);
+    let paper = paper_orbits(s, &swept.points, &opts.paper_orbits, &mut Quiet);
     assert_eq!(report.paper_orbits.as_ref().unwrap(), &paper);
     assert_eq!(items[4], 4);
 
     // harmonic balance of the support vibration alone
     let hb = opts.harmonic_balance.as_ref().unwrap();
-    let periodic = periodic_part(&s).unwrap();
+    let periodic = periodic_part(s).unwrap();
     let curve = converge(
         &periodic,
         rotordyn::analysis::frc::FrcSweep::Frequency,
@@ -173,7 +195,7 @@ fn the_pipeline_equals_its_stages_run_one_by_one() {
 
     // the torus of the joint excitation
     let torus = torus_study(
-        &s,
+        s,
         &TorusStudy::continuation(opts.torus.clone().unwrap()),
         &mut Quiet,
     )

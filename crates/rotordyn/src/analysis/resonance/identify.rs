@@ -25,8 +25,9 @@
 //! Tones are tried in order of growth, among those with at least `min_share` of it; the first
 //! that passes band and shape names the resonance. Without one the candidate is unexplained.
 
-use super::tones::{Tone, ToneSpectrum};
-use super::{Label, ResonanceOptions};
+use super::label::Label;
+use super::options::ResonanceOptions;
+use super::tones::{Tone, ToneAmplitude, ToneSpectrum};
 use crate::analysis::modes::{Mode, ModeShape, Whirl};
 use faer::c64;
 
@@ -213,59 +214,11 @@ pub fn explain(
     opts: &ResonanceOptions,
 ) -> Explanation {
     let neighbours: Vec<&ToneSpectrum> = [left, right].into_iter().flatten().collect();
-    let mut ev: Vec<(ToneEvidence, [c64; 5])> = Vec::new();
-    for t in &peak.tones {
-        let others: Vec<[c64; 5]> = neighbours
-            .iter()
-            .filter_map(|s| s.get(&t.tone))
-            .map(|o| aligned(&o.z, &t.z))
-            .collect();
-        let (base_amp, base) = others
-            .iter()
-            .min_by(|a, b| a[coordinate].norm().total_cmp(&b[coordinate].norm()))
-            .map_or((0.0, [c64::new(0.0, 0.0); 5]), |z| {
-                (z[coordinate].norm(), *z)
-            });
-        let growth = t.amplitude(coordinate) - base_amp;
-        let mut g = t.z;
-        for i in 0..5 {
-            g[i] -= base[i];
-        }
-        // a tone that grows by less than half its size (a broad peak sampled finely) leaves a
-        // growing part that is mostly the change of the forced shape with frequency: the
-        // peak's own phasor is then the resonant shape
-        if norm2(&g) < 0.25 * norm2(&t.z) {
-            g = t.z;
-        }
-        let f_bar = t.omega_rad_s / omega1;
-        let nearest = modes.iter().min_by(|a, b| {
-            let da = (f_bar - a.omega_bar).abs() / a.omega_bar;
-            let db = (f_bar - b.omega_bar).abs() / b.omega_bar;
-            da.total_cmp(&db)
-        });
-        let band_of = |m: &ModeBand| m.band(&t.tone, &t.z, grid_step, opts.band_damping);
-        let in_band: Vec<&ModeBand> = modes
-            .iter()
-            .filter(|m| (f_bar - m.omega_bar).abs() <= band_of(m) * m.omega_bar)
-            .collect();
-        let basis = basis_of(modes, &in_band);
-        ev.push((
-            ToneEvidence {
-                tone: t.tone,
-                tone_omega_bar: f_bar,
-                amplitude_m: t.amplitude(coordinate),
-                growth_m: growth,
-                share: 0.0,
-                mode: nearest.map(|m| m.index),
-                detuning: nearest.map_or(f64::NAN, |m| (f_bar - m.omega_bar) / m.omega_bar),
-                band: nearest.map_or(f64::NAN, band_of),
-                shape_correlation: span_correlation(&basis, &g),
-                mode_correlation: nearest.map_or(0.0, |m| mac(&m.vector, &g)),
-                aliases: t.aliases.clone(),
-            },
-            g,
-        ));
-    }
+    let mut ev: Vec<(ToneEvidence, [c64; 5])> = peak
+        .tones
+        .iter()
+        .map(|t| evidence(t, &neighbours, coordinate, modes, omega1, grid_step, opts))
+        .collect();
     let total: f64 = ev.iter().map(|(e, _)| e.growth_m.max(0.0)).sum();
     for (e, _) in &mut ev {
         e.share = if total > 0.0 {
@@ -276,7 +229,88 @@ pub fn explain(
     }
     ev.sort_by(|a, b| b.0.growth_m.total_cmp(&a.0.growth_m));
     ev.truncate(4);
-    let mut label = None;
+    let label = label(&mut ev, peak, modes, spin_bar, grid_step, opts);
+    Explanation {
+        tones: ev.into_iter().map(|(e, _)| e).collect(),
+        label,
+    }
+}
+
+/// The evidence of the tone `t` at the peak (its share of the growth still 0) and its growing
+/// part: the phasor less the smaller of the neighbours' (aligned in phase), or the phasor
+/// itself when that part is small.
+fn evidence(
+    t: &ToneAmplitude,
+    neighbours: &[&ToneSpectrum],
+    coordinate: usize,
+    modes: &[ModeBand],
+    omega1: f64,
+    grid_step: f64,
+    opts: &ResonanceOptions,
+) -> (ToneEvidence, [c64; 5]) {
+    let others: Vec<[c64; 5]> = neighbours
+        .iter()
+        .filter_map(|s| s.get(&t.tone))
+        .map(|o| aligned(&o.z, &t.z))
+        .collect();
+    let (base_amp, base) = others
+        .iter()
+        .min_by(|a, b| a[coordinate].norm().total_cmp(&b[coordinate].norm()))
+        .map_or((0.0, [c64::new(0.0, 0.0); 5]), |z| {
+            (z[coordinate].norm(), *z)
+        });
+    let growth = t.amplitude(coordinate) - base_amp;
+    let mut g = t.z;
+    for i in 0..5 {
+        g[i] -= base[i];
+    }
+    // a tone that grows by less than half its size (a broad peak sampled finely) leaves a
+    // growing part that is mostly the change of the forced shape with frequency: the
+    // peak's own phasor is then the resonant shape
+    if norm2(&g) < 0.25 * norm2(&t.z) {
+        g = t.z;
+    }
+    let f_bar = t.omega_rad_s / omega1;
+    let nearest = modes.iter().min_by(|a, b| {
+        let da = (f_bar - a.omega_bar).abs() / a.omega_bar;
+        let db = (f_bar - b.omega_bar).abs() / b.omega_bar;
+        da.total_cmp(&db)
+    });
+    let band_of = |m: &ModeBand| m.band(&t.tone, &t.z, grid_step, opts.band_damping);
+    let in_band: Vec<&ModeBand> = modes
+        .iter()
+        .filter(|m| (f_bar - m.omega_bar).abs() <= band_of(m) * m.omega_bar)
+        .collect();
+    let basis = basis_of(modes, &in_band);
+    (
+        ToneEvidence {
+            tone: t.tone,
+            tone_omega_bar: f_bar,
+            amplitude_m: t.amplitude(coordinate),
+            growth_m: growth,
+            share: 0.0,
+            mode: nearest.map(|m| m.index),
+            detuning: nearest.map_or(f64::NAN, |m| (f_bar - m.omega_bar) / m.omega_bar),
+            band: nearest.map_or(f64::NAN, band_of),
+            shape_correlation: span_correlation(&basis, &g),
+            mode_correlation: nearest.map_or(0.0, |m| mac(&m.vector, &g)),
+            aliases: t.aliases.clone(),
+        },
+        g,
+    )
+}
+
+/// The label of the first tone of `ev` (largest growth first) with enough share and shape
+/// correlation that lies in the band of a mode whose own correlation shows it (the nearest
+/// such mode relative to its band), with its index; that tone's evidence is set to the mode.
+fn label(
+    ev: &mut [(ToneEvidence, [c64; 5])],
+    peak: &ToneSpectrum,
+    modes: &[ModeBand],
+    spin_bar: f64,
+    grid_step: f64,
+    opts: &ResonanceOptions,
+) -> Option<(Label, usize)> {
     for (i, (e, g)) in ev.iter_mut().enumerate() {
         if e.share < opts.min_share || e.shape_correlation < opts.min_correlation {
             continue;
@@ -300,7 +334,7 @@ pub fn explain(
             e.detuning = (f - m.omega_bar) / m.omega_bar;
             e.band = band_of(m);
             e.mode_correlation = mac(&m.vector, g);
-            label = Some((
+            return Some((
                 Label {
                     mode: m.index,
                     n: t.n,
@@ -312,13 +346,9 @@ pub fn explain(
                 },
                 i,
             ));
-            break;
         }
     }
-    Explanation {
-        tones: ev.into_iter().map(|(e, _)| e).collect(),
-        label,
-    }
+    None
 }
 
 #[cfg(test)]

@@ -9,9 +9,10 @@
 //! explains, or that no tone explains; a local peak there below the candidate threshold; or no
 //! peak at all.
 
+use super::label::Kind;
+use super::options::ResonanceOptions;
 use super::peaks::{local_peaks, ordered};
-use super::study::ResonanceStudy;
-use super::{Kind, ResonanceOptions};
+use super::study::{Found, ResonanceStudy};
 use crate::analysis::modes::Mode;
 use crate::analysis::sweep::{Direction, SweepPoint};
 use crate::model::COORDINATE_NAMES;
@@ -88,89 +89,114 @@ pub fn compare(
         .iter()
         .map(|p| p.result.omega_rad_s / omega1)
         .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
-    let mut rows = Vec::new();
-    for (k, n) in PAPER_LIST {
-        let paper = if n == 1 {
-            format!("ω̄{k}")
-        } else {
-            format!("ω̄{k}/{n}")
-        };
-        let Some(mode) = modes.iter().find(|m| m.index == k) else {
-            rows.push(PaperRow {
-                paper,
-                linear_omega_bar: f64::NAN,
-                reproduced: false,
-                found: Vec::new(),
-                strength: None,
-                reason: format!("this model has no mode {k}"),
-            });
-            continue;
-        };
-        let lin = mode.omega_bar / n as f64;
-        let hits: Vec<_> = study
-            .resonances
-            .iter()
-            .filter(|f| {
-                f.resonance.label.is_some_and(|l| {
-                    matches!(l.kind(), Kind::Main | Kind::Super)
-                        && l.n == n
-                        && same_mode(modes, l.mode, k)
-                })
-            })
-            .collect();
-        if !hits.is_empty() {
-            let best = hits
-                .iter()
-                .max_by(|a, b| a.resonance.prominence.total_cmp(&b.resonance.prominence))
-                .expect("non-empty");
-            let r = &best.resonance;
-            let other_mode = hits
-                .iter()
-                .filter_map(|f| f.resonance.label)
-                .any(|l| l.mode != k);
-            rows.push(PaperRow {
-                paper,
-                linear_omega_bar: lin,
-                reproduced: true,
-                found: hits
-                    .iter()
-                    .map(|f| {
-                        (
-                            f.resonance.omega_bar,
-                            f.resonance.label.map(|l| l.text()).unwrap_or_default(),
-                        )
-                    })
-                    .collect(),
-                strength: Some((r.prominence, r.p2p_m, r.coordinate)),
-                reason: if other_mode {
+    let mut rows: Vec<PaperRow> = PAPER_LIST
+        .iter()
+        .map(|&(k, n)| {
+            let Some(mode) = modes.iter().find(|m| m.index == k) else {
+                return PaperRow {
+                    paper: paper_label(k, n),
+                    linear_omega_bar: f64::NAN,
+                    reproduced: false,
+                    found: Vec::new(),
+                    strength: None,
+                    reason: format!("this model has no mode {k}"),
+                };
+            };
+            let lin = mode.omega_bar / n as f64;
+            reproduced(study, modes, k, n, lin).unwrap_or_else(|| {
+                let reason = if lin < range.0 || lin > range.1 {
                     format!(
-                        "named for the whirl partner of mode {k} (the same shape within the damping width: a planar support vibration drives both)"
+                        "ω̄{k}/{n} = {lin:.3} is outside the swept range {:.2}…{:.2}",
+                        range.0, range.1
                     )
                 } else {
-                    String::new()
-                },
-            });
-            continue;
-        }
-        let reason = if lin < range.0 || lin > range.1 {
+                    why_not(study, points, lin, omega1, opts)
+                };
+                PaperRow {
+                    paper: paper_label(k, n),
+                    linear_omega_bar: lin,
+                    reproduced: false,
+                    found: Vec::new(),
+                    strength: None,
+                    reason,
+                }
+            })
+        })
+        .collect();
+    rows.push(other_fractions(study));
+    rows
+}
+
+/// The paper's label of `(mode k, n)`: `ω̄k`, or `ω̄k/n`.
+fn paper_label(k: usize, n: usize) -> String {
+    if n == 1 {
+        format!("ω̄{k}")
+    } else {
+        format!("ω̄{k}/{n}")
+    }
+}
+
+/// Where and by which label each of `found` is named.
+fn where_found(found: &[&Found]) -> Vec<(f64, String)> {
+    found
+        .iter()
+        .map(|f| {
+            (
+                f.resonance.omega_bar,
+                f.resonance.label.map(|l| l.text()).unwrap_or_default(),
+            )
+        })
+        .collect()
+}
+
+/// The row of the paper's `ω̄k/n` (linear frequency `lin`) when the study names it: a main or
+/// super resonance of order n of mode k or of a mode of the same shape within the damping
+/// width; the strength is that of the most prominent.
+fn reproduced(
+    study: &ResonanceStudy,
+    modes: &[Mode],
+    k: usize,
+    n: usize,
+    lin: f64,
+) -> Option<PaperRow> {
+    let hits: Vec<&Found> = study
+        .resonances
+        .iter()
+        .filter(|f| {
+            f.resonance.label.is_some_and(|l| {
+                matches!(l.kind(), Kind::Main | Kind::Super)
+                    && l.n == n
+                    && same_mode(modes, l.mode, k)
+            })
+        })
+        .collect();
+    let best = hits
+        .iter()
+        .max_by(|a, b| a.resonance.prominence.total_cmp(&b.resonance.prominence))?;
+    let r = &best.resonance;
+    let other_mode = hits
+        .iter()
+        .filter_map(|f| f.resonance.label)
+        .any(|l| l.mode != k);
+    Some(PaperRow {
+        paper: paper_label(k, n),
+        linear_omega_bar: lin,
+        reproduced: true,
+        found: where_found(&hits),
+        strength: Some((r.prominence, r.p2p_m, r.coordinate)),
+        reason: if other_mode {
             format!(
-                "ω̄{k}/{n} = {lin:.3} is outside the swept range {:.2}…{:.2}",
-                range.0, range.1
+                "named for the whirl partner of mode {k} (the same shape within the damping width: a planar support vibration drives both)"
             )
         } else {
-            why_not(study, points, lin, omega1, opts)
-        };
-        rows.push(PaperRow {
-            paper,
-            linear_omega_bar: lin,
-            reproduced: false,
-            found: Vec::new(),
-            strength: None,
-            reason,
-        });
-    }
-    // small peaks at other fractions of ω̄4, ω̄5
-    let others: Vec<_> = study
+            String::new()
+        },
+    })
+}
+
+/// The last row: small peaks named at other fractions of ω̄4, ω̄5 than the paper lists.
+fn other_fractions(study: &ResonanceStudy) -> PaperRow {
+    let others: Vec<&Found> = study
         .resonances
         .iter()
         .filter(|f| {
@@ -182,19 +208,11 @@ pub fn compare(
             })
         })
         .collect();
-    rows.push(PaperRow {
+    PaperRow {
         paper: "other fractions of ω̄4, ω̄5".into(),
         linear_omega_bar: f64::NAN,
         reproduced: !others.is_empty(),
-        found: others
-            .iter()
-            .map(|f| {
-                (
-                    f.resonance.omega_bar,
-                    f.resonance.label.map(|l| l.text()).unwrap_or_default(),
-                )
-            })
-            .collect(),
+        found: where_found(&others),
         strength: others
             .iter()
             .max_by(|a, b| a.resonance.prominence.total_cmp(&b.resonance.prominence))
@@ -210,8 +228,7 @@ pub fn compare(
         } else {
             String::new()
         },
-    });
-    rows
+    }
 }
 
 /// Why no resonance is named near `lin` (ω̄).

@@ -2,7 +2,7 @@
 //! their prominence, grouped by sweep point; the hysteresis near a peak; the nonlinear shift of
 //! each mode's main resonance seen on the sweep.
 
-use super::ResonanceOptions;
+use super::options::ResonanceOptions;
 use crate::analysis::modes::Mode;
 use crate::analysis::steady::Outcome;
 use crate::analysis::sweep::{Direction, SweepPoint};

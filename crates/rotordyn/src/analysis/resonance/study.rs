@@ -2,11 +2,11 @@
 //! neighbours, the tones that grow, the labels, the merged resonances with their orbits, and the
 //! candidates nothing explains. One call, [`study`], with its options and a typed result.
 
-use super::identify::{explain, ModeBand};
+use super::identify::{explain, ModeBand, ToneEvidence};
+use super::label::{character_of, hysteretic_character, Character, Kind, Label};
+use super::options::{InvalidOption, ResonanceOptions};
 use super::peaks::{find_candidates, hysteresis, mode_shift, peak_in, Candidate};
-use super::tones::{project, tone_set, ToneSpectrum};
-use super::{character_of, hysteretic_character, Character, InvalidOption, Kind, Resonance};
-use super::{Label, ResonanceOptions};
+use super::tones::{project, tone_set, Tone, ToneSpectrum};
 use crate::analysis::modes::Mode;
 use crate::analysis::observe::{Flow, Observer, Progress};
 use crate::analysis::orbit::{compute_from, OrbitData, OrbitOptions};
@@ -50,6 +50,51 @@ impl StudyOptions {
             ));
         }
         Ok(())
+    }
+}
+
+/// One identified (or unexplained) resonance.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Resonance {
+    /// Peak frequency ω̄ (of the representative candidate).
+    pub omega_bar: f64,
+    /// Peak frequency in the up sweep, if the peak shows there.
+    pub omega_bar_up: Option<f64>,
+    /// Peak frequency in the down sweep, if the peak shows there.
+    pub omega_bar_down: Option<f64>,
+    /// Direction of the representative peak.
+    pub direction: Direction,
+    /// Coordinate (q index) of the representative peak.
+    pub coordinate: usize,
+    /// Every coordinate that peaks there (q indices).
+    pub coordinates: Vec<usize>,
+    /// Peak-to-peak value there (m).
+    pub p2p_m: f64,
+    /// Prominence ratio of the representative peak.
+    pub prominence: f64,
+    /// The label, when a growing tone fits a mode.
+    pub label: Option<Label>,
+    /// The growing tones at the peak, largest growth first.
+    pub evidence: Vec<ToneEvidence>,
+    /// Index in `evidence` of the tone that carries the label.
+    pub resonant_tone: Option<usize>,
+    /// Soft, hard or linear.
+    pub character: Character,
+    /// Largest relative difference between up and down sweeps near the peak.
+    pub hysteresis: f64,
+    /// Loops of the orbit of the journal that moves most, per period 2π/ω (winding about its
+    /// centre), when the orbit was computed.
+    pub loops: Option<usize>,
+    /// Why the loops differ from the paper's rule (n loops at ω̄ₖ/n), or why there is no
+    /// label or orbit.
+    pub note: Option<String>,
+}
+
+impl Resonance {
+    /// The evidence of the resonant tone.
+    pub fn resonant(&self) -> Option<&ToneEvidence> {
+        self.resonant_tone.and_then(|i| self.evidence.get(i))
     }
 }
 
@@ -103,7 +148,6 @@ pub fn study(
 ) -> Result<ResonanceStudy, InvalidOption> {
     opts.validate()?;
     let w1 = system.omega1();
-    let spin = system.spin();
     let ro = &opts.resonance;
     let candidates = find_candidates(points, w1, ro);
     let bands: Vec<ModeBand> = modes
@@ -123,7 +167,44 @@ pub fn study(
     wanted.sort_unstable();
     wanted.dedup();
     let peaks: Vec<usize> = candidates.iter().map(|c| c.point).collect();
-    let tones = tone_set(ro.max_n, ro.max_m);
+    let (mut results, stopped) = probe(system, points, &wanted, &peaks, opts, observer);
+
+    let mut named: Vec<Found> = Vec::new();
+    let mut unexplained: Vec<Found> = Vec::new();
+    for c in &candidates {
+        let found = name(system, points, c, &mut results, &bands, ro, stopped);
+        if found.resonance.label.is_some() {
+            named.push(found);
+        } else {
+            unexplained.push(found);
+        }
+    }
+    let resonances = merge_same_labels(named, ro.cluster_width, &bands);
+    note_the_resonance_around(&mut unexplained, &resonances, ro.cluster_width);
+    Ok(ResonanceStudy {
+        resonances,
+        unexplained,
+        candidates: candidates.len(),
+        probes: wanted.len(),
+        stopped,
+    })
+}
+
+/// Recomputes the steady states at the sweep points `wanted` on `opts.threads` threads, each
+/// from the sweep's own state there, and projects their tones; the orbits are kept at the
+/// `peaks`. The observer sees every probe in the order they finish and may stop the rest:
+/// the probes by point index, and whether it stopped.
+fn probe(
+    system: &RotorBearingSystem,
+    points: &[SweepPoint],
+    wanted: &[usize],
+    peaks: &[usize],
+    opts: &StudyOptions,
+    observer: &mut impl Observer<Probe>,
+) -> (BTreeMap<usize, Probed>, bool) {
+    let w1 = system.omega1();
+    let spin = system.spin();
+    let tones = tone_set(opts.resonance.max_n, opts.resonance.max_m);
     let results: Mutex<BTreeMap<usize, Probed>> = Mutex::new(BTreeMap::new());
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
@@ -132,8 +213,7 @@ pub fn study(
     std::thread::scope(|scope| {
         for _ in 0..opts.threads.min(wanted.len()).max(1) {
             let tx = tx.clone();
-            let (wanted, peaks, tones, results, next, stop) =
-                (&wanted, &peaks, &tones, &results, &next, &stop);
+            let (tones, results, next, stop) = (&tones, &results, &next, &stop);
             scope.spawn(move || loop {
                 if stop.load(Ordering::Relaxed) {
                     break;
@@ -176,42 +256,27 @@ pub fn study(
             }
         }
     });
-    let mut results = results.into_inner().expect("no poisoned lock");
+    (results.into_inner().expect("no poisoned lock"), stopped)
+}
 
-    let mut named: Vec<Found> = Vec::new();
-    let mut unexplained: Vec<Found> = Vec::new();
-    for c in &candidates {
-        let found = name(system, points, c, &mut results, &bands, ro, stopped);
-        if found.resonance.label.is_some() {
-            named.push(found);
-        } else {
-            unexplained.push(found);
-        }
-    }
-    let resonances = merge_same_labels(named, ro.cluster_width, &bands);
-    for u in &mut unexplained {
+/// Notes on each unexplained candidate within `cluster_width` of a named resonance which one.
+fn note_the_resonance_around(unexplained: &mut [Found], resonances: &[Found], cluster_width: f64) {
+    for u in unexplained {
         let r = &mut u.resonance;
         if let Some(n) = resonances
             .iter()
             .map(|f| &f.resonance)
-            .find(|n| (n.omega_bar - r.omega_bar).abs() <= ro.cluster_width * n.omega_bar)
+            .find(|n| (n.omega_bar - r.omega_bar).abs() <= cluster_width * n.omega_bar)
         {
             let inside = format!(
                 "within {:.0} % of the resonance {} at ω̄ = {:.3}",
-                100.0 * ro.cluster_width,
+                100.0 * cluster_width,
                 n.label.map(|l| l.text()).unwrap_or_default(),
                 n.omega_bar
             );
             append_note(&mut r.note, inside);
         }
     }
-    Ok(ResonanceStudy {
-        resonances,
-        unexplained,
-        candidates: candidates.len(),
-        probes: wanted.len(),
-        stopped,
-    })
 }
 
 /// Adds `text` to a resonance's note, after what it says already.
@@ -355,7 +420,7 @@ fn loops_note(o: &OrbitData, j: usize, label: &Label, s: &ToneSpectrum) -> Optio
             .then(|| format!("{loops} loop(s) per period, as the paper's rule{how}")),
         Kind::Main | Kind::Super => {
             let amp = |n: usize| {
-                s.get(&super::Tone { n, q: 1, m: 0 })
+                s.get(&Tone { n, q: 1, m: 0 })
                     .map_or(0.0, |t| t.z[2 * j].norm().hypot(t.z[2 * j + 1].norm()))
             };
             let tangent = w.tangent_per_period.round() as usize;

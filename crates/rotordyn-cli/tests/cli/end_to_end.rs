@@ -6,12 +6,18 @@ use crate::support::{ok, ok_json, tempdir, user_error};
 #[test]
 fn no_command_runs_the_report_on_the_paper_case() {
     let dir = tempdir();
-    // a coarse grid keeps it short; without a command the report goes to rotordyn-out/
+    // without a command the report goes to rotordyn-out/; what is checked here (the modes
+    // table, the page) needs no more than a short, coarse range (the report's own test,
+    // `report`, covers the paper's range): the torus over the default 0.2…7 would take a minute
     let out = ok(
         &[
             "--quiet",
             "--set",
-            "sweep.points=24",
+            "sweep.omega_bar_from=0.4",
+            "--set",
+            "sweep.omega_bar_to=0.8",
+            "--set",
+            "sweep.points=9",
             "--set",
             "campbell.points=5",
         ],

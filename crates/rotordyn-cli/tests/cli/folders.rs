@@ -5,6 +5,7 @@ use crate::support::{files, lines, read_json as json, rotordyn, spawn, tempdir, 
 use serde_json::Value;
 use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
+use std::sync::OnceLock;
 
 /// Waits until `file` has at least `n` lines.
 fn wait_for_lines(file: &Path, n: usize) {
@@ -54,13 +55,26 @@ fn run_sweep(dir: &Path, out: &str, extra: &[&str]) -> Output {
     rotordyn(&a.iter().map(String::as_str).collect::<Vec<_>>(), dir)
 }
 
+/// `sweep.csv` of the uninterrupted [`SWEEP`], run once for the tests that compare with it.
+fn reference() -> &'static str {
+    static CSV: OnceLock<String> = OnceLock::new();
+    CSV.get_or_init(|| {
+        let dir = tempdir();
+        let whole = run_sweep(dir.path(), "whole", &[]);
+        assert!(
+            whole.status.success(),
+            "{}",
+            String::from_utf8_lossy(&whole.stderr)
+        );
+        std::fs::read_to_string(dir.path().join("whole/sweep.csv")).unwrap()
+    })
+}
+
 #[test]
 fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
     let dir = tempdir();
     let p = dir.path();
-    let whole = run_sweep(p, "whole", &[]);
-    assert!(whole.status.success());
-    let reference = std::fs::read_to_string(p.join("whole/sweep.csv")).unwrap();
+    let reference = reference();
     assert_eq!(reference.lines().count(), 1 + 32);
 
     let a = sweep_args("cut", &[]);
@@ -128,8 +142,7 @@ fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
 fn a_killed_sweep_resumes_from_its_checkpoint_and_a_rerun_leaves_no_old_summary() {
     let dir = tempdir();
     let p = dir.path();
-    assert!(run_sweep(p, "whole", &[]).status.success());
-    let reference = std::fs::read_to_string(p.join("whole/sweep.csv")).unwrap();
+    let reference = reference();
     // a complete run first, so that the killed rerun has old files to lie with
     assert!(run_sweep(p, "k", &["--plot", "all"]).status.success());
     assert!(p.join("k/sweep_zA.png").exists());

@@ -1,6 +1,9 @@
-//! Helpers shared by the integration tests.
-#![allow(dead_code)]
+//! What the engine's integration tests share: the reference Duffing oscillator and its traced
+//! primary resonance, the steady state of a second-order system by time integration (through
+//! the engine's one first-order form, [`FirstOrderForm`]), and the variants of the paper's case
+//! the tests run on.
 
+use rotordyn::model::system::{BearingSpec, RotorBearingSystem, SystemSpec};
 use rotordyn::numerics::continuation::{trace, Branch, ContinuationOptions, ObserverControl};
 use rotordyn::numerics::hbm::harmonic_balance::HarmonicBalance;
 use rotordyn::numerics::hbm::PeriodicallyForced;
@@ -78,4 +81,29 @@ pub fn steady_state_peak_to_peak<S: PeriodicallyForced>(
         .unwrap();
     assert!(next >= samples, "dense sampling incomplete: {next}");
     hi.iter().zip(&lo).map(|(h, l)| h - l).collect()
+}
+
+/// The paper's case without its unbalance: the support vibration alone drives it, so the
+/// response is periodic at the support frequency.
+pub fn support_only_spec() -> SystemSpec {
+    let mut spec = SystemSpec::paper_default();
+    spec.unbalance_eccentricity_m = 0.0;
+    spec
+}
+
+/// [`support_only_spec`], assembled.
+pub fn support_only() -> RotorBearingSystem {
+    RotorBearingSystem::new(&support_only_spec()).unwrap()
+}
+
+/// The paper's rotor on linear bearings (radial 1.2e8 N/m, axial 4.0e7 N/m) with a support
+/// damping of 3000 N s/m: a linear system with a closed-form response.
+pub fn linear_spec() -> SystemSpec {
+    let mut spec = SystemSpec::paper_default();
+    spec.bearing = BearingSpec::Linear {
+        radial_stiffness_n_m: 1.2e8,
+        axial_stiffness_n_m: 4.0e7,
+    };
+    spec.damping_n_s_m = 3000.0;
+    spec
 }

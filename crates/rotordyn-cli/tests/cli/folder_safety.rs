@@ -2,55 +2,13 @@
 //! where the tool writes, a second run into the same folder, kills (`kill -9`) of a study and
 //! of writing runs, and closed standard streams.
 
+use crate::support::{
+    bin, lines, read_json as json, rotordyn, spawn, stderr as err, tempdir, wait_until, BIN,
+};
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-}
-
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    bin()
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn")
-}
-
-fn spawn(args: &[&str], dir: &Path) -> Child {
-    bin()
-        .args(args)
-        .current_dir(dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("run rotordyn")
-}
-
-fn err(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).to_string()
-}
-
-fn json(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-/// Waits (≤ 120 s) until `cond` holds.
-fn wait_until(what: &str, mut cond: impl FnMut() -> bool) {
-    let start = Instant::now();
-    while !cond() {
-        assert!(start.elapsed() < Duration::from_secs(120), "{what}");
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
-
-fn lines(path: &Path) -> usize {
-    std::fs::read_to_string(path)
-        .map(|s| s.lines().count())
-        .unwrap_or(0)
-}
 
 fn link(target: &Path, at: &Path) {
     std::os::unix::fs::symlink(target, at).unwrap();
@@ -85,39 +43,49 @@ fn assert_manifest_true(dir: &Path) {
 
 #[test]
 fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let victim = p.join("victim.txt");
     std::fs::write(&victim, "keep me").unwrap();
-    let unchanged = || assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep me");
+    links_at_streamed_files_are_refused(p, &victim);
+    links_at_whole_files_are_replaced(p, &victim);
+    links_in_a_study_are_refused_and_never_tidied(p, &victim);
+}
 
+/// The link target `victim` still holds what the test wrote.
+fn unchanged(victim: &Path) {
+    assert_eq!(std::fs::read_to_string(victim).unwrap(), "keep me");
+}
+
+/// Links to `victim` at files a run streams into (partial tables, the checkpoint).
+fn links_at_streamed_files_are_refused(p: &Path, victim: &Path) {
     // a streamed table's partial file: refused, exit 2, naming the link
     std::fs::create_dir(p.join("s")).unwrap();
-    link(&victim, &p.join("s/sweep.csv.partial"));
+    link(victim, &p.join("s/sweep.csv.partial"));
     let r = rotordyn(&strs(&sweep("s", "3")), p);
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
     assert!(err(&r).contains("sweep.csv.partial"), "{}", err(&r));
     assert!(err(&r).contains("symbolic link"), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
 
     // the checkpoint, which a sweep writes whole and then appends to: replaced, not followed
     std::fs::create_dir(p.join("k")).unwrap();
-    link(&victim, &p.join("k/sweep.state.jsonl"));
+    link(victim, &p.join("k/sweep.state.jsonl"));
     let r = rotordyn(&strs(&sweep("k", "2")), p);
     assert!(r.status.success(), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
 
     // the report's streamed sweep table
     std::fs::create_dir(p.join("r")).unwrap();
-    link(&victim, &p.join("r/sweep.csv.partial"));
+    link(victim, &p.join("r/sweep.csv.partial"));
     let r = rotordyn(&["--quiet", "report", "--light", "--out", "r"], p);
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
     assert!(err(&r).contains("symbolic link"), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
 
     // the harmonic balance's partial file
     std::fs::create_dir(p.join("f")).unwrap();
-    link(&victim, &p.join("f/frc.csv.partial"));
+    link(victim, &p.join("f/frc.csv.partial"));
     let r = rotordyn(
         &[
             "--quiet",
@@ -137,8 +105,11 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
         p,
     );
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
+}
 
+/// Links to `victim` at the temporary and final names of whole files, and as the manifest.
+fn links_at_whole_files_are_replaced(p: &Path, victim: &Path) {
     // links at every old temporary name and at the final names of a command that writes
     // whole files: the final names are replaced by files, the targets untouched
     std::fs::create_dir(p.join("c")).unwrap();
@@ -150,22 +121,25 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
         "campbell.csv",
         "campbell.png",
     ] {
-        link(&victim, &p.join("c").join(n));
+        link(victim, &p.join("c").join(n));
     }
     let r = rotordyn(&["--quiet", "campbell", "--points", "3", "--out", "c"], p);
     assert!(r.status.success(), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
     for n in ["campbell.csv", "campbell.png"] {
         let m = std::fs::symlink_metadata(p.join("c").join(n)).unwrap();
         assert!(m.is_file(), "{n} is a file now");
     }
     // a link as the manifest: refused (it is not a manifest this tool wrote)
     std::fs::create_dir(p.join("m")).unwrap();
-    link(&victim, &p.join("m/manifest.json"));
+    link(victim, &p.join("m/manifest.json"));
     let r = rotordyn(&["--quiet", "campbell", "--points", "3", "--out", "m"], p);
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
+}
 
+/// A study's partial table, its points folder and the tidying of an earlier grid's points.
+fn links_in_a_study_are_refused_and_never_tidied(p: &Path, victim: &Path) {
     // a study: its partial table, and a link planted as its points folder
     std::fs::write(
         p.join("s.toml"),
@@ -173,10 +147,10 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
     )
     .unwrap();
     std::fs::create_dir(p.join("st")).unwrap();
-    link(&victim, &p.join("st/study.csv.partial"));
+    link(victim, &p.join("st/study.csv.partial"));
     let r = rotordyn(&["--quiet", "study", "s.toml", "--out", "st"], p);
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
-    unchanged();
+    unchanged(victim);
     let elsewhere = p.join("elsewhere");
     std::fs::create_dir(&elsewhere).unwrap();
     std::fs::create_dir(p.join("sp")).unwrap();
@@ -208,9 +182,9 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
 
 #[test]
 fn a_second_run_into_a_busy_folder_is_refused_and_wait_waits_for_the_first() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
-    let mut first = spawn(&strs(&sweep("o", "24")), p);
+    let mut first = spawn(&strs(&sweep("o", "24")), p, Stdio::null());
     wait_until("the first sweep streams rows", || {
         lines(&p.join("o/sweep.csv.partial")) >= 2
     });
@@ -289,7 +263,7 @@ fn a_killed_study_takes_its_running_point_with_it() {
         eprintln!("skipped: no /proc to see processes");
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // one point that runs for a minute: a long sweep
     std::fs::write(
@@ -298,7 +272,11 @@ fn a_killed_study_takes_its_running_point_with_it() {
          points = 400\ndirection = \"up\"\n[study.vary]\n\"excitation.spin_bar\" = [0.5]\n",
     )
     .unwrap();
-    let mut study = spawn(&["--quiet", "study", "s.toml", "--out", "o"], p);
+    let mut study = spawn(
+        &["--quiet", "study", "s.toml", "--out", "o"],
+        p,
+        Stdio::null(),
+    );
     let mut point = None;
     wait_until("the study starts its point", || {
         point = children(study.id()).first().map(|c| c.0);
@@ -323,7 +301,7 @@ fn a_killed_study_takes_its_running_point_with_it() {
 fn kill_while_writing(p: &Path, args: &[&str], out: &str, delay_ms: u64) -> bool {
     let mut all = args.to_vec();
     all.extend(["--out", out]);
-    let mut child = spawn(&all, p);
+    let mut child = spawn(&all, p, Stdio::null());
     let started = Instant::now();
     while !p.join(out).join("manifest.json").exists()
         && started.elapsed() < Duration::from_secs(60)
@@ -341,7 +319,7 @@ fn kill_while_writing(p: &Path, args: &[&str], out: &str, delay_ms: u64) -> bool
 
 #[test]
 fn a_run_killed_at_any_moment_leaves_a_manifest_that_lists_only_files_on_disk() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // campbell writes its files in a burst (three per figure, the CSV, the manifest): kills at
     // moments spread over that burst; a sweep with plots of every coordinate; a report while
@@ -366,14 +344,14 @@ fn a_run_killed_at_any_moment_leaves_a_manifest_that_lists_only_files_on_disk() 
 
 #[test]
 fn closed_standard_error_ends_quietly_and_never_lands_in_a_file() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // `2>&-`: the stream is not open at all; its messages must not go into an output file
     let closed = Command::new("sh")
         .arg("-c")
         .arg(format!(
             "'{}' sweep --from 0.5 --to 0.6 --points 2 --out o 2>&- >/dev/null",
-            env!("CARGO_BIN_EXE_rotordyn")
+            BIN
         ))
         .current_dir(p)
         .status()

@@ -1,48 +1,17 @@
 //! Output folders that tell the truth, interrupted runs and resumed sweeps, exit statuses that
 //! mean something: end to end, with real signals.
 
+use crate::support::{files, lines, read_json as json, rotordyn, spawn, tempdir, wait_until};
 use serde_json::Value;
 use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::sync::OnceLock;
 
-fn rotordyn(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run rotordyn")
-}
-
-fn spawn(args: &[&str], dir: &Path) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_rotordyn"))
-        .args(args)
-        .current_dir(dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run rotordyn")
-}
-
-fn json(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-/// Waits until `file` has at least `lines` lines.
-fn wait_for_lines(file: &Path, lines: usize) {
-    let start = Instant::now();
-    while std::fs::read_to_string(file)
-        .map(|s| s.lines().count())
-        .unwrap_or(0)
-        < lines
-    {
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "{} did not grow in time",
-            file.display()
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+/// Waits until `file` has at least `n` lines.
+fn wait_for_lines(file: &Path, n: usize) {
+    wait_until(&format!("{} did not grow in time", file.display()), || {
+        lines(file) >= n
+    });
 }
 
 /// The entry of `command` in the manifest at `path`.
@@ -86,26 +55,34 @@ fn run_sweep(dir: &Path, out: &str, extra: &[&str]) -> Output {
     rotordyn(&a.iter().map(String::as_str).collect::<Vec<_>>(), dir)
 }
 
-fn files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-        .collect();
-    v.sort();
-    v
+/// `sweep.csv` of the uninterrupted [`SWEEP`], run once for the tests that compare with it.
+fn reference() -> &'static str {
+    static CSV: OnceLock<String> = OnceLock::new();
+    CSV.get_or_init(|| {
+        let dir = tempdir();
+        let whole = run_sweep(dir.path(), "whole", &[]);
+        assert!(
+            whole.status.success(),
+            "{}",
+            String::from_utf8_lossy(&whole.stderr)
+        );
+        std::fs::read_to_string(dir.path().join("whole/sweep.csv")).unwrap()
+    })
 }
 
 #[test]
 fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
-    let whole = run_sweep(p, "whole", &[]);
-    assert!(whole.status.success());
-    let reference = std::fs::read_to_string(p.join("whole/sweep.csv")).unwrap();
+    let reference = reference();
     assert_eq!(reference.lines().count(), 1 + 32);
 
     let a = sweep_args("cut", &[]);
-    let child = spawn(&a.iter().map(String::as_str).collect::<Vec<_>>(), p);
+    let child = spawn(
+        &a.iter().map(String::as_str).collect::<Vec<_>>(),
+        p,
+        Stdio::piped(),
+    );
     wait_for_lines(&p.join("cut/sweep.csv.partial"), 6);
     signal(&child, "-INT");
     let out = child.wait_with_output().unwrap();
@@ -163,16 +140,19 @@ fn sigint_stops_keeps_the_rows_and_resume_repeats_the_uninterrupted_sweep() {
 
 #[test]
 fn a_killed_sweep_resumes_from_its_checkpoint_and_a_rerun_leaves_no_old_summary() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
-    assert!(run_sweep(p, "whole", &[]).status.success());
-    let reference = std::fs::read_to_string(p.join("whole/sweep.csv")).unwrap();
+    let reference = reference();
     // a complete run first, so that the killed rerun has old files to lie with
     assert!(run_sweep(p, "k", &["--plot", "all"]).status.success());
     assert!(p.join("k/sweep_zA.png").exists());
 
     let a = sweep_args("k", &[]);
-    let mut child = spawn(&a.iter().map(String::as_str).collect::<Vec<_>>(), p);
+    let mut child = spawn(
+        &a.iter().map(String::as_str).collect::<Vec<_>>(),
+        p,
+        Stdio::piped(),
+    );
     wait_for_lines(&p.join("k/sweep.state.jsonl"), 6);
     child.kill().unwrap();
     child.wait().unwrap();
@@ -213,10 +193,50 @@ fn a_killed_sweep_resumes_from_its_checkpoint_and_a_rerun_leaves_no_old_summary(
 
 #[test]
 fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     let out = p.join("o");
     std::fs::create_dir(&out).unwrap();
+    without_a_manifest_nothing_is_removed(p, &out);
+    a_rerun_removes_its_earlier_files_while_unchanged(p, &out);
+    runs_of_two_commands_share_the_folder(p, &out);
+    a_hostile_or_foreign_manifest_removes_nothing(p, &out);
+    // a configuration error writes and removes nothing
+    let before = files(&out);
+    let bad = rotordyn(
+        &[
+            "--quiet",
+            "--set",
+            "sweep.atol=1e300",
+            "sweep",
+            "--out",
+            "o",
+        ],
+        p,
+    );
+    assert_eq!(bad.status.code(), Some(2));
+    assert_eq!(files(&out), before);
+}
+
+/// The SHA-256 of `text` in hex, by `sha256sum` (independent of the tool's own).
+fn sha(text: &str) -> String {
+    let out = Command::new("sha256sum")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .and_then(|mut c| {
+            use std::io::Write;
+            c.stdin.take().unwrap().write_all(text.as_bytes())?;
+            c.wait_with_output()
+        })
+        .unwrap();
+    String::from_utf8_lossy(&out.stdout)[..64].to_string()
+}
+
+/// A campbell run into `out` (in `p`), a folder without a manifest holding files named like
+/// this tool's outputs and one of the user's: it removes nothing, says so, and records what
+/// it wrote.
+fn without_a_manifest_nothing_is_removed(p: &Path, out: &Path) {
     // a folder without a manifest (an older version's, or the user's): files with the names
     // this tool gives its outputs, and a file of the user's
     let old = [
@@ -250,7 +270,7 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
         .map(String::from),
     );
     expected.sort();
-    assert_eq!(files(&out), expected);
+    assert_eq!(files(out), expected);
     for f in old {
         assert_eq!(std::fs::read_to_string(out.join(f)).unwrap(), "old", "{f}");
     }
@@ -266,7 +286,10 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
             .len(),
         64
     );
+}
 
+/// A rerun of campbell into `out` after `without_a_manifest_nothing_is_removed`.
+fn a_rerun_removes_its_earlier_files_while_unchanged(p: &Path, out: &Path) {
     // with a manifest: a rerun removes the files listed for its earlier run that it does not
     // write again, only while they are as that run wrote them
     let listed_as_written = "written by an earlier run";
@@ -274,19 +297,6 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     std::fs::write(out.join("resonance_1.5000.csv"), "edited since").unwrap();
     std::fs::write(out.join("resonance_2.0000.csv"), "listed, no record").unwrap();
     std::fs::write(out.join("resonance_3.0000.csv"), "not listed: not ours").unwrap();
-    let sha = |text: &str| {
-        let out = Command::new("sha256sum")
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .spawn()
-            .and_then(|mut c| {
-                use std::io::Write;
-                c.stdin.take().unwrap().write_all(text.as_bytes())?;
-                c.wait_with_output()
-            })
-            .unwrap();
-        String::from_utf8_lossy(&out.stdout)[..64].to_string()
-    };
     let mut manifest = json(&out.join("manifest.json"));
     for r in manifest["runs"].as_array_mut().unwrap() {
         for f in [
@@ -305,7 +315,7 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     let r = rotordyn(&["campbell", "--points", "5", "--out", "o"], p);
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(r.status.success(), "{err}");
-    let left = files(&out);
+    let left = files(out);
     assert!(
         !left.contains(&"resonance_1.0000.csv".to_string()),
         "{left:?}"
@@ -320,9 +330,13 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
     }
     assert!(err.contains("changed since it wrote them"), "{err}");
     assert!(err.contains("resonance_1.5000.csv"), "{err}");
+}
+
+/// A sweep into the campbell run's `out`.
+fn runs_of_two_commands_share_the_folder(p: &Path, out: &Path) {
     // another command keeps the campbell run's files; the manifest lists both runs
     assert!(run_sweep(p, "o", &["--direction", "up"]).status.success());
-    let left = files(&out);
+    let left = files(out);
     assert!(left.contains(&"campbell.csv".to_string()), "{left:?}");
     assert!(left.contains(&"sweep.csv".to_string()), "{left:?}");
     let m = json(&out.join("manifest.json"));
@@ -344,7 +358,10 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
         assert!(left.contains(f), "{f} listed, not on disk");
     }
     assert!(listed.contains(&"sweep.csv".to_string()));
+}
 
+/// Manifests edited into `out`: one listing files outside the folder, one not this tool's.
+fn a_hostile_or_foreign_manifest_removes_nothing(p: &Path, out: &Path) {
     // a manifest names files of its own folder only: a hostile one cannot delete elsewhere
     std::fs::write(p.join("victim.txt"), "keep me").unwrap();
     let hostile = serde_json::json!({"tool": "rotordyn", "runs": [{"command": "campbell",
@@ -362,7 +379,7 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
 
     // a `manifest.json` that is not this tool's is refused, not replaced
     std::fs::write(out.join("manifest.json"), "{\"my\": \"own notes\"}").unwrap();
-    let before = files(&out);
+    let before = files(out);
     let r = rotordyn(&["--quiet", "campbell", "--points", "5", "--out", "o"], p);
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("manifest.json"));
@@ -370,29 +387,13 @@ fn a_run_removes_the_files_of_the_earlier_run_and_only_those() {
         std::fs::read_to_string(out.join("manifest.json")).unwrap(),
         "{\"my\": \"own notes\"}"
     );
-    assert_eq!(files(&out), before);
+    assert_eq!(files(out), before);
     std::fs::remove_file(out.join("manifest.json")).unwrap();
-
-    // a configuration error writes and removes nothing
-    let before = files(&out);
-    let bad = rotordyn(
-        &[
-            "--quiet",
-            "--set",
-            "sweep.atol=1e300",
-            "sweep",
-            "--out",
-            "o",
-        ],
-        p,
-    );
-    assert_eq!(bad.status.code(), Some(2));
-    assert_eq!(files(&out), before);
 }
 
 #[test]
 fn a_sweep_whose_every_point_failed_exits_1_and_strict_fails_on_any() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // a displacement bound of 1 z0 under a strong support vibration fails points
     let all_fail = [
@@ -440,7 +441,7 @@ fn a_sweep_whose_every_point_failed_exits_1_and_strict_fails_on_any() {
 
 #[test]
 fn frc_streams_into_a_partial_file_and_a_rejected_case_writes_nothing() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let p = dir.path();
     // both excitations without a lock are quasi-periodic: rejected before any file
     let r = rotordyn(&["--quiet", "frc", "--harmonics", "5", "--out", "q"], p);
@@ -482,7 +483,7 @@ fn frc_streams_into_a_partial_file_and_a_rejected_case_writes_nothing() {
 
 #[test]
 fn a_sweep_beyond_the_contact_regime_warns() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempdir();
     let r = rotordyn(
         &[
             "--set",

@@ -10,7 +10,7 @@
 //! repeats it bit for bit. A line cut short by a kill is ignored; per direction the longest run
 //! of indices 0, 1, …, k counts.
 
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 use anyhow::{Context, Result};
 use rotordyn::analysis::steady::{
     Diagnostics, Failure, Method, OrbitStability, Outcome, RunState, SteadyResult,

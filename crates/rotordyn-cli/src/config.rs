@@ -28,6 +28,7 @@
 //! of the engine's checks name the TOML key ([`toml_key`] for a [`Field`], the option's field
 //! mapped for an `InvalidOption`).
 
+use crate::error::ConfigError;
 use rotordyn::analysis::campbell::CampbellOptions;
 use rotordyn::analysis::steady::SteadyOptions;
 use rotordyn::model::bearing::BallBearingSpec;
@@ -59,18 +60,6 @@ fn exclusive() -> [Vec<String>; 2] {
         keys("excitation", serde_names::<Spin>()),
     ]
 }
-
-/// A user's configuration error: exit code 2.
-#[derive(Debug)]
-pub struct ConfigError(pub String);
-
-impl fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for ConfigError {}
 
 /// The TOML key of an engine spec field.
 pub fn toml_key(field: Field) -> &'static str {
@@ -272,7 +261,7 @@ pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Loaded, ConfigError>
     // ranges first (they need only numbers), then the types into the engine's, then relations
     crate::validate::check_rules(&table)?;
     let config = Config::from_table(&table)?;
-    crate::validate::cross_checks(&table, &config)?;
+    cross_checks(&table, &config)?;
     Ok(Loaded {
         config,
         table,
@@ -683,6 +672,56 @@ fn serde_names<T: DeserializeOwned>() -> &'static [&'static str] {
         Err(Names(names)) => names,
         Ok(_) => &[],
     }
+}
+
+/// Checks every key of the merged table against [`RULES`](crate::validate::RULES), then the relations between keys.
+/// Types were checked by deserialising `config`.
+pub fn validate_config(table: &Table, config: &Config) -> Result<(), ConfigError> {
+    crate::validate::check_rules(table)?;
+    cross_checks(table, config)
+}
+
+/// The relations between keys, and the options' own checks (the engine's `validate`, its field
+/// named by the key).
+pub fn cross_checks(table: &Table, c: &Config) -> Result<(), ConfigError> {
+    let e = |m: String| Err(ConfigError(m));
+    let r = &c.spec.rotor;
+    if r.disk_position_m > r.shaft_length_m {
+        return e(format!(
+            "rotor.disk_position_m: the disk must lie between the bearings, 0 ≤ ζ_D ≤ l = {} m; \
+             got {} m",
+            r.shaft_length_m, r.disk_position_m
+        ));
+    }
+    // from the table: gravity is checked even when off (the spec holds it only when on)
+    let direction =
+        get_path(table, "gravity.direction").and_then(|v| v.clone().try_into::<[f64; 3]>().ok());
+    if let Some(d) = direction {
+        if d.iter().all(|v| *v == 0.0) {
+            return e(format!(
+                "gravity.direction: must be a non-zero vector, got {d:?}"
+            ));
+        }
+    }
+    c.campbell
+        .validate()
+        .map_err(|err| ConfigError(format!("campbell.{}: {}", err.field, err.reason)))?;
+    let s = &c.sweep;
+    crate::validate::grid_check(
+        ("sweep.omega_bar_from", s.omega_bar_from),
+        ("sweep.omega_bar_to", s.omega_bar_to),
+        ("sweep.points", s.points),
+    )?;
+    // SteadyOptions::validate, with the bound in units of z0 (the command checks it in metres
+    // once the system gives z0)
+    let steady = s.steady_options(1.0)?;
+    if steady.max_window_periods < steady.window_periods {
+        return e(format!(
+            "sweep.max_window_periods: must be ≥ sweep.window_periods = {}, got {}",
+            steady.window_periods, steady.max_window_periods
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -7,7 +7,9 @@ pub mod checkpoint;
 pub mod cli;
 pub mod commands;
 pub mod config;
+pub mod context;
 pub mod digest;
+pub mod error;
 pub mod folder;
 pub mod interrupt;
 pub mod output;
@@ -28,7 +30,7 @@ use std::process::ExitCode;
 ///
 /// # Errors
 ///
-/// The command's error; a [`config::ConfigError`] in its chain is the user's (exit code 2).
+/// The command's error; a [`error::ConfigError`] in its chain is the user's (exit code 2).
 pub fn run(cli: cli::Cli) -> anyhow::Result<()> {
     interrupt::install();
     let result = commands::run(cli);
@@ -50,7 +52,7 @@ pub fn main_entry() -> ExitCode {
         Err(e) => {
             // `{:#}` prints the chain without the backtrace that RUST_BACKTRACE=1 would add.
             eprintln!("error: {e:#}");
-            if e.downcast_ref::<config::ConfigError>().is_some() {
+            if e.downcast_ref::<error::ConfigError>().is_some() {
                 ExitCode::from(2)
             } else if e.downcast_ref::<interrupt::Interrupted>().is_some() {
                 ExitCode::from(interrupt::EXIT_INTERRUPTED)

@@ -4,8 +4,9 @@
 
 use crate::artefacts::sweep::{write_run, RunInfo, SweepRun, SweepWriter, HEADER};
 use crate::cli::{Cli, SweepArgs};
-use crate::commands::Context as RunContext;
-use crate::config::{ConfigError, DirectionCfg, StartCfg};
+use crate::config::{DirectionCfg, StartCfg};
+use crate::context::Context as RunContext;
+use crate::error::ConfigError;
 use anyhow::Result;
 use rotordyn::analysis::modes::modal_analysis;
 use rotordyn::analysis::observe::{Flow, Progress, StopOn};

@@ -9,7 +9,7 @@
 //! `examples/paper.toml`, and one line to [`RULES`] below, in its section. The test
 //! `every_numeric_key_of_the_default_has_a_rule` fails until the line is there.
 
-use crate::config::{Config, ConfigError};
+use crate::error::ConfigError;
 use std::ops::Bound::{self, Excluded, Included};
 use toml::{Table, Value};
 
@@ -234,63 +234,13 @@ fn check_value(rule: &Rule, key: &str, v: &Value) -> Result<(), ConfigError> {
     }
 }
 
-/// Checks every key of the merged table against [`RULES`], then the relations between keys.
-/// Types were checked by deserialising `config`.
-pub fn validate_config(table: &Table, config: &Config) -> Result<(), ConfigError> {
-    check_rules(table)?;
-    cross_checks(table, config)
-}
-
 /// Checks every key of the merged table against [`RULES`]. A value of the wrong type passes
-/// here: reading the table into [`Config`] names it.
+/// here: reading the table into [`Config`](crate::config::Config) names it.
 pub fn check_rules(table: &Table) -> Result<(), ConfigError> {
     for rule in RULES {
         if let Some(v) = get(table, rule.key) {
             check_value(rule, rule.key, v)?;
         }
-    }
-    Ok(())
-}
-
-/// The relations between keys, and the options' own checks (the engine's `validate`, its field
-/// named by the key).
-pub fn cross_checks(table: &Table, c: &Config) -> Result<(), ConfigError> {
-    let e = |m: String| Err(ConfigError(m));
-    let r = &c.spec.rotor;
-    if r.disk_position_m > r.shaft_length_m {
-        return e(format!(
-            "rotor.disk_position_m: the disk must lie between the bearings, 0 ≤ ζ_D ≤ l = {} m; \
-             got {} m",
-            r.shaft_length_m, r.disk_position_m
-        ));
-    }
-    // from the table: gravity is checked even when off (the spec holds it only when on)
-    let direction =
-        get(table, "gravity.direction").and_then(|v| v.clone().try_into::<[f64; 3]>().ok());
-    if let Some(d) = direction {
-        if d.iter().all(|v| *v == 0.0) {
-            return e(format!(
-                "gravity.direction: must be a non-zero vector, got {d:?}"
-            ));
-        }
-    }
-    c.campbell
-        .validate()
-        .map_err(|err| ConfigError(format!("campbell.{}: {}", err.field, err.reason)))?;
-    let s = &c.sweep;
-    grid_check(
-        ("sweep.omega_bar_from", s.omega_bar_from),
-        ("sweep.omega_bar_to", s.omega_bar_to),
-        ("sweep.points", s.points),
-    )?;
-    // SteadyOptions::validate, with the bound in units of z0 (the command checks it in metres
-    // once the system gives z0)
-    let steady = s.steady_options(1.0)?;
-    if steady.max_window_periods < steady.window_periods {
-        return e(format!(
-            "sweep.max_window_periods: must be ≥ sweep.window_periods = {}, got {}",
-            steady.window_periods, steady.max_window_periods
-        ));
     }
     Ok(())
 }
@@ -432,42 +382,53 @@ pub fn ucount<const LO: i64, const HI: i64>(s: &str) -> Result<usize, String> {
     count::<LO, HI>(s).map(|v| v as usize)
 }
 
-/// The flags both methods of `rotordyn orbit` check: `--omega-bar`, `--samples`, the approach
-/// (`--approach-from` with `--approach-steps`) and `--journal` (0 = A, 1 = B).
-pub fn orbit_flags(
-    args: &crate::cli::OrbitArgs,
-) -> Result<(usize, Option<(f64, usize)>), ConfigError> {
-    if !(args.omega_bar.is_finite() && args.omega_bar > 0.0) {
-        return Err(ConfigError(format!(
-            "--omega-bar: must be a positive number, got {}",
-            args.omega_bar
-        )));
-    }
-    if !(64..=4_000_000).contains(&args.samples) {
-        return Err(ConfigError(format!(
-            "--samples: must be between 64 and 4000000, got {}",
-            args.samples
-        )));
-    }
-    let approach = match args.approach_from {
-        None => None,
-        Some(a) if a.is_finite() && a > 0.0 => Some((a, args.approach_steps.max(1))),
-        Some(a) => {
-            return Err(ConfigError(format!(
-                "--approach-from: must be a positive number, got {a}"
-            )))
-        }
+/// Parses `--lock-ratio` as `p/q` or a decimal (turned into the nearest fraction with q ≤ 12).
+pub fn parse_ratio(s: &str) -> Result<(u32, u32), ConfigError> {
+    let bad = || {
+        ConfigError(format!(
+            "--lock-ratio: expected a positive ratio such as 2, 3/2 or 0.5, got `{s}`"
+        ))
     };
-    let journal = match args.journal.to_ascii_uppercase().as_str() {
-        "A" => 0,
-        "B" => 1,
-        other => {
-            return Err(ConfigError(format!(
-                "--journal: must be A or B, got {other}"
-            )))
+    let (p, q) = if let Some((a, b)) = s.split_once('/') {
+        (
+            a.trim().parse::<u32>().map_err(|_| bad())?,
+            b.trim().parse::<u32>().map_err(|_| bad())?,
+        )
+    } else {
+        let r: f64 = s.trim().parse().map_err(|_| bad())?;
+        if !(r.is_finite() && r > 0.0) {
+            return Err(bad());
         }
+        let (mut best, mut err) = ((1u32, 1u32), f64::INFINITY);
+        for q in 1..=12u32 {
+            let p = (r * q as f64).round().max(1.0) as u32;
+            let e = (p as f64 / q as f64 - r).abs();
+            if e < err - 1e-12 {
+                best = (p, q);
+                err = e;
+            }
+        }
+        if err > 1e-9 * r {
+            return Err(ConfigError(format!(
+                "--lock-ratio: {r} is not a ratio of small integers; give it as p/q (nearest: {}/{})",
+                best.0, best.1
+            )));
+        }
+        best
     };
-    Ok((journal, approach))
+    if p == 0 || q == 0 {
+        return Err(bad());
+    }
+    let g = gcd(p, q);
+    Ok((p / g, q / g))
+}
+
+fn gcd(a: u32, b: u32) -> u32 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
 }
 
 #[cfg(test)]
@@ -506,7 +467,7 @@ mod tests {
     #[test]
     fn the_default_passes_and_every_rule_admits_its_default() {
         let l = crate::config::load(None, &[]).unwrap();
-        validate_config(&l.table, &l.config).unwrap();
+        crate::config::validate_config(&l.table, &l.config).unwrap();
     }
 
     #[test]

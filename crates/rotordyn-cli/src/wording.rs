@@ -3,7 +3,7 @@
 //! keys (`--lock-ratio`, `bearing.cage`), so these messages name those. A case the engine
 //! cannot take is the user's ([`ConfigError`], exit 2); a numerical failure is not (exit 1).
 
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 use rotordyn::analysis::frc::FrcError;
 use rotordyn::analysis::torus::TorusError;
 

@@ -19,8 +19,10 @@ use rotordyn_cli::artefacts::{
     frc as frc_files, orbit as orbit_files, sweep as sweep_files, torus as torus_files,
 };
 use rotordyn_cli::cli::{threads_or_all, Cli, Command, FrcArgs, FrcSweepArg, SweepArgs};
-use rotordyn_cli::commands::{self, frc, frc_qp, Context};
-use rotordyn_cli::config::{self, DirectionCfg, StartCfg};
+use rotordyn_cli::commands::{self, frc, frc_qp};
+use rotordyn_cli::config::{DirectionCfg, StartCfg};
+use rotordyn_cli::context::{self, Context};
+use rotordyn_cli::error;
 use rotordyn_cli::sweep_control;
 use rotordyn_cli::table::{Table, Values};
 use rotordyn_cli::validate;
@@ -45,12 +47,12 @@ create_exception!(
      of the range uncovered without allow_partial=True, or an orbit that cannot be recorded)."
 );
 
-/// A CLI error as a Python exception: a [`config::ConfigError`] anywhere in the chain is the
+/// A CLI error as a Python exception: a [`error::ConfigError`] anywhere in the chain is the
 /// user's ([`ConfigError`]), anything else a [`RotordynError`]. `flags` renames command-line
 /// flags in the message to the keyword arguments that stand for them.
 fn to_py_err(e: anyhow::Error, flags: &[(&str, &str)]) -> PyErr {
     let message = rename_flags(&format!("{e:#}"), flags);
-    if e.downcast_ref::<config::ConfigError>().is_some() {
+    if e.downcast_ref::<error::ConfigError>().is_some() {
         ConfigError::new_err(message)
     } else {
         RotordynError::new_err(message)
@@ -489,7 +491,7 @@ fn sweep_points(
     let mut observer = |_: &PointDone, _: Progress<'_>| interrupt.poll();
     let mut pulse = || interrupt.beat();
     let mut points = run_sweep_pulsed(&ctx.system, &study, &mut observer, &mut pulse)
-        .map_err(|e| config::ConfigError(e.to_string()))?
+        .map_err(|e| error::ConfigError(e.to_string()))?
         .points;
     points.sort_by_key(|p| (p.direction, p.index));
     Ok((points, clock.elapsed().as_secs_f64()))
@@ -553,10 +555,10 @@ impl System {
         }
         let cli = base_cli(config.clone(), set.clone(), None);
         let ctx = py
-            .detach(|| commands::setup(&cli))
+            .detach(|| context::setup(&cli))
             .map_err(|e| to_py_err(e, &[]))?;
         let system = System { ctx, config, set };
-        for w in commands::regime_warnings(&system.ctx.system) {
+        for w in context::regime_warnings(&system.ctx.system) {
             let message = CString::new(w).unwrap_or_default();
             PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
         }
@@ -689,7 +691,7 @@ impl System {
                 &opts,
                 &mut interrupt,
             )
-            .map_err(|e| config::ConfigError(e.to_string()))?;
+            .map_err(|e| error::ConfigError(e.to_string()))?;
             Ok(rotordyn_cli::artefacts::resonances::study_json(
                 &st,
                 s.reference_length_m(),
@@ -782,7 +784,7 @@ impl System {
             max_points: checked("max_points", max_points, validate::ucount::<2, 10_000_000>)?,
             max_branches: checked("max_branches", max_branches, validate::ucount::<1, 1000>)?,
             allow_partial,
-            qp: frc_qp::QpArgs {
+            qp: rotordyn_cli::cli::QpArgs {
                 omega_bars,
                 truncation: truncation.to_string(),
                 spin_harmonics: nonneg("spin_harmonics", spin_harmonics)?,
@@ -792,7 +794,7 @@ impl System {
             },
         };
         let cli = self.cli(None, Some(Command::Frc(args)));
-        commands::check_options(&cli).map_err(|e| to_py_err(e.into(), FRC_FLAGS))?;
+        rotordyn_cli::cli::check_options(&cli).map_err(|e| to_py_err(e.into(), FRC_FLAGS))?;
         let Some(Command::Frc(args)) = &cli.command else {
             unreachable!("built above")
         };
@@ -801,7 +803,7 @@ impl System {
         let done = match args.method.as_str() {
             "hbm" => py.detach(|| frc_hbm(ctx, args, &mut interrupt)),
             "qp" => py.detach(|| frc_torus(ctx, args, &mut interrupt)),
-            other => Err(config::ConfigError(format!(
+            other => Err(error::ConfigError(format!(
                 "--method: `{other}` is not available; use hbm or qp"
             ))
             .into()),
@@ -961,7 +963,7 @@ fn frc_torus(
     use rotordyn::analysis::torus::{torus_study, TorusStudy};
     let s = &ctx.system;
     if args.lock_ratio.is_some() {
-        return Err(config::ConfigError(
+        return Err(error::ConfigError(
             "--lock-ratio: a locked ratio is periodic; use --method hbm with it".into(),
         )
         .into());

@@ -3,7 +3,7 @@
 //! charts `sweep_<coord>.svg/png`.
 
 use super::COORDS;
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 use crate::output::{csv_row, csv_string, write_atomic};
 use crate::plot::{Chart, LineStyle, Marker, Series};
 use crate::table::{Cell, Kind, Table};

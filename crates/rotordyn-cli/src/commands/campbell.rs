@@ -1,9 +1,9 @@
 //! `rotordyn campbell`: frequencies against spin, CSV plus SVG and PNG.
 
-use super::setup;
 use crate::artefacts::campbell::write_campbell;
 use crate::cli::Cli;
-use crate::config::ConfigError;
+use crate::context::setup;
+use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::campbell::{campbell_study, CampbellOptions};

@@ -1,7 +1,7 @@
 //! `rotordyn check` and `rotordyn modes`.
 
-use super::setup;
 use crate::cli::Cli;
+use crate::context::setup;
 use crate::output::{csv_string, num, Format};
 use crate::summary::{check_table, modes_table, summary_json};
 use anyhow::Result;

@@ -1,10 +1,10 @@
 //! `rotordyn frc --method hbm`: frequency-response curves by harmonic balance and
 //! pseudo-arclength continuation, with stability (Hill) and bifurcations.
 
-use super::Context;
 use crate::artefacts::frc::{coverage_lines, variable, FrcWriter};
 use crate::cli::{Cli, FrcArgs, FrcSweepArg};
-use crate::config::ConfigError;
+use crate::context::Context;
+use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::frc::{
@@ -15,55 +15,6 @@ use rotordyn::analysis::observe::{Flow, Progress};
 use std::path::Path;
 
 use crate::artefacts::frc::uncovered;
-
-/// Parses `--lock-ratio` as `p/q` or a decimal (turned into the nearest fraction with q ≤ 12).
-pub fn parse_ratio(s: &str) -> Result<(u32, u32), ConfigError> {
-    let bad = || {
-        ConfigError(format!(
-            "--lock-ratio: expected a positive ratio such as 2, 3/2 or 0.5, got `{s}`"
-        ))
-    };
-    let (p, q) = if let Some((a, b)) = s.split_once('/') {
-        (
-            a.trim().parse::<u32>().map_err(|_| bad())?,
-            b.trim().parse::<u32>().map_err(|_| bad())?,
-        )
-    } else {
-        let r: f64 = s.trim().parse().map_err(|_| bad())?;
-        if !(r.is_finite() && r > 0.0) {
-            return Err(bad());
-        }
-        let (mut best, mut err) = ((1u32, 1u32), f64::INFINITY);
-        for q in 1..=12u32 {
-            let p = (r * q as f64).round().max(1.0) as u32;
-            let e = (p as f64 / q as f64 - r).abs();
-            if e < err - 1e-12 {
-                best = (p, q);
-                err = e;
-            }
-        }
-        if err > 1e-9 * r {
-            return Err(ConfigError(format!(
-                "--lock-ratio: {r} is not a ratio of small integers; give it as p/q (nearest: {}/{})",
-                best.0, best.1
-            )));
-        }
-        best
-    };
-    if p == 0 || q == 0 {
-        return Err(bad());
-    }
-    let g = gcd(p, q);
-    Ok((p / g, q / g))
-}
-
-fn gcd(a: u32, b: u32) -> u32 {
-    if b == 0 {
-        a
-    } else {
-        gcd(b, a % b)
-    }
-}
 
 /// Runs a continuation, with optional harmonic convergence ([`converge`]), and writes
 /// `<stem>.csv` (rows as they are found; each round of convergence streams its rows afresh),
@@ -113,7 +64,7 @@ pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(FrcSweep, FrcOptions)> 
     let cfg = &ctx.loaded.config.sweep;
     let sweep = match (args.lock_ratio.as_deref(), args.sweep) {
         (Some(r), _) => {
-            let (p, q) = parse_ratio(r)?;
+            let (p, q) = crate::validate::parse_ratio(r)?;
             FrcSweep::Locked { p, q }
         }
         (None, FrcSweepArg::Frequency) => FrcSweep::Frequency,
@@ -184,7 +135,7 @@ pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
         ))
         .into());
     }
-    let ctx = super::setup(cli)?;
+    let ctx = crate::context::setup(cli)?;
     let (sweep, mut opts) = options(&ctx, args)?;
     let (from, to) = (opts.from_bar, opts.to_bar);
     // optional harmonic convergence: raise H until the share of the top harmonics is small

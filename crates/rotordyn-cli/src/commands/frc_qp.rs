@@ -2,10 +2,10 @@
 //! at Ω, support vibration at ω) as a 2-torus, by quasi-periodic harmonic balance, continued in
 //! ω̄ at the configured spin, with stability by Lyapunov exponents.
 
-use super::Context;
 use crate::artefacts::torus::TorusWriter;
-use crate::cli::{Cli, FrcArgs};
-use crate::config::ConfigError;
+use crate::cli::{Cli, FrcArgs, QpArgs};
+use crate::context::Context;
+use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::observe::{Flow, Progress};
@@ -14,32 +14,6 @@ use rotordyn::analysis::torus::{
 };
 use rotordyn::numerics::qphbm::Truncation;
 use std::path::Path;
-
-/// Options of `rotordyn frc` that only `--method qp` uses.
-#[derive(Debug, Clone, clap::Args)]
-pub struct QpArgs {
-    /// (qp) Solve at exactly these ω̄ (comma-separated), each started from the previous one,
-    /// instead of continuing over --from/--to.
-    #[arg(long, value_delimiter = ',')]
-    pub omega_bars: Option<Vec<f64>>,
-    /// (qp) Truncation set of the harmonics (k₁, k₂) of (Ω, ω): `box` (|k₁| ≤ --spin-harmonics,
-    /// |k₂| ≤ --support-harmonics) or `diamond` (|k₁| + |k₂| ≤ --diamond-order).
-    #[arg(long, default_value = "box")]
-    pub truncation: String,
-    /// (qp) Largest harmonic of the spin Ω in the box.
-    #[arg(long, default_value_t = 2)]
-    pub spin_harmonics: usize,
-    /// (qp) Largest harmonic of the support frequency ω in the box.
-    #[arg(long, default_value_t = 8)]
-    pub support_harmonics: usize,
-    /// (qp) Largest order |k₁| + |k₂| of the diamond.
-    #[arg(long, default_value_t = 8)]
-    pub diamond_order: usize,
-    /// (qp) Points confirmed by a direct time integration started on the torus (the first
-    /// and both sides of the stability changes).
-    #[arg(long, default_value_t = 4)]
-    pub time_checks: usize,
-}
 
 /// `--truncation` with its orders.
 fn truncation(q: &QpArgs) -> Result<Truncation> {
@@ -174,7 +148,7 @@ pub fn execute(
 
 /// `rotordyn frc --method qp`.
 pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
-    let ctx = super::setup(cli)?;
+    let ctx = crate::context::setup(cli)?;
     if args.lock_ratio.is_some() {
         return Err(ConfigError(
             "--lock-ratio: a locked ratio is periodic; use --method hbm with it".into(),

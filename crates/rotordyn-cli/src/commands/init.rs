@@ -1,6 +1,7 @@
 //! `rotordyn init [FILE]`: write the commented default configuration.
 
-use crate::config::{ConfigError, DEFAULT_TOML};
+use crate::config::DEFAULT_TOML;
+use crate::error::ConfigError;
 use anyhow::Result;
 use std::path::Path;
 

@@ -1,11 +1,11 @@
 //! `rotordyn orbit --omega-bar X`: a steady time history, the journal orbit and the spectra
 //! with their lines labelled as combinations `mΩ + nω`.
 
-use super::setup;
 use crate::artefacts::orbit::{info, write_files};
 use crate::artefacts::COORDS;
 use crate::cli::{Cli, OrbitArgs};
-use crate::config::ConfigError;
+use crate::context::setup;
+use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::observe::Quiet;
@@ -27,7 +27,7 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
         .config
         .sweep
         .steady_options(s.reference_length_m())?;
-    let (journal, approach) = crate::validate::orbit_flags(args)?;
+    let (journal, approach) = orbit_flags(args)?;
     let orbit_opts = OrbitOptions {
         steady: opts,
         samples: args.samples,
@@ -118,4 +118,40 @@ fn print_table(s: &RotorBearingSystem, omega_bar: f64, d: &OrbitData) {
                 .map_or("(unlabelled)".to_string(), |(m, n)| combination_label(m, n))
         );
     }
+}
+
+/// The flags both methods of `rotordyn orbit` check: `--omega-bar`, `--samples`, the approach
+/// (`--approach-from` with `--approach-steps`) and `--journal` (0 = A, 1 = B).
+pub fn orbit_flags(args: &OrbitArgs) -> Result<(usize, Option<(f64, usize)>), ConfigError> {
+    if !(args.omega_bar.is_finite() && args.omega_bar > 0.0) {
+        return Err(ConfigError(format!(
+            "--omega-bar: must be a positive number, got {}",
+            args.omega_bar
+        )));
+    }
+    if !(64..=4_000_000).contains(&args.samples) {
+        return Err(ConfigError(format!(
+            "--samples: must be between 64 and 4000000, got {}",
+            args.samples
+        )));
+    }
+    let approach = match args.approach_from {
+        None => None,
+        Some(a) if a.is_finite() && a > 0.0 => Some((a, args.approach_steps.max(1))),
+        Some(a) => {
+            return Err(ConfigError(format!(
+                "--approach-from: must be a positive number, got {a}"
+            )))
+        }
+    };
+    let journal = match args.journal.to_ascii_uppercase().as_str() {
+        "A" => 0,
+        "B" => 1,
+        other => {
+            return Err(ConfigError(format!(
+                "--journal: must be A or B, got {other}"
+            )))
+        }
+    };
+    Ok((journal, approach))
 }

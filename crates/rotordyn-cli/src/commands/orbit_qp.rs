@@ -2,11 +2,11 @@
 //! balance, the physical trajectory on it (a line on the torus), its envelope, its spectral
 //! lines `k₁Ω + k₂ω` (exact, from the coefficients) and its stability.
 
-use super::setup;
 use crate::artefacts::orbit::{torus_orbit_info, write_torus_orbit, TorusOrbit};
 use crate::artefacts::COORDS;
 use crate::cli::{Cli, OrbitArgs};
-use crate::config::ConfigError;
+use crate::context::setup;
+use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::{anyhow, Result};
 use rotordyn::analysis::observe::Quiet;
@@ -18,7 +18,7 @@ use rotordyn::numerics::qphbm::lattice::{cos_index, sin_index};
 /// The checked flags: the journal (0 = A, 1 = B) and the approach, the list of ω̄ solved in
 /// turn (ending at `--omega-bar`).
 fn parse(s: &RotorBearingSystem, args: &OrbitArgs) -> Result<(usize, Vec<f64>)> {
-    let (journal, approach) = crate::validate::orbit_flags(args)?;
+    let (journal, approach) = super::orbit::orbit_flags(args)?;
     if s.spin() == 0.0 {
         return Err(ConfigError(
             "--method qp: the spin is zero, the response is periodic: use the default method"

@@ -28,7 +28,7 @@ pub fn study_options(cli: &Cli, steady: SteadyOptions) -> StudyOptions {
 }
 
 pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
-    let ctx = super::setup(cli)?;
+    let ctx = crate::context::setup(cli)?;
     let plan = plan(&ctx, args)?;
     let coords = plot_coordinates(&args.plot)?;
     let run = execute(&ctx, cli, &plan, &coords, args.linear_y, &cli.out)?;

@@ -1,8 +1,8 @@
 //! `rotordyn sweep`: the frequency response by time integration, up and/or down in ω̄, rows
 //! written as they are computed.
 
-use super::Context as RunContext;
 use crate::cli::{Cli, SweepArgs};
+use crate::context::Context as RunContext;
 use crate::output::Format;
 use crate::sweep_control::{check_outcomes, regime_warning, resume_precheck, Control};
 use anyhow::Result;
@@ -12,7 +12,7 @@ use crate::artefacts::sweep::{plot_coordinates, table, SweepRun};
 use crate::sweep_control::{execute_with, plan};
 
 pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
-    let ctx = super::setup(cli)?;
+    let ctx = crate::context::setup(cli)?;
     let plan = plan(&ctx, args)?;
     let coords = plot_coordinates(&args.plot)?;
     if args.resume {

@@ -6,7 +6,7 @@
 //! opened close-on-exec, so a child process does not inherit it. A second run into the same
 //! folder is refused (exit status 2) or, with `--wait`, waits for the first to end.
 
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 use anyhow::{Context, Result};
 use std::fs::{File, TryLockError};
 use std::path::Path;

@@ -7,8 +7,8 @@
 //! with an error (exit status 2) rather than overwritten; a listed name that is not a plain
 //! file name of the folder is ignored.
 
-use crate::config::ConfigError;
 use crate::digest::{is_sha, sha256_hex};
+use crate::error::ConfigError;
 use anyhow::Result;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;

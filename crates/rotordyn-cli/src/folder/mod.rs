@@ -77,7 +77,7 @@ pub fn start_run(dir: &Path, command: &str, keep: &[&str]) {
 ///
 /// # Errors
 ///
-/// Another run holds the folder ([`crate::config::ConfigError`]).
+/// Another run holds the folder ([`crate::error::ConfigError`]).
 pub fn claim() -> Result<()> {
     let dir = run_lock().as_ref().map(|f| f.dir.clone());
     match dir {

@@ -6,7 +6,7 @@
 //! (`create_new`), which fails on any existing name, a link included, dangling or not: a link
 //! planted where the tool writes is refused with an error naming it, never followed.
 
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 use anyhow::{Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -4,7 +4,7 @@
 use crate::artefacts::frc::coverage_lines;
 use crate::artefacts::resonances::cells;
 use crate::artefacts::COORDS;
-use crate::commands::Context;
+use crate::context::Context;
 use rotordyn::analysis::frc::Frc;
 use rotordyn::analysis::modes::ModalResult;
 use rotordyn::analysis::report::PaperOrbit;

@@ -2,7 +2,7 @@
 //! progress, and the files that stream while the pipeline runs (`sweep.csv.partial`,
 //! `frc.csv.partial`, `frc_qp.csv`).
 
-use super::{StageFiles, Streams};
+use super::stage_files::{StageFiles, Streams};
 use crate::artefacts::frc::FrcWriter;
 use crate::artefacts::resonances::ProbeProgress;
 use crate::artefacts::sweep::SweepWriter;

@@ -2,11 +2,11 @@
 //! speeds, the resonances (named and unexplained), the paper's list beside them, and what the
 //! harmonic balance, the torus and the paper's orbits gave.
 
-use super::Written;
+use super::stage_files::Written;
 use crate::artefacts::frc::coverage_json;
 use crate::artefacts::resonances::resonance_json;
 use crate::artefacts::COORDS;
-use crate::commands::Context;
+use crate::context::Context;
 use rotordyn::analysis::frc::Frc;
 use rotordyn::analysis::report::PaperOrbit;
 use rotordyn::analysis::resonance::PaperRow;

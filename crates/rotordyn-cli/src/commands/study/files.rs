@@ -3,7 +3,8 @@
 //! two agree byte for byte, apart from the fields named `wall_s`); and the shard file.
 
 use super::map::HeatMap;
-use super::point::{PointOutcome, PointResult};
+pub use super::record::{Plan, PlanKey};
+use super::record::{PointOutcome, PointResult};
 use super::summary::{summarize, PointSummary};
 use crate::output::{csv_row, csv_string, num, write_atomic};
 use anyhow::{bail, Context, Result};
@@ -14,52 +15,6 @@ use std::path::Path;
 /// The canonical order, as `study.json` states it.
 pub const ORDER: &str = "Cartesian product of study.vary in the order the study file writes \
                          the keys, the last key fastest; study_index from 0";
-
-/// One varied key of a plan.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PlanKey {
-    /// The key as written.
-    pub key: String,
-    /// Its values in order.
-    pub values: Vec<f64>,
-    /// An integer key.
-    pub integer: bool,
-}
-
-impl PlanKey {
-    fn show(&self, v: f64) -> String {
-        if self.integer {
-            format!("{}", v as i64)
-        } else {
-            // the shortest text that reads back to the same number
-            format!("{v}")
-        }
-    }
-}
-
-/// Everything the files of a study depend on besides its points: the study file and the merged
-/// configuration, and their hash. Every shard carries it; the merge checks they agree.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Plan {
-    /// `rotordyn` version that ran it.
-    pub version: String,
-    /// SHA-256 (hex) of the canonical JSON of the version, study and merged configuration.
-    pub hash: String,
-    /// The analysis.
-    pub analysis: String,
-    /// The analysis's command line (its name and options) of every point.
-    pub command: Vec<String>,
-    /// `[study.options]` as written (pairs, in order).
-    pub options: serde_json::Value,
-    /// `[study.vary]`, expanded.
-    pub vary: Vec<PlanKey>,
-    /// Number of study points.
-    pub points: usize,
-    /// The merged configuration (default, `--config`, `--set`) the points vary.
-    pub config: serde_json::Value,
-}
 
 /// A shard file: block `shard` of `shards` of the canonical order, with its finished points.
 #[derive(Debug, Clone, Serialize, Deserialize)]

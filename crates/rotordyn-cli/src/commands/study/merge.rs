@@ -9,19 +9,12 @@
 use super::files::{finish, grid_values, shard_name, shard_range, ShardFile, SHARD_KIND};
 use super::point::PointOutcome;
 use super::{trust, MAX_SHARDS};
-use crate::cli::Cli;
-use crate::config::ConfigError;
+use crate::cli::{Cli, MergeArgs};
+use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::Result;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-
-/// Options of `rotordyn merge`.
-#[derive(Debug, clap::Args)]
-pub struct MergeArgs {
-    /// The folder the shards wrote into (their --out); the merged files are written there too.
-    pub dir: PathBuf,
-}
+use std::path::Path;
 
 fn user(msg: String) -> anyhow::Error {
     ConfigError(msg).into()

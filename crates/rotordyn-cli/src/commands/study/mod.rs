@@ -8,12 +8,14 @@ pub mod files;
 pub mod map;
 pub mod merge;
 pub mod point;
+pub mod record;
 pub mod spec;
 pub mod summary;
 pub mod trust;
 
-use crate::cli::Cli;
-use crate::config::{self, ConfigError};
+use crate::cli::{Cli, StudyArgs};
+use crate::config;
+use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::{Context, Result};
 use files::{finish, shard_name, shard_range, Plan, PlanKey, ShardFile, Stream, SHARD_KIND};
@@ -22,27 +24,7 @@ use point::{Invocation, PointOutcome, PointResult};
 use rotordyn::analysis::observe::{Flow, Progress, StopOn};
 use spec::Study;
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
-
-/// Options of `rotordyn study`.
-#[derive(Debug, clap::Args)]
-pub struct StudyArgs {
-    /// The study file (TOML: [study] analysis, [study.options], [study.vary]).
-    pub file: PathBuf,
-    /// Run only block i of N (1-based, N explicit) of the canonical order and write the shard
-    /// file `shard-000i-of-000N.json` into --out, for `rotordyn merge`.
-    #[arg(long, value_name = "i/N")]
-    pub shard: Option<String>,
-    /// Keep the points already finished in --out by a run of the same study (same hash), run
-    /// the others.
-    #[arg(long)]
-    pub resume: bool,
-    /// Check only the first point (of the shard's block) before running, not every point of
-    /// the study: each other point is checked by its own command when it runs, and one it
-    /// refuses stops the study then (exit 2).
-    #[arg(long)]
-    pub no_precheck: bool,
-}
+use std::path::Path;
 
 /// The most shards a study may be cut into.
 pub const MAX_SHARDS: usize = 100_000;
@@ -131,8 +113,8 @@ fn preflight(
     let pcli = <Cli as clap::Parser>::try_parse_from(&argv)
         .map_err(|e| wrap(spec::clap_message(&e.to_string())))?;
     let msg = |e: anyhow::Error| wrap(format!("{e:#}"));
-    super::check_options(&pcli).map_err(|e| wrap(e.0))?;
-    let ctx = super::setup(&pcli).map_err(msg)?;
+    crate::cli::check_options(&pcli).map_err(|e| wrap(e.0))?;
+    let ctx = crate::context::setup(&pcli).map_err(msg)?;
     // each varied key must hold its value in the point's configuration: a later key of the
     // same exclusive group (preload.force_n after preload.contact_angle_deg) would replace it
     for (v, x) in study.vary.iter().zip(study.values(index)) {

@@ -6,8 +6,9 @@
 //! <options>`): the same code path as the command, isolated (a failing point does not take the
 //! study down), and a point folder that holds exactly what the command writes.
 
+pub use super::record::{PointOutcome, PointResult};
 use super::spec::{set_arg, Analysis, Study};
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -16,41 +17,6 @@ use std::process::{Command, Stdio};
 /// File in a point's folder that records its result once it is finished (the checkpoint
 /// `--resume` reads).
 pub const POINT_FILE: &str = "point.json";
-
-/// How a point ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PointOutcome {
-    /// The command exited with 0.
-    Ok,
-    /// The command exited with another status (its rows, if it wrote any, are kept).
-    Failed,
-}
-
-/// A finished point.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PointResult {
-    /// Position in the canonical order (0-based).
-    pub study_index: usize,
-    /// The varied values, in key order.
-    pub values: Vec<f64>,
-    /// How the command ended.
-    pub outcome: PointOutcome,
-    /// The command's exit status (`None`: killed by a signal).
-    pub exit_code: Option<i32>,
-    /// The command's error message (its last `error:` line) when it failed.
-    pub message: String,
-    /// The analysis's CSV header.
-    pub header: Vec<String>,
-    /// The analysis's CSV rows.
-    pub rows: Vec<Vec<String>>,
-    /// The command's JSON summary where the rows do not carry the p2p (`orbit`).
-    pub info: Option<serde_json::Value>,
-    /// Wall-clock time of the point (s): a timing field, not part of any comparison.
-    pub wall_s: f64,
-    /// The configuration hash of the study the point belongs to.
-    pub hash: String,
-}
 
 /// The point's folder under the study's `--out`.
 pub fn folder(out: &Path, index: usize) -> PathBuf {

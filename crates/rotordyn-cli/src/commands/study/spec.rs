@@ -17,7 +17,7 @@
 //! point `study_index = Σ i_j · Π_{l>j} n_l` (0-based) has value `i_j` of every key `k_j`.
 //! Shards are contiguous blocks of this order.
 
-use crate::config::ConfigError;
+use crate::error::ConfigError;
 use crate::validate::{Kind, MAX_LIST, RULES};
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};

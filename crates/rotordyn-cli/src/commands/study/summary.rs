@@ -2,7 +2,7 @@
 //! peak-to-peak response and where, the stability changes along the curve, the events the
 //! analysis marks (folds, bifurcations) and, for `modes`, the natural frequencies.
 
-use super::point::PointResult;
+use super::record::PointResult;
 use serde::Serialize;
 
 /// A stability change between two neighbouring rows of one curve.

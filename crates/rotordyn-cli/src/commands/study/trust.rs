@@ -5,9 +5,9 @@
 //! recorded beside them, so an edited or damaged file is refused with its name and the field,
 //! never trusted and never a panic.
 
-use super::files::{Plan, PlanKey};
-use super::point::{PointOutcome, PointResult};
-use crate::config::ConfigError;
+use super::record::{Plan, PlanKey};
+use super::record::{PointOutcome, PointResult};
+use crate::error::ConfigError;
 use crate::validate::{grid_size, MAX_LIST};
 
 pub use crate::digest::{content_sha, is_sha};

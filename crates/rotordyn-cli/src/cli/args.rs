@@ -1,106 +1,9 @@
-//! Command-line definition.
+//! The options of each command, as clap parses them: types only; the ranges and relations are
+//! checked where the values are used, once.
 
 use crate::config::{DirectionCfg, StartCfg};
-use crate::output::Format;
-use crate::validate::{count, omega_bar, spin_bar, tolerance, ucount, MAX_HARMONICS};
-use clap::{Parser, Subcommand};
+use crate::validate::{count, omega_bar, tolerance, ucount, MAX_HARMONICS};
 use std::path::PathBuf;
-
-/// rotordyn — nonlinear dynamics of a rigid rotor on preloaded angular-contact ball bearings.
-///
-/// Without a command, runs `report` on the configured case (by default the seed paper's).
-#[derive(Debug, Parser)]
-#[command(name = "rotordyn", version, about, long_about = None)]
-pub struct Cli {
-    /// Configuration file (TOML), laid over the embedded default.
-    #[arg(long, global = true, value_name = "FILE")]
-    pub config: Option<PathBuf>,
-    /// Override one configuration value: `key.path=value` (TOML value syntax). Repeatable.
-    #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
-    /// Output folder for files (CSV, plots).
-    #[arg(
-        long,
-        global = true,
-        value_name = "DIR",
-        default_value = "rotordyn-out"
-    )]
-    pub out: PathBuf,
-    /// Format of what is printed on standard output.
-    #[arg(long, global = true, value_enum, default_value_t = Format::Table)]
-    pub format: Format,
-    /// No progress display or notes on standard error.
-    #[arg(long, global = true)]
-    pub quiet: bool,
-    /// When another run is writing into --out: wait for it to end instead of refusing.
-    #[arg(long, global = true)]
-    pub wait: bool,
-    /// Worker threads for parallel work (default: all cores).
-    #[arg(long, global = true, value_name = "N", allow_negative_numbers = true,
-          value_parser = ucount::<1, 1024>)]
-    pub threads: Option<usize>,
-    #[command(subcommand)]
-    pub command: Option<Command>,
-}
-
-impl Cli {
-    /// `--threads`, or all cores.
-    pub fn threads(&self) -> usize {
-        threads_or_all(self.threads)
-    }
-}
-
-/// `threads`, or all cores when `None` (the default of `--threads`).
-pub fn threads_or_all(threads: Option<usize>) -> usize {
-    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |x| x.get()))
-}
-
-#[derive(Debug, Subcommand)]
-pub enum Command {
-    /// Write the commented default configuration (the seed paper's case) to FILE.
-    Init {
-        /// Destination (default: rotordyn.toml); an existing file is kept unless --force.
-        #[arg(default_value = "rotordyn.toml")]
-        file: PathBuf,
-        /// Overwrite an existing file.
-        #[arg(long)]
-        force: bool,
-    },
-    /// Derived geometry, Hertz constants, preload state, M, G₁ and the linearised stiffness.
-    Check,
-    /// Natural frequencies, damping ratios, mode shapes and whirl at the configured spin.
-    Modes,
-    /// Natural frequencies against spin (modes tracked by shape): CSV, SVG and PNG.
-    Campbell {
-        /// First spin Ω̄ = Ω/ω₁ (default: campbell.spin_bar_from).
-        #[arg(long, allow_negative_numbers = true, value_parser = spin_bar)]
-        spin_bar_from: Option<f64>,
-        /// Last spin Ω̄ (default: campbell.spin_bar_to).
-        #[arg(long, allow_negative_numbers = true, value_parser = spin_bar)]
-        spin_bar_to: Option<f64>,
-        /// Number of spins (default: campbell.points).
-        #[arg(long, allow_negative_numbers = true, value_parser = count::<2, 10_000>)]
-        points: Option<i64>,
-    },
-    /// Frequency response by time integration (the seed paper's method): sweep.csv and plots.
-    Sweep(SweepArgs),
-    /// A steady time history at one ω̄: the journal orbit and the spectra of all coordinates.
-    Orbit(OrbitArgs),
-    /// Frequency-response curves by harmonic balance and continuation, with stability.
-    Frc(FrcArgs),
-    /// Everything in one folder (--out): modes, Campbell, frequency responses, resonances,
-    /// orbits, spectra, summary.json and a self-contained index.html. The default command.
-    Report(ReportArgs),
-    /// The sweep, then every resonance identified: ω̄ₖ/n or a combination with Ω, soft/hard,
-    /// orbit loops; writes resonances.csv beside the sweep files.
-    Resonances(SweepArgs),
-    /// A parameter study: one analysis over a grid of configurations (a study file), each point
-    /// through the analysis's own command; study.csv, study.json, summaries and a map; or one
-    /// shard of it (--shard i/N).
-    Study(crate::commands::study::StudyArgs),
-    /// Merge the shard files of a study in DIR into the files of an unsharded run.
-    Merge(crate::commands::merge::MergeArgs),
-}
 
 /// Options of `rotordyn report`.
 #[derive(Debug, Default, clap::Args)]
@@ -247,5 +150,60 @@ pub struct FrcArgs {
     pub allow_partial: bool,
     /// Options of `--method qp`.
     #[command(flatten)]
-    pub qp: crate::commands::frc_qp::QpArgs,
+    pub qp: QpArgs,
+}
+
+/// Options of `rotordyn frc` that only `--method qp` uses.
+#[derive(Debug, Clone, clap::Args)]
+pub struct QpArgs {
+    /// (qp) Solve at exactly these ω̄ (comma-separated), each started from the previous one,
+    /// instead of continuing over --from/--to.
+    #[arg(long, value_delimiter = ',')]
+    pub omega_bars: Option<Vec<f64>>,
+    /// (qp) Truncation set of the harmonics (k₁, k₂) of (Ω, ω): `box` (|k₁| ≤ --spin-harmonics,
+    /// |k₂| ≤ --support-harmonics) or `diamond` (|k₁| + |k₂| ≤ --diamond-order).
+    #[arg(long, default_value = "box")]
+    pub truncation: String,
+    /// (qp) Largest harmonic of the spin Ω in the box.
+    #[arg(long, default_value_t = 2)]
+    pub spin_harmonics: usize,
+    /// (qp) Largest harmonic of the support frequency ω in the box.
+    #[arg(long, default_value_t = 8)]
+    pub support_harmonics: usize,
+    /// (qp) Largest order |k₁| + |k₂| of the diamond.
+    #[arg(long, default_value_t = 8)]
+    pub diamond_order: usize,
+    /// (qp) Points confirmed by a direct time integration started on the torus (the first
+    /// and both sides of the stability changes).
+    #[arg(long, default_value_t = 4)]
+    pub time_checks: usize,
+}
+
+/// Options of `rotordyn study`.
+// the help text names the study file's tables, [study] …, not links
+#[allow(rustdoc::broken_intra_doc_links)]
+#[derive(Debug, clap::Args)]
+pub struct StudyArgs {
+    /// The study file (TOML: [study] analysis, [study.options], [study.vary]).
+    pub file: PathBuf,
+    /// Run only block i of N (1-based, N explicit) of the canonical order and write the shard
+    /// file `shard-000i-of-000N.json` into --out, for `rotordyn merge`.
+    #[arg(long, value_name = "i/N")]
+    pub shard: Option<String>,
+    /// Keep the points already finished in --out by a run of the same study (same hash), run
+    /// the others.
+    #[arg(long)]
+    pub resume: bool,
+    /// Check only the first point (of the shard's block) before running, not every point of
+    /// the study: each other point is checked by its own command when it runs, and one it
+    /// refuses stops the study then (exit 2).
+    #[arg(long)]
+    pub no_precheck: bool,
+}
+
+/// Options of `rotordyn merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The folder the shards wrote into (their --out); the merged files are written there too.
+    pub dir: PathBuf,
 }

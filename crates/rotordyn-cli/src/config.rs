@@ -31,11 +31,13 @@
 use crate::error::ConfigError;
 use rotordyn::analysis::campbell::CampbellOptions;
 use rotordyn::analysis::steady::SteadyOptions;
+use rotordyn::analysis::sweep::Start;
 use rotordyn::model::bearing::BallBearingSpec;
 use rotordyn::model::pair::{Cage, PairSpec, Preload};
 use rotordyn::model::rotor::RotorGeometry;
 use rotordyn::model::system::{BearingSpec, Gravity, Spin, SystemSpec};
 use rotordyn::model::{Field, ModelError};
+use rotordyn::request::sweep::{Directions, SweepDefaults};
 use serde::de::DeserializeOwned;
 use serde::Deserialize;
 use std::convert::Infallible;
@@ -142,6 +144,27 @@ pub enum StartCfg {
     Rest,
 }
 
+impl DirectionCfg {
+    /// The engine's value.
+    pub fn directions(self) -> Directions {
+        match self {
+            DirectionCfg::Up => Directions::Up,
+            DirectionCfg::Down => Directions::Down,
+            DirectionCfg::Both => Directions::Both,
+        }
+    }
+}
+
+impl StartCfg {
+    /// The engine's value.
+    pub fn start(self) -> Start {
+        match self {
+            StartCfg::Continue => Start::Continue,
+            StartCfg::Rest => Start::Rest,
+        }
+    }
+}
+
 /// `bearing.model`: which variant of the engine's [`BearingSpec`] the `[bearing]` table gives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -172,6 +195,30 @@ pub struct SweepConfig {
 }
 
 impl SweepConfig {
+    /// What a sweep request leaves out: the grid, directions and start of `[sweep]`.
+    pub fn defaults(&self) -> SweepDefaults {
+        SweepDefaults {
+            omega_from: self.omega_bar_from,
+            omega_to: self.omega_bar_to,
+            points: self.points,
+            direction: self.direction.directions(),
+            start: self.start.start(),
+        }
+    }
+
+    /// The configuration key behind a sweep request's field, for a value the request left to
+    /// the configuration.
+    pub fn key_of(field: &str) -> Option<&'static str> {
+        match field {
+            "omega_from" => Some("sweep.omega_bar_from"),
+            "omega_to" => Some("sweep.omega_bar_to"),
+            "points" => Some("sweep.points"),
+            "direction" => Some("sweep.direction"),
+            "start" => Some("sweep.start"),
+            _ => None,
+        }
+    }
+
     /// The engine's steady-state options with the displacement bound `displacement_bound_z0 ·
     /// z0` (`z0`: the reference length, m), checked by [`SteadyOptions::validate`]; the error
     /// names the TOML key.

@@ -3,15 +3,16 @@
 //! resume, what a resumed run must match, its exit status and its regime warning.
 
 use crate::artefacts::sweep::{write_run, RunInfo, SweepRun, SweepWriter, HEADER};
-use crate::cli::{Cli, SweepArgs};
-use crate::config::{DirectionCfg, StartCfg};
+use crate::cli::{field_error, flag, Cli};
+use crate::config::SweepConfig;
 use crate::context::Context as RunContext;
 use crate::error::ConfigError;
 use anyhow::Result;
 use rotordyn::analysis::modes::modal_analysis;
 use rotordyn::analysis::observe::{Flow, Progress, StopOn};
 use rotordyn::analysis::steady::{Outcome, RunState};
-use rotordyn::analysis::sweep::{run_sweep, Direction, PointDone, Start, SweepOptions, SweepPoint};
+use rotordyn::analysis::sweep::{run_sweep, PointDone, SweepOptions, SweepPoint};
+use rotordyn::request::sweep::SweepRequest;
 use serde_json::json;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -115,65 +116,43 @@ pub fn fingerprint(ctx: &RunContext, plan: &SweepOptions) -> serde_json::Value {
     })
 }
 
-/// What a sweep computes, from the flags, falling back on the `[sweep]` configuration: the
+/// What a sweep computes, from the request, falling back on the `[sweep]` configuration: the
 /// engine's options, both directions in parallel and nothing resumed (the runners set those).
-pub fn plan(ctx: &RunContext, args: &SweepArgs) -> Result<SweepOptions> {
+/// `name` shows a field of the request the user gave (a flag, a keyword); a field the request
+/// left to the configuration is shown by its key.
+pub fn plan(
+    ctx: &RunContext,
+    req: &SweepRequest,
+    name: &dyn Fn(&str) -> String,
+) -> Result<SweepOptions> {
     let cfg = &ctx.loaded.config.sweep;
     let s = &ctx.system;
-    let z0 = s.reference_length_m();
-    let opts = cfg.steady_options(z0)?;
-    // each value was range-checked where it came from; the relation names the flag or key given
-    let (from, from_src) = args
-        .from
-        .map_or((cfg.omega_bar_from, "sweep.omega_bar_from"), |v| {
-            (v, "--from")
-        });
-    let (to, to_src) = args
-        .to
-        .map_or((cfg.omega_bar_to, "sweep.omega_bar_to"), |v| (v, "--to"));
-    let (points, points_src) = args
-        .points
-        .map_or((cfg.points, "sweep.points"), |v| (v, "--points"));
-    crate::validate::grid_check((from_src, from), (to_src, to), (points_src, points))?;
-    let direction = args.direction.unwrap_or(cfg.direction);
-    let start = match args.start.unwrap_or(cfg.start) {
-        StartCfg::Continue => Start::Continue,
-        StartCfg::Rest => Start::Rest,
+    let opts = cfg.steady_options(s.reference_length_m())?;
+    let given = |f: &str| match f {
+        "omega_from" => req.omega_from.is_some(),
+        "omega_to" => req.omega_to.is_some(),
+        "points" => req.points.is_some(),
+        _ => true,
     };
-    let dirs: Vec<Direction> = match direction {
-        DirectionCfg::Up => vec![Direction::Up],
-        DirectionCfg::Down => vec![Direction::Down],
-        DirectionCfg::Both => vec![Direction::Up, Direction::Down],
-    };
-    let w1 = s.omega1();
-    let grid: Vec<f64> = match &args.omega_bars {
-        Some(list) => {
-            crate::validate::list_len("--omega-bars", list.len())?;
-            if list.is_empty() || list.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
-                return Err(ConfigError(format!(
-                    "--omega-bars: need positive finite values, got {list:?}"
-                ))
-                .into());
-            }
-            let mut l: Vec<f64> = list.iter().map(|w| w * w1).collect();
-            l.sort_by(f64::total_cmp);
-            l
-        }
-        None => {
-            let n = points as usize;
-            (0..n)
-                .map(|i| if n == 1 { from } else { from + (to - from) * i as f64 / (n - 1) as f64 } * w1)
-                .collect()
-        }
-    };
+    let grid = req.grid(&cfg.defaults(), s.omega1()).map_err(|e| {
+        field_error(&e, |f| match SweepConfig::key_of(f) {
+            Some(key) if !given(f) => key.to_string(),
+            _ => name(f),
+        })
+    })?;
     Ok(SweepOptions {
-        omegas_rad_s: grid,
-        directions: dirs,
-        start,
+        omegas_rad_s: grid.omegas_rad_s,
+        directions: grid.directions,
+        start: grid.start,
         steady: opts,
         parallel: true,
         resume: Vec::new(),
     })
+}
+
+/// [`plan`] for subcommand `sub` of the command line: fields by their flags.
+pub fn plan_for(ctx: &RunContext, req: &SweepRequest, sub: &'static str) -> Result<SweepOptions> {
+    plan(ctx, req, &|f| flag(sub, f))
 }
 
 /// Runs the plan, streaming `sweep.csv` into `out` and writing `sweep.json` and the plots of

@@ -10,85 +10,9 @@
 //! `every_numeric_key_of_the_default_has_a_rule` fails until the line is there.
 
 use crate::error::ConfigError;
-use std::ops::Bound::{self, Excluded, Included};
 use toml::{Table, Value};
 
-/// An interval of admissible values.
-#[derive(Debug, Clone, Copy)]
-pub struct Range {
-    lo: Bound<f64>,
-    hi: Bound<f64>,
-}
-
-impl Range {
-    /// `[lo, hi]`.
-    pub const fn closed(lo: f64, hi: f64) -> Self {
-        Range {
-            lo: Included(lo),
-            hi: Included(hi),
-        }
-    }
-    /// `(lo, hi]`.
-    pub const fn above(lo: f64, hi: f64) -> Self {
-        Range {
-            lo: Excluded(lo),
-            hi: Included(hi),
-        }
-    }
-    /// `(lo, hi)`.
-    pub const fn open(lo: f64, hi: f64) -> Self {
-        Range {
-            lo: Excluded(lo),
-            hi: Excluded(hi),
-        }
-    }
-    /// `[lo, hi)`.
-    pub const fn below(lo: f64, hi: f64) -> Self {
-        Range {
-            lo: Included(lo),
-            hi: Excluded(hi),
-        }
-    }
-
-    /// Whether `v` (finite) lies in the range.
-    pub fn contains(&self, v: f64) -> bool {
-        let lo = match self.lo {
-            Included(l) => v >= l,
-            Excluded(l) => v > l,
-            Bound::Unbounded => true,
-        };
-        let hi = match self.hi {
-            Included(h) => v <= h,
-            Excluded(h) => v < h,
-            Bound::Unbounded => true,
-        };
-        v.is_finite() && lo && hi
-    }
-
-    /// `[a, b]`, `(a, b]`, … for messages.
-    pub fn describe(&self) -> String {
-        let (l, lv) = match self.lo {
-            Included(l) => ("[", l),
-            Excluded(l) => ("(", l),
-            Bound::Unbounded => ("(", f64::NEG_INFINITY),
-        };
-        let (h, hv) = match self.hi {
-            Included(h) => ("]", h),
-            Excluded(h) => (")", h),
-            Bound::Unbounded => (")", f64::INFINITY),
-        };
-        format!("{l}{}, {}{h}", show(lv), show(hv))
-    }
-}
-
-/// A number for messages: plain when moderate, in exponent form when huge or tiny.
-pub fn show(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e6).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
+pub use rotordyn::request::limits::{show, Range};
 
 /// What one key must be.
 #[derive(Debug, Clone, Copy)]
@@ -127,7 +51,7 @@ const fn int(key: &'static str, lo: i64, hi: i64, why: &'static str) -> Rule {
 }
 
 /// Largest harmonic count of the harmonic-balance solver (`--harmonics`, `--max-harmonics`).
-pub const MAX_HARMONICS: i64 = 60;
+pub use rotordyn::request::frc::MAX_HARMONICS;
 
 /// The rules, section by section. Limits are physical (a rotor between a watch and a turbine
 /// generator) or numerical (where the methods work); the physical validity of the bearing
@@ -277,7 +201,7 @@ pub fn grid_check(
 /// `resonances` and `frc --method qp`, and the bindings' `omega_bars=`, which go through the
 /// same plan), a list in a study's `[study.options]` and a `[study.vary]` list or
 /// range. As many as `--points` may ask for.
-pub const MAX_LIST: usize = 100_000;
+pub use rotordyn::request::limits::MAX_LIST;
 
 /// The most points a study's grid may have (the product of its `[study.vary]` value counts):
 /// the point folders are named by six digits (`points/000000` … `points/999999`), and every
@@ -347,7 +271,7 @@ fn in_range(s: &str, range: Range) -> Result<f64, String> {
 
 /// Admissible ω̄ of a sweep or an orbit: below 1e-3 one window of the support period lasts
 /// thousands of periods of the rotor's modes.
-pub const OMEGA_BAR: Range = Range::closed(1e-3, 1000.0);
+pub use rotordyn::request::sweep::OMEGA_BAR;
 
 /// ω̄ (or Ω̄ for a spin sweep) of a frequency range: [1e-3, 1000].
 pub fn omega_bar(s: &str) -> Result<f64, String> {

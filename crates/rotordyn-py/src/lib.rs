@@ -14,13 +14,17 @@ use pyo3::exceptions::{PyRuntimeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use rotordyn::analysis::observe::{Flow, Observer, Progress};
+use rotordyn::analysis::sweep::Start;
 use rotordyn::analysis::sweep::{run_sweep_pulsed, PointDone, SweepOptions, SweepPoint};
+use rotordyn::request::frc::FrcRequest;
+use rotordyn::request::limits::{self, FieldBound, FieldError};
+use rotordyn::request::orbit::OrbitRequest;
+use rotordyn::request::sweep::{Directions, SweepRequest};
 use rotordyn_cli::artefacts::{
     frc as frc_files, orbit as orbit_files, sweep as sweep_files, torus as torus_files,
 };
-use rotordyn_cli::cli::{threads_or_all, Cli, Command, FrcArgs, FrcSweepArg, SweepArgs};
+use rotordyn_cli::cli::{threads_or_all, Cli, Command};
 use rotordyn_cli::commands::{self, frc, frc_qp};
-use rotordyn_cli::config::{DirectionCfg, StartCfg};
 use rotordyn_cli::context::{self, Context};
 use rotordyn_cli::error;
 use rotordyn_cli::sweep_control;
@@ -48,8 +52,9 @@ create_exception!(
 );
 
 /// A CLI error as a Python exception: a [`error::ConfigError`] anywhere in the chain is the
-/// user's ([`ConfigError`]), anything else a [`RotordynError`]. `flags` renames command-line
-/// flags in the message to the keyword arguments that stand for them.
+/// user's ([`ConfigError`]), anything else a [`RotordynError`]. The requests' errors name the
+/// keyword already (the field's name); `flags` renames the command-line flags that the
+/// engine's errors of the continuation still name in the CLI's words (`wording.rs`).
 fn to_py_err(e: anyhow::Error, flags: &[(&str, &str)]) -> PyErr {
     let message = rename_flags(&format!("{e:#}"), flags);
     if e.downcast_ref::<error::ConfigError>().is_some() {
@@ -286,50 +291,9 @@ fn base_cli(config: Option<PathBuf>, set: Vec<String>, threads: Option<usize>) -
     }
 }
 
-/// Flags of `rotordyn sweep` and the keyword arguments of `System.sweep` that stand for them.
-const SWEEP_FLAGS: &[(&str, &str)] = &[
-    ("--from", "omega_from"),
-    ("--to", "omega_to"),
-    ("--points", "points"),
-    ("--omega-bars", "omega_bars"),
-    ("--direction", "direction"),
-    ("--start", "start"),
-    ("--threads", "threads"),
-];
-
-/// Flags of `rotordyn frc` and the keyword arguments of `System.frc`.
-const FRC_FLAGS: &[(&str, &str)] = &[
-    ("--method", "method"),
-    ("--sweep", "sweep"),
-    ("--lock-ratio", "lock_ratio"),
-    ("--from", "omega_from"),
-    ("--to", "omega_to"),
-    ("--harmonics", "harmonics"),
-    ("--oversampling", "oversampling"),
-    ("--no-stability", "stability"),
-    ("--stability-stride", "stability_stride"),
-    ("--stability-method", "stability_method"),
-    ("--harmonic-tolerance", "harmonic_tolerance"),
-    ("--max-harmonics", "max_harmonics"),
-    ("--max-points", "max_points"),
-    ("--max-branches", "max_branches"),
-    ("--allow-partial", "allow_partial"),
-    ("--omega-bars", "omega_bars"),
-    ("--truncation", "truncation"),
-    ("--spin-harmonics", "spin_harmonics"),
-    ("--support-harmonics", "support_harmonics"),
-    ("--diamond-order", "diamond_order"),
-    ("--time-checks", "time_checks"),
-];
-
-/// Flags of `rotordyn orbit` and the keyword arguments of `System.orbit`.
-const ORBIT_FLAGS: &[(&str, &str)] = &[
-    ("--omega-bar", "omega_bar"),
-    ("--approach-from", "approach_from"),
-    ("--approach-steps", "approach_steps"),
-    ("--samples", "samples"),
-    ("--plot-periods", "plot_periods"),
-];
+/// The flags that the engine's errors of the continuation name in the CLI's words
+/// (`rotordyn_cli::wording`), and the keywords of `System.frc` that stand for them.
+const FRC_FLAGS: &[(&str, &str)] = &[("--lock-ratio", "lock_ratio"), ("--harmonics", "harmonics")];
 
 /// An observer that lets Ctrl-C through a long computation: after every item (a sweep point,
 /// an FRC point, a torus point or its stability, a recomputed steady state) it briefly takes
@@ -417,42 +381,40 @@ fn threads_arg(threads: Option<i64>) -> PyResult<Option<usize>> {
         .transpose()
 }
 
-/// The sweep's keyword arguments as the CLI's `SweepArgs` (checked with the flags' parsers).
-fn sweep_args(
+/// A request's error as a Python `ConfigError`, each field by its keyword (the same name).
+fn request_err(e: &FieldError) -> PyErr {
+    config_err(e.render(|f| f.to_string()))
+}
+
+/// A count keyword argument as `usize`; a negative one fails as the request's bound of `field`
+/// in `table` says.
+fn count(table: &[FieldBound], field: &'static str, v: i64) -> PyResult<usize> {
+    if v < 0 {
+        limits::bound(table, field)
+            .check_int(v)
+            .map_err(|e| request_err(&e))?;
+    }
+    usize::try_from(v).map_err(|_| config_err(format!("{field}: too large, got {v}")))
+}
+
+/// The sweep's keyword arguments as the engine's request, validated.
+fn sweep_request(
     omega_bars: Option<Vec<f64>>,
     omega_from: Option<f64>,
     omega_to: Option<f64>,
     points: Option<i64>,
     direction: &str,
     start: &str,
-) -> PyResult<SweepArgs> {
-    if omega_bars.is_some() && (omega_from.is_some() || omega_to.is_some() || points.is_some()) {
-        return Err(config_err(
-            "omega_bars: give either omega_bars or omega_from/omega_to/points, not both",
-        ));
-    }
-    let omega_bars = omega_bars
-        .map(|l| {
-            l.iter()
-                .map(|w| checked("omega_bars", w, validate::omega_bar))
-                .collect::<PyResult<Vec<f64>>>()
-        })
-        .transpose()?;
-    Ok(SweepArgs {
-        from: omega_from
-            .map(|v| checked("omega_from", v, validate::omega_bar))
-            .transpose()?,
-        to: omega_to
-            .map(|v| checked("omega_to", v, validate::omega_bar))
-            .transpose()?,
-        points: points
-            .map(|v| checked("points", v, validate::count::<1, 100_000>))
-            .transpose()?,
+) -> PyResult<SweepRequest> {
+    let req = SweepRequest {
+        omega_from,
+        omega_to,
+        points,
         omega_bars,
         direction: Some(match direction {
-            "up" => DirectionCfg::Up,
-            "down" => DirectionCfg::Down,
-            "both" => DirectionCfg::Both,
+            "up" => Directions::Up,
+            "down" => Directions::Down,
+            "both" => Directions::Both,
             other => {
                 return Err(config_err(format!(
                     "direction: `{other}` is not one of up, down, both"
@@ -460,16 +422,17 @@ fn sweep_args(
             }
         }),
         start: Some(match start {
-            "continue" => StartCfg::Continue,
-            "rest" => StartCfg::Rest,
+            "continue" => Start::Continue,
+            "rest" => Start::Rest,
             other => {
                 return Err(config_err(format!(
                     "start: `{other}` is not one of continue, rest"
                 )))
             }
         }),
-        ..Default::default()
-    })
+    };
+    req.validate().map_err(|e| request_err(&e))?;
+    Ok(req)
 }
 
 /// The sweep of `plan` as the CLI runs it (without checkpoint), up and down at once with two
@@ -621,12 +584,12 @@ impl System {
         start: &str,
         threads: Option<i64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let args = sweep_args(omega_bars, omega_from, omega_to, points, direction, start)?;
+        let req = sweep_request(omega_bars, omega_from, omega_to, points, direction, start)?;
         let threads = threads_or_all(threads_arg(threads)?);
         let ctx = &self.ctx;
         let mut interrupt = Interrupt::default();
         let done = py.detach(|| -> anyhow::Result<_> {
-            let plan = sweep_control::plan(ctx, &args)?;
+            let plan = sweep_control::plan(ctx, &req, &|f| f.to_string())?;
             let s = &ctx.system;
             let (points, wall) = sweep_points(ctx, &plan, threads, &mut interrupt)?;
             let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
@@ -642,7 +605,7 @@ impl System {
                 meta,
             ))
         });
-        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, SWEEP_FLAGS)))?;
+        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, &[])))?;
         finished(py)?;
         result_dict(py, &table, meta)
     }
@@ -669,14 +632,14 @@ impl System {
         start: &str,
         threads: Option<i64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let args = sweep_args(omega_bars, omega_from, omega_to, points, direction, start)?;
+        let req = sweep_request(omega_bars, omega_from, omega_to, points, direction, start)?;
         let threads = threads_arg(threads)?;
         let cli = self.cli(threads, None);
         let threads = threads_or_all(threads);
         let ctx = &self.ctx;
         let mut interrupt = Interrupt::default();
         let done = py.detach(|| -> anyhow::Result<_> {
-            let plan = sweep_control::plan(ctx, &args)?;
+            let plan = sweep_control::plan(ctx, &req, &|f| f.to_string())?;
             let s = &ctx.system;
             let (points, _) = sweep_points(ctx, &plan, threads, &mut interrupt)?;
             if interrupt.raised() {
@@ -697,7 +660,7 @@ impl System {
                 s.reference_length_m(),
             ))
         });
-        let v = interrupt.check(done.map_err(|e| to_py_err(e, SWEEP_FLAGS)))?;
+        let v = interrupt.check(done.map_err(|e| to_py_err(e, &[])))?;
         finished(py)?;
         json_to_py(py, &v)
     }
@@ -747,66 +710,37 @@ impl System {
         diamond_order: i64,
         time_checks: i64,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let nonneg = |name: &str, v: i64| -> PyResult<usize> {
-            usize::try_from(v).map_err(|_| config_err(format!("{name}: must be ≥ 0, got {v}")))
-        };
-        let args = FrcArgs {
+        let b = rotordyn::request::frc::BOUNDS;
+        let req = FrcRequest {
             method: method.to_string(),
-            sweep: match sweep {
-                "frequency" => FrcSweepArg::Frequency,
-                "spin" => FrcSweepArg::Spin,
-                other => {
-                    return Err(config_err(format!(
-                        "sweep: `{other}` is not one of frequency, spin"
-                    )))
-                }
-            },
+            sweep: sweep.to_string(),
             lock_ratio,
-            from: omega_from
-                .map(|v| checked("omega_from", v, validate::omega_bar))
-                .transpose()?,
-            to: omega_to
-                .map(|v| checked("omega_to", v, validate::omega_bar))
-                .transpose()?,
-            harmonics: checked("harmonics", harmonics, validate::ucount::<1, 60>)?,
-            oversampling: checked("oversampling", oversampling, validate::ucount::<2, 64>)?,
-            no_stability: !stability,
-            stability_stride: checked(
-                "stability_stride",
-                stability_stride,
-                validate::ucount::<1, 1_000_000>,
-            )?,
-            harmonic_tolerance: harmonic_tolerance
-                .map(|v| checked("harmonic_tolerance", v, validate::tolerance))
-                .transpose()?,
-            max_harmonics: checked("max_harmonics", max_harmonics, validate::ucount::<1, 60>)?,
+            omega_from,
+            omega_to,
+            harmonics: count(b, "harmonics", harmonics)?,
+            oversampling: count(b, "oversampling", oversampling)?,
+            stability,
             stability_method: stability_method.to_string(),
-            max_points: checked("max_points", max_points, validate::ucount::<2, 10_000_000>)?,
-            max_branches: checked("max_branches", max_branches, validate::ucount::<1, 1000>)?,
+            stability_stride: count(b, "stability_stride", stability_stride)?,
+            harmonic_tolerance,
+            max_harmonics: count(b, "max_harmonics", max_harmonics)?,
+            max_points: count(b, "max_points", max_points)?,
+            max_branches: count(b, "max_branches", max_branches)?,
             allow_partial,
-            qp: rotordyn_cli::cli::QpArgs {
-                omega_bars,
-                truncation: truncation.to_string(),
-                spin_harmonics: nonneg("spin_harmonics", spin_harmonics)?,
-                support_harmonics: nonneg("support_harmonics", support_harmonics)?,
-                diamond_order: nonneg("diamond_order", diamond_order)?,
-                time_checks: nonneg("time_checks", time_checks)?,
-            },
+            omega_bars,
+            truncation: truncation.to_string(),
+            spin_harmonics: count(b, "spin_harmonics", spin_harmonics)?,
+            support_harmonics: count(b, "support_harmonics", support_harmonics)?,
+            diamond_order: count(b, "diamond_order", diamond_order)?,
+            time_checks: count(b, "time_checks", time_checks)?,
         };
-        let cli = self.cli(None, Some(Command::Frc(args)));
-        rotordyn_cli::cli::check_options(&cli).map_err(|e| to_py_err(e.into(), FRC_FLAGS))?;
-        let Some(Command::Frc(args)) = &cli.command else {
-            unreachable!("built above")
-        };
+        req.validate().map_err(|e| request_err(&e))?;
         let ctx = &self.ctx;
         let mut interrupt = Interrupt::default();
-        let done = match args.method.as_str() {
-            "hbm" => py.detach(|| frc_hbm(ctx, args, &mut interrupt)),
-            "qp" => py.detach(|| frc_torus(ctx, args, &mut interrupt)),
-            other => Err(error::ConfigError(format!(
-                "--method: `{other}` is not available; use hbm or qp"
-            ))
-            .into()),
+        let done = if req.is_qp() {
+            py.detach(|| frc_torus(ctx, &req, &mut interrupt))
+        } else {
+            py.detach(|| frc_hbm(ctx, &req, &mut interrupt))
         };
         let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, FRC_FLAGS)))?;
         finished(py)?;
@@ -832,20 +766,17 @@ impl System {
         samples: i64,
         plot_periods: i64,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let omega_bar = checked("omega_bar", omega_bar, validate::omega_bar)?;
-        let approach = approach_from
-            .map(|a| {
-                let a = checked("approach_from", a, validate::omega_bar)?;
-                let n = checked(
-                    "approach_steps",
-                    approach_steps,
-                    validate::ucount::<1, 10_000>,
-                )?;
-                Ok::<_, PyErr>((a, n))
-            })
-            .transpose()?;
-        let samples = checked("samples", samples, validate::ucount::<64, 4_000_000>)?;
-        let plot_periods = checked("plot_periods", plot_periods, validate::ucount::<1, 1000>)?;
+        let b = rotordyn::request::orbit::BOUNDS;
+        let req = OrbitRequest {
+            omega_bar,
+            approach_from,
+            approach_steps: count(b, "approach_steps", approach_steps)?,
+            samples: count(b, "samples", samples)?,
+            plot_periods: count(b, "plot_periods", plot_periods)?,
+            ..OrbitRequest::default()
+        };
+        req.validate().map_err(|e| request_err(&e))?;
+        let (approach, samples, plot_periods) = (req.approach(), req.samples, req.plot_periods);
         let s = &self.ctx.system;
         let opts = self
             .ctx
@@ -853,7 +784,7 @@ impl System {
             .config
             .sweep
             .steady_options(s.reference_length_m())
-            .map_err(|e| to_py_err(e.into(), ORBIT_FLAGS))?;
+            .map_err(|e| to_py_err(e.into(), &[]))?;
         let mut interrupt = Interrupt::default();
         // a `&mut` crosses into the detached closure (an `Interrupt` is `Send`, not `Sync`)
         let it = &mut interrupt;
@@ -877,7 +808,7 @@ impl System {
             )?;
             Ok((orbit_files::table(s, &d), orbit_files::info(s, &d, &[])))
         });
-        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, ORBIT_FLAGS)))?;
+        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, &[])))?;
         finished(py)?;
         result_dict(py, &table, meta)
     }
@@ -917,11 +848,11 @@ impl System {
 /// and summary; a range left uncovered is an error unless `allow_partial`.
 fn frc_hbm(
     ctx: &Context,
-    args: &FrcArgs,
+    args: &FrcRequest,
     interrupt: &mut Interrupt,
 ) -> anyhow::Result<(Table, serde_json::Value)> {
     let s = &ctx.system;
-    let (sweep, mut opts) = frc::options(ctx, args)?;
+    let (sweep, mut opts) = frc::options_named(ctx, args, &|f| f.to_string())?;
     let clock = Instant::now();
     let curve = match args.harmonic_tolerance {
         None => rotordyn::analysis::frc::continue_frc_observed(s, sweep, &opts, interrupt)
@@ -957,18 +888,12 @@ fn frc_hbm(
 /// and summary.
 fn frc_torus(
     ctx: &Context,
-    args: &FrcArgs,
+    args: &FrcRequest,
     interrupt: &mut Interrupt,
 ) -> anyhow::Result<(Table, serde_json::Value)> {
     use rotordyn::analysis::torus::{torus_study, TorusStudy};
     let s = &ctx.system;
-    if args.lock_ratio.is_some() {
-        return Err(error::ConfigError(
-            "--lock-ratio: a locked ratio is periodic; use --method hbm with it".into(),
-        )
-        .into());
-    }
-    let (opts, bars) = frc_qp::options(ctx, args)?;
+    let (opts, bars) = frc_qp::options_named(ctx, args, &|f| f.to_string())?;
     let clock = Instant::now();
     let study = match bars {
         Some(list) => TorusStudy::points(opts, &list),

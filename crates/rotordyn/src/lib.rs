@@ -56,3 +56,4 @@
 pub mod analysis;
 pub mod model;
 pub mod numerics;
+pub mod request;

@@ -2,7 +2,10 @@
 //! checked where the values are used, once.
 
 use crate::config::{DirectionCfg, StartCfg};
-use crate::validate::{count, omega_bar, tolerance, ucount, MAX_HARMONICS};
+use rotordyn::request::campbell::CampbellRequest;
+use rotordyn::request::frc::FrcRequest;
+use rotordyn::request::orbit::OrbitRequest;
+use rotordyn::request::sweep::SweepRequest;
 use std::path::PathBuf;
 
 /// Options of `rotordyn report`.
@@ -21,26 +24,23 @@ pub struct OrbitArgs {
     #[arg(long, default_value = "time")]
     pub method: String,
     /// Support frequency ω̄ = ω/ω₁.
-    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
+    #[arg(long, allow_negative_numbers = true)]
     pub omega_bar: f64,
     /// Journal whose orbit is plotted.
     #[arg(long, default_value = "B")]
     pub journal: String,
     /// Approach the point by a short up-sweep from this ω̄ (to pick a branch where the response
     /// has several); by default the rotor starts from rest.
-    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
+    #[arg(long, allow_negative_numbers = true)]
     pub approach_from: Option<f64>,
     /// Points of that approach sweep.
-    #[arg(long, default_value_t = 10, allow_negative_numbers = true,
-          value_parser = ucount::<1, 10_000>)]
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
     pub approach_steps: usize,
     /// Samples of the recorded time history (eight steady windows, for the spectra).
-    #[arg(long, default_value_t = 65536, allow_negative_numbers = true,
-          value_parser = ucount::<64, 4_000_000>)]
+    #[arg(long, default_value_t = 65536, allow_negative_numbers = true)]
     pub samples: usize,
     /// Periods 2π/ω of the support vibration shown in the orbit plot.
-    #[arg(long, default_value_t = 4, allow_negative_numbers = true,
-          value_parser = ucount::<1, 1000>)]
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true)]
     pub plot_periods: usize,
 }
 
@@ -48,17 +48,17 @@ pub struct OrbitArgs {
 #[derive(Debug, Default, clap::Args)]
 pub struct SweepArgs {
     /// First ω̄ = ω/ω₁ (default: sweep.omega_bar_from).
-    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
-    pub from: Option<f64>,
+    #[arg(long = "from", value_name = "FROM", allow_negative_numbers = true)]
+    pub omega_from: Option<f64>,
     /// Last ω̄ (default: sweep.omega_bar_to).
-    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
-    pub to: Option<f64>,
+    #[arg(long = "to", value_name = "TO", allow_negative_numbers = true)]
+    pub omega_to: Option<f64>,
     /// Grid points per direction (default: sweep.points).
-    #[arg(long, allow_negative_numbers = true, value_parser = count::<1, 100_000>)]
+    #[arg(long, allow_negative_numbers = true)]
     pub points: Option<i64>,
     /// An explicit list of ω̄ values (comma-separated) instead of the grid.
-    #[arg(long, value_delimiter = ',', conflicts_with_all = ["from", "to", "points"],
-          allow_negative_numbers = true, value_parser = omega_bar)]
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["omega_from", "omega_to", "points"],
+          allow_negative_numbers = true)]
     pub omega_bars: Option<Vec<f64>>,
     /// Sweep direction (default: sweep.direction).
     #[arg(long, value_enum)]
@@ -106,44 +106,38 @@ pub struct FrcArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub lock_ratio: Option<String>,
     /// First value of the swept variable (ω̄, or Ω̄ for --sweep spin; default sweep.omega_bar_from).
-    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
-    pub from: Option<f64>,
+    #[arg(long = "from", value_name = "FROM", allow_negative_numbers = true)]
+    pub omega_from: Option<f64>,
     /// Last value (default sweep.omega_bar_to).
-    #[arg(long, allow_negative_numbers = true, value_parser = omega_bar)]
-    pub to: Option<f64>,
+    #[arg(long = "to", value_name = "TO", allow_negative_numbers = true)]
+    pub omega_to: Option<f64>,
     /// Harmonics H.
-    #[arg(long, default_value_t = 15, allow_negative_numbers = true,
-          value_parser = ucount::<1, MAX_HARMONICS>)]
+    #[arg(long, default_value_t = 15, allow_negative_numbers = true)]
     pub harmonics: usize,
     /// AFT samples per period as a multiple of 2H + 1 (the Hertz law is not smooth).
-    #[arg(long, default_value_t = 4, allow_negative_numbers = true,
-          value_parser = ucount::<2, 64>)]
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true)]
     pub oversampling: usize,
     /// Skip the stability computation.
     #[arg(long)]
     pub no_stability: bool,
     /// Stability on every N-th point, at folds and wherever the verdict changes (then on
     /// every point between); the others take their agreeing neighbours' verdict. 1: every point.
-    #[arg(long, default_value_t = 1, allow_negative_numbers = true,
-          value_parser = ucount::<1, 1_000_000>)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub stability_stride: usize,
     /// Raise H (by 4, up to --max-harmonics) until the share of the highest harmonics is below this.
-    #[arg(long, allow_negative_numbers = true, value_parser = tolerance)]
+    #[arg(long, allow_negative_numbers = true)]
     pub harmonic_tolerance: Option<f64>,
     /// Upper limit for --harmonic-tolerance.
-    #[arg(long, default_value_t = 31, allow_negative_numbers = true,
-          value_parser = ucount::<1, MAX_HARMONICS>)]
+    #[arg(long, default_value_t = 31, allow_negative_numbers = true)]
     pub max_harmonics: usize,
     /// Stability by `monodromy` (Floquet multipliers along the HB solution, fast) or `hill`.
     #[arg(long, default_value = "monodromy")]
     pub stability_method: String,
     /// Largest number of points over all branches.
-    #[arg(long, default_value_t = 20_000, allow_negative_numbers = true,
-          value_parser = ucount::<2, 10_000_000>)]
+    #[arg(long, default_value_t = 20_000, allow_negative_numbers = true)]
     pub max_points: usize,
     /// Largest number of branches traced to cover the range.
-    #[arg(long, default_value_t = 8, allow_negative_numbers = true,
-          value_parser = ucount::<1, 1000>)]
+    #[arg(long, default_value_t = 8, allow_negative_numbers = true)]
     pub max_branches: usize,
     /// Exit 0 even if part of the range is left uncovered (it is still reported on stderr).
     #[arg(long)]
@@ -206,4 +200,79 @@ pub struct StudyArgs {
 pub struct MergeArgs {
     /// The folder the shards wrote into (their --out); the merged files are written there too.
     pub dir: PathBuf,
+}
+
+impl SweepArgs {
+    /// The engine's request: the grid's flags, field for field.
+    pub fn request(&self) -> SweepRequest {
+        SweepRequest {
+            omega_from: self.omega_from,
+            omega_to: self.omega_to,
+            points: self.points,
+            omega_bars: self.omega_bars.clone(),
+            direction: self.direction.map(DirectionCfg::directions),
+            start: self.start.map(StartCfg::start),
+        }
+    }
+}
+
+impl FrcArgs {
+    /// The engine's request: every flag, field for field (`--no-stability` negated).
+    pub fn request(&self) -> FrcRequest {
+        let q = &self.qp;
+        FrcRequest {
+            method: self.method.clone(),
+            sweep: match self.sweep {
+                FrcSweepArg::Frequency => "frequency".into(),
+                FrcSweepArg::Spin => "spin".into(),
+            },
+            lock_ratio: self.lock_ratio.clone(),
+            omega_from: self.omega_from,
+            omega_to: self.omega_to,
+            harmonics: self.harmonics,
+            oversampling: self.oversampling,
+            stability: !self.no_stability,
+            stability_method: self.stability_method.clone(),
+            stability_stride: self.stability_stride,
+            harmonic_tolerance: self.harmonic_tolerance,
+            max_harmonics: self.max_harmonics,
+            max_points: self.max_points,
+            max_branches: self.max_branches,
+            allow_partial: self.allow_partial,
+            omega_bars: q.omega_bars.clone(),
+            truncation: q.truncation.clone(),
+            spin_harmonics: q.spin_harmonics,
+            support_harmonics: q.support_harmonics,
+            diamond_order: q.diamond_order,
+            time_checks: q.time_checks,
+        }
+    }
+}
+
+impl OrbitArgs {
+    /// The engine's request, field for field.
+    pub fn request(&self) -> OrbitRequest {
+        OrbitRequest {
+            method: self.method.clone(),
+            omega_bar: self.omega_bar,
+            journal: self.journal.clone(),
+            approach_from: self.approach_from,
+            approach_steps: self.approach_steps,
+            samples: self.samples,
+            plot_periods: self.plot_periods,
+        }
+    }
+}
+
+/// The engine's request of `rotordyn campbell`.
+pub fn campbell_request(
+    spin_bar_from: Option<f64>,
+    spin_bar_to: Option<f64>,
+    points: Option<i64>,
+) -> CampbellRequest {
+    CampbellRequest {
+        spin_bar_from,
+        spin_bar_to,
+        points,
+    }
 }

@@ -4,10 +4,10 @@
 mod args;
 mod checks;
 pub use args::*;
-pub use checks::check_options;
+pub use checks::{check_options, field_error, flag, flag_error};
 
 use crate::output::Format;
-use crate::validate::{count, spin_bar, ucount};
+use crate::validate::ucount;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -78,13 +78,13 @@ pub enum Command {
     /// Natural frequencies against spin (modes tracked by shape): CSV, SVG and PNG.
     Campbell {
         /// First spin Ω̄ = Ω/ω₁ (default: campbell.spin_bar_from).
-        #[arg(long, allow_negative_numbers = true, value_parser = spin_bar)]
+        #[arg(long, allow_negative_numbers = true)]
         spin_bar_from: Option<f64>,
         /// Last spin Ω̄ (default: campbell.spin_bar_to).
-        #[arg(long, allow_negative_numbers = true, value_parser = spin_bar)]
+        #[arg(long, allow_negative_numbers = true)]
         spin_bar_to: Option<f64>,
         /// Number of spins (default: campbell.points).
-        #[arg(long, allow_negative_numbers = true, value_parser = count::<2, 10_000>)]
+        #[arg(long, allow_negative_numbers = true)]
         points: Option<i64>,
     },
     /// Frequency response by time integration (the seed paper's method): sweep.csv and plots.

@@ -2,16 +2,19 @@
 //! pseudo-arclength continuation, with stability (Hill) and bifurcations.
 
 use crate::artefacts::frc::{coverage_lines, variable, FrcWriter};
-use crate::cli::{Cli, FrcArgs, FrcSweepArg};
+use crate::cli::{field_error, flag, Cli, FrcArgs};
+use crate::config::SweepConfig;
 use crate::context::Context;
 use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::frc::{
     bifurcation_name, continue_frc_observed, converge, Frc, FrcOptions, FrcPoint, FrcStep,
-    FrcSweep, HarmonicConvergence, StabilityMethod,
+    FrcSweep, HarmonicConvergence,
 };
 use rotordyn::analysis::observe::{Flow, Progress};
+use rotordyn::request::frc::FrcRequest;
+use rotordyn::request::limits::FieldError;
 use std::path::Path;
 
 use crate::artefacts::frc::uncovered;
@@ -54,89 +57,45 @@ pub fn execute_converging(
     Ok((frc, harmonics))
 }
 
-/// The sweep and the options of `--method hbm` from the command line (the range falls back on
-/// `sweep.omega_bar_from`/`to`).
+/// The periodic method's options from the request of `rotordyn frc`, the range's defaults from
+/// `[sweep]`.
 ///
 /// # Errors
 ///
-/// A [`ConfigError`] naming the flag.
-pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(FrcSweep, FrcOptions)> {
+/// A [`ConfigError`] naming the flag, or the configuration key of a default.
+pub fn options(ctx: &Context, req: &FrcRequest) -> Result<(FrcSweep, FrcOptions)> {
+    options_named(ctx, req, &|f| flag("frc", f))
+}
+
+/// [`options`] with each field the user gave shown by `name` (the bindings: the keyword).
+///
+/// # Errors
+///
+/// A [`ConfigError`] naming the field, or the configuration key of a default.
+pub fn options_named(
+    ctx: &Context,
+    req: &FrcRequest,
+    name: &dyn Fn(&str) -> String,
+) -> Result<(FrcSweep, FrcOptions)> {
     let cfg = &ctx.loaded.config.sweep;
-    let sweep = match (args.lock_ratio.as_deref(), args.sweep) {
-        (Some(r), _) => {
-            let (p, q) = crate::validate::parse_ratio(r)?;
-            FrcSweep::Locked { p, q }
+    req.hbm_options((cfg.omega_bar_from, cfg.omega_bar_to))
+        .map_err(|e| frc_error(req, &e, name).into())
+}
+
+/// A request's error in `rotordyn frc`: a field the request left to `[sweep]` by its key, the
+/// others by `name`.
+pub fn frc_error(req: &FrcRequest, e: &FieldError, name: &dyn Fn(&str) -> String) -> ConfigError {
+    field_error(e, |f| match (f, req.omega_from, req.omega_to) {
+        ("omega_from", None, _) | ("omega_to", _, None) => {
+            SweepConfig::key_of(f).unwrap_or(f).to_string()
         }
-        (None, FrcSweepArg::Frequency) => FrcSweep::Frequency,
-        (None, FrcSweepArg::Spin) => FrcSweep::Spin,
-    };
-    let (from, to) = (
-        args.from.unwrap_or(cfg.omega_bar_from),
-        args.to.unwrap_or(cfg.omega_bar_to),
-    );
-    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > from) {
-        return Err(
-            ConfigError(format!("--from/--to: need 0 < from < to, got {from}, {to}")).into(),
-        );
-    }
-    if !(1..=60).contains(&args.harmonics) {
-        return Err(ConfigError(format!(
-            "--harmonics: must be between 1 and 60, got {}",
-            args.harmonics
-        ))
-        .into());
-    }
-    if !(2..=64).contains(&args.oversampling) {
-        return Err(ConfigError(format!(
-            "--oversampling: must be between 2 and 64, got {}",
-            args.oversampling
-        ))
-        .into());
-    }
-    if args.stability_stride == 0 {
-        return Err(ConfigError("--stability-stride: must be at least 1".into()).into());
-    }
-    let stability_method = match args.stability_method.as_str() {
-        "monodromy" => StabilityMethod::Monodromy,
-        "hill" => StabilityMethod::Hill,
-        other => {
-            return Err(ConfigError(format!(
-                "--stability-method: `{other}` is not available; use monodromy or hill"
-            ))
-            .into())
-        }
-    };
-    if args.max_points < 2 {
-        return Err(ConfigError("--max-points: must be at least 2".into()).into());
-    }
-    if args.max_branches == 0 {
-        return Err(ConfigError("--max-branches: must be at least 1".into()).into());
-    }
-    let opts = FrcOptions {
-        harmonics: args.harmonics,
-        oversampling: args.oversampling,
-        from_bar: from,
-        to_bar: to,
-        stability: !args.no_stability,
-        stability_stride: args.stability_stride,
-        stability_method,
-        max_points: args.max_points,
-        max_branches: args.max_branches,
-        ..Default::default()
-    };
-    Ok((sweep, opts))
+        _ => name(f),
+    })
 }
 
 pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
-    if args.method != "hbm" {
-        return Err(ConfigError(format!(
-            "--method: `{}` is not available; use hbm or qp (the time-domain response is `rotordyn sweep`)",
-            args.method
-        ))
-        .into());
-    }
     let ctx = crate::context::setup(cli)?;
-    let (sweep, mut opts) = options(&ctx, args)?;
+    let (sweep, mut opts) = options(&ctx, &args.request())?;
     let (from, to) = (opts.from_bar, opts.to_bar);
     // optional harmonic convergence: raise H until the share of the top harmonics is small
     let convergence = args.harmonic_tolerance.map(|tol| HarmonicConvergence {

@@ -3,7 +3,8 @@
 //! ω̄ at the configured spin, with stability by Lyapunov exponents.
 
 use crate::artefacts::torus::TorusWriter;
-use crate::cli::{Cli, FrcArgs, QpArgs};
+use crate::cli::{flag, Cli, FrcArgs};
+use crate::commands::frc::frc_error;
 use crate::context::Context;
 use crate::error::ConfigError;
 use crate::output::Format;
@@ -12,108 +13,40 @@ use rotordyn::analysis::observe::{Flow, Progress};
 use rotordyn::analysis::torus::{
     torus_study, Quality, TorusCurve, TorusOptions, TorusPoint, TorusStudy, STABILITY_STAGE,
 };
-use rotordyn::numerics::qphbm::Truncation;
+use rotordyn::request::frc::FrcRequest;
 use std::path::Path;
 
-/// `--truncation` with its orders.
-fn truncation(q: &QpArgs) -> Result<Truncation> {
-    let t = match q.truncation.as_str() {
-        "box" => {
-            if q.support_harmonics == 0 || q.support_harmonics > 40 || q.spin_harmonics > 20 {
-                return Err(ConfigError(format!(
-                    "--support-harmonics/--spin-harmonics: need 1 ≤ support ≤ 40 and spin ≤ 20, got {} and {}",
-                    q.support_harmonics, q.spin_harmonics
-                ))
-                .into());
-            }
-            Truncation::Box {
-                h1: q.spin_harmonics,
-                h2: q.support_harmonics,
-            }
-        }
-        "diamond" => {
-            if !(1..=30).contains(&q.diamond_order) {
-                return Err(ConfigError(format!(
-                    "--diamond-order: must be between 1 and 30, got {}",
-                    q.diamond_order
-                ))
-                .into());
-            }
-            Truncation::Diamond { h: q.diamond_order }
-        }
-        other => {
-            return Err(ConfigError(format!(
-                "--truncation: `{other}` is not one of box, diamond"
-            ))
-            .into())
-        }
-    };
-    Ok(t)
-}
-
-/// Reads the qp options from the command line.
+/// The torus's options and explicit points from the request of `rotordyn frc --method qp`,
+/// the range's defaults from `[sweep]`.
 ///
 /// # Errors
 ///
-/// A [`ConfigError`] naming the flag.
-pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Vec<f64>>)> {
+/// A [`ConfigError`] naming the flag, or the configuration key of a default; a zero spin.
+pub fn options(ctx: &Context, req: &FrcRequest) -> Result<(TorusOptions, Option<Vec<f64>>)> {
+    options_named(ctx, req, &|f| flag("frc", f))
+}
+
+/// [`options`] with each field the user gave shown by `name` (the bindings: the keyword).
+///
+/// # Errors
+///
+/// As [`options`].
+pub fn options_named(
+    ctx: &Context,
+    req: &FrcRequest,
+    name: &dyn Fn(&str) -> String,
+) -> Result<(TorusOptions, Option<Vec<f64>>)> {
     let cfg = &ctx.loaded.config.sweep;
-    let q = &args.qp;
-    let truncation = truncation(q)?;
-    if !(3..=64).contains(&args.oversampling) {
+    let (opts, bars) = req
+        .torus_options((cfg.omega_bar_from, cfg.omega_bar_to))
+        .map_err(|e| frc_error(req, &e, name))?;
+    if ctx.system.spin() == 0.0 {
+        let method = name("method");
         return Err(ConfigError(format!(
-            "--oversampling: with --method qp must be between 3 and 64 (the Hertz law is not smooth), got {}",
-            args.oversampling
+            "{method} qp: the spin is zero, the response is periodic: use {method} hbm"
         ))
         .into());
     }
-    if args.stability_stride == 0 {
-        return Err(ConfigError("--stability-stride: must be at least 1".into()).into());
-    }
-    let bars = match &q.omega_bars {
-        Some(list) => {
-            crate::validate::list_len("--omega-bars", list.len())?;
-            if args.from.is_some() || args.to.is_some() {
-                return Err(ConfigError(
-                    "--omega-bars: give either --omega-bars or --from/--to, not both".into(),
-                )
-                .into());
-            }
-            if list.is_empty() || list.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-                return Err(ConfigError(format!(
-                    "--omega-bars: need positive numbers, got {list:?}"
-                ))
-                .into());
-            }
-            Some(list.clone())
-        }
-        None => None,
-    };
-    let (from, to) = (
-        args.from.unwrap_or(cfg.omega_bar_from),
-        args.to.unwrap_or(cfg.omega_bar_to),
-    );
-    if bars.is_none() && !(from.is_finite() && to.is_finite() && from > 0.0 && to > from) {
-        return Err(
-            ConfigError(format!("--from/--to: need 0 < from < to, got {from}, {to}")).into(),
-        );
-    }
-    if ctx.system.spin() == 0.0 {
-        return Err(ConfigError(
-            "--method qp: the spin is zero, the response is periodic: use --method hbm".into(),
-        )
-        .into());
-    }
-    let opts = TorusOptions {
-        truncation,
-        oversampling: args.oversampling,
-        from_bar: from,
-        to_bar: to,
-        stability: !args.no_stability,
-        stability_stride: args.stability_stride,
-        time_checks: q.time_checks,
-        ..Default::default()
-    };
     Ok((opts, bars))
 }
 
@@ -149,13 +82,7 @@ pub fn execute(
 /// `rotordyn frc --method qp`.
 pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
     let ctx = crate::context::setup(cli)?;
-    if args.lock_ratio.is_some() {
-        return Err(ConfigError(
-            "--lock-ratio: a locked ratio is periodic; use --method hbm with it".into(),
-        )
-        .into());
-    }
-    let (opts, bars) = options(&ctx, args)?;
+    let (opts, bars) = options(&ctx, &args.request())?;
     let curve = execute(&ctx, cli, &opts, bars.as_deref(), &cli.out, "frc")?;
     let w1 = ctx.system.omega1();
     let z0 = ctx.system.reference_length_m();

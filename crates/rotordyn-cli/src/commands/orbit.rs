@@ -3,7 +3,7 @@
 
 use crate::artefacts::orbit::{info, write_files};
 use crate::artefacts::COORDS;
-use crate::cli::{Cli, OrbitArgs};
+use crate::cli::{flag_error, Cli, OrbitArgs};
 use crate::context::setup;
 use crate::error::ConfigError;
 use crate::output::Format;
@@ -13,13 +13,6 @@ use rotordyn::analysis::orbit::{combination_label, compute, OrbitData, OrbitErro
 use rotordyn::model::system::RotorBearingSystem;
 
 pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
-    if args.method != "time" {
-        return Err(ConfigError(format!(
-            "--method: `{}` is not one of time, qp",
-            args.method
-        ))
-        .into());
-    }
     let ctx = setup(cli)?;
     let s = &ctx.system;
     let opts = ctx
@@ -120,38 +113,15 @@ fn print_table(s: &RotorBearingSystem, omega_bar: f64, d: &OrbitData) {
     }
 }
 
-/// The flags both methods of `rotordyn orbit` check: `--omega-bar`, `--samples`, the approach
-/// (`--approach-from` with `--approach-steps`) and `--journal` (0 = A, 1 = B).
+/// The journal (0 = A, 1 = B) and the approach of `rotordyn orbit`'s request, checked by the
+/// engine ([`OrbitRequest::validate`](rotordyn::request::orbit::OrbitRequest::validate)).
+///
+/// # Errors
+///
+/// The request's error, naming the flag.
 pub fn orbit_flags(args: &OrbitArgs) -> Result<(usize, Option<(f64, usize)>), ConfigError> {
-    if !(args.omega_bar.is_finite() && args.omega_bar > 0.0) {
-        return Err(ConfigError(format!(
-            "--omega-bar: must be a positive number, got {}",
-            args.omega_bar
-        )));
-    }
-    if !(64..=4_000_000).contains(&args.samples) {
-        return Err(ConfigError(format!(
-            "--samples: must be between 64 and 4000000, got {}",
-            args.samples
-        )));
-    }
-    let approach = match args.approach_from {
-        None => None,
-        Some(a) if a.is_finite() && a > 0.0 => Some((a, args.approach_steps.max(1))),
-        Some(a) => {
-            return Err(ConfigError(format!(
-                "--approach-from: must be a positive number, got {a}"
-            )))
-        }
-    };
-    let journal = match args.journal.to_ascii_uppercase().as_str() {
-        "A" => 0,
-        "B" => 1,
-        other => {
-            return Err(ConfigError(format!(
-                "--journal: must be A or B, got {other}"
-            )))
-        }
-    };
-    Ok((journal, approach))
+    let req = args.request();
+    req.validate().map_err(|e| flag_error("orbit", &e))?;
+    let journal = req.journal_index().map_err(|e| flag_error("orbit", &e))?;
+    Ok((journal, req.approach()))
 }

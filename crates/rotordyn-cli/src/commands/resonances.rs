@@ -7,7 +7,7 @@ use crate::artefacts::resonances::{study_json, table, write_figures, write_table
 use crate::artefacts::sweep::plot_coordinates;
 use crate::cli::{Cli, SweepArgs};
 use crate::output::Format;
-use crate::sweep_control::{check_outcomes, execute, plan};
+use crate::sweep_control::{check_outcomes, execute, plan_for};
 use anyhow::Result;
 use rotordyn::analysis::observe::{Flow, Progress};
 use rotordyn::analysis::orbit::OrbitOptions;
@@ -29,7 +29,7 @@ pub fn study_options(cli: &Cli, steady: SteadyOptions) -> StudyOptions {
 
 pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     let ctx = crate::context::setup(cli)?;
-    let plan = plan(&ctx, args)?;
+    let plan = plan_for(&ctx, &args.request(), "resonances")?;
     let coords = plot_coordinates(&args.plot)?;
     let run = execute(&ctx, cli, &plan, &coords, args.linear_y, &cli.out)?;
     let s = &ctx.system;

@@ -9,11 +9,11 @@ use anyhow::Result;
 use rotordyn::analysis::steady::Outcome;
 
 use crate::artefacts::sweep::{plot_coordinates, table, SweepRun};
-use crate::sweep_control::{execute_with, plan};
+use crate::sweep_control::{execute_with, plan_for};
 
 pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
     let ctx = crate::context::setup(cli)?;
-    let plan = plan(&ctx, args)?;
+    let plan = plan_for(&ctx, &args.request(), "sweep")?;
     let coords = plot_coordinates(&args.plot)?;
     if args.resume {
         resume_precheck(&cli.out)?;

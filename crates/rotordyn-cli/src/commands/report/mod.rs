@@ -13,11 +13,11 @@ mod stage_files;
 mod summary;
 
 use crate::artefacts::resonances::table;
-use crate::cli::{Cli, ReportArgs, SweepArgs};
+use crate::cli::{Cli, ReportArgs};
 use crate::context::Context;
 use crate::output::{write_atomic, Format};
 use crate::summary::modes_table;
-use crate::sweep_control::plan;
+use crate::sweep_control::plan_for;
 use anyhow::{Context as _, Result};
 use html::Page;
 use progress::ReportProgress;
@@ -25,6 +25,7 @@ use rotordyn::analysis::campbell::CampbellOptions;
 use rotordyn::analysis::report::ReportStage;
 use rotordyn::analysis::report::{run as run_report, ReportOptions};
 use rotordyn::analysis::sweep::SweepOptions;
+use rotordyn::request::sweep::SweepRequest;
 use stage_files::{StageFiles, Written};
 
 /// `rotordyn report`: parse → the engine's report → its files and page.
@@ -32,7 +33,7 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
     let ctx = crate::context::setup(cli)?;
     let out = cli.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let plan = plan(&ctx, &SweepArgs::default())?;
+    let plan = plan_for(&ctx, &SweepRequest::default(), "report")?;
     let opts = options(&ctx, cli, &plan);
     let files = StageFiles::new(&ctx, cli, &plan, &opts, args.light);
     let mut progress = ReportProgress::new(&ctx.system, &opts, &out, cli.quiet, files);

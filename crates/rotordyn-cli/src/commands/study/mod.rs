@@ -137,7 +137,7 @@ fn preflight(
         }
     }
     if let Some(crate::cli::Command::Sweep(a)) = &pcli.command {
-        crate::sweep_control::plan(&ctx, a).map_err(msg)?;
+        crate::sweep_control::plan_for(&ctx, &a.request(), "sweep").map_err(msg)?;
         crate::artefacts::sweep::plot_coordinates(&a.plot).map_err(|e| wrap(e.0))?;
     }
     Ok(())

@@ -1,69 +1,23 @@
 //! `rotordyn frc --method hbm`: frequency-response curves by harmonic balance and
 //! pseudo-arclength continuation, with stability (Hill) and bifurcations.
 
-use super::Context;
 use crate::artefacts::frc::{coverage_lines, variable, FrcWriter};
-use crate::cli::{Cli, FrcArgs, FrcSweepArg};
-use crate::config::ConfigError;
+use crate::cli::{field_error, flag, Cli, FrcArgs};
+use crate::config::SweepConfig;
+use crate::context::Context;
+use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::frc::{
     bifurcation_name, continue_frc_observed, converge, Frc, FrcOptions, FrcPoint, FrcStep,
-    FrcSweep, HarmonicConvergence, StabilityMethod,
+    FrcSweep, HarmonicConvergence,
 };
 use rotordyn::analysis::observe::{Flow, Progress};
+use rotordyn::request::frc::FrcRequest;
+use rotordyn::request::limits::FieldError;
 use std::path::Path;
 
 use crate::artefacts::frc::uncovered;
-
-/// Parses `--lock-ratio` as `p/q` or a decimal (turned into the nearest fraction with q ≤ 12).
-pub fn parse_ratio(s: &str) -> Result<(u32, u32), ConfigError> {
-    let bad = || {
-        ConfigError(format!(
-            "--lock-ratio: expected a positive ratio such as 2, 3/2 or 0.5, got `{s}`"
-        ))
-    };
-    let (p, q) = if let Some((a, b)) = s.split_once('/') {
-        (
-            a.trim().parse::<u32>().map_err(|_| bad())?,
-            b.trim().parse::<u32>().map_err(|_| bad())?,
-        )
-    } else {
-        let r: f64 = s.trim().parse().map_err(|_| bad())?;
-        if !(r.is_finite() && r > 0.0) {
-            return Err(bad());
-        }
-        let (mut best, mut err) = ((1u32, 1u32), f64::INFINITY);
-        for q in 1..=12u32 {
-            let p = (r * q as f64).round().max(1.0) as u32;
-            let e = (p as f64 / q as f64 - r).abs();
-            if e < err - 1e-12 {
-                best = (p, q);
-                err = e;
-            }
-        }
-        if err > 1e-9 * r {
-            return Err(ConfigError(format!(
-                "--lock-ratio: {r} is not a ratio of small integers; give it as p/q (nearest: {}/{})",
-                best.0, best.1
-            )));
-        }
-        best
-    };
-    if p == 0 || q == 0 {
-        return Err(bad());
-    }
-    let g = gcd(p, q);
-    Ok((p / g, q / g))
-}
-
-fn gcd(a: u32, b: u32) -> u32 {
-    if b == 0 {
-        a
-    } else {
-        gcd(b, a % b)
-    }
-}
 
 /// Runs a continuation, with optional harmonic convergence ([`converge`]), and writes
 /// `<stem>.csv` (rows as they are found; each round of convergence streams its rows afresh),
@@ -103,89 +57,45 @@ pub fn execute_converging(
     Ok((frc, harmonics))
 }
 
-/// The sweep and the options of `--method hbm` from the command line (the range falls back on
-/// `sweep.omega_bar_from`/`to`).
+/// The periodic method's options from the request of `rotordyn frc`, the range's defaults from
+/// `[sweep]`.
 ///
 /// # Errors
 ///
-/// A [`ConfigError`] naming the flag.
-pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(FrcSweep, FrcOptions)> {
+/// A [`ConfigError`] naming the flag, or the configuration key of a default.
+pub fn options(ctx: &Context, req: &FrcRequest) -> Result<(FrcSweep, FrcOptions)> {
+    options_named(ctx, req, &|f| flag("frc", f))
+}
+
+/// [`options`] with each field the user gave shown by `name` (the bindings: the keyword).
+///
+/// # Errors
+///
+/// A [`ConfigError`] naming the field, or the configuration key of a default.
+pub fn options_named(
+    ctx: &Context,
+    req: &FrcRequest,
+    name: &dyn Fn(&str) -> String,
+) -> Result<(FrcSweep, FrcOptions)> {
     let cfg = &ctx.loaded.config.sweep;
-    let sweep = match (args.lock_ratio.as_deref(), args.sweep) {
-        (Some(r), _) => {
-            let (p, q) = parse_ratio(r)?;
-            FrcSweep::Locked { p, q }
+    req.hbm_options((cfg.omega_bar_from, cfg.omega_bar_to))
+        .map_err(|e| frc_error(req, &e, name).into())
+}
+
+/// A request's error in `rotordyn frc`: a field the request left to `[sweep]` by its key, the
+/// others by `name`.
+pub fn frc_error(req: &FrcRequest, e: &FieldError, name: &dyn Fn(&str) -> String) -> ConfigError {
+    field_error(e, |f| match (f, req.omega_from, req.omega_to) {
+        ("omega_from", None, _) | ("omega_to", _, None) => {
+            SweepConfig::key_of(f).unwrap_or(f).to_string()
         }
-        (None, FrcSweepArg::Frequency) => FrcSweep::Frequency,
-        (None, FrcSweepArg::Spin) => FrcSweep::Spin,
-    };
-    let (from, to) = (
-        args.from.unwrap_or(cfg.omega_bar_from),
-        args.to.unwrap_or(cfg.omega_bar_to),
-    );
-    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > from) {
-        return Err(
-            ConfigError(format!("--from/--to: need 0 < from < to, got {from}, {to}")).into(),
-        );
-    }
-    if !(1..=60).contains(&args.harmonics) {
-        return Err(ConfigError(format!(
-            "--harmonics: must be between 1 and 60, got {}",
-            args.harmonics
-        ))
-        .into());
-    }
-    if !(2..=64).contains(&args.oversampling) {
-        return Err(ConfigError(format!(
-            "--oversampling: must be between 2 and 64, got {}",
-            args.oversampling
-        ))
-        .into());
-    }
-    if args.stability_stride == 0 {
-        return Err(ConfigError("--stability-stride: must be at least 1".into()).into());
-    }
-    let stability_method = match args.stability_method.as_str() {
-        "monodromy" => StabilityMethod::Monodromy,
-        "hill" => StabilityMethod::Hill,
-        other => {
-            return Err(ConfigError(format!(
-                "--stability-method: `{other}` is not available; use monodromy or hill"
-            ))
-            .into())
-        }
-    };
-    if args.max_points < 2 {
-        return Err(ConfigError("--max-points: must be at least 2".into()).into());
-    }
-    if args.max_branches == 0 {
-        return Err(ConfigError("--max-branches: must be at least 1".into()).into());
-    }
-    let opts = FrcOptions {
-        harmonics: args.harmonics,
-        oversampling: args.oversampling,
-        from_bar: from,
-        to_bar: to,
-        stability: !args.no_stability,
-        stability_stride: args.stability_stride,
-        stability_method,
-        max_points: args.max_points,
-        max_branches: args.max_branches,
-        ..Default::default()
-    };
-    Ok((sweep, opts))
+        _ => name(f),
+    })
 }
 
 pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
-    if args.method != "hbm" {
-        return Err(ConfigError(format!(
-            "--method: `{}` is not available; use hbm or qp (the time-domain response is `rotordyn sweep`)",
-            args.method
-        ))
-        .into());
-    }
-    let ctx = super::setup(cli)?;
-    let (sweep, mut opts) = options(&ctx, args)?;
+    let ctx = crate::context::setup(cli)?;
+    let (sweep, mut opts) = options(&ctx, &args.request())?;
     let (from, to) = (opts.from_bar, opts.to_bar);
     // optional harmonic convergence: raise H until the share of the top harmonics is small
     let convergence = args.harmonic_tolerance.map(|tol| HarmonicConvergence {

@@ -1,11 +1,11 @@
 //! `rotordyn orbit --omega-bar X`: a steady time history, the journal orbit and the spectra
 //! with their lines labelled as combinations `mΩ + nω`.
 
-use super::setup;
 use crate::artefacts::orbit::{info, write_files};
 use crate::artefacts::COORDS;
-use crate::cli::{Cli, OrbitArgs};
-use crate::config::ConfigError;
+use crate::cli::{flag_error, Cli, OrbitArgs};
+use crate::context::setup;
+use crate::error::ConfigError;
 use crate::output::Format;
 use anyhow::Result;
 use rotordyn::analysis::observe::Quiet;
@@ -13,13 +13,6 @@ use rotordyn::analysis::orbit::{combination_label, compute, OrbitData, OrbitErro
 use rotordyn::model::system::RotorBearingSystem;
 
 pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
-    if args.method != "time" {
-        return Err(ConfigError(format!(
-            "--method: `{}` is not one of time, qp",
-            args.method
-        ))
-        .into());
-    }
     let ctx = setup(cli)?;
     let s = &ctx.system;
     let opts = ctx
@@ -27,7 +20,7 @@ pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
         .config
         .sweep
         .steady_options(s.reference_length_m())?;
-    let (journal, approach) = crate::validate::orbit_flags(args)?;
+    let (journal, approach) = orbit_flags(args)?;
     let orbit_opts = OrbitOptions {
         steady: opts,
         samples: args.samples,
@@ -118,4 +111,17 @@ fn print_table(s: &RotorBearingSystem, omega_bar: f64, d: &OrbitData) {
                 .map_or("(unlabelled)".to_string(), |(m, n)| combination_label(m, n))
         );
     }
+}
+
+/// The journal (0 = A, 1 = B) and the approach of `rotordyn orbit`'s request, checked by the
+/// engine ([`OrbitRequest::validate`](rotordyn::request::orbit::OrbitRequest::validate)).
+///
+/// # Errors
+///
+/// The request's error, naming the flag.
+pub fn orbit_flags(args: &OrbitArgs) -> Result<(usize, Option<(f64, usize)>), ConfigError> {
+    let req = args.request();
+    req.validate().map_err(|e| flag_error("orbit", &e))?;
+    let journal = req.journal_index().map_err(|e| flag_error("orbit", &e))?;
+    Ok((journal, req.approach()))
 }

@@ -624,7 +624,7 @@ fn every_list_is_limited_to_100000_values() {
     );
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("give either --omega-bars or --from/--to"),
+        err.contains("--omega-bars: give either the list or the range (--from), not both"),
         "{err}"
     );
 }

@@ -2,8 +2,9 @@
 //! points are found, rewritten at the end with the bifurcations), `frc.json` with the coverage
 //! and `frc_<coord>.svg/png`.
 
+use super::stream::StreamedCsv;
 use super::COORDS;
-use crate::output::{csv_row, csv_string, write_atomic};
+use crate::output::write_atomic;
 use crate::plot::{Chart, LineStyle, Series};
 use crate::table::{Cell, Kind, Table};
 use anyhow::Result;
@@ -13,7 +14,6 @@ use rotordyn::analysis::frc::{
 };
 use rotordyn::model::system::RotorBearingSystem;
 use serde_json::json;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The CSV header of `frc.csv`.
@@ -106,23 +106,19 @@ pub fn variable(sweep: FrcSweep) -> &'static str {
     }
 }
 
-/// The curve's files as it is continued: rows stream into `<stem>.csv.partial` (opened with
-/// the first point, so that a case the continuation rejects writes nothing; opened afresh for
-/// each round of harmonic convergence), with a spinner on a terminal or a line every few
-/// seconds off one.
+/// The curve's files as it is continued: rows stream into `<stem>.csv.partial`
+/// ([`StreamedCsv`]: opened with the first point, so that a case the continuation rejects
+/// writes nothing; opened afresh for each round of harmonic convergence), with a spinner on a
+/// terminal or a line every few seconds off one.
 pub struct FrcWriter {
     out: PathBuf,
-    path: PathBuf,
-    partial: PathBuf,
-    file: Option<std::fs::File>,
-    io_error: Option<anyhow::Error>,
+    csv: StreamedCsv,
     spinner: crate::progress::Spinner,
     quiet: bool,
     sweep: FrcSweep,
     range: (f64, f64),
     w1: f64,
     z0: f64,
-    total: usize,
     restart: bool,
 }
 
@@ -136,52 +132,26 @@ impl FrcWriter {
         stem: &str,
         quiet: bool,
     ) -> Self {
-        let path = out.join(format!("{stem}.csv"));
         FrcWriter {
             out: out.to_path_buf(),
-            partial: crate::output::temp_path(&path),
-            path,
-            file: None,
-            io_error: None,
+            csv: StreamedCsv::new(out, &format!("{stem}.csv"), &HEADER),
             spinner: crate::progress::Spinner::new(quiet),
             quiet,
             sweep,
             range: (opts.from_bar, opts.to_bar),
             w1: s.omega1(),
             z0: s.reference_length_m(),
-            total: 0,
             restart: false,
         }
-    }
-
-    fn open_partial(&self) -> Result<std::fs::File> {
-        std::fs::create_dir_all(&self.out)?;
-        let mut f = crate::output::create_stream(&self.partial)?;
-        f.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
-        Ok(f)
     }
 
     /// Streams a point; `fresh`: the first point of a new round, whose rows replace the last
     /// round's.
     pub fn point(&mut self, p: &FrcPoint, fresh: bool) {
         if fresh {
-            self.file = None;
-            self.total = 0;
+            self.csv.restart();
         }
-        if self.file.is_none() && self.io_error.is_none() {
-            match self.open_partial() {
-                Ok(f) => self.file = Some(f),
-                Err(e) => self.io_error = Some(e),
-            }
-        }
-        let Some(f) = self.file.as_mut() else { return };
-        if let Err(e) = csv_row(&row(p, self.w1, self.z0))
-            .map_err(std::io::Error::other)
-            .and_then(|l| f.write_all(l.as_bytes()))
-        {
-            self.io_error.get_or_insert(e.into());
-        }
-        self.total += 1;
+        self.csv.row(&row(p, self.w1, self.z0));
         self.progress(p);
     }
 
@@ -194,7 +164,10 @@ impl FrcWriter {
         };
         let message = format!(
             "continuation: branch {}, {} points, {var} = {x:.4} (range {}–{})",
-            p.branch, self.total, self.range.0, self.range.1
+            p.branch,
+            self.csv.rows(),
+            self.range.0,
+            self.range.1
         );
         self.spinner.say(message);
     }
@@ -229,14 +202,10 @@ impl FrcWriter {
         stem: &str,
     ) -> Result<()> {
         self.spinner.finish();
-        if let Some(e) = self.io_error {
-            return Err(e.context(format!("writing {}", self.path.display())));
-        }
         let wall = self.spinner.elapsed_s();
         let (w1, z0) = (self.w1, self.z0);
-        drop(self.file);
-        write_atomic(&self.path, table(&frc.points, w1, z0).to_csv()?.as_bytes())?;
-        crate::output::remove_output(&self.partial)?;
+        self.csv
+            .finish(table(&frc.points, w1, z0).to_csv()?.as_bytes())?;
         let x_spin = matches!(self.sweep, FrcSweep::Spin);
         for c in [3usize, 0, 1, 2, 4] {
             frc_chart(frc, c, w1, z0, x_spin, s.preload().is_some())

@@ -7,6 +7,7 @@ pub mod campbell;
 pub mod frc;
 pub mod orbit;
 pub mod resonances;
+pub mod stream;
 pub mod sweep;
 pub mod torus;
 

@@ -1,18 +1,19 @@
 //! The torus curve's artefacts (`frc --method qp` and the report's `frc_qp.*`): `<stem>.csv`
-//! (streamed as points are found, rewritten at the end with stability), `<stem>.json` and the
-//! charts `<stem>_<coord>.svg/png`, and the torus beside the time-domain sweep.
+//! (streamed into `<stem>.csv.partial` as points are found, written whole at the end with
+//! stability), `<stem>.json` and the charts `<stem>_<coord>.svg/png`, and the torus beside the
+//! time-domain sweep.
 
+use super::stream::StreamedCsv;
 use super::COORDS;
-use crate::output::{csv_row, csv_string, write_atomic};
+use crate::output::write_atomic;
 use crate::plot::{Chart, LineStyle, Series};
 use crate::table::{Cell, Kind, Table};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use rotordyn::analysis::steady::Outcome;
 use rotordyn::analysis::sweep::{Direction, SweepPoint};
 use rotordyn::analysis::torus::{Quality, StabilitySource, TorusCurve, TorusEvent, TorusPoint};
 use rotordyn::model::system::RotorBearingSystem;
 use serde_json::json;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -131,13 +132,12 @@ pub fn row(p: &TorusPoint, grid: (usize, usize), w1: f64, z0: f64) -> Vec<String
     table([p], grid, w1, z0).row_text(0)
 }
 
-/// The curve's files as it is continued: rows stream into `<stem>.csv` as points are found
-/// (before the grid is known), with a spinner unless quiet.
+/// The curve's files as it is continued: rows stream into `<stem>.csv.partial` as points are
+/// found (before the grid is known; [`StreamedCsv`], as `frc --method hbm` does), with a
+/// spinner unless quiet.
 pub struct TorusWriter {
     out: PathBuf,
-    path: PathBuf,
-    file: std::fs::File,
-    io_error: Option<std::io::Error>,
+    csv: StreamedCsv,
     bar: indicatif::ProgressBar,
     clock: Instant,
     w1: f64,
@@ -145,37 +145,27 @@ pub struct TorusWriter {
 }
 
 impl TorusWriter {
-    /// Creates `out/<stem>.csv` with its header.
-    pub fn create(s: &RotorBearingSystem, out: &Path, stem: &str, quiet: bool) -> Result<Self> {
-        std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-        let path = out.join(format!("{stem}.csv"));
-        let mut file = crate::output::create_stream(&path)?;
-        file.write_all(csv_string(&HEADER, &[])?.as_bytes())?;
+    /// A writer of `out/<stem>.csv`; the partial file is created with the first point (its
+    /// errors are reported by [`TorusWriter::finish`]).
+    pub fn create(s: &RotorBearingSystem, out: &Path, stem: &str, quiet: bool) -> Self {
         let bar = if quiet {
             indicatif::ProgressBar::hidden()
         } else {
             indicatif::ProgressBar::new_spinner()
         };
-        Ok(TorusWriter {
+        TorusWriter {
             out: out.to_path_buf(),
-            path,
-            file,
-            io_error: None,
+            csv: StreamedCsv::new(out, &format!("{stem}.csv"), &HEADER),
             bar,
             clock: Instant::now(),
             w1: s.omega1(),
             z0: s.reference_length_m(),
-        })
+        }
     }
 
     /// Streams a point (the first write error is kept for [`TorusWriter::finish`]).
     pub fn point(&mut self, p: &TorusPoint) {
-        if let Err(e) = csv_row(&row(p, (0, 0), self.w1, self.z0))
-            .map_err(std::io::Error::other)
-            .and_then(|l| self.file.write_all(l.as_bytes()))
-        {
-            self.io_error.get_or_insert(e);
-        }
+        self.csv.row(&row(p, (0, 0), self.w1, self.z0));
         self.bar.set_message(format!(
             "torus continuation: {} points, ω̄ = {:.4}",
             p.index + 1,
@@ -184,17 +174,14 @@ impl TorusWriter {
         self.bar.tick();
     }
 
-    /// Rewrites `<stem>.csv` with the finished curve (stability, grid) and writes the charts
+    /// Writes `<stem>.csv` with the finished curve (stability, grid), removes the partial
+    /// file, and writes the charts
     /// `<stem>_<coord>.svg/png` and `<stem>.json`.
     pub fn finish(self, s: &RotorBearingSystem, curve: &TorusCurve, stem: &str) -> Result<()> {
         self.bar.finish_and_clear();
-        if let Some(e) = self.io_error {
-            return Err(e).with_context(|| format!("writing {}", self.path.display()));
-        }
         let wall = self.clock.elapsed().as_secs_f64();
         let (w1, z0) = (self.w1, self.z0);
-        write_atomic(
-            &self.path,
+        self.csv.finish(
             table(&curve.points, curve.grid, w1, z0)
                 .to_csv()?
                 .as_bytes(),

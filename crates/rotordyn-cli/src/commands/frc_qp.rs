@@ -144,8 +144,8 @@ pub fn options(ctx: &Context, args: &FrcArgs) -> Result<(TorusOptions, Option<Ve
 }
 
 /// Runs the torus study (the continuation, or the explicit points) and writes `<stem>.csv`
-/// (rows as they are found, rewritten at the end with stability), `<stem>.json` and
-/// `<stem>_<coord>.svg/png`.
+/// (rows streamed into `<stem>.csv.partial` as they are found, the whole table with stability
+/// at the end), `<stem>.json` and `<stem>_<coord>.svg/png`.
 pub fn execute(
     ctx: &Context,
     cli: &Cli,
@@ -159,7 +159,7 @@ pub fn execute(
         Some(list) => TorusStudy::points(opts.clone(), list),
         None => TorusStudy::continuation(opts.clone()),
     };
-    let mut writer = TorusWriter::create(s, out, stem, cli.quiet)?;
+    let mut writer = TorusWriter::create(s, out, stem, cli.quiet);
     let mut observer = |p: &TorusPoint, progress: Progress<'_>| {
         // the stability pass reports each point again: it is streamed already
         if progress.stage != STABILITY_STAGE {

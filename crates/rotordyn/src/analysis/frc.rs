@@ -22,13 +22,17 @@
 //! cage (the paper's model). Displacements are scaled by the reference length z0 and the
 //! parameter by ω₁ for the arclength.
 
+use super::curve::{
+    cover, stability_points, Cover, CurveMethod, CurvePlan, CurveRun, Refine, SegmentSpec, Traced,
+};
+pub use super::curve::{Coverage, Gap};
 use super::observe::{Flow, Observer, Progress};
 use super::options::{positive, InvalidOption};
 use crate::model::drive::DrivenRotor;
 use crate::model::pair::Cage;
 use crate::model::system::{RotorBearingSystem, Support};
 use crate::numerics::continuation::{
-    trace, ContinuationOptions, ObserverControl, Point, StopReason,
+    trace, ContinuationError, ContinuationOptions, ObserverControl, Point, StopReason,
 };
 use crate::numerics::hbm::harmonic_balance::{solve_by_amplitude_homotopy, HomotopyOptions};
 use crate::numerics::hbm::{FrequencyDerivative, HarmonicBalance, PeriodicallyForced};
@@ -446,44 +450,6 @@ impl FrcBranch {
     }
 }
 
-/// A part of the requested range that no branch covers.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Gap {
-    /// Lower end (ω̄ or Ω̄).
-    pub from_bar: f64,
-    /// Upper end.
-    pub to_bar: f64,
-    /// Why it was not covered.
-    pub reason: String,
-}
-
-/// What part of the requested range the branches cover.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Coverage {
-    /// The requested range (ω̄ or Ω̄).
-    pub requested: (f64, f64),
-    /// The union of the branches' spans, merged and sorted.
-    pub covered: Vec<(f64, f64)>,
-    /// The uncovered parts with the reason.
-    pub gaps: Vec<Gap>,
-}
-
-impl Coverage {
-    /// Whether the whole requested range is covered.
-    pub fn complete(&self) -> bool {
-        self.gaps.is_empty()
-    }
-
-    /// Covered share of the requested range (0…1).
-    pub fn fraction(&self) -> f64 {
-        let w = self.requested.1 - self.requested.0;
-        let c: f64 = self.covered.iter().map(|(a, b)| b - a).sum();
-        (c / w).clamp(0.0, 1.0)
-    }
-}
-
 /// A continued curve: one or more branches.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -502,79 +468,17 @@ pub struct Frc {
     pub stopped: bool,
 }
 
-/// Merged, sorted union of intervals.
-fn union(mut spans: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    spans.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out: Vec<(f64, f64)> = Vec::new();
-    for (a, b) in spans {
-        match out.last_mut() {
-            Some(last) if a <= last.1 => last.1 = last.1.max(b),
-            _ => out.push((a, b)),
-        }
-    }
-    out
-}
-
-/// The parts of `[lo, hi]` outside `covered` (sorted, merged), ignoring slivers below `tol`.
-fn complement(lo: f64, hi: f64, covered: &[(f64, f64)], tol: f64) -> Vec<(f64, f64)> {
-    let mut gaps = Vec::new();
-    let mut at = lo;
-    for &(a, b) in covered {
-        if a > at + tol {
-            gaps.push((at, a.min(hi)));
-        }
-        at = at.max(b);
-    }
-    if hi > at + tol {
-        gaps.push((at, hi));
-    }
-    gaps
-}
-
-/// A candidate start: swept value and directions to trace from it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Candidate {
-    bar: f64,
-    directions: &'static [i32],
-}
-
-/// Candidate starts for a gap `(a, b)` of `[lo, hi]`, most promising first: the uncovered
-/// end of the range (going inwards), then points inside the gap in both directions.
-fn candidates(gap: (f64, f64), lo: f64, hi: f64, tol: f64) -> Vec<Candidate> {
-    let (a, b) = gap;
-    let mut c = Vec::new();
-    if a <= lo + tol {
-        c.push(Candidate {
-            bar: lo,
-            directions: &[1],
-        });
-    }
-    if b >= hi - tol {
-        c.push(Candidate {
-            bar: hi,
-            directions: &[-1],
-        });
-    }
-    for f in [0.5, 0.25, 0.75] {
-        c.push(Candidate {
-            bar: a + f * (b - a),
-            directions: &[1, -1],
-        });
-    }
-    c
-}
-
 /// Previous branches' points in scaled variables, to recognise a branch that runs onto one
 /// of them.
-struct Traced {
-    /// `(branch, scaled [x, λ])` per point, branch after branch.
+struct Earlier {
+    /// `(segment, scaled [x, λ])` per point, branch after branch (segments numbered from 0).
     points: Vec<(usize, Vec<f64>)>,
 }
 
-impl Traced {
-    /// The earlier branch (other than `skip`) one of whose segments passes within a fifth of
+impl Earlier {
+    /// The earlier segment (other than `skip`) one of whose chords passes within a fifth of
     /// its length of `y` (the sagitta of an arc turning by ≤ 0.5 rad is about a sixteenth).
-    fn hit(&self, y: &[f64], skip: &[usize]) -> Option<usize> {
+    fn hit(&self, y: &[f64], skip: &std::ops::Range<usize>) -> Option<usize> {
         let lam = y.len() - 1;
         for w in self.points.windows(2) {
             let ((ba, a), (bb, b)) = (&w[0], &w[1]);
@@ -608,18 +512,326 @@ impl Traced {
     }
 }
 
+/// The periodic harmonic balance of one case as a [`CurveMethod`]: the balance with its
+/// continuation settings, and what the branches traced so far leave for the end (the raw
+/// continuation points for the stability pass, their scaled form to recognise a branch that
+/// runs onto an earlier one, how each branch started).
+struct HbCurve<'a> {
+    hb: HarmonicBalance<RotorHbm>,
+    sweep: FrcSweep,
+    opts: &'a FrcOptions,
+    /// Spin of the frequency sweep (rad/s).
+    spin: f64,
+    /// ω₁ (rad/s).
+    w1: f64,
+    /// z0 (m).
+    z0: f64,
+    /// Harmonics H.
+    h: usize,
+    base_options: ContinuationOptions,
+    raw: Vec<Point>,
+    earlier: Earlier,
+    starts: Vec<StartMethod>,
+}
+
+impl<'a> HbCurve<'a> {
+    /// The balance of `sweep` of `system` with `opts`, checked.
+    fn new(
+        system: &RotorBearingSystem,
+        sweep: FrcSweep,
+        opts: &'a FrcOptions,
+    ) -> Result<Self, FrcError> {
+        let rotor = RotorHbm::new(system, sweep)?;
+        let h = opts.harmonics.max(1);
+        if let FrcSweep::Locked { p, q } = sweep {
+            if p.max(q) as usize > h {
+                return Err(FrcError::TooFewHarmonics { p, q, harmonics: h });
+            }
+        }
+        let mut hb = HarmonicBalance::new(rotor, h, opts.oversampling.max(2));
+        if matches!(sweep, FrcSweep::Spin | FrcSweep::Locked { .. }) {
+            hb.set_frequency_derivative(FrequencyDerivative::CentralDifference {
+                relative_step: 1e-6,
+            });
+        }
+        let w1 = system.omega1();
+        let z0 = system.reference_length_m();
+        let force_scale = system.preload().map_or(1.0, |p| p.force_n.max(1.0));
+        hb.set_residual_scale(force_scale);
+        let m = hb.unknowns();
+        let (lo_bar, hi_bar) = (opts.from_bar, opts.to_bar);
+        let mut curve = HbCurve {
+            hb,
+            sweep,
+            opts,
+            spin: system.spin(),
+            w1,
+            z0,
+            h,
+            base_options: ContinuationOptions::default(),
+            raw: Vec::new(),
+            earlier: Earlier { points: Vec::new() },
+            starts: Vec::new(),
+        };
+        curve.base_options = ContinuationOptions {
+            lambda_min: curve.to_base(lo_bar),
+            lambda_max: curve.to_base(hi_bar),
+            ds_initial: opts.ds.0,
+            ds_min: opts.ds.1,
+            ds_max: opts.ds.2,
+            max_points: opts.max_points,
+            newton_tol: 1e-9,
+            x_scale: vec![z0; m],
+            lambda_scale: w1 * ((hi_bar - lo_bar) / 50.0).max(1.0),
+            scale_by_solution: true,
+            max_relative_change: 0.3,
+            ..Default::default()
+        };
+        Ok(curve)
+    }
+
+    /// The swept variable (units of ω₁) → the base frequency (rad/s).
+    fn to_base(&self, bar: f64) -> f64 {
+        match self.sweep {
+            FrcSweep::Spin => bar * self.w1,
+            _ => bar * self.w1 / self.sweep.multiples().0,
+        }
+    }
+
+    /// The base frequency (rad/s) → the swept variable (units of ω₁).
+    fn to_bar(&self, base: f64) -> f64 {
+        match self.sweep {
+            FrcSweep::Spin => base / self.w1,
+            _ => base * self.sweep.multiples().0 / self.w1,
+        }
+    }
+
+    /// Why the branch of `seg` ended, in the swept variable.
+    fn branch_end(&self, traced: &Traced, last_bar: f64) -> BranchEnd {
+        match (traced.stop, traced.joined) {
+            (_, Some(k)) => BranchEnd::Joined {
+                branch: k + 1,
+                at_bar: last_bar,
+            },
+            (StopReason::ReachedEnd, _) => BranchEnd::ReachedEnd { at_bar: last_bar },
+            (StopReason::Closed, _) => BranchEnd::Closed,
+            (StopReason::StepTooSmall { at }, _) => BranchEnd::StepTooSmall {
+                at_bar: self.to_bar(at),
+            },
+            (StopReason::MaxPoints | StopReason::ObserverStopped, _) => {
+                BranchEnd::MaxPoints { at_bar: last_bar }
+            }
+        }
+    }
+
+    /// The curve from the driver's run: the branches with their ends and starts, the coverage.
+    fn into_frc(self, run: CurveRun<FrcPoint>) -> Result<Frc, FrcError> {
+        if run.segments.is_empty() {
+            return Err(FrcError::NoBranch {
+                variable: self.variable(),
+                from_bar: self.opts.from_bar,
+                to_bar: self.opts.to_bar,
+                failed_at_bar: run.failed_starts,
+            });
+        }
+        let coverage = run.coverage(&self);
+        let branches = run
+            .segments
+            .iter()
+            .zip(&self.starts)
+            .map(|(seg, start)| {
+                let traced = seg.traced.as_ref().expect("a branch that started");
+                let last = &run.rows[seg.first_row + seg.rows - 1];
+                FrcBranch {
+                    index: seg.index + 1,
+                    start_bar: seg.start_bar,
+                    direction: seg.direction,
+                    start: *start,
+                    end: self.branch_end(traced, self.bar(last)),
+                    span_bar: seg.span_bar,
+                    first_point: seg.first_row,
+                    points: seg.rows,
+                    folds_bar: traced.folds_bar.clone(),
+                }
+            })
+            .collect();
+        let mut points = run.rows;
+        if !self.opts.stability {
+            for (p, r) in points.iter_mut().zip(&self.raw) {
+                if r.fold.is_some() {
+                    p.bifurcation = Some(Bifurcation::Fold);
+                }
+            }
+        }
+        Ok(Frc {
+            points,
+            stop: run.segments[0]
+                .traced
+                .as_ref()
+                .map_or(StopReason::ReachedEnd, |t| t.stop),
+            samples: self.hb.samples(),
+            branches,
+            coverage,
+            stopped: run.stopped,
+        })
+    }
+}
+
+/// The scaled form `[x / z0, λ / λ_scale]` of a continuation point.
+fn scaled(x: &[f64], lambda: f64, z0: f64, lambda_scale: f64) -> Vec<f64> {
+    x.iter()
+        .map(|v| v / z0)
+        .chain(std::iter::once(lambda / lambda_scale))
+        .collect()
+}
+
+impl CurveMethod for HbCurve<'_> {
+    type Row = FrcPoint;
+    type Start = (Vec<f64>, StartMethod);
+    const STAGE: &'static str = "frc";
+
+    fn bar(&self, row: &FrcPoint) -> f64 {
+        match self.sweep {
+            FrcSweep::Spin => row.spin_rad_s / self.w1,
+            _ => row.omega_rad_s / self.w1,
+        }
+    }
+
+    /// Newton from the linear response, else the continuation in the excitation amplitude.
+    fn start(&mut self, bar: f64, _near: Option<&FrcPoint>) -> Option<Self::Start> {
+        let lambda0 = self.to_base(bar);
+        let tol = self.base_options.newton_tol;
+        let newton = self
+            .hb
+            .linearized_guess(lambda0)
+            .ok()
+            .and_then(|mut x| self.hb.solve(&mut x, lambda0, tol, 30).ok().map(|_| x));
+        if let Some(x) = newton {
+            return Some((x, StartMethod::Newton));
+        }
+        let homotopy = HomotopyOptions {
+            x_scale: vec![self.z0; self.hb.unknowns()],
+            newton_tol: tol,
+            ..Default::default()
+        };
+        solve_by_amplitude_homotopy(&mut self.hb, lambda0, &homotopy)
+            .ok()
+            .map(|(x, n)| (x, StartMethod::AmplitudeHomotopy { points: n }))
+    }
+
+    /// A branch by pseudo-arclength continuation; it stops where it runs onto an earlier
+    /// branch (other than its sibling from the same start).
+    fn segment(
+        &mut self,
+        start: &Self::Start,
+        spec: &SegmentSpec,
+        emit: &mut dyn FnMut(FrcPoint) -> Flow,
+    ) -> Result<Traced, ContinuationError> {
+        let copts = ContinuationOptions {
+            lambda_start: Some(self.to_base(spec.start_bar)),
+            direction: spec.direction,
+            max_points: spec.max_points,
+            ..self.base_options.clone()
+        };
+        let (a, b) = self.sweep.multiples();
+        let (z0, ls, spin) = (self.z0, copts.lambda_scale, self.spin);
+        let h = self.h;
+        let top = (h / 5).max(1);
+        let (branch_no, earlier) = (spec.index + 1, &self.earlier);
+        let mut joined: Option<usize> = None;
+        let mut count = 0usize;
+        let branch = trace(&mut self.hb, &start.0, &copts, |hb, point| {
+            let p2p = hb.peak_to_peak(&point.x);
+            let fp = FrcPoint {
+                branch: branch_no,
+                index: count,
+                omega_rad_s: a * point.lambda,
+                spin_rad_s: if b > 0.0 { b * point.lambda } else { spin },
+                p2p_m: std::array::from_fn(|i| p2p[i]),
+                stable: None,
+                max_real_exponent: None,
+                stability_inferred: false,
+                bifurcation: None,
+                fold: point.fold.is_some(),
+                residual: point.residual_norm,
+                iterations: point.iterations,
+                harmonics: h,
+                harmonic_share: hb.harmonic_share(&point.x, top),
+            };
+            count += 1;
+            if emit(fp) == Flow::Stop {
+                return ObserverControl::Stop;
+            }
+            if count > 1 {
+                if let Some(k) =
+                    earlier.hit(&scaled(&point.x, point.lambda, z0, ls), &spec.siblings)
+                {
+                    joined = Some(k);
+                    return ObserverControl::Stop;
+                }
+            }
+            ObserverControl::Continue
+        })?;
+        let folds_bar = branch.folds().map(|f| self.to_bar(f.lambda)).collect();
+        for p in &branch.points {
+            let y = scaled(&p.x, p.lambda, z0, ls);
+            self.earlier.points.push((spec.index, y));
+        }
+        self.starts.push(start.1);
+        self.raw.extend(branch.points);
+        Ok(Traced {
+            stop: branch.stop,
+            joined,
+            folds_bar,
+        })
+    }
+
+    fn stability(
+        &mut self,
+        run: &mut CurveRun<FrcPoint>,
+        _observer: &mut dyn Observer<FrcPoint>,
+    ) -> bool {
+        for seg in &run.segments {
+            let range = seg.first_row..seg.first_row + seg.rows;
+            assess_stability(
+                &mut self.hb,
+                &self.raw[range.clone()],
+                &mut run.rows[range],
+                self.opts.stability_stride.max(1),
+                self.opts.stability_method,
+            );
+        }
+        false
+    }
+
+    fn variable(&self) -> &'static str {
+        match self.sweep {
+            FrcSweep::Spin => "Ω̄",
+            _ => "ω̄",
+        }
+    }
+
+    fn no_start_reason(&self, tried: &str) -> String {
+        format!(
+            "no periodic solution could be started there (tried {} = {tried}; Newton and the amplitude homotopy failed)",
+            self.variable()
+        )
+    }
+}
+
 /// Continues the case `sweep` of `system` over `opts`' range, calling `observer` on every point
 /// as it is found (stage `frc`, `done` the points so far; stability and bifurcations are filled
 /// in afterwards in the result); [`Flow::Stop`] ends the branch being traced there and the run
 /// after it, with [`Frc::stopped`] set.
 ///
-/// The range is covered by as many branches as needed (up to [`FrcOptions::max_branches`]):
-/// the first starts at the lower end going up; while part of the range is uncovered (the
-/// branch turned at a fold and left through the lower end, closed on itself, or stopped), a
-/// new branch starts at the uncovered end of the range, or inside an interior gap in both
-/// directions. A start where Newton from the linear response fails is reached by
-/// continuation in the excitation amplitude ([`solve_by_amplitude_homotopy`]). A branch
-/// that runs onto an earlier one stops there.
+/// The range is covered by the response-curve driver ([`super::curve::cover`] with
+/// [`Cover::FillGaps`], up to [`FrcOptions::max_branches`] branches): the first starts at the
+/// lower end going up; while part of the range is uncovered (the branch turned at a fold and
+/// left through the lower end, closed on itself, or stopped), a new branch starts at the
+/// uncovered end of the range, or inside an interior gap in both directions. A start where
+/// Newton from the linear response fails is reached by continuation in the excitation
+/// amplitude ([`solve_by_amplitude_homotopy`]). A branch that runs onto an earlier one stops
+/// there.
 ///
 /// # Errors
 ///
@@ -633,290 +845,23 @@ pub fn continue_frc_observed(
     opts: &FrcOptions,
     observer: &mut (impl Observer<FrcPoint> + ?Sized),
 ) -> Result<Frc, FrcError> {
-    let mut stopped = false;
-    let rotor = RotorHbm::new(system, sweep)?;
-    let w1 = system.omega1();
-    let (a, b) = sweep.multiples();
-    let var = match sweep {
-        FrcSweep::Spin => "Ω̄",
-        _ => "ω̄",
+    let mut method = HbCurve::new(system, sweep, opts)?;
+    let plan = CurvePlan {
+        from_bar: opts.from_bar,
+        to_bar: opts.to_bar,
+        max_points: Some(opts.max_points),
+        cover: Cover::FillGaps {
+            max_segments: opts.max_branches,
+        },
+        stability: opts.stability,
     };
-    // the swept variable in units of ω₁ ↔ base frequency
-    let to_base = |bar: f64| match sweep {
-        FrcSweep::Spin => bar * w1,
-        _ => bar * w1 / a,
+    let mut relay = |p: &FrcPoint, progress: Progress<'_>| observer.item(p, progress);
+    // filling gaps treats a continuation that cannot start as a failed start: no error
+    let run = match cover(&mut method, &plan, &mut relay) {
+        Ok(run) => run,
+        Err(_) => unreachable!("Cover::FillGaps does not fail"),
     };
-    let to_bar = |base: f64| match sweep {
-        FrcSweep::Spin => base / w1,
-        _ => base * a / w1,
-    };
-    let h = opts.harmonics.max(1);
-    if let FrcSweep::Locked { p, q } = sweep {
-        if p.max(q) as usize > h {
-            return Err(FrcError::TooFewHarmonics { p, q, harmonics: h });
-        }
-    }
-    let mut hb = HarmonicBalance::new(rotor, h, opts.oversampling.max(2));
-    if matches!(sweep, FrcSweep::Spin | FrcSweep::Locked { .. }) {
-        hb.set_frequency_derivative(FrequencyDerivative::CentralDifference {
-            relative_step: 1e-6,
-        });
-    }
-    let z0 = system.reference_length_m();
-    let force_scale = system.preload().map_or(1.0, |p| p.force_n.max(1.0));
-    hb.set_residual_scale(force_scale);
-    let m = hb.unknowns();
-    let (lo_bar, hi_bar) = (opts.from_bar, opts.to_bar);
-    let lambda_scale = w1 * ((hi_bar - lo_bar) / 50.0).max(1.0);
-    let base_options = ContinuationOptions {
-        lambda_min: to_base(lo_bar),
-        lambda_max: to_base(hi_bar),
-        ds_initial: opts.ds.0,
-        ds_min: opts.ds.1,
-        ds_max: opts.ds.2,
-        max_points: opts.max_points,
-        newton_tol: 1e-9,
-        x_scale: vec![z0; m],
-        lambda_scale,
-        scale_by_solution: true,
-        max_relative_change: 0.3,
-        ..Default::default()
-    };
-    let tol = 1e-9 * (hi_bar - lo_bar);
-    let top = (h / 5).max(1);
-    let mut points: Vec<FrcPoint> = Vec::new();
-    let mut raw: Vec<Point> = Vec::new();
-    let mut branches: Vec<FrcBranch> = Vec::new();
-    let mut traced = Traced { points: Vec::new() };
-    let mut failed: Vec<f64> = Vec::new();
-    let mut first_stop = StopReason::ReachedEnd;
-    let mut budget_hit = false;
-    let scaled = |x: &[f64], lambda: f64| -> Vec<f64> {
-        x.iter()
-            .map(|v| v / z0)
-            .chain(std::iter::once(lambda / lambda_scale))
-            .collect()
-    };
-    'cover: loop {
-        let covered = union(branches.iter().map(|b| b.span_bar).collect());
-        let gaps = complement(lo_bar, hi_bar, &covered, tol);
-        if gaps.is_empty() || branches.len() >= opts.max_branches || budget_hit || stopped {
-            break;
-        }
-        let Some(cand) = gaps
-            .iter()
-            .flat_map(|g| candidates(*g, lo_bar, hi_bar, tol))
-            .find(|c| !failed.iter().any(|f| (f - c.bar).abs() <= tol))
-        else {
-            break;
-        };
-        // the first point: Newton from the linear response, else the amplitude homotopy
-        let lambda0 = to_base(cand.bar);
-        let mut start = StartMethod::Newton;
-        let mut x0 = hb.linearized_guess(lambda0).ok().and_then(|mut x| {
-            hb.solve(&mut x, lambda0, base_options.newton_tol, 30)
-                .ok()
-                .map(|_| x)
-        });
-        if x0.is_none() {
-            let homotopy = HomotopyOptions {
-                x_scale: vec![z0; m],
-                newton_tol: base_options.newton_tol,
-                ..Default::default()
-            };
-            if let Ok((x, n)) = solve_by_amplitude_homotopy(&mut hb, lambda0, &homotopy) {
-                start = StartMethod::AmplitudeHomotopy { points: n };
-                x0 = Some(x);
-            }
-        }
-        let Some(x0) = x0 else {
-            failed.push(cand.bar);
-            continue;
-        };
-        let siblings_from = branches.len() + 1;
-        for &direction in cand.directions {
-            let remaining = opts.max_points.saturating_sub(points.len());
-            if remaining == 0 || branches.len() >= opts.max_branches {
-                budget_hit = remaining == 0;
-                break 'cover;
-            }
-            let index = branches.len() + 1;
-            let skip: Vec<usize> = (siblings_from..=index).collect();
-            let copts = ContinuationOptions {
-                lambda_start: Some(lambda0),
-                direction,
-                max_points: remaining,
-                ..base_options.clone()
-            };
-            let first_point = points.len();
-            let mut joined: Option<usize> = None;
-            let mut count = 0usize;
-            let result = trace(&mut hb, &x0, &copts, |hb, point| {
-                let p2p = hb.peak_to_peak(&point.x);
-                let fp = FrcPoint {
-                    branch: index,
-                    index: count,
-                    omega_rad_s: a * point.lambda,
-                    spin_rad_s: if b > 0.0 {
-                        b * point.lambda
-                    } else {
-                        system.spin()
-                    },
-                    p2p_m: std::array::from_fn(|i| p2p[i]),
-                    stable: None,
-                    max_real_exponent: None,
-                    stability_inferred: false,
-                    bifurcation: None,
-                    fold: point.fold.is_some(),
-                    residual: point.residual_norm,
-                    iterations: point.iterations,
-                    harmonics: h,
-                    harmonic_share: hb.harmonic_share(&point.x, top),
-                };
-                let progress = Progress {
-                    stage: "frc",
-                    done: points.len() + 1,
-                    total: None,
-                };
-                if observer.item(&fp, progress) == Flow::Stop {
-                    stopped = true;
-                }
-                points.push(fp);
-                count += 1;
-                if stopped {
-                    return ObserverControl::Stop;
-                }
-                let y = scaled(&point.x, point.lambda);
-                if count > 1 {
-                    if let Some(k) = traced.hit(&y, &skip) {
-                        joined = Some(k);
-                        return ObserverControl::Stop;
-                    }
-                }
-                ObserverControl::Continue
-            });
-            let branch = match result {
-                Ok(b) => b,
-                Err(_) => {
-                    points.truncate(first_point);
-                    failed.push(cand.bar);
-                    continue 'cover;
-                }
-            };
-            if branches.is_empty() {
-                first_stop = branch.stop;
-            }
-            let last_bar = to_bar(branch.points.last().map_or(lambda0, |p| p.lambda));
-            let end = match (branch.stop, joined) {
-                (_, Some(k)) => BranchEnd::Joined {
-                    branch: k,
-                    at_bar: last_bar,
-                },
-                (StopReason::ReachedEnd, _) => BranchEnd::ReachedEnd { at_bar: last_bar },
-                (StopReason::Closed, _) => BranchEnd::Closed,
-                (StopReason::StepTooSmall { at }, _) => {
-                    BranchEnd::StepTooSmall { at_bar: to_bar(at) }
-                }
-                (StopReason::ObserverStopped, _) if stopped => {
-                    BranchEnd::MaxPoints { at_bar: last_bar }
-                }
-                (StopReason::MaxPoints | StopReason::ObserverStopped, _) => {
-                    budget_hit = true;
-                    BranchEnd::MaxPoints { at_bar: last_bar }
-                }
-            };
-            let bars: Vec<f64> = branch.points.iter().map(|p| to_bar(p.lambda)).collect();
-            let span = bars
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, u), v| {
-                    (l.min(*v), u.max(*v))
-                });
-            branches.push(FrcBranch {
-                index,
-                start_bar: cand.bar,
-                direction,
-                start,
-                end,
-                span_bar: span,
-                first_point,
-                points: branch.points.len(),
-                folds_bar: branch.folds().map(|f| to_bar(f.lambda)).collect(),
-            });
-            for p in &branch.points {
-                traced.points.push((index, scaled(&p.x, p.lambda)));
-            }
-            raw.extend(branch.points);
-        }
-    }
-    if branches.is_empty() {
-        return Err(FrcError::NoBranch {
-            variable: var,
-            from_bar: lo_bar,
-            to_bar: hi_bar,
-            failed_at_bar: failed,
-        });
-    }
-    let covered = union(branches.iter().map(|b| b.span_bar).collect());
-    let gaps = complement(lo_bar, hi_bar, &covered, tol)
-        .into_iter()
-        .map(|(from_bar, to_bar)| {
-            let tried: Vec<String> = failed
-                .iter()
-                .filter(|f| **f >= from_bar - tol && **f <= to_bar + tol)
-                .map(|f| format!("{f:.4}"))
-                .collect();
-            let reason = if stopped {
-                "the run was stopped".to_string()
-            } else if budget_hit {
-                format!("the point limit ({}) was reached", opts.max_points)
-            } else if branches.len() >= opts.max_branches {
-                format!("the branch limit ({}) was reached", opts.max_branches)
-            } else if !tried.is_empty() {
-                format!(
-                    "no periodic solution could be started there (tried {var} = {}; Newton and the amplitude homotopy failed)",
-                    tried.join(", ")
-                )
-            } else {
-                "no branch reached it".to_string()
-            };
-            Gap {
-                from_bar,
-                to_bar,
-                reason,
-            }
-        })
-        .collect();
-    let coverage = Coverage {
-        requested: (lo_bar, hi_bar),
-        covered,
-        gaps,
-    };
-    if opts.stability {
-        for br in &branches {
-            let range = br.first_point..br.first_point + br.points;
-            assess_stability(
-                &mut hb,
-                &raw[range.clone()],
-                &mut points[range],
-                opts.stability_stride.max(1),
-                opts.stability_method,
-            );
-        }
-    } else {
-        for (p, r) in points.iter_mut().zip(&raw) {
-            if r.fold.is_some() {
-                p.bifurcation = Some(Bifurcation::Fold);
-            }
-        }
-    }
-    Ok(Frc {
-        points,
-        stop: first_stop,
-        samples: hb.samples(),
-        branches,
-        coverage,
-        stopped,
-    })
+    method.into_frc(run)
 }
 
 /// Harmonic convergence of a continuation: raise the truncation H until the largest share of
@@ -1075,8 +1020,9 @@ fn spectrum_at(
 
 /// Stability along one branch: every `stride`-th point, the last point, folds and
 /// determinant sign changes with their neighbours, and every point of an interval whose
-/// evaluated ends disagree; the others take the verdict of their agreeing neighbours. Then
-/// the bifurcations between consecutive evaluated points.
+/// evaluated ends disagree ([`stability_points`] with [`Refine::Fill`]); the others take the
+/// verdict of their agreeing neighbours. Then the bifurcations between consecutive evaluated
+/// points.
 fn assess_stability(
     hb: &mut HarmonicBalance<RotorHbm>,
     raw: &[Point],
@@ -1085,43 +1031,20 @@ fn assess_stability(
     method: StabilityMethod,
 ) {
     let n = points.len();
-    if n == 0 {
-        return;
-    }
-    let mut spectra: Vec<Option<FloquetSpectrum>> = vec![None; n];
-    let mut done = vec![false; n];
-    let mut evaluate = |i: usize, spectra: &mut Vec<Option<FloquetSpectrum>>| {
-        if !done[i] {
-            spectra[i] = spectrum_at(hb, &raw[i], method);
-            done[i] = true;
-        }
+    let marked =
+        |i: usize| i > 0 && (raw[i].fold.is_some() || raw[i - 1].det_sign * raw[i].det_sign < 0.0);
+    let count = |s: Option<&FloquetSpectrum>| s.map(|s| s.unstable_count);
+    let differ = |a: Option<&FloquetSpectrum>, b: Option<&FloquetSpectrum>| {
+        count(a) != count(b) || count(a).is_none()
     };
-    for i in (0..n).step_by(stride) {
-        evaluate(i, &mut spectra);
-    }
-    evaluate(n - 1, &mut spectra);
-    for i in 1..n {
-        let (a, b) = (&raw[i - 1], &raw[i]);
-        if b.fold.is_some() || a.det_sign * b.det_sign < 0.0 {
-            for j in i.saturating_sub(1)..(i + 2).min(n) {
-                evaluate(j, &mut spectra);
-            }
-        }
-    }
-    // every interval whose ends disagree is evaluated in full
-    let count = |s: &Option<FloquetSpectrum>| s.as_ref().map(|s| s.unstable_count);
-    let mut i = 0;
-    while i < n {
-        let Some(j) = (i + 1..n).find(|&j| spectra[j].is_some()) else {
-            break;
-        };
-        if j > i + 1 && (count(&spectra[i]) != count(&spectra[j]) || count(&spectra[i]).is_none()) {
-            for k in i + 1..j {
-                evaluate(k, &mut spectra);
-            }
-        }
-        i = j;
-    }
+    let evaluate = |idx: &[usize]| {
+        let found = idx
+            .iter()
+            .map(|&i| (i, spectrum_at(hb, &raw[i], method)))
+            .collect();
+        (found, false)
+    };
+    let (spectra, _, _) = stability_points(n, stride, marked, Refine::Fill, differ, evaluate);
     for (k, p) in points.iter_mut().enumerate() {
         match &spectra[k] {
             Some(sp) => {

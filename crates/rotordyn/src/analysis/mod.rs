@@ -10,9 +10,12 @@
 //!   and harmonic convergence; [`torus`] — the quasi-periodic joint response;
 //! - [`resonance`], [`orbit`] — resonances found in a sweep and their orbits; [`report`] — the
 //!   report's whole pipeline as one call;
+//! - [`curve`] — the one driver that covers a range with response-curve segments, whatever
+//!   balance method solves the points ([`frc`] or [`torus`]);
 //! - [`observe`] — the observer every long loop reports to (progress, stop, checkpoints).
 
 pub mod campbell;
+pub mod curve;
 pub mod frc;
 pub mod modes;
 pub mod observe;

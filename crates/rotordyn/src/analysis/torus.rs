@@ -11,6 +11,10 @@
 //! the arclength; residuals by the preload force. The fixed cage only (the restoring force
 //! must not depend on time).
 
+use super::curve::{
+    cover, stability_points, Cover, CurveMethod, CurvePlan, CurveRun, Refine, Segment, SegmentSpec,
+    Traced,
+};
 use super::observe::{Flow, Observer, Progress};
 use super::options::InvalidOption;
 use crate::model::drive::{Drive, DrivenRotor};
@@ -741,9 +745,9 @@ fn time_checks_all(
 
 /// Fills in stability: Lyapunov exponents on every `stability_stride`-th point, the last, and
 /// around folds and restarts; then, wherever two evaluated neighbours disagree, by bisection
-/// down to adjacent points (so every change is between two evaluated points); the others take
-/// the verdict of the evaluated point before them. Then the located changes and the time
-/// checks.
+/// down to adjacent points ([`stability_points`] with [`Refine::Bisect`]: every change is
+/// between two evaluated points); the others take the verdict of the evaluated point before
+/// them. Then the located changes and the time checks.
 fn stability_pass(
     solver: &mut TorusSolver,
     points: &mut [TorusPoint],
@@ -751,42 +755,27 @@ fn stability_pass(
     observer: &mut (impl Observer<TorusPoint> + ?Sized),
 ) -> (Vec<(f64, TorusEvent)>, bool) {
     let n = points.len();
-    let mut spectra: Vec<Option<LyapunovSpectrum>> = vec![None; n];
-    let mut evaluated = vec![false; n];
     let stride = solver.opts.stability_stride.max(1);
-    let mut first: Vec<usize> = (0..n).step_by(stride).collect();
-    if n > 0 {
-        first.push(n - 1);
-    }
-    for i in 0..n {
-        if folds[i] || points[i].event == Some(TorusEvent::Restart) {
-            first.extend(i.saturating_sub(1)..(i + 2).min(n));
-        }
-    }
-    first.sort_unstable();
-    first.dedup();
-    let mut batch = first;
-    let verdict = |s: &Option<LyapunovSpectrum>| s.as_ref().map(|s| s.stable);
-    let mut reported = 0;
-    let mut stopped = false;
-    while !batch.is_empty() && !stopped {
-        let mut report = |i: usize, sp: Option<&LyapunovSpectrum>| {
-            reported += 1;
-            report_stability(observer, points, i, sp, reported)
+    let (spectra, stopped) = {
+        let points: &[TorusPoint] = points;
+        let marked = |i: usize| folds[i] || points[i].event == Some(TorusEvent::Restart);
+        let verdict = |s: Option<&LyapunovSpectrum>| s.map(|s| s.stable);
+        let differ =
+            |a: Option<&LyapunovSpectrum>, b: Option<&LyapunovSpectrum>| verdict(a) != verdict(b);
+        let mut reported = 0;
+        let solver = &*solver;
+        let evaluate = |batch: &[usize]| {
+            let mut report = |i: usize, sp: Option<&LyapunovSpectrum>| {
+                reported += 1;
+                report_stability(observer, points, i, sp, reported)
+            };
+            evaluate_batch(solver, points, batch, &mut report)
         };
-        let (found, stop) = evaluate_batch(solver, points, &batch, &mut report);
-        stopped = stop;
-        for (i, sp) in found {
-            evaluated[i] = true;
-            spectra[i] = sp;
-        }
-        let done: Vec<usize> = (0..n).filter(|&i| evaluated[i]).collect();
-        batch = done
-            .windows(2)
-            .filter(|w| w[1] > w[0] + 1 && verdict(&spectra[w[0]]) != verdict(&spectra[w[1]]))
-            .map(|w| (w[0] + w[1]) / 2)
-            .collect();
-    }
+        let (spectra, _, stopped) =
+            stability_points(n, stride, marked, Refine::Bisect, differ, evaluate);
+        (spectra, stopped)
+    };
+    let mut stopped = stopped;
     for (k, p) in points.iter_mut().enumerate() {
         if let Some(s) = &spectra[k] {
             p.stable = Some(s.stable);
@@ -837,162 +826,177 @@ fn stability_pass(
     (changes, stopped)
 }
 
-/// One segment of the continuation from `x0` at ω̄ = `start` to `opts.to_bar`, numbered
-/// `segment`: each point is made, appended to `found` (points, and whether each is a fold) and
-/// reported as it is found (stage `torus`), so that a stop is prompt. The segment ends early
-/// where the branch runs back far below where it came from (a spurious loop of an
-/// under-resolved torus, or an isola) or stays truncated. Returns why the branch stopped, and
-/// whether the observer stopped it.
-fn trace_segment(
-    solver: &mut TorusSolver,
-    opts: &TorusOptions,
-    (x0, start): (&[f64], f64),
-    segment: usize,
-    found: (&mut Vec<TorusPoint>, &mut Vec<bool>),
-    observer: &mut (impl Observer<TorusPoint> + ?Sized),
-) -> (Result<StopReason, ContinuationError>, bool) {
-    let (points, folds) = found;
-    let w1 = solver.w1;
-    let copts = solver.continuation_options(start, opts.to_bar, 1);
-    let seg_start = points.len();
-    let scales = PointScales {
-        opts,
-        load_norm: solver.load_norm,
-        w1,
-    };
-    let mut farthest = f64::NEG_INFINITY;
-    let backtrack = opts.max_backtrack * w1;
-    let mut flagged_run = 0;
-    let mut stopped = false;
-    let branch = trace(&mut solver.qb, x0, &copts, |qb, p| {
-        farthest = farthest.max(p.lambda);
-        if qb.shell_share(&p.x) > opts.shell_tolerance {
-            flagged_run += 1;
-        } else {
-            flagged_run = 0;
-        }
-        let mut tp = scales.point(qb, &p.x, p.lambda, p.residual_norm, p.iterations);
-        tp.index = points.len();
-        tp.segment = segment;
-        if p.fold.is_some() {
-            tp.event = Some(TorusEvent::Fold);
-        }
-        if points.len() == seg_start && segment > 0 {
-            tp.event = Some(TorusEvent::Restart);
-        }
-        let progress = Progress {
-            stage: "torus",
-            done: points.len() + 1,
-            total: None,
-        };
-        stopped |= observer.item(&tp, progress) == Flow::Stop;
-        points.push(tp);
-        folds.push(p.fold.is_some());
-        if stopped || p.lambda < farthest - backtrack || flagged_run >= opts.max_truncated_run {
-            ObserverControl::Stop
-        } else {
-            ObserverControl::Continue
-        }
-    });
-    (branch.map(|b| b.stop), stopped)
+/// The torus continuation as a [`CurveMethod`]: the solver, and whether each point found is a
+/// fold (for the stability pass), and the stability changes it located.
+struct TorusMethod<'a> {
+    solver: TorusSolver,
+    opts: &'a TorusOptions,
+    folds: Vec<bool>,
+    changes: Vec<(f64, TorusEvent)>,
 }
 
-/// Continues the torus over `opts.from_bar … opts.to_bar` at the configured spin, restarting
-/// past a failed step (the gap is reported); the observer sees every point as it is found
-/// (stage `torus`), then, with stability, every point whose Lyapunov exponents are evaluated
-/// (stage [`STABILITY_STAGE`]). [`Flow::Stop`] ends the run after the point reported, with
-/// [`TorusCurve::stop`] = [`StopReason::ObserverStopped`]; the stability of the points found
-/// is still evaluated, unless the stop came during that evaluation (the points not yet
-/// evaluated then keep `stable: None`, or the verdict of an evaluated point before them).
+impl CurveMethod for TorusMethod<'_> {
+    type Row = TorusPoint;
+    type Start = Vec<f64>;
+    const STAGE: &'static str = "torus";
+
+    fn bar(&self, row: &TorusPoint) -> f64 {
+        row.omega_rad_s / self.solver.w1
+    }
+
+    /// Newton from the linear response, else from the last point found (then a continuation
+    /// from it).
+    fn start(&mut self, bar: f64, near: Option<&TorusPoint>) -> Option<Vec<f64>> {
+        let solver = &mut self.solver;
+        let first = solver.solve_at(bar, None).or_else(|| {
+            let p = near?;
+            solver.solve_at(bar, Some((&p.x, p.omega_rad_s)))
+        });
+        first.map(|(x, _, _)| x)
+    }
+
+    /// One segment up to `opts.to_bar`: each point is made and emitted as it is found, so that
+    /// a stop is prompt. The segment ends early where the branch runs back more than
+    /// [`TorusOptions::max_backtrack`] below the farthest ω̄ it reached (a spurious loop of an
+    /// under-resolved torus, or an isola) or stays truncated
+    /// ([`TorusOptions::max_truncated_run`]).
+    fn segment(
+        &mut self,
+        x0: &Vec<f64>,
+        spec: &SegmentSpec,
+        emit: &mut dyn FnMut(TorusPoint) -> Flow,
+    ) -> Result<Traced, ContinuationError> {
+        let opts = self.opts;
+        let solver = &mut self.solver;
+        let w1 = solver.w1;
+        let mut copts = solver.continuation_options(spec.start_bar, opts.to_bar, spec.direction);
+        copts.max_points = copts.max_points.min(spec.max_points);
+        let scales = PointScales {
+            opts,
+            load_norm: solver.load_norm,
+            w1,
+        };
+        let folds = &mut self.folds;
+        let mut farthest = f64::NEG_INFINITY;
+        let backtrack = opts.max_backtrack * w1;
+        let mut flagged_run = 0;
+        let mut count = 0;
+        let branch = trace(&mut solver.qb, x0, &copts, |qb, p| {
+            farthest = farthest.max(p.lambda);
+            if qb.shell_share(&p.x) > opts.shell_tolerance {
+                flagged_run += 1;
+            } else {
+                flagged_run = 0;
+            }
+            let mut tp = scales.point(qb, &p.x, p.lambda, p.residual_norm, p.iterations);
+            tp.index = spec.first_row + count;
+            tp.segment = spec.index;
+            if p.fold.is_some() {
+                tp.event = Some(TorusEvent::Fold);
+            }
+            if count == 0 && spec.index > 0 {
+                tp.event = Some(TorusEvent::Restart);
+            }
+            count += 1;
+            let flow = emit(tp);
+            folds.push(p.fold.is_some());
+            if flow == Flow::Stop
+                || p.lambda < farthest - backtrack
+                || flagged_run >= opts.max_truncated_run
+            {
+                ObserverControl::Stop
+            } else {
+                ObserverControl::Continue
+            }
+        })?;
+        Ok(Traced {
+            stop: branch.stop,
+            joined: None,
+            folds_bar: branch.folds().map(|f| f.lambda / w1).collect(),
+        })
+    }
+
+    fn mark_segment_end(&mut self, last: &mut TorusPoint) {
+        last.event.get_or_insert(TorusEvent::SegmentEnd);
+    }
+
+    fn stability(
+        &mut self,
+        run: &mut CurveRun<TorusPoint>,
+        observer: &mut dyn Observer<TorusPoint>,
+    ) -> bool {
+        let (changes, stopped) =
+            stability_pass(&mut self.solver, &mut run.rows, &self.folds, observer);
+        self.changes = changes;
+        stopped
+    }
+
+    fn variable(&self) -> &'static str {
+        "ω̄"
+    }
+
+    fn no_start_reason(&self, tried: &str) -> String {
+        format!("no quasi-periodic solution could be found there (tried ω̄ = {tried})")
+    }
+}
+
+/// Continues the torus over `opts.from_bar … opts.to_bar` at the configured spin by the
+/// response-curve driver ([`super::curve::cover`] with [`Cover::March`]), restarting
+/// [`TorusOptions::restart_gap`] past a segment that ends early or a start that fails (the gap
+/// is reported); the observer sees every point as it is found (stage `torus`), then, with
+/// stability, every point whose Lyapunov exponents are evaluated (stage [`STABILITY_STAGE`]).
+/// [`Flow::Stop`] ends the run after the point reported, with [`TorusCurve::stop`] =
+/// [`StopReason::ObserverStopped`]; the stability of the points found is still evaluated,
+/// unless the stop came during that evaluation (the points not yet evaluated then keep
+/// `stable: None`, or the verdict of an evaluated point before them).
 fn continue_curve(
     system: &RotorBearingSystem,
     opts: &TorusOptions,
     observer: &mut (impl Observer<TorusPoint> + ?Sized),
 ) -> Result<TorusCurve, TorusError> {
-    let mut solver = TorusSolver::new(system, opts)?;
-    let w1 = solver.w1;
-    let mut points: Vec<TorusPoint> = Vec::new();
-    let mut folds: Vec<bool> = Vec::new();
-    let mut gaps = Vec::new();
-    let mut start = opts.from_bar;
-    let mut guess: Option<(Vec<f64>, f64)> = None;
-    let mut stop = StopReason::ReachedEnd;
-    let mut segment = 0;
-    while start < opts.to_bar {
-        // a starting point at `start`, from the last solution if there is one
-        let first = solver.solve_at(start, None).or_else(|| {
-            let (g, l) = guess.clone()?;
-            solver.solve_at(start, Some((&g, l)))
-        });
-        let Some((x0, _, _)) = first else {
-            let next = (start + opts.restart_gap).min(opts.to_bar);
-            gaps.push((start, next));
-            start = next;
-            continue;
-        };
-        let seg_start = points.len();
-        let (branch, stopped) = trace_segment(
-            &mut solver,
-            opts,
-            (&x0, start),
-            segment,
-            (&mut points, &mut folds),
-            observer,
-        );
-        stop = match branch {
-            _ if stopped && !points.is_empty() => {
-                stop = StopReason::ObserverStopped;
-                break;
-            }
-            Ok(reason) => reason,
-            Err(e) if points.is_empty() => return Err(TorusError::Continuation(e)),
-            Err(_) => StopReason::StepTooSmall { at: start * w1 },
-        };
-        let finished = matches!(stop, StopReason::ReachedEnd)
-            && points
-                .last()
-                .is_some_and(|p| p.omega_rad_s >= opts.to_bar * w1 * (1.0 - 1e-9));
-        if finished {
-            break;
-        }
-        if let Some(p) = points.last_mut() {
-            p.event.get_or_insert(TorusEvent::SegmentEnd);
-        }
-        // restart beyond the farthest ω̄ reached by this segment
-        let reached = points[seg_start..]
-            .iter()
-            .map(|p| p.omega_rad_s / w1)
-            .fold(start, f64::max);
-        let next = (reached + opts.restart_gap).min(opts.to_bar);
-        gaps.push((reached, next));
-        guess = points.last().map(|p| (p.x.clone(), p.omega_rad_s));
-        start = next;
-        segment += 1;
-    }
-    if points.is_empty() {
+    let mut method = TorusMethod {
+        solver: TorusSolver::new(system, opts)?,
+        opts,
+        folds: Vec::new(),
+        changes: Vec::new(),
+    };
+    let w1 = method.solver.w1;
+    let plan = CurvePlan {
+        from_bar: opts.from_bar,
+        to_bar: opts.to_bar,
+        max_points: None,
+        cover: Cover::March {
+            skip_bar: opts.restart_gap,
+        },
+        stability: opts.stability,
+    };
+    let mut relay = |p: &TorusPoint, progress: Progress<'_>| observer.item(p, progress);
+    let run = cover(&mut method, &plan, &mut relay)?;
+    if run.rows.is_empty() {
         return Err(TorusError::NoPoint {
             from_bar: opts.from_bar,
             to_bar: opts.to_bar,
         });
     }
-    let stability_changes = if opts.stability {
-        let (changes, stopped) = stability_pass(&mut solver, &mut points, &folds, observer);
-        if stopped {
-            stop = StopReason::ObserverStopped;
-        }
-        changes
-    } else {
-        Vec::new()
+    let stop = match run.segments.last() {
+        _ if run.stopped => StopReason::ObserverStopped,
+        Some(Segment {
+            traced: Some(t), ..
+        }) => t.stop,
+        Some(seg) => StopReason::StepTooSmall {
+            at: seg.start_bar * w1,
+        },
+        None => StopReason::ReachedEnd,
     };
-    let gap_total: f64 = gaps.iter().map(|(a, b)| b - a).sum();
+    let gap_total: f64 = run.skipped.iter().map(|(a, b)| b - a).sum();
     Ok(TorusCurve {
-        points,
+        points: run.rows,
         stop,
-        grid: solver.qb.grid(),
+        grid: method.solver.qb.grid(),
         truncation: opts.truncation,
         coverage: (1.0 - gap_total / (opts.to_bar - opts.from_bar)).clamp(0.0, 1.0),
-        gaps,
-        stability_changes,
+        gaps: run.skipped,
+        stability_changes: method.changes,
     })
 }
 

@@ -171,7 +171,7 @@ impl<'a> ReportProgress<'a> {
                         &self.out,
                         "frc_qp",
                         self.quiet,
-                    )?);
+                    ));
                 }
                 if let Some(w) = self.torus.as_mut() {
                     w.point(p);

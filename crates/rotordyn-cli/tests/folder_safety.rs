@@ -139,6 +139,29 @@ fn links_planted_where_the_tool_writes_are_refused_or_replaced_never_followed() 
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
     unchanged();
 
+    // the torus's partial file, the same way
+    std::fs::create_dir(p.join("t")).unwrap();
+    link(&victim, &p.join("t/frc.csv.partial"));
+    let r = rotordyn(
+        &[
+            "--quiet",
+            "frc",
+            "--method",
+            "qp",
+            "--from",
+            "0.4",
+            "--to",
+            "0.5",
+            "--no-stability",
+            "--out",
+            "t",
+        ],
+        p,
+    );
+    assert_eq!(r.status.code(), Some(2), "{}", err(&r));
+    assert!(err(&r).contains("frc.csv.partial"), "{}", err(&r));
+    unchanged();
+
     // links at every old temporary name and at the final names of a command that writes
     // whole files: the final names are replaced by files, the targets untouched
     std::fs::create_dir(p.join("c")).unwrap();

@@ -508,3 +508,77 @@ fn a_sweep_beyond_the_contact_regime_warns() {
         "{err}"
     );
 }
+
+#[test]
+fn frc_qp_streams_into_a_partial_file_as_hbm_does_and_a_rejected_case_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    // a case the torus rejects (a rotating cage) writes no file, not even the table's header
+    let r = rotordyn(
+        &[
+            "--quiet",
+            "--set",
+            "bearing.cage=\"rotating\"",
+            "frc",
+            "--method",
+            "qp",
+            "--from",
+            "0.4",
+            "--to",
+            "0.7",
+            "--out",
+            "x",
+        ],
+        p,
+    );
+    assert_eq!(
+        r.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    assert!(!p.join("x/frc.csv").exists() && !p.join("x/frc.csv.partial").exists());
+    // while the continuation runs, its rows are in frc.csv.partial and frc.csv is not there
+    let child = spawn(
+        &[
+            "--quiet", "frc", "--method", "qp", "--from", "0.9", "--to", "1.2", "--out", "r",
+        ],
+        p,
+    );
+    wait_for_lines(&p.join("r/frc.csv.partial"), 4);
+    assert!(!p.join("r/frc.csv").exists());
+    signal(&child, "-KILL");
+    let _ = child.wait_with_output().unwrap();
+    // a finished run renames it: the table in frc.csv, its rows those of frc.json
+    let r = rotordyn(
+        &[
+            "--quiet",
+            "frc",
+            "--method",
+            "qp",
+            "--from",
+            "0.4",
+            "--to",
+            "0.7",
+            "--no-stability",
+            "--out",
+            "r",
+        ],
+        p,
+    );
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let rows = std::fs::read_to_string(p.join("r/frc.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert_eq!(
+        json(&p.join("r/frc.json"))["points"].as_u64(),
+        Some(rows as u64)
+    );
+    assert!(!p.join("r/frc.csv.partial").exists());
+    assert_eq!(
+        run_entry(&p.join("r/manifest.json"), "frc")["complete"],
+        true
+    );
+}

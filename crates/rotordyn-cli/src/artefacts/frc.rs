@@ -9,7 +9,7 @@ use crate::plot::{Chart, LineStyle, Series};
 use crate::table::{Cell, Kind, Table};
 use anyhow::Result;
 use rotordyn::analysis::frc::{
-    bifurcation_name, branch_end_name, Frc, FrcOptions, FrcPoint, FrcStep, FrcSweep,
+    bifurcation_name, branch_end_name, Coverage, Frc, FrcOptions, FrcPoint, FrcStep, FrcSweep,
     StabilityMethod, StartMethod,
 };
 use rotordyn::model::system::RotorBearingSystem;
@@ -261,14 +261,8 @@ pub fn meta(
 /// `coverage` of `frc.json`: the requested interval, the covered intervals, the gaps with
 /// their reasons, and every branch with its start, end and folds, in words too.
 pub fn coverage_json(frc: &Frc, range: (f64, f64), var: &str) -> serde_json::Value {
-    let c = &frc.coverage;
-    json!({
-        "requested": [c.requested.0, c.requested.1],
-        "complete": c.complete(),
-        "fraction": c.fraction(),
-        "intervals": c.covered.iter().map(|(a, b)| json!([a, b])).collect::<Vec<_>>(),
-        "gaps": c.gaps.iter().map(|g| json!({"from": g.from_bar, "to": g.to_bar, "reason": g.reason})).collect::<Vec<_>>(),
-        "branches": frc.branches.iter().map(|b| json!({
+    let mut v = coverage_object(&frc.coverage);
+    v["branches"] = json!(frc.branches.iter().map(|b| json!({
             "branch": b.index,
             "start": b.start_bar,
             "direction": if b.direction > 0 { "up" } else { "down" },
@@ -279,7 +273,20 @@ pub fn coverage_json(frc: &Frc, range: (f64, f64), var: &str) -> serde_json::Val
             "end": branch_end_name(&b.end),
             "started": b.describe_start(var),
             "stopped": b.describe_end(var, range),
-        })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>());
+    v
+}
+
+/// The coverage object of either method's `frc.json` (the response-curve driver's
+/// [`Coverage`]): the requested interval, whether and how much of it is covered, the covered
+/// intervals and the gaps with their reasons.
+pub fn coverage_object(c: &Coverage) -> serde_json::Value {
+    json!({
+        "requested": [c.requested.0, c.requested.1],
+        "complete": c.complete(),
+        "fraction": c.fraction(),
+        "intervals": c.covered.iter().map(|(a, b)| json!([a, b])).collect::<Vec<_>>(),
+        "gaps": c.gaps.iter().map(|g| json!({"from": g.from_bar, "to": g.to_bar, "reason": g.reason})).collect::<Vec<_>>(),
     })
 }
 

@@ -199,7 +199,8 @@ impl TorusWriter {
     }
 }
 
-/// `frc.json` (`--method qp`): the curve's summary (truncation, grid, coverage and gaps,
+/// `frc.json` (`--method qp`): the curve's summary (truncation, grid, coverage and gaps, for a
+/// continuation the coverage object of `--method hbm` as `coverage_detail`,
 /// stability changes, folds, time checks, quality counts, largest residuals, timing).
 pub fn meta(s: &RotorBearingSystem, curve: &TorusCurve, wall: f64) -> serde_json::Value {
     let (w1, z0) = (s.omega1(), s.reference_length_m());
@@ -215,7 +216,7 @@ pub fn meta(s: &RotorBearingSystem, curve: &TorusCurve, wall: f64) -> serde_json
             })
         })
         .collect();
-    json!({
+    let mut v = json!({
         "method": "qp",
         "truncation": curve.truncation.to_string(),
         "harmonics": curve.points.first().map_or(0, |p| p.harmonics),
@@ -240,7 +241,11 @@ pub fn meta(s: &RotorBearingSystem, curve: &TorusCurve, wall: f64) -> serde_json
         "wall_s": wall,
         "reference_length_m": z0,
         "omega1_rad_s": w1,
-    })
+    });
+    if let Some(c) = &curve.coverage_detail {
+        v["coverage_detail"] = super::frc::coverage_object(c);
+    }
+    v
 }
 
 /// The torus curve of coordinate `c`: stable solid, unstable dashed, events and flagged

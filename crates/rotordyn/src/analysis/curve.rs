@@ -302,8 +302,8 @@ impl<R> CurveRun<R> {
     }
 
     /// The covered intervals and the gaps, each with its reason: the stop, the budget, the
-    /// segment limit, the failed starts inside it (worded by `method`), or no segment reached
-    /// it.
+    /// segment limit, the failed starts inside it (worded by `method`), a restart past it
+    /// ([`Cover::March`]), or no segment reached it.
     pub fn coverage<M: CurveMethod<Row = R> + ?Sized>(&self, method: &M) -> Coverage {
         let (lo, hi) = self.requested;
         let tol = self.tol();
@@ -326,6 +326,12 @@ impl<R> CurveRun<R> {
                     format!("the branch limit ({n}) was reached")
                 } else if !tried.is_empty() {
                     method.no_start_reason(&tried.join(", "))
+                } else if self
+                    .skipped
+                    .iter()
+                    .any(|(a, b)| *b > from_bar + tol && *a < to_bar - tol)
+                {
+                    "skipped when the curve restarted past the end of a segment".to_string()
                 } else {
                     "no branch reached it".to_string()
                 };

@@ -12,8 +12,8 @@
 //! must not depend on time).
 
 use super::curve::{
-    cover, stability_points, Cover, CurveMethod, CurvePlan, CurveRun, Refine, Segment, SegmentSpec,
-    Traced,
+    cover, stability_points, Cover, Coverage, CurveMethod, CurvePlan, CurveRun, Refine, Segment,
+    SegmentSpec, Traced,
 };
 use super::observe::{Flow, Observer, Progress};
 use super::options::InvalidOption;
@@ -392,6 +392,10 @@ pub struct TorusCurve {
     pub gaps: Vec<(f64, f64)>,
     /// Fraction of `[from, to]` covered.
     pub coverage: f64,
+    /// The covered intervals of ω̄ and the gaps with their reasons, the periodic curve's
+    /// [`Coverage`] (from the points' spans, so the skipped intervals count from the last point
+    /// of a segment); `None` for a list of points.
+    pub coverage_detail: Option<Coverage>,
     /// Located changes of stability: `(ω̄ by linear interpolation of the largest exponent,
     /// event)`.
     pub stability_changes: Vec<(f64, TorusEvent)>,
@@ -989,7 +993,9 @@ fn continue_curve(
         None => StopReason::ReachedEnd,
     };
     let gap_total: f64 = run.skipped.iter().map(|(a, b)| b - a).sum();
+    let coverage_detail = Some(run.coverage(&method));
     Ok(TorusCurve {
+        coverage_detail,
         points: run.rows,
         stop,
         grid: method.solver.qb.grid(),
@@ -1071,6 +1077,7 @@ fn solve_points(
         grid: solver.qb.grid(),
         truncation: o.truncation,
         coverage: 1.0 - failed as f64 / points.len().max(1) as f64,
+        coverage_detail: None,
         gaps: Vec::new(),
         stability_changes: Vec::new(),
         points,

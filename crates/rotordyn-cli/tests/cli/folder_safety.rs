@@ -106,6 +106,29 @@ fn links_at_streamed_files_are_refused(p: &Path, victim: &Path) {
     );
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
     unchanged(victim);
+
+    // the torus's partial file, the same way
+    std::fs::create_dir(p.join("t")).unwrap();
+    link(victim, &p.join("t/frc.csv.partial"));
+    let r = rotordyn(
+        &[
+            "--quiet",
+            "frc",
+            "--method",
+            "qp",
+            "--from",
+            "0.4",
+            "--to",
+            "0.5",
+            "--no-stability",
+            "--out",
+            "t",
+        ],
+        p,
+    );
+    assert_eq!(r.status.code(), Some(2), "{}", err(&r));
+    assert!(err(&r).contains("frc.csv.partial"), "{}", err(&r));
+    unchanged(victim);
 }
 
 /// Links to `victim` at the temporary and final names of whole files, and as the manifest.

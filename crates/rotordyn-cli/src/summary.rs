@@ -3,7 +3,7 @@
 use crate::output::{matrix_json, matrix_table};
 use rotordyn::analysis::modes::{ModalResult, Mode};
 use rotordyn::model::bearing::ContactAngleInterpretation;
-use rotordyn::model::pair::Cage;
+use rotordyn::model::pair::{Cage, LinearSupport, PreloadedPair};
 use rotordyn::model::system::{RotorBearingSystem, Support};
 use serde_json::{json, Value};
 
@@ -177,6 +177,18 @@ pub fn modes_table(system: &RotorBearingSystem, modes: &ModalResult) -> String {
 /// The derived quantities as a text report.
 pub fn check_table(system: &RotorBearingSystem, source: &str) -> String {
     let mut s = format!("rotordyn check — configuration: {source}\n\n");
+    s.push_str(&rotor_text(system));
+    match system.support() {
+        Support::Ball(pair) => s.push_str(&ball_pair_text(system, pair)),
+        Support::Linear(l) => s.push_str(&linear_text(l)),
+    }
+    s.push_str(&state_text(system));
+    s
+}
+
+/// `check`'s rotor: masses, centre of mass, polar inertia.
+fn rotor_text(system: &RotorBearingSystem) -> String {
+    let mut s = String::new();
     let rotor = system.rotor();
     s.push_str("Rotor\n");
     s.push_str(&format!(
@@ -192,95 +204,107 @@ pub fn check_table(system: &RotorBearingSystem, source: &str) -> String {
         "  polar inertia 2ρIl + I0        {:.5} kg·m²\n\n",
         rotor.polar_inertia_kg_m2()
     ));
-    match system.support() {
-        Support::Ball(pair) => {
-            let b = pair.bearing();
-            let p = pair.preload();
-            let h = b.hertz_at(p.contact_angle_rad);
-            s.push_str("Bearing geometry (both bearings identical, back-to-back)\n");
-            s.push_str(&format!(
-                "  pitch diameter dm = R1 + R2    {:.4} mm\n",
-                b.pitch_diameter_m() * 1e3
-            ));
-            s.push_str(&format!(
-                "  outer race radius R2 in use    {:.4} mm\n",
-                b.outer_race_radius_m() * 1e3
-            ));
-            s.push_str(&format!(
-                "  A0 = 2RK − dB                  {:.4} mm\n",
-                b.a0_m() * 1e3
-            ));
-            s.push_str(&format!(
-                "  diametral clearance Pd         {:.3} µm\n",
-                b.diametral_clearance_m() * 1e6
-            ));
-            s.push_str(&format!(
-                "  free contact angle αf          {:.4}°\n",
-                b.free_contact_angle_rad().to_degrees()
-            ));
-            s.push_str(&format!(
-                "  interpretation                 {}\n",
-                interpretation_text(system)
-            ));
-            s.push_str(&format!(
-                "  Kn inner / outer / combined    {:.4e} / {:.4e} / {:.4e} N/m^1.5 (Hertz at α0; ellipticity {:.2} / {:.2})\n",
-                h.inner, h.outer, h.combined, h.inner_ellipticity, h.outer_ellipticity
-            ));
-            if b.kn_overridden() {
-                s.push_str(&format!(
-                    "  Kn in use                      {:.4e} N/m^1.5 (bearing.kn_n_per_m1_5)\n",
-                    b.kn()
-                ));
-            }
-            s.push_str(&format!(
-                "  ring tilt                      {}\n  cage                           {} (ω_c/Ω = {:.4})\n\n",
-                if pair.tilt() { "yes (moment stiffness)" } else { "no (point bearings)" },
-                match pair.cage() { Cage::Fixed => "fixed", Cage::Rotating => "rotating" },
-                pair.cage_speed_ratio()
-            ));
-            s.push_str("Preload (each bearing)\n");
-            s.push_str(&format!(
-                "  axial force Fa0                {:.3} N\n",
-                p.force_n
-            ));
-            s.push_str(&format!(
-                "  axial approach z0              {:.4} µm (from the touching position)\n",
-                p.axial_approach_m * 1e6
-            ));
-            s.push_str(&format!(
-                "  contact angle α0               {:.4}°\n",
-                p.contact_angle_rad.to_degrees()
-            ));
-            s.push_str(&format!(
-                "  ball load Q0                   {:.3} N\n",
-                p.ball_load_n
-            ));
-            s.push_str(&format!(
-                "  ball deformation δ0            {:.4} µm\n",
-                p.deformation_m * 1e6
-            ));
-            let (inner, outer) = pair
-                .bearing()
-                .contact_ellipses_at(p.contact_angle_rad, p.ball_load_n);
-            s.push_str(&format!(
-                "  max contact pressure p0        {:.3} GPa inner, {:.3} GPa outer (limit {:.1} GPa, ISO 76)\n\n",
-                inner.max_pressure_pa / 1e9,
-                outer.max_pressure_pa / 1e9,
-                rotordyn::model::limits::MAX_CONTACT_PRESSURE_PA / 1e9
-            ));
-        }
-        Support::Linear(l) => {
-            s.push_str("Bearings: isotropic linear springs\n");
-            s.push_str(&format!(
-                "  radial stiffness (each)        {:.4e} N/m\n",
-                l.radial_stiffness_n_m
-            ));
-            s.push_str(&format!(
-                "  axial stiffness (pair)         {:.4e} N/m\n\n",
-                l.axial_stiffness_n_m
-            ));
-        }
+    s
+}
+
+/// `check`'s ball-bearing pair: the geometry, Hertz constants, tilt and cage, the preload.
+fn ball_pair_text(system: &RotorBearingSystem, pair: &PreloadedPair) -> String {
+    let mut s = String::new();
+    let b = pair.bearing();
+    let p = pair.preload();
+    let h = b.hertz_at(p.contact_angle_rad);
+    s.push_str("Bearing geometry (both bearings identical, back-to-back)\n");
+    s.push_str(&format!(
+        "  pitch diameter dm = R1 + R2    {:.4} mm\n",
+        b.pitch_diameter_m() * 1e3
+    ));
+    s.push_str(&format!(
+        "  outer race radius R2 in use    {:.4} mm\n",
+        b.outer_race_radius_m() * 1e3
+    ));
+    s.push_str(&format!(
+        "  A0 = 2RK − dB                  {:.4} mm\n",
+        b.a0_m() * 1e3
+    ));
+    s.push_str(&format!(
+        "  diametral clearance Pd         {:.3} µm\n",
+        b.diametral_clearance_m() * 1e6
+    ));
+    s.push_str(&format!(
+        "  free contact angle αf          {:.4}°\n",
+        b.free_contact_angle_rad().to_degrees()
+    ));
+    s.push_str(&format!(
+        "  interpretation                 {}\n",
+        interpretation_text(system)
+    ));
+    s.push_str(&format!(
+            "  Kn inner / outer / combined    {:.4e} / {:.4e} / {:.4e} N/m^1.5 (Hertz at α0; ellipticity {:.2} / {:.2})\n",
+            h.inner, h.outer, h.combined, h.inner_ellipticity, h.outer_ellipticity
+        ));
+    if b.kn_overridden() {
+        s.push_str(&format!(
+            "  Kn in use                      {:.4e} N/m^1.5 (bearing.kn_n_per_m1_5)\n",
+            b.kn()
+        ));
     }
+    s.push_str(&format!(
+            "  ring tilt                      {}\n  cage                           {} (ω_c/Ω = {:.4})\n\n",
+            if pair.tilt() { "yes (moment stiffness)" } else { "no (point bearings)" },
+            match pair.cage() { Cage::Fixed => "fixed", Cage::Rotating => "rotating" },
+            pair.cage_speed_ratio()
+        ));
+    s.push_str("Preload (each bearing)\n");
+    s.push_str(&format!(
+        "  axial force Fa0                {:.3} N\n",
+        p.force_n
+    ));
+    s.push_str(&format!(
+        "  axial approach z0              {:.4} µm (from the touching position)\n",
+        p.axial_approach_m * 1e6
+    ));
+    s.push_str(&format!(
+        "  contact angle α0               {:.4}°\n",
+        p.contact_angle_rad.to_degrees()
+    ));
+    s.push_str(&format!(
+        "  ball load Q0                   {:.3} N\n",
+        p.ball_load_n
+    ));
+    s.push_str(&format!(
+        "  ball deformation δ0            {:.4} µm\n",
+        p.deformation_m * 1e6
+    ));
+    let (inner, outer) = pair
+        .bearing()
+        .contact_ellipses_at(p.contact_angle_rad, p.ball_load_n);
+    s.push_str(&format!(
+            "  max contact pressure p0        {:.3} GPa inner, {:.3} GPa outer (limit {:.1} GPa, ISO 76)\n\n",
+            inner.max_pressure_pa / 1e9,
+            outer.max_pressure_pa / 1e9,
+            rotordyn::model::limits::MAX_CONTACT_PRESSURE_PA / 1e9
+        ));
+    s
+}
+
+/// `check`'s linear springs.
+fn linear_text(l: &LinearSupport) -> String {
+    let mut s = String::new();
+    s.push_str("Bearings: isotropic linear springs\n");
+    s.push_str(&format!(
+        "  radial stiffness (each)        {:.4e} N/m\n",
+        l.radial_stiffness_n_m
+    ));
+    s.push_str(&format!(
+        "  axial stiffness (pair)         {:.4e} N/m\n\n",
+        l.axial_stiffness_n_m
+    ));
+    s
+}
+
+/// `check`'s static state, matrices and reference frequencies.
+fn state_text(system: &RotorBearingSystem) -> String {
+    let mut s = String::new();
     let q = system.statics().displacement_m;
     s.push_str(&format!(
         "Static displacement q_s (µm)     [{}]\n\n",

@@ -5,23 +5,29 @@
 //! a rotordynamicist's questions about it. It has no I/O dependencies; the command-line tool
 //! (crate `rotordyn-cli`) is a thin layer over it.
 //!
-//! Three layers, each ignorant of the one above it:
-//! - [`model`] — the physics, immutable once built: rotor inertia ([`model::rotor`]), Hertz
-//!   point contact ([`model::hertz`]), one ball bearing ([`model::bearing`]), the preloaded
-//!   back-to-back pair ([`model::pair`]), excitation ([`model::excitation`]) and the assembled
-//!   system ([`model::system`]); the run state — spin, support frequency and phase — is a
-//!   [`model::drive::Drive`] held by the runners.
+//! Four layers, each ignorant of the ones above it, in their real order:
 //! - [`numerics`] — generic numerical tools over the [`numerics::SecondOrderSystem`] trait
-//!   (`M q̈ + D q̇ + f(q, t) = p(t)`): DOP853, shooting, periodic and quasi-periodic harmonic
+//!   (`M q̈ + D q̇ + f(q, t) = p(t)`): DOP853 and the one first-order form of the equations
+//!   ([`numerics::integrate::second_order`]), shooting, periodic and quasi-periodic harmonic
 //!   balance, pseudo-arclength continuation, stability, small dense linear algebra
 //!   ([`numerics::linalg`]), elliptic integrals.
+//! - [`model`] — the physics, immutable once built, on the numerics' linear algebra: rotor
+//!   inertia ([`model::rotor`]), the Hertz contact law, written once ([`model::hertz`]), one
+//!   ball bearing ([`model::bearing`]), the preloaded back-to-back pair ([`model::pair`]),
+//!   excitation ([`model::excitation`]) and the assembled system ([`model::system`]); the run
+//!   state — spin, support frequency and phase — is a [`model::drive::Drive`] held by the
+//!   runners.
 //! - [`analysis`] — the user's questions as studies, each one call with an options struct that
 //!   validates itself and a typed result: modes ([`analysis::modes::modes_study`]), Campbell
 //!   diagrams ([`analysis::campbell::campbell_study`]), time-domain sweeps
 //!   ([`analysis::sweep::run_sweep`]), harmonic-balance response curves with harmonic
-//!   convergence ([`analysis::frc::converge`]), quasi-periodic tori ([`analysis::torus`]),
-//!   resonances and orbits. Every long loop reports to one observer shape
-//!   ([`analysis::observe`]), which shows progress, checkpoints and stops it.
+//!   convergence ([`analysis::frc::converge`]) and quasi-periodic tori ([`analysis::torus`]),
+//!   both covered by one range-covering driver ([`analysis::curve`]), resonances and orbits.
+//!   Every long loop reports to one observer shape ([`analysis::observe`]), which shows
+//!   progress, checkpoints and stops it.
+//! - [`request`] — what a user asks of each analysis, with one table of bounds and one
+//!   `validate()` naming the field: the layer the command line and the Python bindings
+//!   translate into.
 //!
 //! Units are SI throughout (m, kg, s, N, rad). Generalised coordinates are
 //! `q = [x1, y1, x2, y2, z]`: the journal centres at bearing A (ζ = 0) and bearing B (ζ = l)

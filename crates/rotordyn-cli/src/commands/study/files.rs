@@ -139,68 +139,7 @@ pub fn finish(out: &Path, plan: &Plan, points: &[PointResult]) -> Result<serde_j
     crate::output::remove_output(&crate::output::temp_path(&out.join("study.csv")))?;
 
     let summaries: Vec<PointSummary> = points.iter().map(summarize).collect();
-    let mut ph: Vec<String> = vec!["study_index".into()];
-    ph.extend(plan.vary.iter().map(|v| v.key.clone()));
-    ph.extend(
-        [
-            "outcome",
-            "exit_code",
-            "rows",
-            "max_p2p",
-            "max_p2p_coordinate",
-            "max_p2p_omega_bar",
-            "max_p2p_curve",
-            "stability_rows",
-            "unstable_rows",
-            "stability_changes",
-            "stability_changes_omega_bar",
-            "events",
-            "natural_omega_bars",
-            "message",
-        ]
-        .map(String::from),
-    );
-    let prow: Vec<Vec<String>> = points
-        .iter()
-        .zip(&summaries)
-        .map(|(p, s)| {
-            let mut r: Vec<String> = vec![p.study_index.to_string()];
-            r.extend(plan.vary.iter().zip(&p.values).map(|(k, &v)| k.show(v)));
-            r.push(outcome_str(p.outcome).into());
-            r.push(p.exit_code.map_or(String::new(), |c| c.to_string()));
-            r.push(p.rows.len().to_string());
-            r.push(opt(s.max_p2p));
-            r.push(s.max_p2p_coordinate.clone().unwrap_or_default());
-            r.push(opt(s.max_p2p_omega_bar));
-            r.push(s.max_p2p_curve.clone().unwrap_or_default());
-            r.push(s.stability_rows.to_string());
-            r.push(s.unstable_rows.to_string());
-            r.push(s.stability_changes.len().to_string());
-            r.push(
-                s.stability_changes
-                    .iter()
-                    .map(|c| format!("{}@{}", c.kind, num(c.omega_bar)))
-                    .collect::<Vec<_>>()
-                    .join(";"),
-            );
-            r.push(
-                s.events
-                    .iter()
-                    .map(|e| format!("{}@{}", e.kind, num(e.omega_bar)))
-                    .collect::<Vec<_>>()
-                    .join(";"),
-            );
-            r.push(
-                s.natural_omega_bars
-                    .iter()
-                    .map(|w| num(*w))
-                    .collect::<Vec<_>>()
-                    .join(";"),
-            );
-            r.push(p.message.clone());
-            r
-        })
-        .collect();
+    let (ph, prow) = points_table(plan, &points, &summaries);
     let phr: Vec<&str> = ph.iter().map(String::as_str).collect();
     write_atomic(
         &out.join("study_points.csv"),
@@ -257,6 +196,77 @@ pub fn finish(out: &Path, plan: &Plan, points: &[PointResult]) -> Result<serde_j
         serde_json::to_string_pretty(&meta)?.as_bytes(),
     )?;
     Ok(meta)
+}
+
+/// `study_points.csv`: one row per point with its varied values, outcome and summary.
+fn points_table(
+    plan: &Plan,
+    points: &[PointResult],
+    summaries: &[PointSummary],
+) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut ph: Vec<String> = vec!["study_index".into()];
+    ph.extend(plan.vary.iter().map(|v| v.key.clone()));
+    ph.extend(
+        [
+            "outcome",
+            "exit_code",
+            "rows",
+            "max_p2p",
+            "max_p2p_coordinate",
+            "max_p2p_omega_bar",
+            "max_p2p_curve",
+            "stability_rows",
+            "unstable_rows",
+            "stability_changes",
+            "stability_changes_omega_bar",
+            "events",
+            "natural_omega_bars",
+            "message",
+        ]
+        .map(String::from),
+    );
+    let prow: Vec<Vec<String>> = points
+        .iter()
+        .zip(summaries)
+        .map(|(p, s)| {
+            let mut r: Vec<String> = vec![p.study_index.to_string()];
+            r.extend(plan.vary.iter().zip(&p.values).map(|(k, &v)| k.show(v)));
+            r.push(outcome_str(p.outcome).into());
+            r.push(p.exit_code.map_or(String::new(), |c| c.to_string()));
+            r.push(p.rows.len().to_string());
+            r.push(opt(s.max_p2p));
+            r.push(s.max_p2p_coordinate.clone().unwrap_or_default());
+            r.push(opt(s.max_p2p_omega_bar));
+            r.push(s.max_p2p_curve.clone().unwrap_or_default());
+            r.push(s.stability_rows.to_string());
+            r.push(s.unstable_rows.to_string());
+            r.push(s.stability_changes.len().to_string());
+            r.push(
+                s.stability_changes
+                    .iter()
+                    .map(|c| format!("{}@{}", c.kind, num(c.omega_bar)))
+                    .collect::<Vec<_>>()
+                    .join(";"),
+            );
+            r.push(
+                s.events
+                    .iter()
+                    .map(|e| format!("{}@{}", e.kind, num(e.omega_bar)))
+                    .collect::<Vec<_>>()
+                    .join(";"),
+            );
+            r.push(
+                s.natural_omega_bars
+                    .iter()
+                    .map(|w| num(*w))
+                    .collect::<Vec<_>>()
+                    .join(";"),
+            );
+            r.push(p.message.clone());
+            r
+        })
+        .collect();
+    (ph, prow)
 }
 
 /// The varied values of point `index` of the canonical order (last key fastest).

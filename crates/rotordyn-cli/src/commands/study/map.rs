@@ -86,26 +86,8 @@ impl HeatMap {
         let sx: Vec<f64> = ox.iter().map(|&i| self.xs[i]).collect();
         let sy: Vec<f64> = oy.iter().map(|&i| self.ys[i]).collect();
         let (ex, ey) = (edges(&sx), edges(&sy));
-        // colour scale: logarithmic when the values span more than a decade
-        let finite: Vec<f64> = self
-            .values
-            .iter()
-            .flatten()
-            .flatten()
-            .copied()
-            .filter(|v| v.is_finite())
-            .collect();
-        let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let log = lo > 0.0 && hi / lo > 10.0;
+        let (log, tlo, thi) = self.colour_range();
         let tf = |v: f64| if log { v.log10() } else { v };
-        let (tlo, thi) = if finite.is_empty() {
-            (0.0, 1.0)
-        } else if tf(hi) > tf(lo) {
-            (tf(lo), tf(hi))
-        } else {
-            (tf(lo) - 0.5, tf(lo) + 0.5)
-        };
         let scale = |v: f64| (tf(v) - tlo) / (thi - tlo);
 
         let mut chart = ChartBuilder::on(&main)
@@ -163,28 +145,7 @@ impl HeatMap {
                 }
             }
         }
-        // the stability boundary: an edge between neighbours with different verdicts
-        let verdict = |py: usize, px: usize| self.stable[oy[py]][ox[px]];
-        let mut segments: Vec<[(f64, f64); 2]> = Vec::new();
-        for py in 0..sy.len() {
-            for px in 0..sx.len() {
-                let here = verdict(py, px);
-                if px + 1 < sx.len() {
-                    if let (Some(a), Some(b)) = (here, verdict(py, px + 1)) {
-                        if a != b {
-                            segments.push([(ex[px + 1], ey[py]), (ex[px + 1], ey[py + 1])]);
-                        }
-                    }
-                }
-                if py + 1 < sy.len() {
-                    if let (Some(a), Some(b)) = (here, verdict(py + 1, px)) {
-                        if a != b {
-                            segments.push([(ex[px], ey[py + 1]), (ex[px + 1], ey[py + 1])]);
-                        }
-                    }
-                }
-            }
-        }
+        let segments = self.boundary(&ox, &oy, &ex, &ey);
         chart
             .draw_series(
                 segments
@@ -203,8 +164,76 @@ impl HeatMap {
             .draw()
             .map_err(e)?;
 
+        self.draw_colour_bar(&bar, log, (tlo, thi))
+    }
+
+    /// The colour scale: `(logarithmic, lo, hi)` of the finite values, logarithmic when they
+    /// are positive and span more than a decade (lo and hi then in log10); a unit range when
+    /// there is none or all are equal.
+    fn colour_range(&self) -> (bool, f64, f64) {
+        let finite: Vec<f64> = self
+            .values
+            .iter()
+            .flatten()
+            .flatten()
+            .copied()
+            .filter(|v| v.is_finite())
+            .collect();
+        let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let log = lo > 0.0 && hi / lo > 10.0;
+        let tf = |v: f64| if log { v.log10() } else { v };
+        let (tlo, thi) = if finite.is_empty() {
+            (0.0, 1.0)
+        } else if tf(hi) > tf(lo) {
+            (tf(lo), tf(hi))
+        } else {
+            (tf(lo) - 0.5, tf(lo) + 0.5)
+        };
+        (log, tlo, thi)
+    }
+
+    /// The stability boundary: an edge between neighbouring cells (in the sorted orders `ox`,
+    /// `oy`, cell edges `ex`, `ey`) whose verdicts differ.
+    fn boundary(&self, ox: &[usize], oy: &[usize], ex: &[f64], ey: &[f64]) -> Vec<[(f64, f64); 2]> {
+        let verdict = |py: usize, px: usize| self.stable[oy[py]][ox[px]];
+        let (nx, ny) = (ox.len(), oy.len());
+        let mut segments: Vec<[(f64, f64); 2]> = Vec::new();
+        for py in 0..ny {
+            for px in 0..nx {
+                let here = verdict(py, px);
+                if px + 1 < nx {
+                    if let (Some(a), Some(b)) = (here, verdict(py, px + 1)) {
+                        if a != b {
+                            segments.push([(ex[px + 1], ey[py]), (ex[px + 1], ey[py + 1])]);
+                        }
+                    }
+                }
+                if py + 1 < ny {
+                    if let (Some(a), Some(b)) = (here, verdict(py + 1, px)) {
+                        if a != b {
+                            segments.push([(ex[px], ey[py + 1]), (ex[px + 1], ey[py + 1])]);
+                        }
+                    }
+                }
+            }
+        }
+        segments
+    }
+
+    /// The colour bar over `(lo, hi)` (log10 of the values when `log`).
+    fn draw_colour_bar<DB: DrawingBackend>(
+        &self,
+        bar: &DrawingArea<DB, Shift>,
+        log: bool,
+        (tlo, thi): (f64, f64),
+    ) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let e = |x: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("map: {x:?}");
         // the colour bar
-        let mut cb = ChartBuilder::on(&bar)
+        let mut cb = ChartBuilder::on(bar)
             .margin_top(44)
             .margin_bottom(57)
             .margin_right(8)

@@ -251,42 +251,13 @@ pub fn grid_size(what: &str, keys: &[(&str, usize)]) -> Result<usize, ConfigErro
 }
 
 // ---------------------------------------------------------------------------------------------
-// Command-line options: clap value parsers, so that a bad value is a usage error (exit 2) that
-// names the flag, before anything runs.
-
-fn parse_real(s: &str) -> Result<f64, String> {
-    s.trim()
-        .parse::<f64>()
-        .map_err(|_| format!("`{s}` is not a number"))
-}
-
-fn in_range(s: &str, range: Range) -> Result<f64, String> {
-    let v = parse_real(s)?;
-    if range.contains(v) {
-        Ok(v)
-    } else {
-        Err(format!("must be a finite number in {}", range.describe()))
-    }
-}
+// The global `--threads` flag, the one option no request covers: a clap value parser, so that
+// a bad value is a usage error (exit 2) that names the flag. The analyses' options are checked
+// by their requests (`rotordyn::request`).
 
 /// Admissible ω̄ of a sweep or an orbit: below 1e-3 one window of the support period lasts
 /// thousands of periods of the rotor's modes.
 pub use rotordyn::request::sweep::OMEGA_BAR;
-
-/// ω̄ (or Ω̄ for a spin sweep) of a frequency range: [1e-3, 1000].
-pub fn omega_bar(s: &str) -> Result<f64, String> {
-    in_range(s, OMEGA_BAR)
-}
-
-/// A spin Ω̄ of the Campbell diagram: [0, 100].
-pub fn spin_bar(s: &str) -> Result<f64, String> {
-    in_range(s, Range::closed(0.0, 100.0))
-}
-
-/// A relative tolerance: (0, 0.1].
-pub fn tolerance(s: &str) -> Result<f64, String> {
-    in_range(s, Range::above(0.0, 0.1))
-}
 
 /// An integer count in `[LO, HI]`.
 pub fn count<const LO: i64, const HI: i64>(s: &str) -> Result<i64, String> {
@@ -304,55 +275,6 @@ pub fn count<const LO: i64, const HI: i64>(s: &str) -> Result<i64, String> {
 /// An integer count in `[LO, HI]`, as `usize`.
 pub fn ucount<const LO: i64, const HI: i64>(s: &str) -> Result<usize, String> {
     count::<LO, HI>(s).map(|v| v as usize)
-}
-
-/// Parses `--lock-ratio` as `p/q` or a decimal (turned into the nearest fraction with q ≤ 12).
-pub fn parse_ratio(s: &str) -> Result<(u32, u32), ConfigError> {
-    let bad = || {
-        ConfigError(format!(
-            "--lock-ratio: expected a positive ratio such as 2, 3/2 or 0.5, got `{s}`"
-        ))
-    };
-    let (p, q) = if let Some((a, b)) = s.split_once('/') {
-        (
-            a.trim().parse::<u32>().map_err(|_| bad())?,
-            b.trim().parse::<u32>().map_err(|_| bad())?,
-        )
-    } else {
-        let r: f64 = s.trim().parse().map_err(|_| bad())?;
-        if !(r.is_finite() && r > 0.0) {
-            return Err(bad());
-        }
-        let (mut best, mut err) = ((1u32, 1u32), f64::INFINITY);
-        for q in 1..=12u32 {
-            let p = (r * q as f64).round().max(1.0) as u32;
-            let e = (p as f64 / q as f64 - r).abs();
-            if e < err - 1e-12 {
-                best = (p, q);
-                err = e;
-            }
-        }
-        if err > 1e-9 * r {
-            return Err(ConfigError(format!(
-                "--lock-ratio: {r} is not a ratio of small integers; give it as p/q (nearest: {}/{})",
-                best.0, best.1
-            )));
-        }
-        best
-    };
-    if p == 0 || q == 0 {
-        return Err(bad());
-    }
-    let g = gcd(p, q);
-    Ok((p / g, q / g))
-}
-
-fn gcd(a: u32, b: u32) -> u32 {
-    if b == 0 {
-        a
-    } else {
-        gcd(b, a % b)
-    }
 }
 
 #[cfg(test)]
@@ -403,6 +325,5 @@ mod tests {
             count::<1, 5>("0"),
             Err("must be an integer in [1, 5]".into())
         );
-        assert!(tolerance("nan").is_err() && tolerance("-1").is_err());
     }
 }

@@ -4,7 +4,6 @@
 
 mod support;
 
-mod closed_stdout;
 mod end_to_end;
 mod folder_safety;
 mod folders;

@@ -219,6 +219,15 @@ impl SweepConfig {
         }
     }
 
+    /// How a message shows a request's `field`: by its configuration key when the request
+    /// left it to `[sweep]` (`given` is false), otherwise as the front end names it.
+    pub fn shown(field: &str, given: bool, name: &dyn Fn(&str) -> String) -> String {
+        match Self::key_of(field) {
+            Some(key) if !given => key.to_string(),
+            _ => name(field),
+        }
+    }
+
     /// The engine's steady-state options with the displacement bound `displacement_bound_z0 ·
     /// z0` (`z0`: the reference length, m), checked by [`SteadyOptions::validate`]; the error
     /// names the TOML key.

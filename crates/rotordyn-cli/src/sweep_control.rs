@@ -134,12 +134,9 @@ pub fn plan(
         "points" => req.points.is_some(),
         _ => true,
     };
-    let grid = req.grid(&cfg.defaults(), s.omega1()).map_err(|e| {
-        field_error(&e, |f| match SweepConfig::key_of(f) {
-            Some(key) if !given(f) => key.to_string(),
-            _ => name(f),
-        })
-    })?;
+    let grid = req
+        .grid(&cfg.defaults(), s.omega1())
+        .map_err(|e| field_error(&e, |f| SweepConfig::shown(f, given(f), name)))?;
     Ok(SweepOptions {
         omegas_rad_s: grid.omegas_rad_s,
         directions: grid.directions,

@@ -50,9 +50,6 @@ const fn int(key: &'static str, lo: i64, hi: i64, why: &'static str) -> Rule {
     }
 }
 
-/// Largest harmonic count of the harmonic-balance solver (`--harmonics`, `--max-harmonics`).
-pub use rotordyn::request::frc::MAX_HARMONICS;
-
 /// The rules, section by section. Limits are physical (a rotor between a watch and a turbine
 /// generator) or numerical (where the methods work); the physical validity of the bearing
 /// (Hertz range, balls on the pitch circle, groove conformity) is checked by the engine, with

@@ -85,12 +85,12 @@ pub fn options_named(
 /// A request's error in `rotordyn frc`: a field the request left to `[sweep]` by its key, the
 /// others by `name`.
 pub fn frc_error(req: &FrcRequest, e: &FieldError, name: &dyn Fn(&str) -> String) -> ConfigError {
-    field_error(e, |f| match (f, req.omega_from, req.omega_to) {
-        ("omega_from", None, _) | ("omega_to", _, None) => {
-            SweepConfig::key_of(f).unwrap_or(f).to_string()
-        }
-        _ => name(f),
-    })
+    let given = |f: &str| match f {
+        "omega_from" => req.omega_from.is_some(),
+        "omega_to" => req.omega_to.is_some(),
+        _ => true,
+    };
+    field_error(e, |f| SweepConfig::shown(f, given(f), name))
 }
 
 pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {

@@ -120,8 +120,8 @@ fn print_table(s: &RotorBearingSystem, omega_bar: f64, d: &OrbitData) {
 ///
 /// The request's error, naming the flag.
 pub fn orbit_flags(args: &OrbitArgs) -> Result<(usize, Option<(f64, usize)>), ConfigError> {
+    // the request was validated before the command ran (`cli::check_options`)
     let req = args.request();
-    req.validate().map_err(|e| flag_error("orbit", &e))?;
     let journal = req.journal_index().map_err(|e| flag_error("orbit", &e))?;
     Ok((journal, req.approach()))
 }

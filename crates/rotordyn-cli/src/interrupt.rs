@@ -21,7 +21,7 @@ pub fn install() {
         if STOPPABLE.load(Ordering::SeqCst) && !STOP.swap(true, Ordering::SeqCst) {
             eprintln!("\ninterrupted: finishing the points in progress (again to quit at once)");
         } else {
-            crate::output::exit_now(EXIT_INTERRUPTED as i32);
+            rotordyn_io::output::exit_now(EXIT_INTERRUPTED as i32);
         }
     });
     if let Err(e) = result {

@@ -1,27 +1,15 @@
-//! The `rotordyn` command-line tool as a library: configuration loading, `--set` overrides and
-//! validation, the commands, and the tables and JSON summaries they write. The binary
-//! (`src/main.rs`) is [`main_entry`]; the Python bindings (`crates/rotordyn-py`) reuse the rest.
+//! The `rotordyn` command-line tool as a library: the command line (clap), the commands, and
+//! what a process owns (signals, a closed pipe, the parent's death). The binary
+//! (`src/main.rs`) is [`main_entry`]. The configuration, the tables, summaries and files are
+//! `rotordyn-io`'s, shared with the Python bindings; the analyses are the engine's
+//! (`rotordyn`).
 
-pub mod artefacts;
-pub mod checkpoint;
 pub mod cli;
 pub mod commands;
-pub mod config;
-pub mod context;
-pub mod digest;
-pub mod error;
-pub mod folder;
 pub mod interrupt;
-pub mod output;
 pub mod parent_watch;
 pub mod pipe;
-pub mod plot;
-pub mod progress;
-pub mod summary;
 pub mod sweep_control;
-pub mod table;
-pub mod validate;
-pub mod wording;
 
 use clap::Parser;
 use std::process::ExitCode;
@@ -30,11 +18,11 @@ use std::process::ExitCode;
 ///
 /// # Errors
 ///
-/// The command's error; a [`error::ConfigError`] in its chain is the user's (exit code 2).
+/// The command's error; a [`rotordyn_io::error::ConfigError`] in its chain is the user's (exit code 2).
 pub fn run(cli: cli::Cli) -> anyhow::Result<()> {
     interrupt::install();
-    let result = commands::run(cli);
-    if let Err(e) = output::finish_run(result.is_ok()) {
+    let result = commands::run(&cli.global, cli.command.as_ref(), &cli::Cli::app());
+    if let Err(e) = rotordyn_io::output::finish_run(result.is_ok()) {
         eprintln!("error: {e:#}");
     }
     result
@@ -52,7 +40,9 @@ pub fn main_entry() -> ExitCode {
         Err(e) => {
             // `{:#}` prints the chain without the backtrace that RUST_BACKTRACE=1 would add.
             eprintln!("error: {e:#}");
-            if e.downcast_ref::<error::ConfigError>().is_some() {
+            if e.downcast_ref::<rotordyn_io::error::ConfigError>()
+                .is_some()
+            {
                 ExitCode::from(2)
             } else if e.downcast_ref::<interrupt::Interrupted>().is_some() {
                 ExitCode::from(interrupt::EXIT_INTERRUPTED)

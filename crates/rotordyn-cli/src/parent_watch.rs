@@ -19,6 +19,6 @@ pub fn install() {
         let mut stdin = std::io::stdin();
         // end of file or an error: the parent is gone
         while matches!(stdin.read(&mut sink), Ok(n) if n > 0) {}
-        crate::output::exit_now(crate::interrupt::EXIT_INTERRUPTED as i32);
+        rotordyn_io::output::exit_now(crate::interrupt::EXIT_INTERRUPTED as i32);
     });
 }

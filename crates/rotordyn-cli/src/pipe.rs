@@ -25,7 +25,7 @@ pub fn install() {
             .or_else(|| info.payload().downcast_ref::<&str>().copied())
             .unwrap_or("");
         if is_closed_stream(message) {
-            crate::output::exit_now(EXIT_BROKEN_PIPE);
+            rotordyn_io::output::exit_now(EXIT_BROKEN_PIPE);
         }
         previous(info);
     }));

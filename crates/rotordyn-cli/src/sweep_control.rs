@@ -2,27 +2,26 @@
 //! check): what it computes from the flags and the configuration, where it may stop and
 //! resume, what a resumed run must match, its exit status and its regime warning.
 
-use crate::artefacts::sweep::{write_run, RunInfo, SweepRun, SweepWriter, HEADER};
-use crate::cli::{field_error, flag, Cli};
-use crate::config::SweepConfig;
-use crate::context::Context as RunContext;
-use crate::error::ConfigError;
+use crate::cli::run::{flag, Global};
 use anyhow::Result;
 use rotordyn::analysis::modes::modal_analysis;
 use rotordyn::analysis::observe::{Flow, Progress, StopOn};
 use rotordyn::analysis::steady::{Outcome, RunState};
 use rotordyn::analysis::sweep::{run_sweep, PointDone, SweepOptions, SweepPoint};
 use rotordyn::request::sweep::SweepRequest;
+use rotordyn_io::artefacts::sweep::{write_run, RunInfo, SweepRun, SweepWriter, HEADER};
+use rotordyn_io::context::Context as RunContext;
+use rotordyn_io::error::ConfigError;
 use serde_json::json;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 /// Files of an interrupted sweep that `--resume` reads: kept when the folder is reused.
-pub const RESUME_KEEP: &[&str] = &[crate::checkpoint::STATE_FILE];
+pub const RESUME_KEEP: &[&str] = &[rotordyn_io::checkpoint::STATE_FILE];
 
 /// `--resume` needs an interrupted sweep in `out`.
 pub fn resume_precheck(out: &Path) -> Result<()> {
-    match crate::output::previous_run(out, "sweep") {
+    match rotordyn_io::output::previous_run(out, "sweep") {
         Some(false) => {}
         Some(true) => {
             return Err(ConfigError(format!(
@@ -116,47 +115,17 @@ pub fn fingerprint(ctx: &RunContext, plan: &SweepOptions) -> serde_json::Value {
     })
 }
 
-/// What a sweep computes, from the request, falling back on the `[sweep]` configuration: the
-/// engine's options, both directions in parallel and nothing resumed (the runners set those).
-/// `name` shows a field of the request the user gave (a flag, a keyword); a field the request
-/// left to the configuration is shown by its key.
-pub fn plan(
-    ctx: &RunContext,
-    req: &SweepRequest,
-    name: &dyn Fn(&str) -> String,
-) -> Result<SweepOptions> {
-    let cfg = &ctx.loaded.config.sweep;
-    let s = &ctx.system;
-    let opts = cfg.steady_options(s.reference_length_m())?;
-    let given = |f: &str| match f {
-        "omega_from" => req.omega_from.is_some(),
-        "omega_to" => req.omega_to.is_some(),
-        "points" => req.points.is_some(),
-        _ => true,
-    };
-    let grid = req
-        .grid(&cfg.defaults(), s.omega1())
-        .map_err(|e| field_error(&e, |f| SweepConfig::shown(f, given(f), name)))?;
-    Ok(SweepOptions {
-        omegas_rad_s: grid.omegas_rad_s,
-        directions: grid.directions,
-        start: grid.start,
-        steady: opts,
-        parallel: true,
-        resume: Vec::new(),
-    })
-}
-
-/// [`plan`] for subcommand `sub` of the command line: fields by their flags.
-pub fn plan_for(ctx: &RunContext, req: &SweepRequest, sub: &'static str) -> Result<SweepOptions> {
-    plan(ctx, req, &|f| flag(sub, f))
+/// The sweep of a request ([`rotordyn_io::plan::sweep`]) for a command with options `A`: fields
+/// by their flags.
+pub fn plan_for<A: clap::Args>(ctx: &RunContext, req: &SweepRequest) -> Result<SweepOptions> {
+    rotordyn_io::plan::sweep(ctx, req, &|f| flag::<A>(f))
 }
 
 /// Runs the plan, streaming `sweep.csv` into `out` and writing `sweep.json` and the plots of
 /// `coords`; a progress bar shows on a terminal unless `--quiet`.
 pub fn execute(
     ctx: &RunContext,
-    cli: &Cli,
+    cli: &Global,
     plan: &SweepOptions,
     coords: &[usize],
     linear_y: bool,
@@ -171,7 +140,7 @@ pub fn execute(
 /// the run is `complete` and how many `rows` it has, and a complete run drops its checkpoint.
 pub fn execute_with(
     ctx: &RunContext,
-    cli: &Cli,
+    cli: &Global,
     plan: &SweepOptions,
     coords: &[usize],
     linear_y: bool,
@@ -183,7 +152,7 @@ pub fn execute_with(
     let threads = cli.threads();
     let fp = fingerprint(ctx, plan);
     let (restored, resume) = if control.resume {
-        crate::checkpoint::read(out, &fp, RunState::rest(s))?
+        rotordyn_io::checkpoint::read(out, &fp, RunState::rest(s))?
     } else {
         (Vec::new(), Vec::new())
     };

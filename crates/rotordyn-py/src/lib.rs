@@ -1,10 +1,12 @@
 //! Python bindings of rotordyn: the module `rotordyn._rotordyn`, re-exported by the Python
 //! package `rotordyn` (`python/rotordyn/__init__.py`).
 //!
-//! A thin layer over the command-line tool's library (`rotordyn-cli`): the same configuration
-//! loading (embedded default, a TOML file laid over it, `--set` overrides), the same validation,
-//! the same engine calls and the same tables and JSON summaries as the CSV and JSON files, so
-//! that `pandas.DataFrame(system.sweep(...))` is `sweep.csv`. The GIL is released around every
+//! A thin layer over the engine (`rotordyn`: its requests validate every keyword argument,
+//! named by the same field names as the CLI's flags) and over `rotordyn-io`, which the
+//! command-line tool uses too: the same configuration loading (embedded default, a TOML file
+//! laid over it, `--set` overrides), the same validation, the same plans of the analyses and the
+//! same tables and JSON summaries as the CSV and JSON files, so that
+//! `pandas.DataFrame(system.sweep(...))` is `sweep.csv`. The GIL is released around every
 //! computation ([`Python::detach`]); an observer takes it back briefly after every point to let
 //! Ctrl-C stop the call (`Interrupt`).
 
@@ -20,16 +22,15 @@ use rotordyn::request::frc::FrcRequest;
 use rotordyn::request::limits::{self, FieldBound, FieldError};
 use rotordyn::request::orbit::OrbitRequest;
 use rotordyn::request::sweep::{Directions, SweepRequest};
-use rotordyn_cli::artefacts::{
+use rotordyn_io::artefacts::{
     frc as frc_files, orbit as orbit_files, sweep as sweep_files, torus as torus_files,
 };
-use rotordyn_cli::cli::{threads_or_all, Cli, Command};
-use rotordyn_cli::commands::{self, frc, frc_qp};
-use rotordyn_cli::context::{self, Context};
-use rotordyn_cli::error;
-use rotordyn_cli::sweep_control;
-use rotordyn_cli::table::{Table, Values};
-use rotordyn_cli::validate;
+use rotordyn_io::context::{self, Context};
+use rotordyn_io::error;
+use rotordyn_io::plan::{self, threads_or_all};
+use rotordyn_io::table::{Table, Values};
+use rotordyn_io::validate;
+use rotordyn_io::wording;
 use std::cell::{Cell, RefCell};
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -51,12 +52,11 @@ create_exception!(
      of the range uncovered without allow_partial=True, or an orbit that cannot be recorded)."
 );
 
-/// A CLI error as a Python exception: a [`error::ConfigError`] anywhere in the chain is the
-/// user's ([`ConfigError`]), anything else a [`RotordynError`]. The requests' errors name the
-/// keyword already (the field's name); `flags` renames the command-line flags that the
-/// engine's errors of the continuation still name in the CLI's words (`wording.rs`).
-fn to_py_err(e: anyhow::Error, flags: &[(&str, &str)]) -> PyErr {
-    let message = rename_flags(&format!("{e:#}"), flags);
+/// An error as a Python exception: a [`error::ConfigError`] anywhere in the chain is the
+/// user's ([`ConfigError`]), anything else a [`RotordynError`]. Every message names a keyword
+/// argument by its own name (the request's field, [`keyword`]).
+fn to_py_err(e: anyhow::Error) -> PyErr {
+    let message = format!("{e:#}");
     if e.downcast_ref::<error::ConfigError>().is_some() {
         ConfigError::new_err(message)
     } else {
@@ -64,26 +64,9 @@ fn to_py_err(e: anyhow::Error, flags: &[(&str, &str)]) -> PyErr {
     }
 }
 
-/// Replaces every `--flag` (a whole flag: not followed by a letter, digit or `-`) by its name.
-fn rename_flags(message: &str, flags: &[(&str, &str)]) -> String {
-    let mut out = message.to_string();
-    for (flag, name) in flags {
-        let mut result = String::with_capacity(out.len());
-        let mut rest = out.as_str();
-        while let Some(i) = rest.find(flag) {
-            let after = &rest[i + flag.len()..];
-            let whole = !after
-                .chars()
-                .next()
-                .is_some_and(|c| c.is_alphanumeric() || c == '-');
-            result.push_str(&rest[..i]);
-            result.push_str(if whole { name } else { flag });
-            rest = after;
-        }
-        result.push_str(rest);
-        out = result;
-    }
-    out
+/// How the bindings name a request's field: by the keyword argument, the field's own name.
+fn keyword(field: &str) -> String {
+    field.to_string()
 }
 
 fn config_err(message: impl Into<String>) -> PyErr {
@@ -277,24 +260,6 @@ fn result_dict<'py>(
     Ok(result)
 }
 
-/// The global command line the CLI's functions read (`--config`, `--set`, `--threads`, quiet).
-fn base_cli(config: Option<PathBuf>, set: Vec<String>, threads: Option<usize>) -> Cli {
-    Cli {
-        config,
-        set,
-        out: PathBuf::from("rotordyn-out"),
-        format: rotordyn_cli::output::Format::Json,
-        quiet: true,
-        wait: false,
-        threads,
-        command: None,
-    }
-}
-
-/// The flags that the engine's errors of the continuation name in the CLI's words
-/// (`rotordyn_cli::wording`), and the keywords of `System.frc` that stand for them.
-const FRC_FLAGS: &[(&str, &str)] = &[("--lock-ratio", "lock_ratio"), ("--harmonics", "harmonics")];
-
 /// An observer that lets Ctrl-C through a long computation: after every item (a sweep point,
 /// an FRC point, a torus point or its stability, a recomputed steady state) it briefly takes
 /// the GIL and runs Python's signal handlers; when one raises (`KeyboardInterrupt` for SIGINT)
@@ -383,7 +348,7 @@ fn threads_arg(threads: Option<i64>) -> PyResult<Option<usize>> {
 
 /// A request's error as a Python `ConfigError`, each field by its keyword (the same name).
 fn request_err(e: &FieldError) -> PyErr {
-    config_err(e.render(|f| f.to_string()))
+    config_err(e.render(keyword))
 }
 
 /// A count keyword argument as `usize`; a negative one fails as the request's bound of `field`
@@ -477,16 +442,6 @@ fn sweep_points(
 #[pyclass(module = "rotordyn", frozen)]
 struct System {
     ctx: Context,
-    config: Option<PathBuf>,
-    set: Vec<String>,
-}
-
-impl System {
-    fn cli(&self, threads: Option<usize>, command: Option<Command>) -> Cli {
-        let mut cli = base_cli(self.config.clone(), self.set.clone(), threads);
-        cli.command = command;
-        cli
-    }
 }
 
 #[pymethods]
@@ -516,11 +471,10 @@ impl System {
                 set.push(format!("{key}={}", to_toml(&key, &v)?));
             }
         }
-        let cli = base_cli(config.clone(), set.clone(), None);
         let ctx = py
-            .detach(|| context::setup(&cli))
-            .map_err(|e| to_py_err(e, &[]))?;
-        let system = System { ctx, config, set };
+            .detach(|| context::setup(config.as_deref(), &set, true))
+            .map_err(to_py_err)?;
+        let system = System { ctx };
         for w in context::regime_warnings(&system.ctx.system) {
             let message = CString::new(w).unwrap_or_default();
             PyErr::warn(py, &py.get_type::<PyUserWarning>(), &message, 1)?;
@@ -538,7 +492,7 @@ impl System {
         let v = py
             .detach(|| {
                 rotordyn::analysis::modes::modal_analysis(s, s.spin(), None).map(|modes| {
-                    rotordyn_cli::summary::summary_json(
+                    rotordyn_io::summary::summary_json(
                         s,
                         &modes,
                         &self.ctx.loaded.source,
@@ -589,7 +543,7 @@ impl System {
         let ctx = &self.ctx;
         let mut interrupt = Interrupt::default();
         let done = py.detach(|| -> anyhow::Result<_> {
-            let plan = sweep_control::plan(ctx, &req, &|f| f.to_string())?;
+            let plan = plan::sweep(ctx, &req, &keyword)?;
             let s = &ctx.system;
             let (points, wall) = sweep_points(ctx, &plan, threads, &mut interrupt)?;
             let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
@@ -605,7 +559,7 @@ impl System {
                 meta,
             ))
         });
-        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, &[])))?;
+        let (table, meta) = interrupt.check(done.map_err(to_py_err))?;
         finished(py)?;
         result_dict(py, &table, meta)
     }
@@ -634,19 +588,18 @@ impl System {
     ) -> PyResult<Bound<'py, PyAny>> {
         let req = sweep_request(omega_bars, omega_from, omega_to, points, direction, start)?;
         let threads = threads_arg(threads)?;
-        let cli = self.cli(threads, None);
         let threads = threads_or_all(threads);
         let ctx = &self.ctx;
         let mut interrupt = Interrupt::default();
         let done = py.detach(|| -> anyhow::Result<_> {
-            let plan = sweep_control::plan(ctx, &req, &|f| f.to_string())?;
+            let plan = plan::sweep(ctx, &req, &keyword)?;
             let s = &ctx.system;
             let (points, _) = sweep_points(ctx, &plan, threads, &mut interrupt)?;
             if interrupt.raised() {
                 return Ok(serde_json::Value::Null);
             }
             let modes = rotordyn::analysis::modes::modal_analysis(s, s.spin(), None)?;
-            let opts = commands::study_options(&cli, plan.steady);
+            let opts = plan::resonance_study(threads, plan.steady);
             let st = rotordyn::analysis::resonance::study(
                 s,
                 &points,
@@ -655,12 +608,12 @@ impl System {
                 &mut interrupt,
             )
             .map_err(|e| error::ConfigError(e.to_string()))?;
-            Ok(rotordyn_cli::artefacts::resonances::study_json(
+            Ok(rotordyn_io::artefacts::resonances::study_json(
                 &st,
                 s.reference_length_m(),
             ))
         });
-        let v = interrupt.check(done.map_err(|e| to_py_err(e, &[])))?;
+        let v = interrupt.check(done.map_err(to_py_err))?;
         finished(py)?;
         json_to_py(py, &v)
     }
@@ -742,7 +695,7 @@ impl System {
         } else {
             py.detach(|| frc_hbm(ctx, &req, &mut interrupt))
         };
-        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, FRC_FLAGS)))?;
+        let (table, meta) = interrupt.check(done.map_err(to_py_err))?;
         finished(py)?;
         result_dict(py, &table, meta)
     }
@@ -784,7 +737,7 @@ impl System {
             .config
             .sweep
             .steady_options(s.reference_length_m())
-            .map_err(|e| to_py_err(e.into(), &[]))?;
+            .map_err(|e| to_py_err(e.into()))?;
         let mut interrupt = Interrupt::default();
         // a `&mut` crosses into the detached closure (an `Interrupt` is `Send`, not `Sync`)
         let it = &mut interrupt;
@@ -808,7 +761,7 @@ impl System {
             )?;
             Ok((orbit_files::table(s, &d), orbit_files::info(s, &d, &[])))
         });
-        let (table, meta) = interrupt.check(done.map_err(|e| to_py_err(e, &[])))?;
+        let (table, meta) = interrupt.check(done.map_err(to_py_err))?;
         finished(py)?;
         result_dict(py, &table, meta)
     }
@@ -852,11 +805,11 @@ fn frc_hbm(
     interrupt: &mut Interrupt,
 ) -> anyhow::Result<(Table, serde_json::Value)> {
     let s = &ctx.system;
-    let (sweep, mut opts) = frc::options_named(ctx, args, &|f| f.to_string())?;
+    let (sweep, mut opts) = plan::frc(ctx, args, &keyword)?;
     let clock = Instant::now();
     let curve = match args.harmonic_tolerance {
         None => rotordyn::analysis::frc::continue_frc_observed(s, sweep, &opts, interrupt)
-            .map_err(rotordyn_cli::wording::frc_error)?,
+            .map_err(|e| wording::frc_error(e, &keyword))?,
         Some(tolerance) => {
             let convergence = rotordyn::analysis::frc::HarmonicConvergence {
                 tolerance,
@@ -864,7 +817,7 @@ fn frc_hbm(
                 increment: 4,
             };
             let done = rotordyn::analysis::frc::converge(s, sweep, &opts, &convergence, interrupt)
-                .map_err(rotordyn_cli::wording::frc_error)?;
+                .map_err(|e| wording::frc_error(e, &keyword))?;
             opts.harmonics = done.harmonics;
             done.frc
         }
@@ -893,13 +846,13 @@ fn frc_torus(
 ) -> anyhow::Result<(Table, serde_json::Value)> {
     use rotordyn::analysis::torus::{torus_study, TorusStudy};
     let s = &ctx.system;
-    let (opts, bars) = frc_qp::options_named(ctx, args, &|f| f.to_string())?;
+    let (opts, bars) = plan::torus(ctx, args, &keyword)?;
     let clock = Instant::now();
     let study = match bars {
         Some(list) => TorusStudy::points(opts, &list),
         None => TorusStudy::continuation(opts),
     };
-    let curve = torus_study(s, &study, interrupt).map_err(rotordyn_cli::wording::torus_error)?;
+    let curve = torus_study(s, &study, interrupt).map_err(wording::torus_error)?;
     let wall = clock.elapsed().as_secs_f64();
     let table = torus_files::table(
         &curve.points,

@@ -1,105 +1,60 @@
-//! Every command's options checked before anything runs: each command's request validated by
-//! the engine ([`rotordyn::request`]), its errors shown with the flags of this command line;
-//! and the one relation that is the command line's own (`resonances --resume`).
+//! Tests of the command line against the engine's requests: every field of a request is a flag
+//! of its command (so a message names the flag), and a value out of bounds is refused naming it.
 
-use super::{Cli, Command};
-use crate::error::ConfigError;
-use clap::CommandFactory;
-use rotordyn::request::limits::FieldError;
+use super::run::{flag, Run};
+use super::Cli;
+use crate::commands::frc::FrcArgs;
+use crate::commands::sweep::SweepArgs;
+use clap::{CommandFactory, Parser};
+use rotordyn::request::{campbell, frc, orbit, sweep};
 
-/// The flag of a request's `field` in subcommand `sub`, from the command line's own
-/// definition (`omega_from` is `--from`); a field without a flag by its kebab-case form.
-pub fn flag(sub: &str, field: &str) -> String {
+/// The check of the command that `argv` parses to.
+fn check(argv: &[&str]) -> Result<(), String> {
+    let cli = Cli::try_parse_from(argv).unwrap();
+    cli.command.expect("a command").check().map_err(|e| e.0)
+}
+
+/// Keyword names and flag names are the same field names: every field of a request's table of
+/// bounds is an argument of its subcommand, so a message names the flag.
+#[test]
+fn every_field_of_a_request_is_a_flag_of_its_command() {
     let cmd = Cli::command();
-    let long = cmd
-        .find_subcommand(sub)
-        .and_then(|c| c.get_arguments().find(|a| a.get_id() == field))
-        .and_then(|a| a.get_long().map(str::to_string));
-    format!("--{}", long.unwrap_or_else(|| field.replace('_', "-")))
-}
-
-/// A request's error as the user's error, each field shown as `name` shows it.
-pub fn field_error(e: &FieldError, name: impl Fn(&str) -> String) -> ConfigError {
-    ConfigError(e.render(name))
-}
-
-/// A request's error in subcommand `sub`, each field shown by its flag.
-pub fn flag_error(sub: &'static str, e: &FieldError) -> ConfigError {
-    field_error(e, |f| flag(sub, f))
-}
-
-/// Validates the request of the command (the engine's bounds and relations) and the
-/// relations of the command line's own.
-pub fn check_options(cli: &Cli) -> Result<(), ConfigError> {
-    match &cli.command {
-        Some(Command::Resonances(a)) if a.resume => Err(ConfigError(
-            "--resume: only `rotordyn sweep` resumes; rerun `rotordyn resonances` whole".into(),
-        )),
-        Some(Command::Resonances(a)) => a
-            .request()
-            .validate()
-            .map_err(|e| flag_error("resonances", &e)),
-        Some(Command::Sweep(a)) => a.request().validate().map_err(|e| flag_error("sweep", &e)),
-        Some(Command::Frc(a)) => a.request().validate().map_err(|e| flag_error("frc", &e)),
-        Some(Command::Orbit(a)) => a.request().validate().map_err(|e| flag_error("orbit", &e)),
-        Some(Command::Campbell {
-            spin_bar_from,
-            spin_bar_to,
-            points,
-        }) => super::campbell_request(*spin_bar_from, *spin_bar_to, *points)
-            .validate()
-            .map_err(|e| flag_error("campbell", &e)),
-        _ => Ok(()),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use rotordyn::request::{campbell, frc, orbit, sweep};
-
-    /// Keyword names and flag names are the same field names: every field of a request's
-    /// table of bounds is an argument of its subcommand, so a message names the flag.
-    #[test]
-    fn every_field_of_a_request_is_a_flag_of_its_command() {
-        let cmd = Cli::command();
-        for (sub, table) in [
-            ("sweep", sweep::BOUNDS),
-            ("resonances", sweep::BOUNDS),
-            ("frc", frc::BOUNDS),
-            ("orbit", orbit::BOUNDS),
-            ("campbell", campbell::BOUNDS),
-        ] {
-            let c = cmd.find_subcommand(sub).unwrap();
-            for b in table {
-                assert!(
-                    c.get_arguments().any(|a| a.get_id() == b.field),
-                    "`{sub}` has no argument for the field `{}`",
-                    b.field
-                );
-            }
+    for (sub, table) in [
+        ("sweep", sweep::BOUNDS),
+        ("resonances", sweep::BOUNDS),
+        ("frc", frc::BOUNDS),
+        ("orbit", orbit::BOUNDS),
+        ("campbell", campbell::BOUNDS),
+    ] {
+        let c = cmd.find_subcommand(sub).unwrap();
+        for b in table {
+            assert!(
+                c.get_arguments().any(|a| a.get_id() == b.field),
+                "`{sub}` has no argument for the field `{}`",
+                b.field
+            );
         }
-        assert_eq!(flag("sweep", "omega_from"), "--from");
-        assert_eq!(flag("frc", "max_harmonics"), "--max-harmonics");
     }
+    assert_eq!(flag::<SweepArgs>("omega_from"), "--from");
+    assert_eq!(flag::<FrcArgs>("max_harmonics"), "--max-harmonics");
+}
 
-    #[test]
-    fn a_value_out_of_bounds_is_refused_naming_the_flag() {
-        use clap::Parser;
-        let cli = Cli::try_parse_from(["rotordyn", "frc", "--harmonics", "0"]).unwrap();
-        assert_eq!(
-            check_options(&cli).unwrap_err().0,
-            "--harmonics: must be an integer in [1, 60], got 0"
-        );
-        let cli = Cli::try_parse_from(["rotordyn", "sweep", "--from", "2", "--to", "1"]).unwrap();
-        assert!(
-            check_options(&cli).is_ok(),
-            "a relation with defaults is the plan's"
-        );
-        let cli = Cli::try_parse_from(["rotordyn", "frc", "--from", "2", "--to", "1"]).unwrap();
-        assert_eq!(
-            check_options(&cli).unwrap_err().0,
-            "--to: must exceed --from = 2, got 1"
-        );
-    }
+#[test]
+fn a_value_out_of_bounds_is_refused_naming_the_flag() {
+    assert_eq!(
+        check(&["rotordyn", "frc", "--harmonics", "0"]).unwrap_err(),
+        "--harmonics: must be an integer in [1, 60], got 0"
+    );
+    assert!(
+        check(&["rotordyn", "sweep", "--from", "2", "--to", "1"]).is_ok(),
+        "a relation with defaults is the plan's"
+    );
+    assert_eq!(
+        check(&["rotordyn", "frc", "--from", "2", "--to", "1"]).unwrap_err(),
+        "--to: must exceed --from = 2, got 1"
+    );
+    assert_eq!(
+        check(&["rotordyn", "resonances", "--resume"]).unwrap_err(),
+        "--resume: only `rotordyn sweep` resumes; rerun `rotordyn resonances` whole"
+    );
 }

@@ -1,17 +1,57 @@
 //! `rotordyn campbell`: frequencies against spin, CSV plus SVG and PNG.
 
-use crate::artefacts::campbell::write_campbell;
-use crate::cli::Cli;
-use crate::context::setup;
-use crate::error::ConfigError;
-use crate::output::Format;
+use crate::cli::run::{flag_error, App, Format, Global, Run};
 use anyhow::Result;
 use rotordyn::analysis::campbell::{campbell_study, CampbellOptions};
 use rotordyn::analysis::observe::Quiet;
+use rotordyn::request::campbell::CampbellRequest;
+use rotordyn_io::artefacts::campbell::write_campbell;
+use rotordyn_io::error::ConfigError;
 use serde_json::json;
 
-pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -> Result<()> {
-    let ctx = setup(cli)?;
+/// Options of `rotordyn campbell`.
+#[derive(Debug, clap::Args)]
+pub struct CampbellArgs {
+    /// First spin Ω̄ = Ω/ω₁ (default: campbell.spin_bar_from).
+    #[arg(long, allow_negative_numbers = true)]
+    pub spin_bar_from: Option<f64>,
+    /// Last spin Ω̄ (default: campbell.spin_bar_to).
+    #[arg(long, allow_negative_numbers = true)]
+    pub spin_bar_to: Option<f64>,
+    /// Number of spins (default: campbell.points).
+    #[arg(long, allow_negative_numbers = true)]
+    pub points: Option<i64>,
+}
+
+impl CampbellArgs {
+    /// The engine's request, field for field.
+    pub fn request(&self) -> CampbellRequest {
+        CampbellRequest {
+            spin_bar_from: self.spin_bar_from,
+            spin_bar_to: self.spin_bar_to,
+            points: self.points,
+        }
+    }
+}
+
+impl Run for CampbellArgs {
+    fn folder(&self) -> Option<&'static str> {
+        Some("campbell")
+    }
+
+    fn check(&self) -> Result<(), ConfigError> {
+        self.request()
+            .validate()
+            .map_err(|e| flag_error::<Self>(&e))
+    }
+
+    fn run(&self, g: &Global, _: &App) -> Result<()> {
+        run(g, self.spin_bar_from, self.spin_bar_to, self.points)
+    }
+}
+
+fn run(cli: &Global, from: Option<f64>, to: Option<f64>, points: Option<i64>) -> Result<()> {
+    let ctx = cli.setup()?;
     let cfg = &ctx.loaded.config.campbell;
     // every value was range-checked where it came from (flag or key); the message names that
     let pick = |flag: Option<f64>, name: &'static str, cfg: f64, key: &'static str| match flag {
@@ -45,7 +85,7 @@ pub fn run(cli: &Cli, from: Option<f64>, to: Option<f64>, points: Option<i64>) -
 }
 
 fn print_campbell(
-    cli: &Cli,
+    cli: &Global,
     s: &rotordyn::model::system::RotorBearingSystem,
     diagram: &rotordyn::analysis::campbell::Campbell,
     csv: &str,

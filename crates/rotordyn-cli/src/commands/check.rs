@@ -1,14 +1,33 @@
 //! `rotordyn check` and `rotordyn modes`.
 
-use crate::cli::Cli;
-use crate::context::setup;
-use crate::output::{csv_string, num, Format};
-use crate::summary::{check_table, modes_table, summary_json};
+use crate::cli::run::{App, Format, Global, Run};
 use anyhow::Result;
 use rotordyn::analysis::modes::{modes_study, ModesOptions};
+use rotordyn_io::output::{csv_string, num};
+use rotordyn_io::summary::{check_table, modes_table, summary_json};
 
-pub fn run_check(cli: &Cli) -> Result<()> {
-    let ctx = setup(cli)?;
+/// Options of `rotordyn check`: the global ones only.
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {}
+
+impl Run for CheckArgs {
+    fn run(&self, g: &Global, _: &App) -> Result<()> {
+        run_check(g)
+    }
+}
+
+/// Options of `rotordyn modes`: the global ones only.
+#[derive(Debug, clap::Args)]
+pub struct ModesArgs {}
+
+impl Run for ModesArgs {
+    fn run(&self, g: &Global, _: &App) -> Result<()> {
+        run_modes(g)
+    }
+}
+
+fn run_check(cli: &Global) -> Result<()> {
+    let ctx = cli.setup()?;
     let s = &ctx.system;
     let modes = modes_study(s, &ModesOptions::default())?;
     match cli.format {
@@ -68,8 +87,8 @@ fn flatten(prefix: &str, v: &serde_json::Value, rows: &mut Vec<Vec<String>>) {
     }
 }
 
-pub fn run_modes(cli: &Cli) -> Result<()> {
-    let ctx = setup(cli)?;
+fn run_modes(cli: &Global) -> Result<()> {
+    let ctx = cli.setup()?;
     let s = &ctx.system;
     let modes = modes_study(s, &ModesOptions::default())?;
     match cli.format {
@@ -83,7 +102,7 @@ pub fn run_modes(cli: &Cli) -> Result<()> {
                 &ctx.loaded.table
             ))?
         ),
-        Format::Csv => print!("{}", crate::summary::modes_csv(&modes)?),
+        Format::Csv => print!("{}", rotordyn_io::summary::modes_csv(&modes)?),
     }
     Ok(())
 }

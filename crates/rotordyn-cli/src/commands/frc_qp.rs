@@ -2,60 +2,25 @@
 //! at Ω, support vibration at ω) as a 2-torus, by quasi-periodic harmonic balance, continued in
 //! ω̄ at the configured spin, with stability by Lyapunov exponents.
 
-use crate::artefacts::torus::TorusWriter;
-use crate::cli::{flag, Cli, FrcArgs};
-use crate::commands::frc::frc_error;
-use crate::context::Context;
-use crate::error::ConfigError;
-use crate::output::Format;
+use crate::cli::run::{Format, Global};
 use anyhow::Result;
 use rotordyn::analysis::observe::{Flow, Progress};
 use rotordyn::analysis::torus::{
     torus_study, Quality, TorusCurve, TorusOptions, TorusPoint, TorusStudy, STABILITY_STAGE,
 };
 use rotordyn::request::frc::FrcRequest;
+use rotordyn_io::artefacts::torus::TorusWriter;
+use rotordyn_io::context::Context;
+use rotordyn_io::plan::Name;
+use rotordyn_io::wording::torus_error;
 use std::path::Path;
-
-/// The torus's options and explicit points from the request of `rotordyn frc --method qp`,
-/// the range's defaults from `[sweep]`.
-///
-/// # Errors
-///
-/// A [`ConfigError`] naming the flag, or the configuration key of a default; a zero spin.
-pub fn options(ctx: &Context, req: &FrcRequest) -> Result<(TorusOptions, Option<Vec<f64>>)> {
-    options_named(ctx, req, &|f| flag("frc", f))
-}
-
-/// [`options`] with each field the user gave shown by `name` (the bindings: the keyword).
-///
-/// # Errors
-///
-/// As [`options`].
-pub fn options_named(
-    ctx: &Context,
-    req: &FrcRequest,
-    name: &dyn Fn(&str) -> String,
-) -> Result<(TorusOptions, Option<Vec<f64>>)> {
-    let cfg = &ctx.loaded.config.sweep;
-    let (opts, bars) = req
-        .torus_options((cfg.omega_bar_from, cfg.omega_bar_to))
-        .map_err(|e| frc_error(req, &e, name))?;
-    if ctx.system.spin() == 0.0 {
-        let method = name("method");
-        return Err(ConfigError(format!(
-            "{method} qp: the spin is zero, the response is periodic: use {method} hbm"
-        ))
-        .into());
-    }
-    Ok((opts, bars))
-}
 
 /// Runs the torus study (the continuation, or the explicit points) and writes `<stem>.csv`
 /// (rows streamed into `<stem>.csv.partial` as they are found, the whole table with stability
 /// at the end), `<stem>.json` and `<stem>_<coord>.svg/png`.
 pub fn execute(
     ctx: &Context,
-    cli: &Cli,
+    cli: &Global,
     opts: &TorusOptions,
     omega_bars: Option<&[f64]>,
     out: &Path,
@@ -74,15 +39,16 @@ pub fn execute(
         }
         Flow::Continue
     };
-    let curve = torus_study(s, &study, &mut observer).map_err(crate::wording::torus_error)?;
+    let curve = torus_study(s, &study, &mut observer).map_err(torus_error)?;
     writer.finish(s, &curve, stem)?;
     Ok(curve)
 }
 
 /// `rotordyn frc --method qp`.
-pub fn run(cli: &Cli, args: &FrcArgs) -> Result<()> {
-    let ctx = crate::context::setup(cli)?;
-    let (opts, bars) = options(&ctx, &args.request())?;
+/// `rotordyn frc --method qp` of the request `req`, its fields named by `name` (the flags).
+pub fn run(cli: &Global, req: &FrcRequest, name: Name<'_>) -> Result<()> {
+    let ctx = cli.setup()?;
+    let (opts, bars) = rotordyn_io::plan::torus(&ctx, req, name)?;
     let curve = execute(&ctx, cli, &opts, bars.as_deref(), &cli.out, "frc")?;
     let w1 = ctx.system.omega1();
     let z0 = ctx.system.reference_length_m();

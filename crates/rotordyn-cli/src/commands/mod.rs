@@ -1,11 +1,14 @@
-//! The subcommands.
+//! The commands: each one a module with its options (a `clap::Args` struct holding the
+//! engine's request) and its [`Run`]; the list below is the command line's.
+//!
+//! **A new command** is a module here with its options struct implementing [`Run`], and one
+//! line in [`Command`] (plus the `mod` line): nothing else of the CLI changes.
 
 mod campbell;
 pub mod check;
 pub mod frc;
 pub mod frc_qp;
 mod init;
-pub(crate) use study::merge;
 pub mod orbit;
 mod orbit_qp;
 mod report;
@@ -13,54 +16,94 @@ mod resonances;
 pub(crate) mod study;
 pub mod sweep;
 
-use crate::cli::{Cli, Command};
+use crate::cli::run::{App, Global, Run};
 use anyhow::Result;
+use rotordyn_io::context::Context;
+use rotordyn_io::error::ConfigError;
 
-/// The resonance study's options and JSON as `rotordyn resonances` has them (for the bindings).
-pub use resonances::study_options;
+/// The commands of the command line.
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// Write the commented default configuration (the seed paper's case) to FILE.
+    Init(init::InitArgs),
+    /// Derived geometry, Hertz constants, preload state, M, G₁ and the linearised stiffness.
+    Check(check::CheckArgs),
+    /// Natural frequencies, damping ratios, mode shapes and whirl at the configured spin.
+    Modes(check::ModesArgs),
+    /// Natural frequencies against spin (modes tracked by shape): CSV, SVG and PNG.
+    Campbell(campbell::CampbellArgs),
+    /// Frequency response by time integration (the seed paper's method): sweep.csv and plots.
+    Sweep(sweep::SweepArgs),
+    /// A steady time history at one ω̄: the journal orbit and the spectra of all coordinates.
+    Orbit(orbit::OrbitArgs),
+    /// Frequency-response curves by harmonic balance and continuation, with stability.
+    Frc(frc::FrcArgs),
+    /// Everything in one folder (--out): modes, Campbell, frequency responses, resonances,
+    /// orbits, spectra, summary.json and a self-contained index.html. The default command.
+    Report(report::ReportArgs),
+    /// The sweep, then every resonance identified: ω̄ₖ/n or a combination with Ω, soft/hard,
+    /// orbit loops; writes resonances.csv beside the sweep files.
+    Resonances(resonances::ResonancesArgs),
+    /// A parameter study: one analysis over a grid of configurations (a study file), each point
+    /// through the analysis's own command; study.csv, study.json, summaries and a map; or one
+    /// shard of it (--shard i/N).
+    Study(study::StudyArgs),
+    /// Merge the shard files of a study in DIR into the files of an unsharded run.
+    Merge(study::merge::MergeArgs),
+}
 
-/// Dispatches a parsed command line.
-pub fn run(cli: Cli) -> Result<()> {
-    crate::cli::check_options(&cli)?;
-    let command = match &cli.command {
-        None | Some(Command::Report(_)) => Some("report"),
-        Some(Command::Campbell { .. }) => Some("campbell"),
-        Some(Command::Sweep(_)) => Some("sweep"),
-        Some(Command::Orbit(_)) => Some("orbit"),
-        Some(Command::Frc(_)) => Some("frc"),
-        Some(Command::Resonances(_)) => Some("resonances"),
-        Some(Command::Init { .. } | Command::Check | Command::Modes) => None,
-        // the study keeps its folder's manifest itself (not a shard's: shards share a folder)
-        Some(Command::Study(_) | Command::Merge(_)) => None,
-    };
-    if let Some(name) = command {
-        let keep: &[&str] = match &cli.command {
-            Some(Command::Sweep(a)) if a.resume => crate::sweep_control::RESUME_KEEP,
-            _ => &[],
-        };
-        crate::output::start_run(&cli.out, name, keep);
+impl Command {
+    /// The command's options, as what runs.
+    fn get(&self) -> &dyn Run {
+        match self {
+            Command::Init(a) => a,
+            Command::Check(a) => a,
+            Command::Modes(a) => a,
+            Command::Campbell(a) => a,
+            Command::Sweep(a) => a,
+            Command::Orbit(a) => a,
+            Command::Frc(a) => a,
+            Command::Report(a) => a,
+            Command::Resonances(a) => a,
+            Command::Study(a) => a,
+            Command::Merge(a) => a,
+        }
     }
-    crate::folder::set_quiet(cli.quiet);
-    crate::folder::lock::set_wait(cli.wait);
-    crate::folder::claim()?;
-    match &cli.command {
-        Some(Command::Init { file, force }) => init::run(file, *force, cli.quiet),
-        Some(Command::Check) => check::run_check(&cli),
-        Some(Command::Modes) => check::run_modes(&cli),
-        Some(Command::Report(args)) => report::run(&cli, args),
-        None => report::run(&cli, &crate::cli::ReportArgs::default()),
-        Some(Command::Campbell {
-            spin_bar_from,
-            spin_bar_to,
-            points,
-        }) => campbell::run(&cli, *spin_bar_from, *spin_bar_to, *points),
-        Some(Command::Sweep(args)) => sweep::run(&cli, args),
-        Some(Command::Orbit(args)) if args.method == "qp" => orbit_qp::run(&cli, args),
-        Some(Command::Orbit(args)) => orbit::run(&cli, args),
-        Some(Command::Resonances(args)) => resonances::run(&cli, args),
-        Some(Command::Frc(args)) if args.method == "qp" => frc_qp::run(&cli, args),
-        Some(Command::Frc(args)) => frc::run(&cli, args),
-        Some(Command::Study(args)) => study::run(&cli, args),
-        Some(Command::Merge(args)) => merge::run(&cli, args),
+}
+
+impl Run for Command {
+    fn folder(&self) -> Option<&'static str> {
+        self.get().folder()
     }
+
+    fn keep(&self) -> &'static [&'static str] {
+        self.get().keep()
+    }
+
+    fn check(&self) -> Result<(), ConfigError> {
+        self.get().check()
+    }
+
+    fn preflight(&self, ctx: &Context) -> Result<()> {
+        self.get().preflight(ctx)
+    }
+
+    fn run(&self, g: &Global, app: &App) -> Result<()> {
+        self.get().run(g, app)
+    }
+}
+
+/// Runs a parsed command line (no command: `report`): its options checked before anything
+/// runs, then its output folder claimed and its manifest started, then the command.
+pub fn run(g: &Global, command: Option<&Command>, app: &App) -> Result<()> {
+    let default = report::ReportArgs::default();
+    let command: &dyn Run = command.map_or(&default, Command::get);
+    command.check()?;
+    if let Some(name) = command.folder() {
+        rotordyn_io::output::start_run(&g.out, name, command.keep());
+    }
+    rotordyn_io::folder::set_quiet(g.quiet);
+    rotordyn_io::folder::lock::set_wait(g.wait);
+    rotordyn_io::folder::claim()?;
+    command.run(g, app)
 }

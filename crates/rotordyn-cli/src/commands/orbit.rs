@@ -1,19 +1,80 @@
 //! `rotordyn orbit --omega-bar X`: a steady time history, the journal orbit and the spectra
 //! with their lines labelled as combinations `mΩ + nω`.
 
-use crate::artefacts::orbit::{info, write_files};
-use crate::artefacts::COORDS;
-use crate::cli::{flag_error, Cli, OrbitArgs};
-use crate::context::setup;
-use crate::error::ConfigError;
-use crate::output::Format;
+use crate::cli::run::{flag_error, App, Format, Global, Run};
 use anyhow::Result;
 use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::orbit::{combination_label, compute, OrbitData, OrbitError, OrbitOptions};
 use rotordyn::model::system::RotorBearingSystem;
+use rotordyn::request::orbit::OrbitRequest;
+use rotordyn_io::artefacts::orbit::{info, write_files};
+use rotordyn_io::artefacts::COORDS;
+use rotordyn_io::error::ConfigError;
 
-pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
-    let ctx = setup(cli)?;
+/// Options of `rotordyn orbit`.
+#[derive(Debug, clap::Args)]
+pub struct OrbitArgs {
+    /// Method: `time` (time integration) or `qp` (the torus by quasi-periodic harmonic balance).
+    #[arg(long, default_value = "time")]
+    pub method: String,
+    /// Support frequency ω̄ = ω/ω₁.
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega_bar: f64,
+    /// Journal whose orbit is plotted.
+    #[arg(long, default_value = "B")]
+    pub journal: String,
+    /// Approach the point by a short up-sweep from this ω̄ (to pick a branch where the response
+    /// has several); by default the rotor starts from rest.
+    #[arg(long, allow_negative_numbers = true)]
+    pub approach_from: Option<f64>,
+    /// Points of that approach sweep.
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
+    pub approach_steps: usize,
+    /// Samples of the recorded time history (eight steady windows, for the spectra).
+    #[arg(long, default_value_t = 65536, allow_negative_numbers = true)]
+    pub samples: usize,
+    /// Periods 2π/ω of the support vibration shown in the orbit plot.
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true)]
+    pub plot_periods: usize,
+}
+
+impl OrbitArgs {
+    /// The engine's request, field for field.
+    pub fn request(&self) -> OrbitRequest {
+        OrbitRequest {
+            method: self.method.clone(),
+            omega_bar: self.omega_bar,
+            journal: self.journal.clone(),
+            approach_from: self.approach_from,
+            approach_steps: self.approach_steps,
+            samples: self.samples,
+            plot_periods: self.plot_periods,
+        }
+    }
+}
+
+impl Run for OrbitArgs {
+    fn folder(&self) -> Option<&'static str> {
+        Some("orbit")
+    }
+
+    fn check(&self) -> Result<(), ConfigError> {
+        self.request()
+            .validate()
+            .map_err(|e| flag_error::<Self>(&e))
+    }
+
+    fn run(&self, g: &Global, _: &App) -> Result<()> {
+        if self.method == "qp" {
+            crate::commands::orbit_qp::run(g, &self.request(), orbit_flags(self))
+        } else {
+            run(g, self)
+        }
+    }
+}
+
+fn run(cli: &Global, args: &OrbitArgs) -> Result<()> {
+    let ctx = cli.setup()?;
     let s = &ctx.system;
     let opts = ctx
         .loaded
@@ -120,8 +181,10 @@ fn print_table(s: &RotorBearingSystem, omega_bar: f64, d: &OrbitData) {
 ///
 /// The request's error, naming the flag.
 pub fn orbit_flags(args: &OrbitArgs) -> Result<(usize, Option<(f64, usize)>), ConfigError> {
-    // the request was validated before the command ran (`cli::check_options`)
+    // the request was validated before the command ran ([`Run::check`])
     let req = args.request();
-    let journal = req.journal_index().map_err(|e| flag_error("orbit", &e))?;
+    let journal = req
+        .journal_index()
+        .map_err(|e| flag_error::<OrbitArgs>(&e))?;
     Ok((journal, req.approach()))
 }

@@ -2,23 +2,25 @@
 //! balance, the physical trajectory on it (a line on the torus), its envelope, its spectral
 //! lines `k₁Ω + k₂ω` (exact, from the coefficients) and its stability.
 
-use crate::artefacts::orbit::{torus_orbit_info, write_torus_orbit, TorusOrbit};
-use crate::artefacts::COORDS;
-use crate::cli::{Cli, OrbitArgs};
-use crate::context::setup;
-use crate::error::ConfigError;
-use crate::output::Format;
+use crate::cli::run::{Format, Global};
 use anyhow::{anyhow, Result};
 use rotordyn::analysis::observe::Quiet;
 use rotordyn::analysis::orbit::combination_label;
 use rotordyn::analysis::torus::{torus_study, TorusOptions, TorusPoint, TorusSolver, TorusStudy};
 use rotordyn::model::system::RotorBearingSystem;
 use rotordyn::numerics::qphbm::lattice::{cos_index, sin_index};
+use rotordyn::request::orbit::OrbitRequest;
+use rotordyn_io::artefacts::orbit::{torus_orbit_info, write_torus_orbit, TorusOrbit};
+use rotordyn_io::artefacts::COORDS;
+use rotordyn_io::error::ConfigError;
+
+/// The journal and the approach of the request, checked (`orbit.rs`'s `orbit_flags`).
+pub type Flags = Result<(usize, Option<(f64, usize)>), ConfigError>;
 
 /// The checked flags: the journal (0 = A, 1 = B) and the approach, the list of ω̄ solved in
 /// turn (ending at `--omega-bar`).
-fn parse(s: &RotorBearingSystem, args: &OrbitArgs) -> Result<(usize, Vec<f64>)> {
-    let (journal, approach) = super::orbit::orbit_flags(args)?;
+fn parse(s: &RotorBearingSystem, args: &OrbitRequest, flags: Flags) -> Result<(usize, Vec<f64>)> {
+    let (journal, approach) = flags?;
     if s.spin() == 0.0 {
         return Err(ConfigError(
             "--method qp: the spin is zero, the response is periodic: use the default method"
@@ -38,13 +40,13 @@ fn parse(s: &RotorBearingSystem, args: &OrbitArgs) -> Result<(usize, Vec<f64>)> 
 
 /// The torus at the last ω̄ of `list` (each solved from the previous), its stability, time
 /// check, trajectory and lines.
-fn compute(s: &RotorBearingSystem, args: &OrbitArgs, list: &[f64]) -> Result<TorusOrbit> {
+fn compute(s: &RotorBearingSystem, args: &OrbitRequest, list: &[f64]) -> Result<TorusOrbit> {
     let opts = TorusOptions {
         stability: false,
         ..Default::default()
     };
     let curve = torus_study(s, &TorusStudy::points(opts.clone(), list), &mut Quiet)
-        .map_err(crate::wording::torus_error)?;
+        .map_err(rotordyn_io::wording::torus_error)?;
     let mut p = curve.points.last().cloned().expect("one point at least");
     if p.x.is_empty() {
         return Err(anyhow!(
@@ -109,11 +111,11 @@ fn lines(
     lines
 }
 
-/// `rotordyn orbit --method qp`.
-pub fn run(cli: &Cli, args: &OrbitArgs) -> Result<()> {
-    let ctx = setup(cli)?;
+/// `rotordyn orbit --method qp` of the request `args`, with its checked `flags`.
+pub fn run(cli: &Global, args: &OrbitRequest, flags: Flags) -> Result<()> {
+    let ctx = cli.setup()?;
     let s = &ctx.system;
-    let (journal, list) = parse(s, args)?;
+    let (journal, list) = parse(s, args, flags)?;
     let o = compute(s, args, &list)?;
     let stem = format!("orbit_{:.4}_qp", args.omega_bar);
     let out = &cli.out;

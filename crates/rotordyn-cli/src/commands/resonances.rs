@@ -3,33 +3,51 @@
 //! there (ω̄ₖ, ω̄ₖ/n, n·ω̄ₖ or a combination with Ω) with its evidence, its soft/hard character
 //! and the loops of its orbit; the candidates nothing explains listed apart.
 
-use crate::artefacts::resonances::{study_json, table, write_figures, write_table, ProbeProgress};
-use crate::artefacts::sweep::plot_coordinates;
-use crate::cli::{Cli, SweepArgs};
-use crate::output::Format;
+use crate::cli::run::{flag_error, App, Format, Global, Run};
+use crate::commands::sweep::SweepArgs;
 use crate::sweep_control::{check_outcomes, execute, plan_for};
 use anyhow::Result;
 use rotordyn::analysis::observe::{Flow, Progress};
-use rotordyn::analysis::orbit::OrbitOptions;
-use rotordyn::analysis::resonance::{study, Probe, StudyOptions};
-use rotordyn::analysis::steady::SteadyOptions;
+use rotordyn::analysis::resonance::{study, Probe};
+use rotordyn_io::artefacts::resonances::{
+    study_json, table, write_figures, write_table, ProbeProgress,
+};
+use rotordyn_io::artefacts::sweep::plot_coordinates;
+use rotordyn_io::error::ConfigError;
+use rotordyn_io::plan::resonance_study;
 
-/// The study options of the CLI: the configured steady-state options, the orbit records of the
-/// report (16384 samples over eight windows) and `--threads`.
-pub fn study_options(cli: &Cli, steady: SteadyOptions) -> StudyOptions {
-    StudyOptions {
-        orbit: OrbitOptions {
-            steady,
-            ..OrbitOptions::default()
-        },
-        threads: cli.threads().clamp(1, 1024),
-        ..StudyOptions::default()
+/// Options of `rotordyn resonances`: those of the sweep.
+#[derive(Debug, clap::Args)]
+pub struct ResonancesArgs {
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+}
+
+impl Run for ResonancesArgs {
+    fn folder(&self) -> Option<&'static str> {
+        Some("resonances")
+    }
+
+    fn check(&self) -> Result<(), ConfigError> {
+        if self.sweep.resume {
+            return Err(ConfigError(
+                "--resume: only `rotordyn sweep` resumes; rerun `rotordyn resonances` whole".into(),
+            ));
+        }
+        self.sweep
+            .request()
+            .validate()
+            .map_err(|e| flag_error::<Self>(&e))
+    }
+
+    fn run(&self, g: &Global, _: &App) -> Result<()> {
+        run(g, &self.sweep)
     }
 }
 
-pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
-    let ctx = crate::context::setup(cli)?;
-    let plan = plan_for(&ctx, &args.request(), "resonances")?;
+fn run(cli: &Global, args: &SweepArgs) -> Result<()> {
+    let ctx = cli.setup()?;
+    let plan = plan_for::<ResonancesArgs>(&ctx, &args.request())?;
     let coords = plot_coordinates(&args.plot)?;
     let run = execute(&ctx, cli, &plan, &coords, args.linear_y, &cli.out)?;
     let s = &ctx.system;
@@ -42,7 +60,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
         s,
         &run.points,
         &run.modes.modes,
-        &study_options(cli, plan.steady),
+        &resonance_study(cli.threads(), plan.steady),
         &mut watch,
     )?;
     progress.finish();

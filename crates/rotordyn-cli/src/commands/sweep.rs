@@ -1,19 +1,102 @@
 //! `rotordyn sweep`: the frequency response by time integration, up and/or down in ω̄, rows
 //! written as they are computed.
 
-use crate::cli::{Cli, SweepArgs};
-use crate::context::Context as RunContext;
-use crate::output::Format;
+use crate::cli::run::{flag_error, App, Format, Global, Run};
 use crate::sweep_control::{check_outcomes, regime_warning, resume_precheck, Control};
 use anyhow::Result;
 use rotordyn::analysis::steady::Outcome;
+use rotordyn::request::sweep::SweepRequest;
+use rotordyn_io::config::{DirectionCfg, StartCfg};
+use rotordyn_io::context::Context as RunContext;
+use rotordyn_io::error::ConfigError;
 
-use crate::artefacts::sweep::{plot_coordinates, table, SweepRun};
 use crate::sweep_control::{execute_with, plan_for};
+use rotordyn_io::artefacts::sweep::{plot_coordinates, table, SweepRun};
 
-pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
-    let ctx = crate::context::setup(cli)?;
-    let plan = plan_for(&ctx, &args.request(), "sweep")?;
+/// Options of `rotordyn sweep`.
+#[derive(Debug, Default, clap::Args)]
+pub struct SweepArgs {
+    /// First ω̄ = ω/ω₁ (default: sweep.omega_bar_from).
+    #[arg(long = "from", value_name = "FROM", allow_negative_numbers = true)]
+    pub omega_from: Option<f64>,
+    /// Last ω̄ (default: sweep.omega_bar_to).
+    #[arg(long = "to", value_name = "TO", allow_negative_numbers = true)]
+    pub omega_to: Option<f64>,
+    /// Grid points per direction (default: sweep.points).
+    #[arg(long, allow_negative_numbers = true)]
+    pub points: Option<i64>,
+    /// An explicit list of ω̄ values (comma-separated) instead of the grid.
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["omega_from", "omega_to", "points"],
+          allow_negative_numbers = true)]
+    pub omega_bars: Option<Vec<f64>>,
+    /// Sweep direction (default: sweep.direction).
+    #[arg(long, value_enum)]
+    pub direction: Option<DirectionCfg>,
+    /// Start of each point: from the previous point's state, or from rest (default: sweep.start).
+    #[arg(long, value_enum)]
+    pub start: Option<StartCfg>,
+    /// Coordinates to plot: comma-separated among xA, yA, xB, yB, zA, or `all`.
+    #[arg(long, default_value = "yB")]
+    pub plot: String,
+    /// Linear instead of logarithmic peak-to-peak axis.
+    #[arg(long)]
+    pub linear_y: bool,
+    /// Exit with status 1 when any point failed (by default only when every point failed).
+    #[arg(long)]
+    pub strict: bool,
+    /// Continue an interrupted sweep in the same --out folder (same configuration and options):
+    /// from the last finished point of each direction, with its saved state.
+    #[arg(long)]
+    pub resume: bool,
+}
+
+impl SweepArgs {
+    /// The engine's request: the grid's flags, field for field.
+    pub fn request(&self) -> SweepRequest {
+        SweepRequest {
+            omega_from: self.omega_from,
+            omega_to: self.omega_to,
+            points: self.points,
+            omega_bars: self.omega_bars.clone(),
+            direction: self.direction.map(DirectionCfg::directions),
+            start: self.start.map(StartCfg::start),
+        }
+    }
+}
+
+impl Run for SweepArgs {
+    fn folder(&self) -> Option<&'static str> {
+        Some("sweep")
+    }
+
+    fn keep(&self) -> &'static [&'static str] {
+        if self.resume {
+            crate::sweep_control::RESUME_KEEP
+        } else {
+            &[]
+        }
+    }
+
+    fn check(&self) -> Result<(), ConfigError> {
+        self.request()
+            .validate()
+            .map_err(|e| flag_error::<Self>(&e))
+    }
+
+    fn preflight(&self, ctx: &RunContext) -> Result<()> {
+        plan_for::<Self>(ctx, &self.request())?;
+        plot_coordinates(&self.plot)?;
+        Ok(())
+    }
+
+    fn run(&self, g: &Global, _: &App) -> Result<()> {
+        run(g, self)
+    }
+}
+
+pub fn run(cli: &Global, args: &SweepArgs) -> Result<()> {
+    let ctx = cli.setup()?;
+    let plan = plan_for::<SweepArgs>(&ctx, &args.request())?;
     let coords = plot_coordinates(&args.plot)?;
     if args.resume {
         resume_precheck(&cli.out)?;
@@ -44,7 +127,7 @@ pub fn run(cli: &Cli, args: &SweepArgs) -> Result<()> {
 }
 
 fn report_run(
-    cli: &Cli,
+    cli: &Global,
     ctx: &RunContext,
     plan: &rotordyn::analysis::sweep::SweepOptions,
     run: &SweepRun,

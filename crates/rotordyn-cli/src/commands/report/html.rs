@@ -1,15 +1,15 @@
 //! The report's page `index.html`: one self-contained file, a section per stage, the figures
 //! inlined from their SVG files.
 
-use crate::artefacts::frc::coverage_lines;
-use crate::artefacts::resonances::cells;
-use crate::artefacts::COORDS;
-use crate::context::Context;
 use rotordyn::analysis::frc::Frc;
 use rotordyn::analysis::modes::ModalResult;
 use rotordyn::analysis::report::PaperOrbit;
 use rotordyn::analysis::resonance::{PaperRow, ResonanceStudy};
 use rotordyn::analysis::torus::{Quality, TorusCurve};
+use rotordyn_io::artefacts::frc::coverage_lines;
+use rotordyn_io::artefacts::resonances::cells;
+use rotordyn_io::artefacts::COORDS;
+use rotordyn_io::context::Context;
 use std::path::Path;
 
 /// What the page shows.
@@ -105,7 +105,7 @@ fn preload_html(page: &Page<'_>) -> String {
         ));
         h.push_str(&row(
             "interpretation of the paper's α = 15°",
-            esc(crate::summary::interpretation_text(s)),
+            esc(rotordyn_io::summary::interpretation_text(s)),
         ));
     }
     let k = &s.statics().stiffness_n_m;

@@ -12,11 +12,7 @@ mod progress;
 mod stage_files;
 mod summary;
 
-use crate::artefacts::resonances::table;
-use crate::cli::{Cli, ReportArgs};
-use crate::context::Context;
-use crate::output::{write_atomic, Format};
-use crate::summary::modes_table;
+use crate::cli::run::{App, Format, Global, Run};
 use crate::sweep_control::plan_for;
 use anyhow::{Context as _, Result};
 use html::Page;
@@ -26,14 +22,37 @@ use rotordyn::analysis::report::ReportStage;
 use rotordyn::analysis::report::{run as run_report, ReportOptions};
 use rotordyn::analysis::sweep::SweepOptions;
 use rotordyn::request::sweep::SweepRequest;
+use rotordyn_io::artefacts::resonances::table;
+use rotordyn_io::context::Context;
+use rotordyn_io::output::write_atomic;
+use rotordyn_io::summary::modes_table;
 use stage_files::{StageFiles, Written};
 
 /// `rotordyn report`: parse → the engine's report → its files and page.
-pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
-    let ctx = crate::context::setup(cli)?;
+/// Options of `rotordyn report`.
+#[derive(Debug, Default, clap::Args)]
+pub struct ReportArgs {
+    /// Leave out the time-history CSVs of the orbits (the bulk of the folder); plots, spectra
+    /// and lines are still written.
+    #[arg(long)]
+    pub light: bool,
+}
+
+impl Run for ReportArgs {
+    fn folder(&self) -> Option<&'static str> {
+        Some("report")
+    }
+
+    fn run(&self, g: &Global, _: &App) -> Result<()> {
+        run(g, self)
+    }
+}
+
+fn run(cli: &Global, args: &ReportArgs) -> Result<()> {
+    let ctx = cli.setup()?;
     let out = cli.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let plan = plan_for(&ctx, &SweepRequest::default(), "report")?;
+    let plan = plan_for::<ReportArgs>(&ctx, &SweepRequest::default())?;
     let opts = options(&ctx, cli, &plan);
     let files = StageFiles::new(&ctx, cli, &plan, &opts, args.light);
     let mut progress = ReportProgress::new(&ctx.system, &opts, &out, cli.quiet, files);
@@ -70,7 +89,7 @@ pub fn run(cli: &Cli, args: &ReportArgs) -> Result<()> {
 /// The report's options from the configuration: the configured sweep (both directions in
 /// parallel with two threads or more), the configured Campbell range, `--threads` for the
 /// resonance study.
-fn options(ctx: &Context, cli: &Cli, plan: &SweepOptions) -> ReportOptions {
+fn options(ctx: &Context, cli: &Global, plan: &SweepOptions) -> ReportOptions {
     let s = &ctx.system;
     let threads = cli.threads();
     let sweep = SweepOptions {
@@ -88,7 +107,7 @@ fn options(ctx: &Context, cli: &Cli, plan: &SweepOptions) -> ReportOptions {
 }
 
 /// A progress line `[n/8] what (t s)` on standard error unless `--quiet`.
-fn stage_line(cli: &Cli, n: usize, what: &str, seconds: f64) {
+fn stage_line(cli: &Global, n: usize, what: &str, seconds: f64) {
     if !cli.quiet {
         eprintln!(
             "[{n}/{}] {what} ({seconds:.1} s)",
@@ -100,7 +119,7 @@ fn stage_line(cli: &Cli, n: usize, what: &str, seconds: f64) {
 /// Standard output: `summary.json` (json), `resonances.csv` (csv) or the modes and the
 /// resonances (table).
 fn print_result(
-    cli: &Cli,
+    cli: &Global,
     ctx: &Context,
     plan: &SweepOptions,
     written: &Written,

@@ -3,16 +3,16 @@
 //! `frc.csv.partial`, `frc_qp.csv`).
 
 use super::stage_files::{StageFiles, Streams};
-use crate::artefacts::frc::FrcWriter;
-use crate::artefacts::resonances::ProbeProgress;
-use crate::artefacts::sweep::SweepWriter;
-use crate::artefacts::torus::TorusWriter;
 use anyhow::Result;
 use rotordyn::analysis::frc::FrcSweep;
 use rotordyn::analysis::observe::{Flow, Observer, Progress};
 use rotordyn::analysis::report::{ReportData, ReportEvent, ReportOptions, ReportStage};
 use rotordyn::analysis::torus::STABILITY_STAGE;
 use rotordyn::model::system::RotorBearingSystem;
+use rotordyn_io::artefacts::frc::FrcWriter;
+use rotordyn_io::artefacts::resonances::ProbeProgress;
+use rotordyn_io::artefacts::sweep::SweepWriter;
+use rotordyn_io::artefacts::torus::TorusWriter;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

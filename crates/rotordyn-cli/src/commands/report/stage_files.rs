@@ -1,18 +1,7 @@
 //! Each stage's files of `rotordyn report`, written as the stage ends, and what they were
 //! written from.
 
-use crate::artefacts::frc::FrcWriter;
-use crate::artefacts::orbit::write_files;
-use crate::artefacts::resonances::{write_figures, write_table};
-use crate::artefacts::sweep::SweepWriter;
-use crate::artefacts::sweep::{write_run, RunInfo, SweepRun};
-use crate::artefacts::torus::beside_sweep_chart;
-use crate::artefacts::torus::TorusWriter;
-use crate::artefacts::COORDS;
-use crate::cli::Cli;
-use crate::context::Context;
-use crate::output::write_atomic;
-use crate::summary::modes_table;
+use crate::cli::run::Global;
 use anyhow::Result;
 use rotordyn::analysis::frc::Frc;
 use rotordyn::analysis::modes::ModalResult;
@@ -21,6 +10,17 @@ use rotordyn::analysis::report::{ReportStage, StageResult};
 use rotordyn::analysis::resonance::{Resonance, ResonanceStudy};
 use rotordyn::analysis::sweep::SweepOptions;
 use rotordyn::analysis::torus::TorusCurve;
+use rotordyn_io::artefacts::frc::FrcWriter;
+use rotordyn_io::artefacts::orbit::write_files;
+use rotordyn_io::artefacts::resonances::{write_figures, write_table};
+use rotordyn_io::artefacts::sweep::SweepWriter;
+use rotordyn_io::artefacts::sweep::{write_run, RunInfo, SweepRun};
+use rotordyn_io::artefacts::torus::beside_sweep_chart;
+use rotordyn_io::artefacts::torus::TorusWriter;
+use rotordyn_io::artefacts::COORDS;
+use rotordyn_io::context::Context;
+use rotordyn_io::output::write_atomic;
+use rotordyn_io::summary::modes_table;
 use std::path::Path;
 
 /// `(title, orbit svg, spectrum svg)` of each resonance's orbit files.
@@ -57,7 +57,7 @@ pub(super) struct Streams {
 /// from is kept for `summary.json` and the page.
 pub(super) struct StageFiles<'a> {
     ctx: &'a Context,
-    cli: &'a Cli,
+    cli: &'a Global,
     plan: &'a SweepOptions,
     opts: &'a ReportOptions,
     light: bool,
@@ -75,7 +75,7 @@ pub(super) struct StageFiles<'a> {
 impl<'a> StageFiles<'a> {
     pub(super) fn new(
         ctx: &'a Context,
-        cli: &'a Cli,
+        cli: &'a Global,
         plan: &'a SweepOptions,
         opts: &'a ReportOptions,
         light: bool,
@@ -114,14 +114,14 @@ impl<'a> StageFiles<'a> {
                     write_atomic(&out.join("modes.txt"), modes_table(s, modes).as_bytes())?;
                     write_atomic(
                         &out.join("modes.csv"),
-                        crate::summary::modes_csv(modes)?.as_bytes(),
+                        rotordyn_io::summary::modes_csv(modes)?.as_bytes(),
                     )?;
                     self.modes = Some(modes.clone());
                 }
             }
             ReportStage::Campbell => {
                 if let Some(campbell) = &data.campbell {
-                    crate::artefacts::campbell::write_campbell(s, campbell, out)?;
+                    rotordyn_io::artefacts::campbell::write_campbell(s, campbell, out)?;
                     self.campbell = Some(campbell.clone());
                 }
             }
@@ -155,7 +155,11 @@ impl<'a> StageFiles<'a> {
                     cli,
                     &format!(
                         "  harmonic balance: {}",
-                        crate::wording::frc_error(e.clone())
+                        rotordyn_io::wording::frc_error(e.clone(), &|f| crate::cli::run::flag::<
+                            crate::commands::frc::FrcArgs,
+                        >(
+                            f
+                        ))
                     ),
                 ),
                 _ => {}
@@ -168,7 +172,7 @@ impl<'a> StageFiles<'a> {
                     cli,
                     &format!(
                         "  quasi-periodic harmonic balance: {}",
-                        crate::wording::torus_error(e.clone())
+                        rotordyn_io::wording::torus_error(e.clone())
                     ),
                 ),
                 _ => {}
@@ -225,7 +229,7 @@ impl<'a> StageFiles<'a> {
 }
 
 /// A note on standard error unless `--quiet`.
-fn note(cli: &Cli, text: &str) {
+fn note(cli: &Global, text: &str) {
     if !cli.quiet {
         eprintln!("{text}");
     }
@@ -258,7 +262,12 @@ fn write_resonances(
 }
 
 /// The files of the paper's orbits (a failed one is said on the console).
-fn write_paper_orbits(ctx: &Context, cli: &Cli, paper: &[PaperOrbit], light: bool) -> Result<()> {
+fn write_paper_orbits(
+    ctx: &Context,
+    cli: &Global,
+    paper: &[PaperOrbit],
+    light: bool,
+) -> Result<()> {
     for p in paper {
         match &p.orbit {
             Ok(o) => {
@@ -275,10 +284,10 @@ fn write_paper_orbits(ctx: &Context, cli: &Cli, paper: &[PaperOrbit], light: boo
 /// `None` (with a note) when they cannot be written.
 fn write_torus(
     ctx: &Context,
-    cli: &Cli,
+    cli: &Global,
     sweep: &SweepRun,
     curve: &TorusCurve,
-    writer: crate::artefacts::torus::TorusWriter,
+    writer: rotordyn_io::artefacts::torus::TorusWriter,
 ) -> Option<TorusCurve> {
     let s = &ctx.system;
     let (w1, z0) = (s.omega1(), s.reference_length_m());

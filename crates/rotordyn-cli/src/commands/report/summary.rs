@@ -3,21 +3,22 @@
 //! harmonic balance, the torus and the paper's orbits gave.
 
 use super::stage_files::Written;
-use crate::artefacts::frc::coverage_json;
-use crate::artefacts::resonances::resonance_json;
-use crate::artefacts::COORDS;
-use crate::context::Context;
 use rotordyn::analysis::frc::Frc;
 use rotordyn::analysis::report::PaperOrbit;
 use rotordyn::analysis::resonance::PaperRow;
 use rotordyn::analysis::torus::{Quality, TorusCurve};
+use rotordyn_io::artefacts::frc::coverage_json;
+use rotordyn_io::artefacts::resonances::resonance_json;
+use rotordyn_io::artefacts::COORDS;
+use rotordyn_io::context::Context;
 use serde_json::{json, Value};
 
 /// The whole `summary.json`.
 pub fn summary_json(ctx: &Context, w: &Written, light: bool) -> Value {
     let s = &ctx.system;
     let z0 = s.reference_length_m();
-    let derived = crate::summary::summary_json(s, &w.modes, &ctx.loaded.source, &ctx.loaded.table);
+    let derived =
+        rotordyn_io::summary::summary_json(s, &w.modes, &ctx.loaded.source, &ctx.loaded.table);
     let list = |l: &[rotordyn::analysis::resonance::Found]| -> Vec<Value> {
         l.iter().map(|f| resonance_json(f, z0)).collect()
     };

@@ -108,7 +108,7 @@ pub fn kept_points(
     out: &Path,
     range: Range<usize>,
     hash: &str,
-) -> Result<BTreeMap<usize, PointResult>, crate::error::ConfigError> {
+) -> Result<BTreeMap<usize, PointResult>, rotordyn_io::error::ConfigError> {
     let mut kept = BTreeMap::new();
     for index in range {
         if let Some(r) = point::recorded(study, out, index, hash)? {

@@ -6,8 +6,8 @@ use super::map::HeatMap;
 pub use super::record::{Plan, PlanKey};
 use super::record::{PointOutcome, PointResult};
 use super::summary::{summarize, PointSummary};
-use crate::output::{csv_row, csv_string, num, write_atomic};
 use anyhow::{bail, Context, Result};
+use rotordyn_io::output::{csv_row, csv_string, num, write_atomic};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::path::Path;
@@ -97,8 +97,8 @@ pub struct Stream {
 impl Stream {
     /// Starts `study.csv.partial` in `out`.
     pub fn create(out: &Path) -> Result<Self> {
-        let path = crate::output::temp_path(&out.join("study.csv"));
-        let file = crate::output::create_stream(&path)?;
+        let path = rotordyn_io::output::temp_path(&out.join("study.csv"));
+        let file = rotordyn_io::output::create_stream(&path)?;
         Ok(Stream {
             file,
             header_written: false,
@@ -136,7 +136,7 @@ pub fn finish(out: &Path, plan: &Plan, points: &[PointResult]) -> Result<serde_j
     let rows: Vec<Vec<String>> = points.iter().flat_map(|p| study_rows(plan, p)).collect();
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
     write_atomic(&out.join("study.csv"), csv_string(&h, &rows)?.as_bytes())?;
-    crate::output::remove_output(&crate::output::temp_path(&out.join("study.csv")))?;
+    rotordyn_io::output::remove_output(&rotordyn_io::output::temp_path(&out.join("study.csv")))?;
 
     let summaries: Vec<PointSummary> = points.iter().map(summarize).collect();
     let (ph, prow) = points_table(plan, &points, &summaries);

@@ -70,7 +70,7 @@ fn colour(t: f64) -> RGBColor {
 impl HeatMap {
     /// Writes `<stem>.svg` and `<stem>.png`.
     pub fn save(&self, stem: &Path, size: (u32, u32)) -> Result<()> {
-        crate::plot::save_figure(stem, size, "map", |r| self.draw(r), |r| self.draw(r))
+        rotordyn_io::plot::save_figure(stem, size, "map", |r| self.draw(r), |r| self.draw(r))
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>

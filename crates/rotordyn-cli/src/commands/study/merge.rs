@@ -9,12 +9,12 @@
 use super::files::{finish, grid_values, shard_name, shard_range, ShardFile, SHARD_KIND};
 use super::point::PointOutcome;
 use super::{trust, MAX_SHARDS};
-use crate::cli::{Cli, MergeArgs};
-use crate::error::ConfigError;
-use crate::output::Format;
+use crate::cli::run::{App, Format, Global, Run};
 use anyhow::Result;
+use rotordyn_io::error::ConfigError;
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::path::PathBuf;
 
 fn user(msg: String) -> anyhow::Error {
     ConfigError(msg).into()
@@ -217,7 +217,20 @@ fn check_complete(
 }
 
 /// `rotordyn merge DIR`.
-pub fn run(cli: &Cli, args: &MergeArgs) -> Result<()> {
+/// Options of `rotordyn merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The folder the shards wrote into (their --out); the merged files are written there too.
+    pub dir: PathBuf,
+}
+
+impl Run for MergeArgs {
+    fn run(&self, g: &Global, _: &App) -> Result<()> {
+        run(g, self)
+    }
+}
+
+fn run(cli: &Global, args: &MergeArgs) -> Result<()> {
     let dir = &args.dir;
     let shards = read_shards(dir)?;
     // one study: the same hash and N in every shard
@@ -276,7 +289,7 @@ pub fn run(cli: &Cli, args: &MergeArgs) -> Result<()> {
         points.extend(s.points.iter().cloned());
     }
     same_columns(&shards)?;
-    crate::output::start_run(dir, "study", &[]);
+    rotordyn_io::output::start_run(dir, "study", &[]);
     let meta = finish(dir, &plan, &points)?;
     let failed: Vec<String> = points
         .iter()

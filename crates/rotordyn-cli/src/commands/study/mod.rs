@@ -13,18 +13,46 @@ pub mod spec;
 pub mod summary;
 pub mod trust;
 
-use crate::cli::{Cli, StudyArgs};
-use crate::config;
-use crate::error::ConfigError;
-use crate::output::Format;
+use crate::cli::run::{App, Format, Global, Run};
 use anyhow::{Context, Result};
 use files::{finish, shard_name, shard_range, Plan, PlanKey, ShardFile, Stream, SHARD_KIND};
 use indicatif::ProgressBar;
 use point::{Invocation, PointOutcome, PointResult};
 use rotordyn::analysis::observe::{Flow, Progress, StopOn};
+use rotordyn_io::config;
+use rotordyn_io::error::ConfigError;
 use spec::Study;
 use std::io::IsTerminal;
 use std::path::Path;
+use std::path::PathBuf;
+
+/// Options of `rotordyn study`.
+// the help text names the study file's tables, [study] …, not links
+#[allow(rustdoc::broken_intra_doc_links)]
+#[derive(Debug, clap::Args)]
+pub struct StudyArgs {
+    /// The study file (TOML: [study] analysis, [study.options], [study.vary]).
+    pub file: PathBuf,
+    /// Run only block i of N (1-based, N explicit) of the canonical order and write the shard
+    /// file `shard-000i-of-000N.json` into --out, for `rotordyn merge`.
+    #[arg(long, value_name = "i/N")]
+    pub shard: Option<String>,
+    /// Keep the points already finished in --out by a run of the same study (same hash), run
+    /// the others.
+    #[arg(long)]
+    pub resume: bool,
+    /// Check only the first point (of the shard's block) before running, not every point of
+    /// the study: each other point is checked by its own command when it runs, and one it
+    /// refuses stops the study then (exit 2).
+    #[arg(long)]
+    pub no_precheck: bool,
+}
+
+impl Run for StudyArgs {
+    fn run(&self, g: &Global, app: &App) -> Result<()> {
+        run(g, self, app)
+    }
+}
 
 /// The most shards a study may be cut into.
 pub const MAX_SHARDS: usize = 100_000;
@@ -101,6 +129,7 @@ fn describe(study: &Study, index: usize) -> String {
 /// Checks point `index` as its command would before running: the command line, the
 /// configuration with the point's values, the assembled system and the analysis's plan.
 fn preflight(
+    app: &App,
     study: &Study,
     table: &toml::Table,
     inv: &Invocation,
@@ -110,11 +139,13 @@ fn preflight(
     let wrap = |e: String| ConfigError(format!("{}: {e}", describe(study, index)));
     let mut argv = vec!["rotordyn".to_string()];
     argv.extend(inv.args(study, table, index, out));
-    let pcli = <Cli as clap::Parser>::try_parse_from(&argv)
-        .map_err(|e| wrap(spec::clap_message(&e.to_string())))?;
+    let (global, command) =
+        (app.parse)(&argv).map_err(|e| wrap(spec::clap_message(&e.to_string())))?;
     let msg = |e: anyhow::Error| wrap(format!("{e:#}"));
-    crate::cli::check_options(&pcli).map_err(|e| wrap(e.0))?;
-    let ctx = crate::context::setup(&pcli).map_err(msg)?;
+    if let Some(c) = &command {
+        c.check().map_err(|e| wrap(e.0))?;
+    }
+    let ctx = global.setup().map_err(msg)?;
     // each varied key must hold its value in the point's configuration: a later key of the
     // same exclusive group (preload.force_n after preload.contact_angle_deg) would replace it
     for (v, x) in study.vary.iter().zip(study.values(index)) {
@@ -136,18 +167,17 @@ fn preflight(
             .into());
         }
     }
-    if let Some(crate::cli::Command::Sweep(a)) = &pcli.command {
-        crate::sweep_control::plan_for(&ctx, &a.request(), "sweep").map_err(msg)?;
-        crate::artefacts::sweep::plot_coordinates(&a.plot).map_err(|e| wrap(e.0))?;
+    if let Some(c) = &command {
+        c.preflight(&ctx).map_err(msg)?;
     }
     Ok(())
 }
 
 /// `rotordyn study`: load and check every point, prepare the folder, run the points (or the
 /// shard's block), write the study's files (or the shard file), say how it ended.
-pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
+fn run(cli: &Global, args: &StudyArgs, app: &App) -> Result<()> {
     let loaded = config::load(cli.config.as_deref(), &cli.set)?;
-    let study = spec::load(&args.file, &loaded.table)?;
+    let study = spec::load(&args.file, &loaded.table, app)?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     let table = &loaded.table;
     let inv = invocation(cli);
@@ -160,7 +190,7 @@ pub fn run(cli: &Cli, args: &StudyArgs) -> Result<()> {
         // every point of the whole study, so that every shard of a bad study fails alike
         0..total
     };
-    precheck(cli, &study, table, &inv, checks)?;
+    precheck(cli, app, &study, table, &inv, checks)?;
     let plan = plan(&study, table)?;
     let kept = if args.resume {
         driver::kept_points(&study, out, range.clone(), &plan.hash)?
@@ -202,7 +232,8 @@ const PRECHECK_EVERY_MS: u64 = 2000;
 /// Checks the points `indices` before anything runs ([`preflight`]); unless `--quiet`, a line
 /// on standard error every [`PRECHECK_EVERY_MS`] while it lasts (nothing when it is quick).
 fn precheck(
-    cli: &Cli,
+    cli: &Global,
+    app: &App,
     study: &Study,
     table: &toml::Table,
     inv: &Invocation,
@@ -218,7 +249,7 @@ fn precheck(
     let mut last = t0;
     let n = indices.len();
     for (k, index) in indices.enumerate() {
-        preflight(study, table, inv, &cli.out, index)?;
+        preflight(app, study, table, inv, &cli.out, index)?;
         if !cli.quiet && last.elapsed() >= every {
             last = std::time::Instant::now();
             eprintln!(
@@ -233,7 +264,7 @@ fn precheck(
 }
 
 /// The global options every point's command is given: `--config`, the `--set`s, `--threads`.
-fn invocation(cli: &Cli) -> Invocation {
+fn invocation(cli: &Global) -> Invocation {
     let mut global = Vec::new();
     if let Some(c) = &cli.config {
         global.extend(["--config".to_string(), c.display().to_string()]);
@@ -250,14 +281,14 @@ fn invocation(cli: &Cli) -> Invocation {
 /// Creates `--out`; an unsharded run also keeps the folder's manifest and removes the point
 /// folders of an earlier, larger grid (a shard shares the folder with the other shards running
 /// at the same time, so it touches neither).
-fn prepare_folder(cli: &Cli, unsharded: bool, total: usize) -> Result<()> {
+fn prepare_folder(cli: &Global, unsharded: bool, total: usize) -> Result<()> {
     let out = &cli.out;
     if unsharded {
-        crate::output::start_run(out, "study", &[]);
+        rotordyn_io::output::start_run(out, "study", &[]);
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     if unsharded {
-        crate::folder::claim()?;
+        rotordyn_io::folder::claim()?;
         let stale = point::prune_beyond(out, total)
             .with_context(|| format!("cannot tidy {}", out.join("points").display()))?;
         if !stale.is_empty() && !cli.quiet {
@@ -273,14 +304,14 @@ fn prepare_folder(cli: &Cli, unsharded: bool, total: usize) -> Result<()> {
 }
 
 /// The study's progress bar (hidden with `--quiet` or off a terminal).
-fn progress_bar(cli: &Cli, len: usize) -> ProgressBar {
-    crate::progress::points_bar("study", len, cli.quiet || !std::io::stderr().is_terminal())
+fn progress_bar(cli: &Global, len: usize) -> ProgressBar {
+    rotordyn_io::progress::points_bar("study", len, cli.quiet || !std::io::stderr().is_terminal())
 }
 
 /// Runs the points of `range`, streaming their rows into `study.csv.partial` (unsharded), with
 /// the bar on a terminal or a line per point off one; SIGINT ends it after the current point.
 fn run_range(
-    cli: &Cli,
+    cli: &Global,
     job: &driver::Job<'_>,
     plan: &Plan,
     range: std::ops::Range<usize>,
@@ -340,7 +371,7 @@ fn run_range(
 /// Writes the study's files (unsharded) or the shard file (a shard not interrupted); returns
 /// what was written, for the console.
 fn write_results(
-    cli: &Cli,
+    cli: &Global,
     plan: &Plan,
     shard: Option<(usize, usize)>,
     range: &std::ops::Range<usize>,
@@ -375,7 +406,7 @@ fn write_results(
                 points_sha256: trust::content_sha(done),
             };
             let path = out.join(shard_name(i, n));
-            crate::output::write_atomic(&path, serde_json::to_string(&file)?.as_bytes())?;
+            rotordyn_io::output::write_atomic(&path, serde_json::to_string(&file)?.as_bytes())?;
             written.push(shard_name(i, n));
         }
         Some(_) => {}
@@ -395,7 +426,7 @@ struct End {
 /// The closing line (table format), and the error of an interrupted run (exit 130) or of one
 /// with failed points (exit 1).
 fn say_how_it_ended(
-    cli: &Cli,
+    cli: &Global,
     plan: &Plan,
     end: &End,
     done: &[PointResult],

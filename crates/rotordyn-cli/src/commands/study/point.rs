@@ -8,8 +8,8 @@
 
 pub use super::record::{PointOutcome, PointResult};
 use super::spec::{set_arg, Analysis, Study};
-use crate::error::ConfigError;
 use anyhow::{Context, Result};
+use rotordyn_io::error::ConfigError;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -27,12 +27,12 @@ pub fn folder(out: &Path, index: usize) -> PathBuf {
 /// larger grid left there, which no row of this study describes. Folders whose name is not a
 /// point index, links, and folders that hold neither a point record nor a manifest of this
 /// tool are left alone; a link planted as `points/` itself is refused
-/// ([`link_refused`](crate::folder::write::link_refused), exit status 2: it would lead the
+/// ([`link_refused`](rotordyn_io::folder::write::link_refused), exit status 2: it would lead the
 /// removal outside `--out`).
 pub fn prune_beyond(out: &Path, total: usize) -> Result<Vec<usize>> {
     let dir = out.join("points");
-    if crate::folder::write::is_link(&dir) {
-        return Err(crate::folder::write::link_refused(&dir));
+    if rotordyn_io::folder::write::is_link(&dir) {
+        return Err(rotordyn_io::folder::write::link_refused(&dir));
     }
     let mut removed = Vec::new();
     let entries = match std::fs::read_dir(&dir) {
@@ -51,7 +51,8 @@ pub fn prune_beyond(out: &Path, total: usize) -> Result<Vec<usize>> {
             continue;
         };
         let ours = |d: &Path| {
-            d.join(POINT_FILE).is_file() || matches!(crate::folder::manifest::read(d), Ok(Some(_)))
+            d.join(POINT_FILE).is_file()
+                || matches!(rotordyn_io::folder::manifest::read(d), Ok(Some(_)))
         };
         if index >= total && entry.file_type()?.is_dir() && ours(&entry.path()) {
             std::fs::remove_dir_all(entry.path())?;
@@ -118,9 +119,9 @@ pub fn run(
     // real folders: a link planted at `points/` or a point's folder would lead the point's
     // files outside --out
     if let Some(points) = dir.parent() {
-        crate::folder::write::create_dir(points)?;
+        rotordyn_io::folder::write::create_dir(points)?;
     }
-    crate::folder::write::create_dir(&dir)?;
+    rotordyn_io::folder::write::create_dir(&dir)?;
     let record = dir.join(POINT_FILE);
     if record.is_file() {
         std::fs::remove_file(&record)
@@ -147,7 +148,7 @@ pub fn run(
     let wall_s = t0.elapsed().as_secs_f64();
     let stderr = String::from_utf8_lossy(&output.stderr).to_string();
     if !stderr.is_empty() {
-        crate::output::write_atomic(&dir.join("stderr.txt"), stderr.as_bytes())?;
+        rotordyn_io::output::write_atomic(&dir.join("stderr.txt"), stderr.as_bytes())?;
     }
     let code = output.status.code();
     if code.is_none() || code == Some(crate::interrupt::EXIT_INTERRUPTED as i32) {
@@ -194,7 +195,7 @@ pub fn run(
         wall_s,
         hash: hash.to_string(),
     };
-    crate::output::write_atomic(&record, record_text(&result)?.as_bytes())?;
+    rotordyn_io::output::write_atomic(&record, record_text(&result)?.as_bytes())?;
     Ok(Ran::Done(Box::new(result)))
 }
 

@@ -17,8 +17,9 @@
 //! point `study_index = Σ i_j · Π_{l>j} n_l` (0-based) has value `i_j` of every key `k_j`.
 //! Shards are contiguous blocks of this order.
 
-use crate::error::ConfigError;
-use crate::validate::{Kind, MAX_LIST, RULES};
+use crate::cli::run::App;
+use rotordyn_io::error::ConfigError;
+use rotordyn_io::validate::{Kind, MAX_LIST, RULES};
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 use std::fmt;
@@ -104,7 +105,7 @@ pub struct Study {
 
 impl Study {
     /// Number of study points (the product of the value counts; 1 without varied keys).
-    /// A parsed study has at most [`MAX_STUDY_POINTS`](crate::validate::MAX_STUDY_POINTS);
+    /// A parsed study has at most [`MAX_STUDY_POINTS`](rotordyn_io::validate::MAX_STUDY_POINTS);
     /// the product saturates rather than wrap.
     pub fn len(&self) -> usize {
         self.vary
@@ -214,18 +215,19 @@ pub fn vary_key(key: &str) -> String {
 
 /// Reads and validates the study file `path`; `base` is the merged configuration (default,
 /// `--config`, `--set`) that array elements are varied in.
-pub fn load(path: &Path, base: &toml::Table) -> Result<Study, ConfigError> {
+pub fn load(path: &Path, base: &toml::Table, app: &App) -> Result<Study, ConfigError> {
     let text = std::fs::read_to_string(path).map_err(|e| {
         err(format!(
             "{}: cannot read the study file: {e}",
             path.display()
         ))
     })?;
-    parse(&text, base).map_err(|e| err(format!("{}: {}", path.display(), e.0)))
+    parse(&text, base, app).map_err(|e| err(format!("{}: {}", path.display(), e.0)))
 }
 
-/// [`load`] on the text of a study file.
-pub fn parse(text: &str, base: &toml::Table) -> Result<Study, ConfigError> {
+/// [`load`] on the text of a study file; `app` is the command line whose commands run the
+/// points (their options are checked against it).
+pub fn parse(text: &str, base: &toml::Table, app: &App) -> Result<Study, ConfigError> {
     let de = toml::Deserializer::new(text);
     let file: FileDe = serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
@@ -250,7 +252,7 @@ pub fn parse(text: &str, base: &toml::Table) -> Result<Study, ConfigError> {
             s.analysis
         ))
     })?;
-    let option_args = option_args(analysis, &s.options.0)?;
+    let option_args = option_args(analysis, &s.options.0, app)?;
     let mut vary = Vec::new();
     for (key, value) in &s.vary.0 {
         if vary.iter().any(|v: &Vary| v.key == *key) {
@@ -264,7 +266,7 @@ pub fn parse(text: &str, base: &toml::Table) -> Result<Study, ConfigError> {
         .zip(&vary)
         .map(|(n, v)| (n.as_str(), v.values.len()))
         .collect();
-    crate::validate::grid_size("study.vary", &counts)?;
+    rotordyn_io::validate::grid_size("study.vary", &counts)?;
     Ok(Study {
         analysis,
         options: s.options.0,
@@ -387,7 +389,7 @@ fn parse_vary(key: &str, value: &Value, base: &toml::Table) -> Result<Vary, Conf
             if items.is_empty() {
                 return Err(err(format!("{name}: the list of values is empty")));
             }
-            crate::validate::list_len(&name, items.len())?;
+            rotordyn_io::validate::list_len(&name, items.len())?;
             items
                 .iter()
                 .enumerate()
@@ -472,9 +474,9 @@ fn toml_number(x: f64, integer: bool) -> String {
 fn option_args(
     analysis: Analysis,
     options: &[(String, Value)],
+    app: &App,
 ) -> Result<Vec<String>, ConfigError> {
-    use clap::CommandFactory;
-    let cmd = crate::cli::Cli::command();
+    let cmd = (app.definition)();
     let sub = cmd
         .find_subcommand(analysis.as_str())
         .expect("every analysis is a subcommand");
@@ -536,7 +538,7 @@ fn option_args(
                 if items.is_empty() {
                     return Err(err(format!("{key}: the list is empty")));
                 }
-                crate::validate::list_len(&key, items.len())?;
+                rotordyn_io::validate::list_len(&key, items.len())?;
                 items
                     .iter()
                     .map(scalar)
@@ -550,7 +552,7 @@ fn option_args(
     // clap checks the values and the relations it knows (required options, conflicts)
     let mut argv = vec!["rotordyn".to_string(), analysis.as_str().to_string()];
     argv.extend(args.iter().cloned());
-    if let Err(e) = <crate::cli::Cli as clap::Parser>::try_parse_from(&argv) {
+    if let Err(e) = (app.parse)(&argv) {
         let msg = e.to_string();
         let first = clap_message(&msg);
         let named = options
@@ -579,7 +581,7 @@ mod tests {
     use super::*;
 
     fn base() -> toml::Table {
-        crate::config::load(None, &[]).unwrap().table
+        rotordyn_io::config::load(None, &[]).unwrap().table
     }
 
     #[test]
@@ -588,6 +590,7 @@ mod tests {
             "[study]\nanalysis = \"modes\"\n[study.vary]\n\"rotor.disk_mass_kg\" = [10, 11]\n\
              \"excitation.spin_bar\" = { from = 0.1, to = 0.3, points = 3 }\n",
             &base(),
+            &crate::cli::Cli::app(),
         )
         .unwrap();
         assert_eq!(s.len(), 6);
@@ -607,6 +610,7 @@ mod tests {
             "[study]\nanalysis = \"modes\"\n[study.vary]\n\
              \"excitation.support_acceleration_m_s2[1]\" = [2.5]\n",
             &b,
+            &crate::cli::Cli::app(),
         )
         .unwrap();
         let set = set_arg(&s.vary[0], 2.5, &b);

@@ -7,10 +7,10 @@
 
 use super::record::{Plan, PlanKey};
 use super::record::{PointOutcome, PointResult};
-use crate::error::ConfigError;
-use crate::validate::{grid_size, MAX_LIST};
+use rotordyn_io::error::ConfigError;
+use rotordyn_io::validate::{grid_size, MAX_LIST};
 
-pub use crate::digest::{content_sha, is_sha};
+pub use rotordyn_io::digest::{content_sha, is_sha};
 
 /// The study's configuration hash: SHA-256 of the canonical JSON of the tool version, the
 /// study (`analysis`, `options`, `command`, `vary`) and the merged configuration.
@@ -51,7 +51,7 @@ pub fn check_plan(file: &str, at: &str, plan: &Plan) -> Result<(), ConfigError> 
             "does not start with the analysis",
         ));
     }
-    crate::validate::list_len(&format!("{file}: {at}.vary"), plan.vary.len())?;
+    rotordyn_io::validate::list_len(&format!("{file}: {at}.vary"), plan.vary.len())?;
     for (k, key) in plan.vary.iter().enumerate() {
         check_key(file, &format!("{at}.vary[{k}]"), key)?;
         if plan.vary[..k].iter().any(|o| o.key == key.key) {

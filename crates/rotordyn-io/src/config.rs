@@ -128,7 +128,8 @@ pub struct Config {
 }
 
 /// `sweep.direction`: the directions of `rotordyn sweep` (`both` runs up and down in parallel).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum DirectionCfg {
     Up,
@@ -137,7 +138,8 @@ pub enum DirectionCfg {
 }
 
 /// `sweep.start`: where each point of a sweep starts from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum StartCfg {
     Continue,

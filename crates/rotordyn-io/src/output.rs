@@ -1,18 +1,7 @@
-//! Output plumbing: formats, atomic files, CSV writers.
+//! Output plumbing: atomic files, CSV writers.
 
 use anyhow::Result;
 use std::path::{Path, PathBuf};
-
-/// `--format`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Format {
-    /// Human-readable tables.
-    Table,
-    /// One JSON object.
-    Json,
-    /// CSV with a header row.
-    Csv,
-}
 
 pub use crate::folder::manifest::MANIFEST;
 pub use crate::folder::{

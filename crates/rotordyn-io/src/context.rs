@@ -1,11 +1,11 @@
 //! What every analysis command starts from: the loaded configuration and the assembled system,
 //! with the checks of derived quantities and the regime warnings.
 
-use crate::cli::Cli;
 use crate::config;
 use crate::error::ConfigError;
 use anyhow::Result;
 use rotordyn::model::system::RotorBearingSystem;
+use std::path::Path;
 
 /// What every analysis command starts from.
 pub struct Context {
@@ -15,17 +15,18 @@ pub struct Context {
 
 /// Loads and validates the whole configuration (every section, whichever the command reads),
 /// assembles the system and checks its derived quantities; every failure is the user's
-/// (exit 2), and nothing has been written yet. Prints regime warnings on standard error unless
-/// `--quiet`.
-pub fn setup(cli: &Cli) -> Result<Context> {
-    let loaded = config::load(cli.config.as_deref(), &cli.set)?;
+/// (exit 2), and nothing has been written yet. `config` is a TOML file laid over the embedded
+/// default, `set` the `key.path=value` overrides applied after it. Prints regime warnings on
+/// standard error unless `quiet`.
+pub fn setup(config: Option<&Path>, set: &[String], quiet: bool) -> Result<Context> {
+    let loaded = config::load(config, set)?;
     let system = RotorBearingSystem::new(&loaded.config.spec).map_err(ConfigError::from)?;
     derived_checks(&system)?;
     loaded
         .config
         .sweep
         .steady_options(system.reference_length_m())?;
-    if !cli.quiet {
+    if !quiet {
         for w in regime_warnings(&system) {
             eprintln!("warning: {w}");
         }

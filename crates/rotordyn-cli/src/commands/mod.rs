@@ -11,6 +11,7 @@ pub mod frc_qp;
 mod init;
 pub mod orbit;
 mod orbit_qp;
+mod poincare;
 mod report;
 mod resonances;
 pub(crate) mod study;
@@ -36,6 +37,9 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// A steady time history at one ω̄: the journal orbit and the spectra of all coordinates.
     Orbit(orbit::OrbitArgs),
+    /// A Poincaré section at one ω̄: the motion strobed once per period, and its shape (a few
+    /// points, a closed curve, a cloud) with the correlation dimension; CSV, JSON and a plot.
+    Poincare(poincare::PoincareArgs),
     /// Frequency-response curves by harmonic balance and continuation, with stability.
     Frc(frc::FrcArgs),
     /// Everything in one folder (--out): modes, Campbell, frequency responses, resonances,
@@ -62,6 +66,7 @@ impl Command {
             Command::Campbell(a) => a,
             Command::Sweep(a) => a,
             Command::Orbit(a) => a,
+            Command::Poincare(a) => a,
             Command::Frc(a) => a,
             Command::Report(a) => a,
             Command::Resonances(a) => a,

@@ -11,6 +11,7 @@ mod frc;
 mod frc_errors;
 mod frc_qp;
 mod hostile_input;
+mod poincare;
 mod report;
 mod report_light;
 mod resonances;

@@ -8,7 +8,8 @@
 //!   resume, stop);
 //! - [`frc`] — periodic response curves by harmonic balance and continuation, with stability
 //!   and harmonic convergence; [`torus`] — the quasi-periodic joint response;
-//! - [`resonance`], [`orbit`] — resonances found in a sweep and their orbits; [`report`] — the
+//! - [`resonance`], [`orbit`] — resonances found in a sweep and their orbits; [`poincare`] —
+//!   the steady motion strobed once per period, and the shape of that set; [`report`] — the
 //!   report's whole pipeline as one call;
 //! - [`curve`] — the one driver that covers a range with response-curve segments, whatever
 //!   balance method solves the points ([`frc`] or [`torus`]);
@@ -21,6 +22,7 @@ pub mod modes;
 pub mod observe;
 pub mod options;
 pub mod orbit;
+pub mod poincare;
 pub mod report;
 pub mod resonance;
 pub mod steady;

@@ -15,6 +15,7 @@ mod hbm_linear_frf;
 mod hbm_stability;
 mod hbm_superharmonic;
 mod hbm_time_domain;
+mod poincare;
 mod qphbm;
 mod report_pipeline;
 mod rotor_hbm;

@@ -1,0 +1,282 @@
+//! `rotordyn poincare --omega-bar X`: the steady motion strobed once per period of the support
+//! vibration (or of the spin), from rest after the transient ([`rotordyn::analysis::poincare`]):
+//! the points (`poincare_X.csv`), what they look like (`poincare_X.json`: a few points, a closed
+//! curve or a cloud, with the correlation dimension) and a plot of two coordinates.
+
+use crate::cli::run::{flag, App, Format, Global, Run};
+use anyhow::Result;
+use rotordyn::analysis::options::InvalidOption;
+use rotordyn::analysis::poincare::{
+    section, PoincareError, PoincareOptions, PoincareSection, Strobe,
+};
+use rotordyn::analysis::steady::RunState;
+use rotordyn::model::system::RotorBearingSystem;
+use rotordyn_io::error::ConfigError;
+use rotordyn_io::output::{csv_string, num, write_atomic};
+use rotordyn_io::plot::{Chart, LineStyle, Series};
+use serde_json::json;
+
+/// The strobe of `rotordyn poincare`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum StrobeArg {
+    /// Every period 2π/ω of the support vibration.
+    Support,
+    /// Every revolution 2π/Ω of the rotor.
+    Spin,
+}
+
+/// Options of `rotordyn poincare`.
+#[derive(Debug, clap::Args)]
+pub struct PoincareArgs {
+    /// Support frequency ω̄ = ω/ω₁.
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega_bar: f64,
+    /// The excitation whose period is strobed.
+    #[arg(long, value_enum, default_value_t = StrobeArg::Support)]
+    pub strobe: StrobeArg,
+    /// Points of the section (16 to 100000).
+    #[arg(long, default_value_t = 400, allow_negative_numbers = true)]
+    pub points: usize,
+    /// Strobe periods integrated and discarded after the steady-state computation.
+    #[arg(long, default_value_t = 50, allow_negative_numbers = true)]
+    pub discard: usize,
+    /// The two coordinates plotted against each other: two of xA, yA, xB, yB, zA (z0) and
+    /// vxA, vyA, vxB, vyB, vzA (m/s), comma-separated.
+    #[arg(long, default_value = "xB,yB")]
+    pub plot: String,
+}
+
+/// The coordinates of a state `[q, q̇]`, as the CSV names them.
+const NAMES: [&str; 10] = [
+    "xA", "yA", "xB", "yB", "zA", "vxA", "vyA", "vxB", "vyB", "vzA",
+];
+
+impl PoincareArgs {
+    /// The engine's options with the configured steady-state options `steady`.
+    fn options(&self, steady: rotordyn::analysis::steady::SteadyOptions) -> PoincareOptions {
+        PoincareOptions {
+            steady,
+            strobe: match self.strobe {
+                StrobeArg::Support => Strobe::Support,
+                StrobeArg::Spin => Strobe::Spin,
+            },
+            points: self.points,
+            discard: self.discard,
+            ..PoincareOptions::default()
+        }
+    }
+
+    /// The indices of the plotted pair.
+    fn plotted(&self) -> Result<(usize, usize), ConfigError> {
+        let bad = || {
+            ConfigError(format!(
+                "--plot: `{}` is not two of {} (comma-separated)",
+                self.plot,
+                NAMES.join(", ")
+            ))
+        };
+        let ids: Vec<usize> = self
+            .plot
+            .split(',')
+            .map(|n| NAMES.iter().position(|c| *c == n.trim()).ok_or_else(bad))
+            .collect::<Result<_, _>>()?;
+        match ids[..] {
+            [a, b] if a != b => Ok((a, b)),
+            _ => Err(bad()),
+        }
+    }
+}
+
+/// An option's error, named by its flag.
+fn invalid(e: &InvalidOption) -> ConfigError {
+    ConfigError(format!("{}: {}", flag::<PoincareArgs>(e.field), e.reason))
+}
+
+impl Run for PoincareArgs {
+    fn folder(&self) -> Option<&'static str> {
+        Some("poincare")
+    }
+
+    fn check(&self) -> Result<(), ConfigError> {
+        self.options(Default::default())
+            .validate()
+            .map_err(|e| invalid(&e))?;
+        if !(self.omega_bar.is_finite() && self.omega_bar > 0.0) {
+            return Err(ConfigError(format!(
+                "--omega-bar: must be a positive number, got {}",
+                self.omega_bar
+            )));
+        }
+        self.plotted().map(|_| ())
+    }
+
+    fn run(&self, g: &Global, _: &App) -> Result<()> {
+        let ctx = g.setup()?;
+        let s = &ctx.system;
+        let steady = ctx
+            .loaded
+            .config
+            .sweep
+            .steady_options(s.reference_length_m())?;
+        let opts = self.options(steady);
+        let sec = section(s, self.omega_bar, &RunState::rest(s), &opts).map_err(|e| match e {
+            PoincareError::Invalid(e) => invalid(&e).into(),
+            PoincareError::NoSpin => anyhow::Error::from(ConfigError(
+                "--strobe spin: the spin is zero (excitation.spin_bar)".into(),
+            )),
+            other => anyhow::anyhow!("{other}"),
+        })?;
+        let stem = format!("poincare_{:.4}", self.omega_bar);
+        let csv = write_points(s, &sec, &g.out, &stem)?;
+        write_plot(s, &sec, self.plotted()?, &g.out, &stem)?;
+        let files: Vec<String> = [".csv", ".json", ".svg", ".png"]
+            .iter()
+            .map(|e| format!("{stem}{e}"))
+            .collect();
+        let summary = summary(s, &sec, &files);
+        write_atomic(
+            &g.out.join(format!("{stem}.json")),
+            serde_json::to_string_pretty(&summary)?.as_bytes(),
+        )?;
+        match g.format {
+            Format::Csv => print!("{csv}"),
+            Format::Json => println!("{}", serde_json::to_string_pretty(&summary)?),
+            Format::Table => {
+                print_table(s, &sec);
+                if !g.quiet {
+                    eprintln!("wrote {}/{stem}.csv, .json, .svg, .png", g.out.display());
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Writes `<stem>.csv`: one row per point, displacements in z0, velocities in m/s; returns it.
+fn write_points(
+    s: &RotorBearingSystem,
+    sec: &PoincareSection,
+    out: &std::path::Path,
+    stem: &str,
+) -> Result<String> {
+    let z0 = s.reference_length_m();
+    let mut header = vec!["index", "t_s"];
+    header.extend(NAMES[..5].iter());
+    let velocity: Vec<String> = NAMES[5..].iter().map(|n| format!("{n}_m_s")).collect();
+    header.extend(velocity.iter().map(String::as_str));
+    let rows: Vec<Vec<String>> = sec
+        .t
+        .iter()
+        .zip(&sec.states)
+        .enumerate()
+        .map(|(k, (t, y))| {
+            let mut r = vec![k.to_string(), num(*t)];
+            r.extend((0..5).map(|i| num(y[i] / z0)));
+            r.extend((5..10).map(|i| num(y[i])));
+            r
+        })
+        .collect();
+    let csv = csv_string(&header, &rows)?;
+    write_atomic(&out.join(format!("{stem}.csv")), csv.as_bytes())?;
+    Ok(csv)
+}
+
+/// The summary (`<stem>.json`).
+fn summary(s: &RotorBearingSystem, sec: &PoincareSection, files: &[String]) -> serde_json::Value {
+    let z0 = s.reference_length_m();
+    json!({
+        "omega_bar": sec.omega_bar,
+        "spin_bar": s.spin() / s.omega1(),
+        "strobe": sec.strobe.as_str(),
+        "period_s": sec.period_s,
+        "points": sec.t.len(),
+        "transient": {
+            "outcome": sec.steady.outcome.as_str(),
+            "simulated_s": sec.steady.simulated_s,
+        },
+        "shape": {
+            "kind": sec.shape.kind.as_str(),
+            "distinct_points": sec.shape.distinct,
+            "correlation_dimension": sec.shape.dimension,
+        },
+        "scale_z0": sec.scale_m / z0,
+        "z0_m": z0,
+        "files": files,
+    })
+}
+
+/// A scatter plot of the pair `(a, b)` of coordinates.
+fn write_plot(
+    s: &RotorBearingSystem,
+    sec: &PoincareSection,
+    (a, b): (usize, usize),
+    out: &std::path::Path,
+    stem: &str,
+) -> Result<()> {
+    let z0 = s.reference_length_m();
+    let value = |y: &[f64; 10], i: usize| if i < 5 { y[i] / z0 } else { y[i] };
+    let unit = |i: usize| if i < 5 { "z0" } else { "m/s" };
+    let shape = &sec.shape;
+    let dimension = shape
+        .dimension
+        .map_or(String::new(), |d| format!(", D₂ = {d:.2}"));
+    let chart = Chart {
+        title: format!(
+            "Poincaré section at ω̄ = {} (strobe {}): {}{dimension}",
+            sec.omega_bar,
+            if sec.strobe == Strobe::Support {
+                "2π/ω"
+            } else {
+                "2π/Ω"
+            },
+            shape.kind.as_str()
+        ),
+        x_label: format!("{} ({})", NAMES[a], unit(a)),
+        y_label: format!("{} ({})", NAMES[b], unit(b)),
+        series: vec![Series {
+            label: format!("{} points", sec.t.len()),
+            points: sec
+                .states
+                .iter()
+                .map(|y| (value(y, a), value(y, b)))
+                .collect(),
+            style: LineStyle::Points,
+            color: 0,
+        }],
+        equal_axes: a < 5 && b < 5,
+        ..Chart::default()
+    };
+    chart.save(&out.join(stem), (800, 720))
+}
+
+/// The summary as text.
+fn print_table(s: &RotorBearingSystem, sec: &PoincareSection) {
+    let shape = &sec.shape;
+    println!(
+        "Poincaré section at ω̄ = {}, Ω̄ = {:.4}: {} points strobed every {} ({:.4e} s), after a \
+         transient that ended {}",
+        sec.omega_bar,
+        s.spin() / s.omega1(),
+        sec.t.len(),
+        if sec.strobe == Strobe::Support {
+            "2π/ω"
+        } else {
+            "2π/Ω"
+        },
+        sec.period_s,
+        sec.steady.outcome.as_str()
+    );
+    let dimension = shape
+        .dimension
+        .map_or("-".to_string(), |d| format!("{d:.3}"));
+    println!(
+        "  shape: {} ({} distinct point(s){}; correlation dimension {dimension})",
+        shape.kind.as_str(),
+        shape.distinct,
+        if shape.distinct > rotordyn::analysis::poincare::MAX_PERIODIC_POINTS {
+            " or more"
+        } else {
+            ""
+        }
+    );
+}

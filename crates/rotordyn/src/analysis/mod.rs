@@ -12,9 +12,12 @@
 //!   report's whole pipeline as one call;
 //! - [`curve`] — the one driver that covers a range with response-curve segments, whatever
 //!   balance method solves the points ([`frc`] or [`torus`]);
+//! - [`contact`] — contact loss of the balls over any steady motion (loads, Hertz pressure,
+//!   unloaded share, openings, re-contact speed);
 //! - [`observe`] — the observer every long loop reports to (progress, stop, checkpoints).
 
 pub mod campbell;
+pub mod contact;
 pub mod curve;
 pub mod frc;
 pub mod modes;

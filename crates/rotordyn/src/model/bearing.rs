@@ -430,6 +430,17 @@ impl BallBearing {
         )
     }
 
+    /// The Hertz maximum contact pressure of a ball carrying `load_n` (N) at contact angle
+    /// `alpha` (rad): the larger of the inner and outer contacts' `p₀ = 3Q / (2π a b)` (Pa), from
+    /// [`BallBearing::contact_ellipses_at`]; 0 for `load_n ≤ 0`.
+    pub fn max_contact_pressure_pa(&self, alpha: f64, load_n: f64) -> f64 {
+        if load_n <= 0.0 {
+            return 0.0;
+        }
+        let (inner, outer) = self.contact_ellipses_at(alpha, load_n);
+        inner.max_pressure_pa.max(outer.max_pressure_pa)
+    }
+
     /// Deformation of a ball whose groove centres are `A0` apart at contact angle `α` (pure
     /// thrust geometry): `δ = A0 (cos α_f / cos α − 1)` (m), zero for `α ≤ α_f`.
     pub fn thrust_deformation_m(&self, alpha: f64) -> f64 {

@@ -100,6 +100,33 @@ pub struct PreloadState {
     pub deformation_m: f64,
 }
 
+/// The contact of one ball at an instant, by the kinematics of the force law
+/// ([`PreloadedPair::force`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BallContact {
+    /// Azimuth φ of the ball (rad, from +x towards +y, in `[0, 2π)`).
+    pub azimuth_rad: f64,
+    /// Signed deflection `δ = A − A0` (m): the elastic deformation when `δ > 0` (in contact),
+    /// minus the gap between ball and races when `δ ≤ 0` (no contact).
+    pub deflection_m: f64,
+    /// Its rate `dδ/dt` (m/s): the approach speed of the contact (positive closing), with the
+    /// motion of the ball's azimuth in a rotating cage.
+    pub deflection_rate_m_s: f64,
+    /// Normal load `Q = Kn δ^{3/2}` for `δ > 0`, 0 otherwise (N).
+    pub load_n: f64,
+    /// Contact angle `α = atan2(Aa, Ar)` (rad).
+    pub contact_angle_rad: f64,
+}
+
+impl BallContact {
+    /// The Hertz maximum contact pressure of this ball, the larger of its inner and outer
+    /// contacts, `p_max = 3Q / (2π a b)` (Pa) with the contact ellipses of `bearing` at the
+    /// ball's contact angle ([`BallBearing::max_contact_pressure_pa`]); 0 out of contact.
+    pub fn max_contact_pressure_pa(&self, bearing: &BallBearing) -> f64 {
+        bearing.max_contact_pressure_pa(self.contact_angle_rad, self.load_n)
+    }
+}
+
 /// The preloaded back-to-back pair.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PreloadedPair {
@@ -166,6 +193,97 @@ impl PreloadedPair {
             Cage::Fixed => self.cage_phase_rad,
             Cage::Rotating => self.cage_phase_rad + self.cage_speed_ratio * spin * t,
         }
+    }
+
+    /// Angular speed of the cage `dφ/dt` (rad/s) at spin `spin` (rad/s): `ω_c` for a rotating
+    /// cage, 0 for a fixed one.
+    pub fn cage_rate(&self, spin: f64) -> f64 {
+        match self.cage {
+            Cage::Fixed => 0.0,
+            Cage::Rotating => self.cage_speed_ratio * spin,
+        }
+    }
+
+    /// Visits the contact of every ball of both bearings for the shaft state `q` (m),
+    /// `v = q̇` (m/s), with ball 0 at azimuth `cage_angle` (rad) turning at `cage_rate`
+    /// (rad/s, [`PreloadedPair::cage_rate`]): `visit(bearing, ball, contact)` with bearing 0 = A
+    /// and 1 = B, balls in the order of the force law.
+    ///
+    /// The deflection is the force law's own, `δ = (dr (2 A0 cos α_f + dr) + da (2 A0 sin α_f +
+    /// da)) / (A + A0)` (see [`super::bearing`]), with
+    /// `dr = x cos φ + y sin φ` and `da = ±(z0 + z) ± Ri/l ((x1 − x2) cos φ + (y1 − y2) sin φ)`
+    /// as in [`PreloadedPair::force`]; its rate is `dA/dt = (Ar dAr/dt + Aa dAa/dt) / A`, where
+    /// `dAr/dt` and `dAa/dt` include the turning azimuth, `dφ/dt = cage_rate`. Allocates
+    /// nothing.
+    pub fn for_each_ball_contact(
+        &self,
+        q: &Vec5,
+        v: &Vec5,
+        cage_angle: f64,
+        cage_rate: f64,
+        mut visit: impl FnMut(usize, usize, &BallContact),
+    ) {
+        let b = &self.bearing;
+        let (a0c, a0s, a0, kn) = (b.a0c(), b.a0s(), b.a0_m(), b.kn());
+        let r = if self.tilt {
+            b.inner_groove_centre_radius_m() / self.span_m
+        } else {
+            0.0
+        };
+        let z0 = self.preload.axial_approach_m;
+        let (dx, dy) = (q[0] - q[2], q[1] - q[3]);
+        let (dvx, dvy) = (v[0] - v[2], v[1] - v[3]);
+        let (sc, cc) = cage_angle.sin_cos();
+        let (cos_phi, sin_phi) = b.azimuth_tables();
+        for (j, (&c0, &s0)) in cos_phi.iter().zip(sin_phi).enumerate() {
+            let (c, s) = (c0 * cc - s0 * sc, s0 * cc + c0 * sc);
+            let azimuth = s.atan2(c).rem_euclid(2.0 * std::f64::consts::PI);
+            let tilt = r * (c * dx + s * dy);
+            let tilt_rate = r * (c * dvx + s * dvy) + r * cage_rate * (c * dy - s * dx);
+            let sides = [
+                (
+                    c * q[0] + s * q[1],
+                    c * v[0] + s * v[1] + cage_rate * (c * q[1] - s * q[0]),
+                    z0 + q[4] + tilt,
+                    v[4] + tilt_rate,
+                ),
+                (
+                    c * q[2] + s * q[3],
+                    c * v[2] + s * v[3] + cage_rate * (c * q[3] - s * q[2]),
+                    z0 - q[4] - tilt,
+                    -v[4] - tilt_rate,
+                ),
+            ];
+            for (side, (dr, dr_rate, da, da_rate)) in sides.into_iter().enumerate() {
+                let excess = dr * (2.0 * a0c + dr) + da * (2.0 * a0s + da);
+                let (ar, aa) = (a0c + dr, a0s + da);
+                let a = (ar * ar + aa * aa).sqrt();
+                let delta = excess / (a + a0);
+                let contact = BallContact {
+                    azimuth_rad: azimuth,
+                    deflection_m: delta,
+                    deflection_rate_m_s: (ar * dr_rate + aa * da_rate) / a,
+                    load_n: hertz_load(kn, delta),
+                    contact_angle_rad: aa.atan2(ar),
+                };
+                visit(side, j, &contact);
+            }
+        }
+    }
+
+    /// [`PreloadedPair::for_each_ball_contact`] collected: the contacts of the balls of
+    /// bearing A and of bearing B.
+    pub fn ball_contacts(
+        &self,
+        q: &Vec5,
+        v: &Vec5,
+        cage_angle: f64,
+        cage_rate: f64,
+    ) -> [Vec<BallContact>; 2] {
+        let n = self.bearing.ball_count();
+        let mut out = [Vec::with_capacity(n), Vec::with_capacity(n)];
+        self.for_each_ball_contact(q, v, cage_angle, cage_rate, |side, _, c| out[side].push(*c));
+        out
     }
 
     /// Restoring force `K(q)` (N) at cage angle `cage_angle` (rad).
@@ -703,6 +821,80 @@ mod tests {
             let e = PreloadedPair::new(&s, 0.5).unwrap_err();
             assert_eq!(e.field(), Some(key), "{e}");
         }
+    }
+
+    /// The contacts of both bearings against the general kernel of one bearing in its local
+    /// frame ([`BallBearing::ball_states`]) and its potential, with and without tilt, at a
+    /// turned cage and at states that open some balls.
+    #[test]
+    fn ball_contacts_agree_with_the_bearing_kernel_and_its_potential() {
+        for tilt in [true, false] {
+            let mut s = PairSpec::paper();
+            s.tilt = tilt;
+            let pr = pair(&s);
+            let z0 = pr.preload().axial_approach_m;
+            for (q, cage) in [
+                ([1e-6, -2e-6, 3e-6, 1e-6, 2e-6], 0.3),
+                ([1.1 * z0, 0.3 * z0, -0.8 * z0, 0.9 * z0, 0.4 * z0], 1.7),
+                ([0.0, 0.0, 0.0, 0.0, -1.5 * z0], 0.0),
+            ] {
+                let contacts = pr.ball_contacts(&q, &[0.0; 5], cage, 0.0);
+                let (ua, ub) = pr.local_displacements(&q);
+                let mut energy = 0.0;
+                for (side, u) in [(0, ua), (1, ub)] {
+                    let states = pr.bearing().ball_states(&u, cage);
+                    assert_eq!(states.len(), contacts[side].len());
+                    for (b, c) in states.iter().zip(&contacts[side]) {
+                        assert!((b.azimuth_rad - c.azimuth_rad).abs() < 1e-12);
+                        assert!((b.deformation_m - c.deflection_m.max(0.0)).abs() < 1e-15);
+                        assert!((b.load_n - c.load_n).abs() <= 1e-9 * (1.0 + b.load_n));
+                        assert!((b.contact_angle_rad - c.contact_angle_rad).abs() < 1e-12);
+                        energy +=
+                            crate::model::hertz::hertz_energy(pr.bearing().kn(), c.deflection_m);
+                    }
+                }
+                let reference =
+                    pr.bearing().potential(&ua, cage) + pr.bearing().potential(&ub, cage);
+                assert!(
+                    (energy - reference).abs() <= 1e-9 * reference,
+                    "{energy} vs {reference}"
+                );
+            }
+        }
+    }
+
+    /// The deflection rate by central finite differences along the motion `q + v t` with the
+    /// cage turning at its rate (rotating cage, both bearings, with tilt).
+    #[test]
+    fn deflection_rate_matches_finite_differences_with_a_turning_cage() {
+        let mut s = PairSpec::paper();
+        s.cage = Cage::Rotating;
+        let pr = pair(&s);
+        let z0 = pr.preload().axial_approach_m;
+        let q = [0.7 * z0, -0.4 * z0, 0.2 * z0, 0.5 * z0, 0.3 * z0];
+        let v = [0.01, -0.02, 0.015, 0.005, -0.01];
+        let spin = 1500.0;
+        let rate = pr.cage_rate(spin);
+        assert!((rate / spin - pr.cage_speed_ratio()).abs() < 1e-15);
+        let cage = 0.9;
+        let h = 1e-7;
+        let at = |dt: f64| {
+            let qt: Vec5 = std::array::from_fn(|i| q[i] + v[i] * dt);
+            pr.ball_contacts(&qt, &v, cage + rate * dt, rate)
+        };
+        let (now, up, dn) = (at(0.0), at(h), at(-h));
+        for side in 0..2 {
+            for j in 0..now[side].len() {
+                let fd = (up[side][j].deflection_m - dn[side][j].deflection_m) / (2.0 * h);
+                let d = now[side][j].deflection_rate_m_s;
+                assert!(
+                    (fd - d).abs() < 1e-6 * d.abs().max(1e-3),
+                    "{side} {j}: {d} vs {fd}"
+                );
+            }
+        }
+        // a fixed cage does not turn
+        assert_eq!(pair(&PairSpec::paper()).cage_rate(spin), 0.0);
     }
 
     #[test]

@@ -12,7 +12,7 @@ use super::bearing::{BallBearing, BallBearingSpec};
 use super::error::{finite, non_negative, Field, ModelError};
 use super::excitation::Excitation;
 use super::limits;
-use super::pair::{LinearSupport, PairSpec, PreloadState, PreloadedPair};
+use super::pair::{BallContact, LinearSupport, PairSpec, PreloadState, PreloadedPair};
 use super::rotor::{Rotor, RotorGeometry};
 use crate::numerics::linalg::{
     generalized_symmetric_eigenvalues, mat_vec, solve5, Mat5, Vec5, ZERO5,
@@ -344,6 +344,25 @@ impl RotorBearingSystem {
         match &self.support {
             Support::Ball(p) => p.cage_angle(spin, t),
             Support::Linear(_) => 0.0,
+        }
+    }
+
+    /// Every ball's contact in bearings A and B for the state `q` (m), `v = q̇` (m/s) at time
+    /// `t` (s) and spin `spin` (rad/s), the cage at [`RotorBearingSystem::cage_angle`] and
+    /// turning at its rate ([`PreloadedPair::for_each_ball_contact`]); `None` for linear
+    /// supports.
+    pub fn ball_contacts(
+        &self,
+        spin: f64,
+        t: f64,
+        q: &Vec5,
+        v: &Vec5,
+    ) -> Option<[Vec<BallContact>; 2]> {
+        match &self.support {
+            Support::Ball(p) => {
+                Some(p.ball_contacts(q, v, p.cage_angle(spin, t), p.cage_rate(spin)))
+            }
+            Support::Linear(_) => None,
         }
     }
 

@@ -474,6 +474,14 @@ impl SteadyStateRunner {
         }
     }
 
+    /// Takes the support frequency ω, phase ψ and step hint of `state` (the end of a point's
+    /// run, [`SteadyResult::end`]): [`SteadyStateRunner::integrate_observed`] from it then
+    /// continues the motion the point ended on.
+    pub fn resume_at(&mut self, state: &RunState) {
+        self.set_support(state.omega, state.support_phase);
+        self.last_h = state.step_hint_s;
+    }
+
     /// Integrates `duration` seconds from `(t, y)` (updated in place), calling `f` on every
     /// accepted step, then `pulse` (a stop ends the integration with [`Failure::Stopped`]);
     /// the run's settings and failure checks apply.

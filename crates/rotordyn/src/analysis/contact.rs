@@ -16,9 +16,10 @@
 //!   crossing downwards is an *opening*, upwards a *re-contact*, whose approach speed is the
 //!   interpolant's slope there; the time with `δ ≤ 0` is summed between the crossings;
 //! - the Hertz maximum pressure `p_max = 3Q / (2π a b)` (the larger of the inner and outer
-//!   contacts, [`BallBearing::max_contact_pressure_pa`]) is evaluated at every maximum of a
-//!   ball's deflection (interior maxima of the interpolants and the largest sample), at the
-//!   contact angle interpolated linearly there. At a fixed contact angle the pressure grows
+//!   contacts, [`BallBearing::max_contact_pressure_pa`]) is the largest over the maxima of the
+//!   balls' deflections (interior maxima of the interpolants and the largest sample), at the
+//!   tangent of the contact angle interpolated linearly there (solved for the few maxima a bound cannot
+//!   rule out by a bound of the pressure over the contact angles). At a fixed contact angle the pressure grows
 //!   with the load, so its maximum over time sits at a load maximum up to the drift of the
 //!   pressure per unit load with α (about 0.1 % per degree for the paper's bearing), of second
 //!   order in the contact angle's change over the maximum.
@@ -46,11 +47,13 @@
 //!   contact stresses of ball bearings).
 //! - K. L. Johnson, *Contact Mechanics*, Cambridge University Press 1985, §4.2.
 
-use crate::analysis::steady::{Failure, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
+use crate::analysis::steady::{
+    steady_period, Failure, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
+};
 use crate::analysis::torus::TorusPoint;
 use crate::model::bearing::BallBearing;
 use crate::model::hertz::hertz_load;
-use crate::model::pair::{BallContact, PreloadedPair};
+use crate::model::pair::{BallKinematics, PreloadedPair};
 use crate::model::system::{RotorBearingSystem, Support};
 use crate::numerics::hbm::aft::{cos_index, sin_index};
 use crate::numerics::linalg::Vec5;
@@ -113,19 +116,21 @@ impl ContactSampling {
 struct BallSample {
     delta: f64,
     rate: f64,
-    alpha: f64,
+    /// `tan α = Aa / Ar` (the angle's `atan` is taken only at the load maxima).
+    tan_alpha: f64,
 }
 
 /// The running figures of one bearing.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct BearingStats {
     min_delta: f64,
     max_delta: f64,
-    alpha_at_max: f64,
-    max_pressure_pa: f64,
+    tan_alpha_at_max: f64,
     open_time_s: f64,
     openings: usize,
     max_recontact_m_s: f64,
+    /// The interior maxima of the deflection interpolants: `(load (N), contact angle (rad))`.
+    maxima: Vec<(f64, f64)>,
 }
 
 impl BearingStats {
@@ -133,19 +138,19 @@ impl BearingStats {
         BearingStats {
             min_delta: f64::INFINITY,
             max_delta: f64::NEG_INFINITY,
-            alpha_at_max: 0.0,
-            max_pressure_pa: 0.0,
+            tan_alpha_at_max: 0.0,
             open_time_s: 0.0,
             openings: 0,
             max_recontact_m_s: 0.0,
+            maxima: Vec::new(),
         }
     }
 
-    fn extreme(&mut self, delta: f64, alpha: f64) {
+    fn extreme(&mut self, delta: f64, tan_alpha: f64) {
         self.min_delta = self.min_delta.min(delta);
         if delta > self.max_delta {
             self.max_delta = delta;
-            self.alpha_at_max = alpha;
+            self.tan_alpha_at_max = tan_alpha;
         }
     }
 }
@@ -154,7 +159,8 @@ impl BearingStats {
 ///
 /// Feed the samples of each trajectory in increasing time with [`ContactAccumulator::sample`],
 /// separate trajectories with [`ContactAccumulator::break_trajectory`], and read the figures
-/// with [`ContactAccumulator::finish`]. Allocates only when built.
+/// with [`ContactAccumulator::finish`]. Allocates when built and to keep the load maxima (a few
+/// per ball and period).
 #[derive(Debug, Clone)]
 pub struct ContactAccumulator<'a> {
     pair: &'a PreloadedPair,
@@ -183,7 +189,7 @@ impl<'a> ContactAccumulator<'a> {
             cur: vec![BallSample::default(); n],
             t_prev: None,
             time_s: 0.0,
-            stats: [BearingStats::new(); 2],
+            stats: [BearingStats::new(), BearingStats::new()],
         })
     }
 
@@ -194,13 +200,14 @@ impl<'a> ContactAccumulator<'a> {
         let cur = &mut self.cur;
         let stats = &mut self.stats;
         self.pair
-            .for_each_ball_contact(q, v, cage, self.cage_rate, |side, j, c: &BallContact| {
+            .contact_kinematics(q, v, cage, self.cage_rate, |side, j, c: &BallKinematics| {
+                let tan_alpha = c.axial_m / c.radial_m;
                 cur[side * n + j] = BallSample {
                     delta: c.deflection_m,
                     rate: c.deflection_rate_m_s,
-                    alpha: c.contact_angle_rad,
+                    tan_alpha,
                 };
-                stats[side].extreme(c.deflection_m, c.contact_angle_rad);
+                stats[side].extreme(c.deflection_m, tan_alpha);
             });
         if let Some(t0) = self.t_prev {
             let h = t - t0;
@@ -230,21 +237,66 @@ impl<'a> ContactAccumulator<'a> {
         let bearing = self.pair.bearing();
         let kn = bearing.kn();
         let balls = bearing.ball_count() as f64;
+        // whole periods, up to the round-off of the summed steps
         let periods = self.time_s / period_s;
-        self.stats.map(|s| {
+        let periods = if (periods - periods.round()).abs() <= 1e-9 * periods {
+            periods.round()
+        } else {
+            periods
+        };
+        let stats = [&self.stats[0], &self.stats[1]];
+        stats.map(|s| {
             let max_load = hertz_load(kn, s.max_delta);
             ContactMetrics {
                 min_ball_load_n: hertz_load(kn, s.min_delta),
                 max_ball_load_n: max_load,
-                max_contact_pressure_pa: s
-                    .max_pressure_pa
-                    .max(bearing.max_contact_pressure_pa(s.alpha_at_max, max_load)),
+                max_contact_pressure_pa: largest_pressure(
+                    bearing,
+                    &s.maxima,
+                    (max_load, s.tan_alpha_at_max.atan()),
+                ),
                 unloaded_share: s.open_time_s / (balls * self.time_s),
                 openings_per_period: s.openings as f64 / periods,
                 max_recontact_speed_m_s: s.max_recontact_m_s,
             }
         })
     }
+}
+
+/// The largest Hertz pressure (Pa) over the load maxima `maxima` and `extra`, each
+/// `(load (N), contact angle (rad))`, with as few contact-ellipse solves as the bound allows.
+///
+/// At a fixed contact angle the pressure is `p = C(α) Q^{1/3}` (the ellipse scales as
+/// `Q^{1/3}`). `C` of the inner contact decreases with α and that of the outer contact
+/// increases (their rolling curvatures `(2/dB)/(1 ∓ γ)`, `γ = dB cos α / dm`, do), so over the
+/// candidates' range `[α_lo, α_hi]`, `C ≤ max(C_in(α_lo), C_out(α_hi))`, checked on the
+/// bearing's own ellipses ([`BallBearing::contact_ellipses_at`]). The candidates are taken by
+/// decreasing load until that bound cannot beat the best pressure found.
+fn largest_pressure(bearing: &BallBearing, maxima: &[(f64, f64)], extra: (f64, f64)) -> f64 {
+    let mut all: Vec<(f64, f64)> = maxima.iter().copied().filter(|m| m.0 > 0.0).collect();
+    if extra.0 > 0.0 {
+        all.push(extra);
+    }
+    if all.is_empty() {
+        return 0.0;
+    }
+    let (lo, hi) = all
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), m| {
+            (lo.min(m.1), hi.max(m.1))
+        });
+    let (inner_lo, _) = bearing.contact_ellipses_at(lo, 1.0);
+    let (_, outer_hi) = bearing.contact_ellipses_at(hi, 1.0);
+    let bound = inner_lo.max_pressure_pa.max(outer_hi.max_pressure_pa);
+    all.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut best: f64 = 0.0;
+    for (load, alpha) in all {
+        if bound * load.cbrt() <= best {
+            break;
+        }
+        best = best.max(bearing.max_contact_pressure_pa(alpha, load));
+    }
+    best
 }
 
 /// The cubic Hermite interpolant `p(s) = c0 + c1 s + c2 s² + c3 s³`, `s ∈ [0, 1]`, of the
@@ -340,13 +392,11 @@ fn interval(
     let (mut any_open, mut all_open) = (false, true);
     for &s in &knots[1..knots.len() - 1] {
         let v = cubic.value(s);
-        let alpha = p0.alpha + s * (p1.alpha - p0.alpha);
-        st.extreme(v, alpha);
+        let tan_alpha = p0.tan_alpha + s * (p1.tan_alpha - p0.tan_alpha);
+        st.extreme(v, tan_alpha);
         if v > 0.0 && cubic.curvature(s) < 0.0 {
-            let q = hertz_load(bearing.kn(), v);
-            st.max_pressure_pa = st
-                .max_pressure_pa
-                .max(bearing.max_contact_pressure_pa(alpha, q));
+            st.maxima
+                .push((hertz_load(bearing.kn(), v), tan_alpha.atan()));
         }
     }
     for &s in knots {
@@ -399,11 +449,11 @@ pub fn contact_metrics(
 
 /// The contact figures of a time-domain steady point (a sweep point, or the steady part of an
 /// orbit, [`crate::analysis::orbit::Orbit::steady`]) of `system` at spin `spin_rad_s` (rad/s):
-/// the steady window `result.window_s` integrated again from the point's end state
+/// one period of a periodic point ([`steady_period`]), or the steady window `result.window_s`
+/// of a torus point (whole near-common periods), integrated again from the point's end state
 /// `result.end` with the options `opts` the point was solved with, sampled on DOP853's dense
-/// output at `sampling.samples_per_period` per period `2π/ω`. The window is a whole number of
-/// periods for a periodic point and of near-common periods for a torus point; openings are
-/// counted per `2π/ω`. For a locked joint point, the orbit of the sweep's own phase.
+/// output at `sampling.samples_per_period` per period `2π/ω`; openings are counted per `2π/ω`.
+/// For a locked joint point, the orbit of the sweep's own phase.
 ///
 /// `Ok(None)` for linear supports; the integration's [`Failure`] if it fails.
 pub fn contact_metrics_of_steady(
@@ -417,7 +467,10 @@ pub fn contact_metrics_of_steady(
         return Ok(None);
     };
     let period = 2.0 * PI / result.omega_rad_s;
-    let duration = result.window_s;
+    let unbalance = system.spec().unbalance_eccentricity_m > 0.0 && spin_rad_s != 0.0;
+    let support = system.support_vibration_active();
+    let duration = steady_period(result.omega_rad_s, spin_rad_s, unbalance, support, &opts)
+        .unwrap_or(result.window_s);
     let count = ((sampling.samples_per_period as f64 * duration / period).ceil() as usize).max(2);
     let mut runner = SteadyStateRunner::with_spin(system, spin_rad_s, opts);
     let start: RunState = result.end;
@@ -560,4 +613,90 @@ pub fn contact_metrics_of_torus(
         acc.break_trajectory();
     }
     Some(acc.finish(revolution))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::bearing::BallBearingSpec;
+
+    /// The bound of [`largest_pressure`]: the pressure per `Q^{1/3}` of the inner contact falls
+    /// and that of the outer contact rises with the contact angle, for the paper's bearing and
+    /// for a looser and a tighter groove; and it scales as `Q^{1/3}` at a fixed angle.
+    #[test]
+    fn pressure_per_cube_root_load_is_monotone_in_the_contact_angle() {
+        for conformity in [0.515, 0.5152, 0.54, 0.57] {
+            let mut spec = BallBearingSpec::paper();
+            spec.groove_radius_m = conformity * spec.ball_diameter_m;
+            let b = BallBearing::new(spec).unwrap();
+            let mut prev: Option<(f64, f64)> = None;
+            for k in 0..60 {
+                let alpha = b.free_contact_angle_rad() + k as f64 * 0.02;
+                let (i, o) = b.contact_ellipses_at(alpha, 1.0);
+                if let Some((pi, po)) = prev {
+                    assert!(i.max_pressure_pa < pi, "inner at {alpha}");
+                    assert!(o.max_pressure_pa > po, "outer at {alpha}");
+                }
+                prev = Some((i.max_pressure_pa, o.max_pressure_pa));
+                let (i8, _) = b.contact_ellipses_at(alpha, 8.0);
+                assert!((i8.max_pressure_pa / (2.0 * i.max_pressure_pa) - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+
+    /// The bounded search finds the pressure of a plain maximum over all candidates.
+    #[test]
+    fn the_bounded_pressure_search_equals_the_plain_maximum() {
+        let b = BallBearing::new(BallBearingSpec::paper()).unwrap();
+        let cands: Vec<(f64, f64)> = (0..40)
+            .map(|k| {
+                let x = k as f64;
+                (100.0 + 50.0 * (0.7 * x).sin(), 0.2 + 0.1 * (1.3 * x).cos())
+            })
+            .collect();
+        let plain = cands
+            .iter()
+            .map(|&(q, a)| b.max_contact_pressure_pa(a, q))
+            .fold(0.0, f64::max);
+        assert_eq!(largest_pressure(&b, &cands[1..], cands[0]), plain);
+        assert_eq!(largest_pressure(&b, &[], (0.0, 0.3)), 0.0);
+    }
+
+    /// The Hermite interpolant reproduces a cubic, and its crossings and open time are exact
+    /// for it.
+    #[test]
+    fn hermite_crossings_of_a_cubic_are_exact() {
+        // δ(s) = (s − 0.2)(s − 0.7)(s + 1) · 1e-6: open on (0.2, 0.7)
+        let f = |s: f64| (s - 0.2) * (s - 0.7) * (s + 1.0) * 1e-6;
+        let df =
+            |s: f64| ((s - 0.7) * (s + 1.0) + (s - 0.2) * (s + 1.0) + (s - 0.2) * (s - 0.7)) * 1e-6;
+        let b = BallBearing::new(BallBearingSpec::paper()).unwrap();
+        let h = 1e-3;
+        let p0 = BallSample {
+            delta: f(0.0),
+            rate: df(0.0) / h,
+            tan_alpha: 0.26,
+        };
+        let p1 = BallSample {
+            delta: f(1.0),
+            rate: df(1.0) / h,
+            tan_alpha: 0.26,
+        };
+        let mut st = BearingStats::new();
+        interval(&b, h, &p0, &p1, &mut st);
+        assert_eq!(st.openings, 1);
+        assert!(
+            (st.open_time_s - 0.5 * h).abs() < 1e-14 * h,
+            "{}",
+            st.open_time_s
+        );
+        assert!((st.max_recontact_m_s - df(0.7) / h).abs() < 1e-9 * df(0.7) / h);
+        // the interior minimum of δ
+        let (crit, n) =
+            Hermite::new(p0.delta, h * p0.rate, p1.delta, h * p1.rate).critical_points();
+        // the other critical point lies below s = 0
+        assert_eq!(n, 1);
+        let smin = crit[0];
+        assert!((st.min_delta - f(smin)).abs() < 1e-18);
+    }
 }

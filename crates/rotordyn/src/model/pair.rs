@@ -118,6 +118,19 @@ pub struct BallContact {
     pub contact_angle_rad: f64,
 }
 
+/// The kinematics of one ball's contact ([`PreloadedPair::contact_kinematics`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct BallKinematics {
+    /// Signed deflection `A − A0` (m).
+    pub deflection_m: f64,
+    /// Its rate (m/s).
+    pub deflection_rate_m_s: f64,
+    /// Radial component `Ar` of the groove-centre distance (m).
+    pub radial_m: f64,
+    /// Axial component `Aa` (m).
+    pub axial_m: f64,
+}
+
 impl BallContact {
     /// The Hertz maximum contact pressure of this ball, the larger of its inner and outer
     /// contacts, `p_max = 3Q / (2π a b)` (Pa) with the contact ellipses of `bearing` at the
@@ -223,8 +236,35 @@ impl PreloadedPair {
         cage_rate: f64,
         mut visit: impl FnMut(usize, usize, &BallContact),
     ) {
+        let kn = self.bearing.kn();
+        let n = self.bearing.ball_count() as f64;
+        let tau = 2.0 * std::f64::consts::PI;
+        self.contact_kinematics(q, v, cage_angle, cage_rate, |side, j, k| {
+            let contact = BallContact {
+                azimuth_rad: (cage_angle + tau * j as f64 / n).rem_euclid(tau),
+                deflection_m: k.deflection_m,
+                deflection_rate_m_s: k.deflection_rate_m_s,
+                load_n: hertz_load(kn, k.deflection_m),
+                contact_angle_rad: k.axial_m.atan2(k.radial_m),
+            };
+            visit(side, j, &contact);
+        });
+    }
+
+    /// The kinematic kernel of [`PreloadedPair::for_each_ball_contact`]: the deflection, its
+    /// rate and the components `(Ar, Aa)` of the groove-centre distance, without the load or
+    /// the contact angle's `atan2`.
+    #[inline]
+    pub(crate) fn contact_kinematics(
+        &self,
+        q: &Vec5,
+        v: &Vec5,
+        cage_angle: f64,
+        cage_rate: f64,
+        mut visit: impl FnMut(usize, usize, &BallKinematics),
+    ) {
         let b = &self.bearing;
-        let (a0c, a0s, a0, kn) = (b.a0c(), b.a0s(), b.a0_m(), b.kn());
+        let (a0c, a0s, a0) = (b.a0c(), b.a0s(), b.a0_m());
         let r = if self.tilt {
             b.inner_groove_centre_radius_m() / self.span_m
         } else {
@@ -237,7 +277,6 @@ impl PreloadedPair {
         let (cos_phi, sin_phi) = b.azimuth_tables();
         for (j, (&c0, &s0)) in cos_phi.iter().zip(sin_phi).enumerate() {
             let (c, s) = (c0 * cc - s0 * sc, s0 * cc + c0 * sc);
-            let azimuth = s.atan2(c).rem_euclid(2.0 * std::f64::consts::PI);
             let tilt = r * (c * dx + s * dy);
             let tilt_rate = r * (c * dvx + s * dvy) + r * cage_rate * (c * dy - s * dx);
             let sides = [
@@ -258,15 +297,13 @@ impl PreloadedPair {
                 let excess = dr * (2.0 * a0c + dr) + da * (2.0 * a0s + da);
                 let (ar, aa) = (a0c + dr, a0s + da);
                 let a = (ar * ar + aa * aa).sqrt();
-                let delta = excess / (a + a0);
-                let contact = BallContact {
-                    azimuth_rad: azimuth,
-                    deflection_m: delta,
+                let k = BallKinematics {
+                    deflection_m: excess / (a + a0),
                     deflection_rate_m_s: (ar * dr_rate + aa * da_rate) / a,
-                    load_n: hertz_load(kn, delta),
-                    contact_angle_rad: aa.atan2(ar),
+                    radial_m: ar,
+                    axial_m: aa,
                 };
-                visit(side, j, &contact);
+                visit(side, j, &k);
             }
         }
     }

@@ -4,6 +4,7 @@
 
 mod support;
 
+mod contact;
 mod curve_driver;
 mod frc_coverage;
 mod hbm_bifurcations;

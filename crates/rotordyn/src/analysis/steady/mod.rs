@@ -52,4 +52,4 @@ mod window;
 pub use options::SteadyOptions;
 pub use result::{Diagnostics, Failure, Method, OrbitStability, Outcome, RunState, SteadyResult};
 pub use runner::SteadyStateRunner;
-pub use window::{common_window, phase_gap_deg, slowest_decay_rate, window_length};
+pub use window::{common_window, phase_gap_deg, slowest_decay_rate, steady_period, window_length};

@@ -112,6 +112,23 @@ impl Kind {
     }
 }
 
+/// The period (s) of the steady state the runner looks for at support frequency `omega` and
+/// spin `spin` (rad/s), with the unbalance and the support vibration active or not: `2π/ω`
+/// or `2π/Ω` with one excitation, the common period `2πq/Ω` of a locked ratio `ω/Ω = p/q`;
+/// `None` for a torus (see [`super`]).
+pub fn steady_period(
+    omega: f64,
+    spin: f64,
+    unbalance: bool,
+    support: bool,
+    opts: &SteadyOptions,
+) -> Option<f64> {
+    match Kind::of(omega, spin, unbalance, support, opts) {
+        Kind::Periodic { period, .. } => Some(period),
+        Kind::Torus => None,
+    }
+}
+
 /// The exact ratio `ω/Ω = p/q` (to 1e-9), if its common period is at most `max_len` (s).
 pub(super) fn locked_ratio(omega: f64, spin: f64, max_len: f64) -> Option<(u64, u64)> {
     let r = omega / spin;

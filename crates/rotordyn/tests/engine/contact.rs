@@ -7,7 +7,8 @@
 
 use rotordyn::analysis::contact::{
     contact_metrics_of_harmonic_balance, contact_metrics_of_steady, contact_metrics_of_torus,
-    ContactAccumulator, ContactMetrics, ContactSampling, HarmonicSeries,
+    unloading_scale, ContactAccumulator, ContactMetrics, ContactSampling, HarmonicSeries,
+    ScaledExcitation, UnloadingOptions,
 };
 use rotordyn::analysis::frc::{FrcSweep, RotorHbm};
 use rotordyn::analysis::steady::{
@@ -217,6 +218,7 @@ fn reference_metrics(g: &Geometry, samples: &[(f64, Vec5, Vec5)]) -> [ContactMet
         }
         ContactMetrics {
             min_ball_load_n: lo,
+            min_deflection_m: f64::NAN, // not compared
             max_ball_load_n: hi,
             max_contact_pressure_pa: p,
             unloaded_share: open as f64 / (n * g.balls) as f64,
@@ -619,5 +621,102 @@ fn torus_point_template() -> TorusPoint {
         pivot_ratio: 0.0,
         quality: Quality::Ok,
         x: Vec::new(),
+    }
+}
+
+/// The smallest signed deflection over both bearings of the static solution under the inertial
+/// load `sign · s · M A_Π`, by our own Newton and ball loop.
+fn static_min_deflection(s: &RotorBearingSystem, acc: &Vec5, scale: f64) -> f64 {
+    let g = geometry(s);
+    let mass = *s.mass_matrix();
+    let mut lowest = f64::INFINITY;
+    for sign in [1.0, -1.0] {
+        let load: Vec5 =
+            std::array::from_fn(|i| (0..5).map(|j| sign * scale * mass[i][j] * acc[j]).sum());
+        let mut q = [0.0; 5];
+        for _ in 0..60 {
+            let (f, k) = s.force_and_stiffness_at_cage(&q, 0.0);
+            let res: Vec<f64> = (0..5).map(|i| f[i] - load[i]).collect();
+            if res.iter().map(|v| v.abs()).fold(0.0, f64::max) < 1e-10 {
+                break;
+            }
+            let dq = solve_dense(k.iter().map(|row| row.to_vec()).collect(), res);
+            for i in 0..5 {
+                q[i] -= dq[i];
+            }
+        }
+        for side in deflections(&g, &q) {
+            for (d, _) in side {
+                lowest = lowest.min(d);
+            }
+        }
+    }
+    lowest
+}
+
+#[test]
+fn the_unloading_scale_at_low_frequency_is_the_quasi_static_one() {
+    let acc = [0.0, 10.0, 0.0, 10.0, 5.0];
+    let s = support_case(acc[1], acc[4]);
+    let wb = 0.05;
+    let found = unloading_scale(
+        &s,
+        wb * s.omega1(),
+        ScaledExcitation::SupportVibration,
+        &UnloadingOptions::default(),
+    )
+    .unwrap()
+    .expect("a ball unloads");
+    // the quasi-static estimate: bisection in the scale on the static solutions
+    let (mut lo, mut hi) = (0.0, 1e3);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if static_min_deflection(&s, &acc, mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    println!("unloading scale {found}, quasi-static {lo}");
+    assert!(rel(found, lo) < 1e-2, "{found} vs {lo}");
+}
+
+#[test]
+fn the_time_domain_loses_contact_just_above_the_unloading_scale_and_not_below() {
+    let s = support_case(40.0, 0.0);
+    let wb = 1.5;
+    let found = unloading_scale(
+        &s,
+        wb * s.omega1(),
+        ScaledExcitation::SupportVibration,
+        &UnloadingOptions::default(),
+    )
+    .unwrap()
+    .expect("a ball unloads");
+    println!("unloading scale {found}");
+    assert!(
+        found > 1.0,
+        "the configured amplitude keeps contact at ω̄ = {wb}"
+    );
+    let opts = SteadyOptions::default();
+    for (factor, loses) in [(0.98, false), (1.02, true)] {
+        let case = support_case(40.0 * found * factor, 0.0);
+        let r = steady(&case, &[1.25, wb], &opts);
+        let m = contact_metrics_of_steady(
+            &case,
+            case.spin(),
+            &r,
+            opts.clone(),
+            ContactSampling::default(),
+        )
+        .unwrap()
+        .unwrap();
+        let share = m[0].unloaded_share.max(m[1].unloaded_share);
+        println!(
+            "{factor}: share {share}, min loads {} {}",
+            m[0].min_ball_load_n, m[1].min_ball_load_n
+        );
+        assert_eq!(share > 0.0, loses, "{factor} × the scale");
+        assert_eq!(m[0].min_ball_load_n.min(m[1].min_ball_load_n) == 0.0, loses);
     }
 }

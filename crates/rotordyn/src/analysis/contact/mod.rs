@@ -61,12 +61,19 @@ use crate::numerics::qphbm::lattice::{cos_index as qp_cos, sin_index as qp_sin};
 use crate::numerics::qphbm::{HarmonicSet, Truncation};
 use std::f64::consts::PI;
 
+mod unloading;
+pub use unloading::{unloading_scale, ScaledExcitation, UnloadingError, UnloadingOptions};
+
 /// The contact figures of one bearing over a steady motion (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ContactMetrics {
     /// Smallest normal load of any ball over the motion (N); 0 if a ball unloads.
     pub min_ball_load_n: f64,
+    /// Smallest signed deflection `δ = A − A0` of any ball over the motion (m): the smallest
+    /// elastic deformation if every ball stays loaded, minus the widest gap otherwise (smooth
+    /// through the onset of contact loss, where the load is not).
+    pub min_deflection_m: f64,
     /// Largest normal load of any ball over the motion (N).
     pub max_ball_load_n: f64,
     /// Largest Hertz maximum contact pressure, inner or outer race (Pa).
@@ -249,6 +256,7 @@ impl<'a> ContactAccumulator<'a> {
             let max_load = hertz_load(kn, s.max_delta);
             ContactMetrics {
                 min_ball_load_n: hertz_load(kn, s.min_delta),
+                min_deflection_m: s.min_delta,
                 max_ball_load_n: max_load,
                 max_contact_pressure_pa: largest_pressure(
                     bearing,

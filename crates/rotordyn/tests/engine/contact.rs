@@ -33,7 +33,7 @@ fn support_case(a_y: f64, a_z: f64) -> RotorBearingSystem {
 
 /// The steady point at each ω̄ of `path` in turn (a short sweep), the last one returned.
 fn steady(system: &RotorBearingSystem, path: &[f64], opts: &SteadyOptions) -> SteadyResult {
-    let mut runner = SteadyStateRunner::new(system, opts.clone());
+    let mut runner = SteadyStateRunner::new(system, *opts);
     let mut state = RunState::rest(system);
     let mut last = None;
     for &wb in path {
@@ -280,7 +280,7 @@ fn metrics_of_a_time_history_match_a_separate_implementation_of_the_ball_loads()
 fn a_case_that_loses_contact_and_the_sampling_convergence() {
     let (s, r, opts) = losing_contact();
     let coarse = ContactSampling::default();
-    let a = contact_metrics_of_steady(&s, s.spin(), &r, opts.clone(), coarse)
+    let a = contact_metrics_of_steady(&s, s.spin(), &r, opts, coarse)
         .unwrap()
         .unwrap();
     let b = contact_metrics_of_steady(&s, s.spin(), &r, opts, coarse.refined())
@@ -702,15 +702,9 @@ fn the_time_domain_loses_contact_just_above_the_unloading_scale_and_not_below() 
     for (factor, loses) in [(0.98, false), (1.02, true)] {
         let case = support_case(40.0 * found * factor, 0.0);
         let r = steady(&case, &[1.25, wb], &opts);
-        let m = contact_metrics_of_steady(
-            &case,
-            case.spin(),
-            &r,
-            opts.clone(),
-            ContactSampling::default(),
-        )
-        .unwrap()
-        .unwrap();
+        let m = contact_metrics_of_steady(&case, case.spin(), &r, opts, ContactSampling::default())
+            .unwrap()
+            .unwrap();
         let share = m[0].unloaded_share.max(m[1].unloaded_share);
         println!(
             "{factor}: share {share}, min loads {} {}",

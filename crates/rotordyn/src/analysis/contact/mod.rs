@@ -35,9 +35,10 @@
 //! With `N` samples per period the loads converge as `O(N⁻⁴)`, the crossing instants (so the
 //! unloaded share) as `O(N⁻⁴)` and the re-contact speed as `O(N⁻³)`; the number of openings is
 //! exact once every contact episode spans a few samples. [`ContactSampling::default`] takes 256
-//! samples per period (and 64 torus lines); the engine's tests check, by halving the step, that
-//! the loads and pressures then agree to 1e-6 relative and the share and re-contact speed to
-//! 1e-3 relative on the paper's case in and out of contact loss.
+//! samples per period (and 64 torus lines); the engine's tests check, by halving the step on
+//! the paper's rotor losing contact at one bearing and not at the other, that the loads and
+//! pressures then agree to 1e-6 relative, the unloaded share to 1e-4 relative, the re-contact
+//! speed to 1e-3 relative and the openings exactly (observed: 1e-8, 1e-7 and 1e-5).
 //!
 //! A motion where every ball stays loaded has `unloaded_share = 0`, `openings_per_period = 0`
 //! and `max_recontact_speed_m_s = 0` exactly (no crossing is ever found).

@@ -577,6 +577,16 @@ pub fn contact_metrics_of_harmonic_balance(
     )
 }
 
+/// `out[k] = (cos kθ, sin kθ)` for `k = 0, 1, …` by the angle-addition recurrence.
+fn powers(theta: f64, out: &mut [(f64, f64)]) {
+    let (s1, c1) = theta.sin_cos();
+    out[0] = (1.0, 0.0);
+    for k in 1..out.len() {
+        let (c, s) = out[k - 1];
+        out[k] = (c * c1 - s * s1, s * c1 + c * s1);
+    }
+}
+
 /// The contact figures of a torus point of `system` (`point.x` in the layout of
 /// [`crate::numerics::qphbm::lattice`] for `truncation`, `θ₁ = Ωt`, `θ₂ = ωt`): along
 /// `sampling.torus_lines` lines of the flow `θ = (Ωt, ωt + 2πm/M)`, each over one revolution
@@ -601,16 +611,30 @@ pub fn contact_metrics_of_torus(
         sampling.samples_per_period.max(2),
     );
     let revolution = 2.0 * PI / omega[0];
+    let [h1, h2] = truncation.extent();
+    // cos, sin of k₁θ₁ (k₁ = 0..h1) and of k₂θ₂ (k₂ = −h2..h2), by the angle-addition
+    // recurrence from one sin_cos each: a harmonic then costs a complex product
+    let mut t1 = vec![(1.0, 0.0); h1 + 1];
+    let mut t2 = vec![(1.0, 0.0); 2 * h2 + 1];
     for m in 0..lines {
         let phase2 = 2.0 * PI * m as f64 / lines as f64;
         for k in 0..=n {
             let t = revolution * k as f64 / n as f64;
-            let theta = [omega[0] * t, omega[1] * t + phase2];
+            powers(omega[0] * t, &mut t1);
+            let (s2, c2) = (omega[1] * t + phase2).sin_cos();
+            t2[h2] = (1.0, 0.0);
+            for j in 1..=h2 {
+                let (c, s) = t2[h2 + j - 1];
+                t2[h2 + j] = (c * c2 - s * s2, s * c2 + c * s2);
+                t2[h2 - j] = (t2[h2 + j].0, -t2[h2 + j].1);
+            }
             let mut q: Vec5 = std::array::from_fn(|i| x[i]);
             let mut v = [0.0; 5];
             for (j, kk) in set.harmonics().iter().enumerate() {
                 let rate = kk[0] as f64 * omega[0] + kk[1] as f64 * omega[1];
-                let (s, c) = (kk[0] as f64 * theta[0] + kk[1] as f64 * theta[1]).sin_cos();
+                let (ca, sa) = t1[kk[0] as usize];
+                let (cb, sb) = t2[(h2 as i32 + kk[1]) as usize];
+                let (c, s) = (ca * cb - sa * sb, sa * cb + ca * sb);
                 for i in 0..5 {
                     let (a, b) = (x[qp_cos(j) * 5 + i], x[qp_sin(j) * 5 + i]);
                     q[i] += a * c + b * s;

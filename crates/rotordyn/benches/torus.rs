@@ -10,7 +10,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rotordyn::analysis::observe::Quiet;
-use rotordyn::analysis::torus::{torus_study, Quality, StabilitySource, TorusOptions, TorusStudy};
+use rotordyn::analysis::torus::{
+    torus_study, Quality, StabilitySource, TorusCurve, TorusOptions, TorusSolver, TorusStudy,
+};
 use rotordyn::model::system::{RotorBearingSystem, SystemSpec};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -23,12 +25,10 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-fn torus(c: &mut Criterion) {
-    let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
-    let opts = TorusOptions::default();
-    // statistics of the default curve, once
-    let study = TorusStudy::continuation(opts.clone());
-    let curve = torus_study(&system, &study, &mut Quiet).unwrap();
+static STATISTICS: std::sync::Once = std::sync::Once::new();
+
+/// The default curve's statistics on standard error.
+fn print_statistics(curve: &TorusCurve) {
     let pts = &curve.points;
     eprintln!(
         "default QP curve: {} points, {} harmonics ({}), grid {:?}, coverage {:.4}, gaps {:?}, \
@@ -59,9 +59,18 @@ fn torus(c: &mut Criterion) {
         pts.iter().map(|p| p.harmonic_share).fold(0.0, f64::max),
         median(pts.iter().map(|p| p.iterations as f64).collect()),
     );
+}
+
+fn torus(c: &mut Criterion) {
+    let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    let opts = TorusOptions::default();
+    let study = TorusStudy::continuation(opts.clone());
     let mut g = c.benchmark_group("torus");
     g.sample_size(10);
+    // statistics of the default curve, once, and only when this bench is selected
     g.bench_function("default_qp_curve", |b| {
+        STATISTICS
+            .call_once(|| print_statistics(&torus_study(&system, &study, &mut Quiet).unwrap()));
         b.iter(|| torus_study(&system, &study, &mut Quiet).unwrap())
     });
     let smooth = TorusStudy::continuation(TorusOptions {
@@ -74,5 +83,44 @@ fn torus(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, torus);
+/// Stability alone at a representative set of points of the default curve (below, at and
+/// above the resonances, both sides of ω = 2Ω): the Lyapunov exponents of the torus with the
+/// default settings, the part of the curve's time the variational integrations take.
+fn stability(c: &mut Criterion) {
+    let system = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    let opts = TorusOptions {
+        stability: false,
+        ..TorusOptions::default()
+    };
+    let bars = [0.3, 0.6, 0.9, 1.2, 2.0, 3.0, 4.5, 6.5];
+    let curve = torus_study(
+        &system,
+        &TorusStudy::points(opts.clone(), &bars),
+        &mut Quiet,
+    )
+    .unwrap();
+    let mut solver = TorusSolver::new(&system, &opts).unwrap();
+    let spectra: Vec<_> = curve.points.iter().map(|p| solver.lyapunov(p)).collect();
+    eprintln!(
+        "stability points (ω̄, largest exponent 1/s, strobes, rhs evaluations): {:?}",
+        bars.iter()
+            .zip(&spectra)
+            .map(|(b, s)| (b, s.as_ref().map(|s| (s.max, s.strobes, s.rhs_evaluations))))
+            .collect::<Vec<_>>()
+    );
+    let mut g = c.benchmark_group("torus");
+    g.sample_size(10);
+    g.bench_function("stability_8_points", |b| {
+        b.iter(|| {
+            curve
+                .points
+                .iter()
+                .map(|p| solver.lyapunov(p))
+                .collect::<Vec<_>>()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, torus, stability);
 criterion_main!(benches);

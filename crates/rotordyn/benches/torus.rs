@@ -2,8 +2,9 @@
 //! 5 µm, support vibration [0, 10, 0, 10, 5] m/s²) continued over ω̄ 0.2…7.0 with the default
 //! harmonic set (box |k₁| ≤ 2, |k₂| ≤ 8), conditioning and envelope at every point, and
 //! stability by Lyapunov exponents (strided, bisected where the verdict changes) with the time
-//! checks; and the smooth part 0.2…0.9 alone. Target: the default curve under 60 s on two
-//! cores.
+//! checks; and the smooth part 0.2…0.9 alone; and the Lyapunov exponents alone at eight
+//! points (`stability_8_points`, the part of the curve's time the variational integrations
+//! take). Target: the default curve under 60 s on two cores.
 //!
 //! `cargo bench -p rotordyn --bench torus -- --sample-size 10` (the curve statistics are printed
 //! once to standard error).

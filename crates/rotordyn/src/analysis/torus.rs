@@ -31,7 +31,7 @@ use crate::numerics::qphbm::lyapunov::{
 };
 use crate::numerics::qphbm::{QuasiPeriodicBalance, QuasiPeriodicallyForced, Truncation};
 use crate::numerics::SecondOrderSystem;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use thiserror::Error;
 
 /// The rotor as a quasi-periodically forced system.
@@ -636,26 +636,29 @@ fn evaluate_batch(
     on_done: &mut dyn FnMut(usize, Option<&LyapunovSpectrum>) -> Flow,
 ) -> (Vec<(usize, Option<LyapunovSpectrum>)>, bool) {
     let threads = solver.opts.threads.max(1).min(idx.len().max(1));
-    let chunk = idx.len().div_ceil(threads).max(1);
     let opts = solver.opts.lyapunov;
     let stop = AtomicBool::new(false);
+    // each worker takes the next point not yet taken: the points' costs differ by far (the
+    // steps per strobe grow with ω̄), so fixed shares would leave a thread idle
+    let next = AtomicUsize::new(0);
     let (tx, rx) = std::sync::mpsc::channel::<(usize, Option<LyapunovSpectrum>)>();
     std::thread::scope(|scope| {
-        for part in idx.chunks(chunk) {
+        for _ in 0..threads {
             let mut qb = solver.qb.clone();
-            let (tx, stop) = (tx.clone(), &stop);
-            scope.spawn(move || {
-                for &i in part {
-                    if stop.load(Ordering::Relaxed) {
-                        break;
-                    }
-                    let p = &points[i];
-                    let sp = (!p.x.is_empty())
-                        .then(|| torus_lyapunov(&mut qb, &p.x, p.omega_rad_s, &opts).ok())
-                        .flatten();
-                    // the receiver lives until every worker has ended
-                    let _ = tx.send((i, sp));
+            let (tx, stop, next) = (tx.clone(), &stop, &next);
+            scope.spawn(move || loop {
+                let Some(&i) = idx.get(next.fetch_add(1, Ordering::Relaxed)) else {
+                    break;
+                };
+                if stop.load(Ordering::Relaxed) {
+                    break;
                 }
+                let p = &points[i];
+                let sp = (!p.x.is_empty())
+                    .then(|| torus_lyapunov(&mut qb, &p.x, p.omega_rad_s, &opts).ok())
+                    .flatten();
+                // the receiver lives until every worker has ended
+                let _ = tx.send((i, sp));
             });
         }
         drop(tx);

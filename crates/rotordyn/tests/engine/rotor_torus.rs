@@ -367,3 +367,51 @@ fn a_continuation_reports_every_point_as_found_and_stops_within_a_step() {
     );
     assert!(cut.points.iter().all(|p| p.time_check.is_none()));
 }
+
+#[test]
+fn the_exponents_at_the_default_tolerance_agree_with_a_far_tighter_integration() {
+    use rotordyn::analysis::torus::TorusSolver;
+    use rotordyn::numerics::qphbm::lyapunov::LyapunovOptions;
+    // a smooth point, and the point of 2.0 … 2.1 with the most content in the outer harmonics
+    // (contact loss: the stiffness along the torus has kinks, the hardest integration)
+    let s = RotorBearingSystem::new(&SystemSpec::paper_default()).unwrap();
+    let quick = TorusOptions {
+        stability: false,
+        ..TorusOptions::default()
+    };
+    let smooth = torus_study(&s, &TorusStudy::points(quick.clone(), &[0.9]), &mut Quiet).unwrap();
+    let band = TorusOptions {
+        from_bar: 2.0,
+        to_bar: 2.1,
+        ..quick.clone()
+    };
+    let rough = torus_study(&s, &TorusStudy::continuation(band), &mut Quiet).unwrap();
+    let hardest = rough
+        .points
+        .iter()
+        .max_by(|a, b| a.harmonic_share.total_cmp(&b.harmonic_share))
+        .unwrap();
+    let tight = TorusOptions {
+        lyapunov: LyapunovOptions {
+            rtol: 1e-9,
+            atol: 1e-11,
+            ..LyapunovOptions::default()
+        },
+        ..quick.clone()
+    };
+    let mut default = TorusSolver::new(&s, &quick).unwrap();
+    let mut reference = TorusSolver::new(&s, &tight).unwrap();
+    for p in [&smooth.points[0], hardest] {
+        let (a, b) = (default.lyapunov(p).unwrap(), reference.lyapunov(p).unwrap());
+        assert_eq!(a.strobes, b.strobes);
+        assert!(
+            (a.max - b.max).abs() < 0.1 + 1e-3 * b.max.abs(),
+            "ω̄ = {}: {} vs {} (1/s)",
+            p.omega_rad_s / s.omega1(),
+            a.max,
+            b.max
+        );
+        assert_eq!(a.stable, b.stable);
+        assert!(a.rhs_evaluations < b.rhs_evaluations);
+    }
+}

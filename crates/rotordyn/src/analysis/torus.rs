@@ -646,19 +646,18 @@ fn evaluate_batch(
         for _ in 0..threads {
             let mut qb = solver.qb.clone();
             let (tx, stop, next) = (tx.clone(), &stop, &next);
-            scope.spawn(move || loop {
-                let Some(&i) = idx.get(next.fetch_add(1, Ordering::Relaxed)) else {
-                    break;
-                };
-                if stop.load(Ordering::Relaxed) {
-                    break;
+            scope.spawn(move || {
+                while let Some(&i) = idx.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    if stop.load(Ordering::Relaxed) {
+                        break;
+                    }
+                    let p = &points[i];
+                    let sp = (!p.x.is_empty())
+                        .then(|| torus_lyapunov(&mut qb, &p.x, p.omega_rad_s, &opts).ok())
+                        .flatten();
+                    // the receiver lives until every worker has ended
+                    let _ = tx.send((i, sp));
                 }
-                let p = &points[i];
-                let sp = (!p.x.is_empty())
-                    .then(|| torus_lyapunov(&mut qb, &p.x, p.omega_rad_s, &opts).ok())
-                    .flatten();
-                // the receiver lives until every worker has ended
-                let _ = tx.send((i, sp));
             });
         }
         drop(tx);

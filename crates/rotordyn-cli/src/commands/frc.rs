@@ -205,7 +205,7 @@ pub fn execute_converging(
 ///
 /// # Errors
 ///
-/// A [`ConfigError`](rotordyn_io::error::ConfigError) naming the flag, or the configuration key
+/// A [`ConfigError`] naming the flag, or the configuration key
 /// of a default.
 pub fn options(ctx: &Context, req: &FrcRequest) -> Result<(FrcSweep, FrcOptions)> {
     rotordyn_io::plan::frc(ctx, req, &|f| flag::<FrcArgs>(f))

@@ -1,7 +1,8 @@
 //! `rotordyn poincare --omega-bar X`: the steady motion strobed once per period of the support
 //! vibration (or of the spin), from rest after the transient ([`rotordyn::analysis::poincare`]):
 //! the points (`poincare_X.csv`), what they look like (`poincare_X.json`: a few points, a closed
-//! curve or a cloud, with the correlation dimension) and a plot of two coordinates.
+//! curve or a cloud, with the correlation dimension, and the balls' contact over the points'
+//! span) and a plot of two coordinates.
 
 use crate::cli::run::{flag, App, Format, Global, Run};
 use anyhow::Result;
@@ -200,6 +201,11 @@ fn summary(s: &RotorBearingSystem, sec: &PoincareSection, files: &[String]) -> s
             "correlation_dimension": sec.shape.dimension,
         },
         "scale_z0": sec.scale_m / z0,
+        // the balls' contact over the points' span, per bearing (openings per strobe period)
+        "contact": sec.contact.as_ref().map(|c| json!({
+            "A": serde_json::to_value(c[0]).unwrap_or_default(),
+            "B": serde_json::to_value(c[1]).unwrap_or_default(),
+        })),
         "z0_m": z0,
         "files": files,
     })
@@ -279,4 +285,16 @@ fn print_table(s: &RotorBearingSystem, sec: &PoincareSection) {
             ""
         }
     );
+    for (name, c) in ["A", "B"].iter().zip(sec.contact.iter().flatten()) {
+        println!(
+            "  bearing {name}: ball loads {:.1}–{:.1} N, max pressure {:.3} GPa, unloaded {:.1} % \
+             of ball-time, {:.2} openings per period, re-contact up to {:.3} m/s",
+            c.min_ball_load_n,
+            c.max_ball_load_n,
+            c.max_contact_pressure_pa / 1e9,
+            100.0 * c.unloaded_share,
+            c.openings_per_period,
+            c.max_recontact_speed_m_s
+        );
+    }
 }

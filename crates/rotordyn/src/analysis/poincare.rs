@@ -12,10 +12,16 @@
 //! map). The dimension of a few hundred points is an estimate (±0.1 on a curve); a cloud is
 //! *consistent with* chaos, which the sign of the largest Lyapunov exponent decides.
 //!
+//! Over the span of the points, every ball's contact is followed as well
+//! ([`super::contact::ContactAccumulator`], at [`ContactSampling`]'s samples per strobe
+//! period): the smallest and largest ball loads, the unloaded share, the openings per strobe
+//! period and the re-contact speeds of the motion the section samples, whatever its kind.
+//!
 //! Distances are measured on the state scaled to lengths: displacements in m, velocities
 //! divided by the strobe's angular frequency, all divided by the largest peak-to-peak
 //! displacement of the motion.
 
+use super::contact::{ContactAccumulator, ContactMetrics, ContactSampling};
 use super::observe::{Pulse, Quiet};
 use super::options::InvalidOption;
 use super::steady::{Failure, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
@@ -164,6 +170,9 @@ pub struct PoincareSection {
     pub scale_m: f64,
     /// What the set looks like.
     pub shape: SectionShape,
+    /// The balls' contact over the span of the points, bearings A and B, openings counted per
+    /// strobe period (`None` for linear supports).
+    pub contact: Option<[ContactMetrics; 2]>,
 }
 
 /// Why a section could not be computed.
@@ -238,8 +247,9 @@ pub fn section_pulsed(
     if let Outcome::Failed(m) = &steady.outcome {
         return Err(fail(m.to_string()));
     }
-    let (t, states) =
-        strobe(&mut runner, &steady, period, opts, pulse).map_err(|e| fail(e.to_string()))?;
+    let mut contact = ContactAccumulator::new(system, system.spin());
+    let (t, states) = strobe(&mut runner, &steady, period, opts, contact.as_mut(), pulse)
+        .map_err(|e| fail(e.to_string()))?;
     let scale = motion_scale(&steady, &states);
     let shape = shape_of(&states, strobe_w, scale, opts.tolerance);
     Ok(PoincareSection {
@@ -251,16 +261,19 @@ pub fn section_pulsed(
         states,
         scale_m: scale,
         shape,
+        contact: contact.map(|c| c.finish(period)),
     })
 }
 
 /// Integrates on from the end of `steady`: `opts.discard` periods, then `opts.points` states at
-/// the multiples of `period`.
+/// the multiples of `period`; between the first and the last point, `contact` takes the state
+/// at [`ContactSampling`]'s default samples per period.
 fn strobe(
     runner: &mut SteadyStateRunner,
     steady: &SteadyResult,
     period: f64,
     opts: &PoincareOptions,
+    mut contact: Option<&mut ContactAccumulator<'_>>,
     pulse: &mut dyn Pulse,
 ) -> Result<(Vec<f64>, Vec<[f64; 10]>), Failure> {
     let mut t = steady.end.t;
@@ -271,6 +284,11 @@ fn strobe(
     let mut times = Vec::with_capacity(n);
     let mut states = Vec::with_capacity(n);
     let mut buf = [0.0; 10];
+    let per = ContactSampling::default().samples_per_period;
+    let dt = period / per as f64;
+    let contact_samples = (n - 1) * per + 1;
+    let mut next_contact = 0usize;
+    let mut cbuf = [0.0; 10];
     // a whisker past the last point, so that it falls inside the last step
     let duration = last - t + 1e-9 * period;
     runner.integrate_observed(
@@ -278,6 +296,18 @@ fn strobe(
         &mut y,
         duration,
         |step| {
+            if let Some(acc) = contact.as_deref_mut() {
+                while next_contact < contact_samples {
+                    let ts = first + next_contact as f64 * dt;
+                    if ts > step.t() {
+                        break;
+                    }
+                    step.eval(ts, &mut cbuf);
+                    let (q, v) = split(&cbuf);
+                    acc.sample(ts, &q, &v);
+                    next_contact += 1;
+                }
+            }
             while times.len() < n {
                 let ts = first + times.len() as f64 * period;
                 if ts > step.t() {
@@ -291,6 +321,14 @@ fn strobe(
         pulse,
     )?;
     Ok((times, states))
+}
+
+/// A state `[q, q̇]` as its displacements and velocities.
+fn split(y: &[f64; 10]) -> ([f64; 5], [f64; 5]) {
+    (
+        std::array::from_fn(|i| y[i]),
+        std::array::from_fn(|i| y[5 + i]),
+    )
 }
 
 /// The size of the motion (m): the largest peak-to-peak displacement of the steady-state

@@ -46,11 +46,12 @@ fn conic_residual(pts: &[(f64, f64)]) -> f64 {
             .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
             .unwrap();
         a.swap(c, p);
-        for r in 0..5 {
+        let pivot = a[c];
+        for (r, row) in a.iter_mut().enumerate() {
             if r != c {
-                let f = a[r][c] / a[c][c];
-                for k in c..6 {
-                    a[r][k] -= f * a[c][k];
+                let f = row[c] / pivot[c];
+                for (x, p) in row.iter_mut().zip(&pivot).skip(c) {
+                    *x -= f * p;
                 }
             }
         }
@@ -80,6 +81,36 @@ fn a_periodic_response_leaves_one_point_per_period() {
         "first strobe at {k0} periods"
     );
     assert!((sec.t[1] - sec.t[0] - sec.period_s).abs() < 1e-12 * sec.t[1]);
+    // the balls stay loaded at this small amplitude: no opening, no unloaded time; the loads
+    // lie around the preload's ball load
+    let c = sec.contact.expect("ball bearings");
+    let preload_ball = s.preload().expect("preloaded").ball_load_n;
+    for m in &c {
+        assert_eq!(m.unloaded_share, 0.0);
+        assert_eq!(m.openings_per_period, 0.0);
+        assert!(m.min_ball_load_n > 0.0 && m.min_ball_load_n < m.max_ball_load_n);
+        assert!(m.min_ball_load_n < preload_ball * 1.5 && m.max_ball_load_n > preload_ball * 0.5);
+    }
+}
+
+#[test]
+fn the_contact_loss_band_leaves_a_cloud_with_openings() {
+    // the paper's case at ω̄ = 1.0, in the band where the balls lose contact (the time domain
+    // says not steady there): the section is no curve, and the balls open and close again
+    let s = RotorBearingSystem::new(&rotordyn::model::system::SystemSpec::paper_default()).unwrap();
+    let opts = PoincareOptions {
+        points: 200,
+        discard: 20,
+        ..PoincareOptions::default()
+    };
+    let sec = section(&s, 1.0, &RunState::rest(&s), &opts).unwrap();
+    assert_ne!(sec.shape.kind, SectionKind::Periodic, "{:?}", sec.shape);
+    assert_ne!(sec.shape.kind, SectionKind::Curve, "{:?}", sec.shape);
+    let c = sec.contact.unwrap();
+    assert!(c
+        .iter()
+        .any(|m| m.unloaded_share > 0.0 && m.openings_per_period > 0.0));
+    assert!(c.iter().any(|m| m.max_recontact_speed_m_s > 0.0));
 }
 
 #[test]

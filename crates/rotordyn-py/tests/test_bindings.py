@@ -603,13 +603,15 @@ def test_ctrl_c_interrupts_the_torus_stability_promptly(system):
     """SIGINT during the stability pass of a list of torus points (the points are solved in
     well under the delay, their Lyapunov exponents take many seconds) raises
     KeyboardInterrupt within a second: the pass reports every evaluation."""
-    bars = [0.3 + 0.01 * i for i in range(60)]
+    # 150 points: enough stability work to interrupt since the exponents got cheaper (60
+    # points left under 2 s of it)
+    bars = [0.3 + 0.004 * i for i in range(150)]
     start = time.monotonic()
     system.frc(method="qp", omega_bars=bars, stability=False)
     solve = time.monotonic() - start
     start = time.monotonic()
-    system.frc(method="qp", omega_bars=bars[:12])
-    stability = 5 * (time.monotonic() - start) - solve  # about, for the 60 points
+    system.frc(method="qp", omega_bars=bars[:30])
+    stability = 5 * (time.monotonic() - start) - solve  # about, for the 150 points
     delay = 1.5 * solve + 0.3
     assert delay + 1.0 < solve + stability, f"points {solve:.1f} s, stability {stability:.1f} s: too short to tell"
     latency = interrupt_after(delay, lambda: system.frc(method="qp", omega_bars=bars))

@@ -766,6 +766,81 @@ impl System {
         result_dict(py, &table, meta)
     }
 
+    /// A Poincaré section at ω̄ = `omega_bar` (`rotordyn poincare`): from rest, after the
+    /// transient and `discard` more periods, the state strobed at `points` instants one period
+    /// apart, of the support vibration (`strobe="support"`, 2π/ω) or of the spin ("spin",
+    /// 2π/Ω).
+    ///
+    /// Returns a dict of NumPy arrays keyed by the columns of `poincare_X.csv` (`index`, `t_s`,
+    /// `xA` … `zA` in z0, `vxA_m_s` … `vzA_m_s`), with the summary of `poincare_X.json` under
+    /// `"meta"`: `shape` (`kind` periodic / curve / cloud / unresolved, `distinct_points`,
+    /// `correlation_dimension`), the transient's outcome and the balls' `contact` per bearing.
+    #[pyo3(signature = (omega_bar, strobe="support", points=400, discard=50))]
+    fn poincare<'py>(
+        &self,
+        py: Python<'py>,
+        omega_bar: f64,
+        strobe: &str,
+        points: i64,
+        discard: i64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        use rotordyn::analysis::poincare::{
+            section_pulsed, PoincareError, PoincareOptions, Strobe,
+        };
+        let strobe = match strobe {
+            "support" => Strobe::Support,
+            "spin" => Strobe::Spin,
+            other => {
+                return Err(config_err(format!(
+                    "strobe: `{other}` is not one of support, spin"
+                )))
+            }
+        };
+        let nonnegative = |name: &str, v: i64| {
+            usize::try_from(v)
+                .map_err(|_| config_err(format!("{name}: must not be negative, got {v}")))
+        };
+        let s = &self.ctx.system;
+        let steady = self
+            .ctx
+            .loaded
+            .config
+            .sweep
+            .steady_options(s.reference_length_m())
+            .map_err(|e| to_py_err(e.into()))?;
+        let opts = PoincareOptions {
+            steady,
+            strobe,
+            points: nonnegative("points", points)?,
+            discard: nonnegative("discard", discard)?,
+            ..PoincareOptions::default()
+        };
+        let mut interrupt = Interrupt::default();
+        let it = &mut interrupt;
+        let done = py.detach(move || -> anyhow::Result<_> {
+            let i: &Interrupt = it;
+            let start = rotordyn::analysis::steady::RunState::rest(s);
+            let sec = section_pulsed(s, omega_bar, &start, &opts, &mut || i.beat()).map_err(
+                |e| match e {
+                    PoincareError::Invalid(e) => {
+                        anyhow::Error::new(error::ConfigError(e.to_string()))
+                    }
+                    PoincareError::NoSpin => anyhow::Error::new(error::ConfigError(
+                        "strobe: \"spin\" needs a nonzero spin (excitation.spin_bar)".into(),
+                    )),
+                    other => anyhow::anyhow!("{other}"),
+                },
+            )?;
+            Ok((
+                rotordyn_io::artefacts::poincare::table(s, &sec),
+                rotordyn_io::artefacts::poincare::meta(s, &sec, &[]),
+            ))
+        });
+        let (table, meta) = interrupt.check(done.map_err(to_py_err))?;
+        finished(py)?;
+        result_dict(py, &table, meta)
+    }
+
     /// ω₁, the lowest undamped natural frequency at rest (rad/s): the unit of ω̄ and Ω̄.
     #[getter]
     fn omega1_rad_s(&self) -> f64 {
@@ -868,7 +943,7 @@ fn frc_torus(
 ///
 /// `System(config=None, overrides=None)` loads and validates a configuration (the embedded
 /// default is the seed paper's case); its methods `check()`, `modes()`, `sweep()`, `frc()`,
-/// `orbit()` and `resonances()` return what the command-line tool writes: dicts (the JSON
+/// `orbit()`, `poincare()` and `resonances()` return what the command-line tool writes: dicts (the JSON
 /// summaries) and dicts of
 /// NumPy arrays keyed by the CSV column names (`pandas.DataFrame(result)` is the CSV) with the
 /// summary as `result.meta`, also `result["meta"]`. Configuration errors raise `ConfigError`

@@ -252,6 +252,21 @@ def test_orbit_is_the_cli_csv_and_json(system, tmp_path):
     assert r["meta"]["p2p"]["yB"] == pytest.approx(np.ptp(r["yB"]), rel=1e-2)
 
 
+def test_poincare_is_the_cli_csv_and_json(system, tmp_path):
+    """`poincare()` is `rotordyn poincare` (the points, the shape, the contact figures), and its
+    keyword arguments name themselves in errors."""
+    info = json.loads(run_cli(tmp_path, "--format", "json", "poincare", "--omega-bar", "1.0", "--points", "100", "--discard", "10").stdout)
+    r = system.poincare(1.0, points=100, discard=10)
+    assert_matches_csv(r, tmp_path / "poincare_1.0000.csv")
+    assert strip(r["meta"]) == strip(info)
+    assert r["meta"]["shape"]["kind"] in ("cloud", "curve", "unresolved")
+    assert r["meta"]["contact"]["B"]["unloaded_share"] > 0.0
+    with pytest.raises(rotordyn.ConfigError, match="^points: must be between 16"):
+        system.poincare(1.0, points=3)
+    with pytest.raises(rotordyn.ConfigError, match="^strobe: `x`"):
+        system.poincare(1.0, strobe="x")
+
+
 LINEAR = {
     "bearing.model": "linear",
     "bearing.radial_stiffness_n_m": 1.2e8,

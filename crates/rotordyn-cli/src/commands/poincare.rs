@@ -13,9 +13,8 @@ use rotordyn::analysis::poincare::{
 use rotordyn::analysis::steady::RunState;
 use rotordyn::model::system::RotorBearingSystem;
 use rotordyn_io::error::ConfigError;
-use rotordyn_io::output::{csv_string, num, write_atomic};
+use rotordyn_io::output::write_atomic;
 use rotordyn_io::plot::{Chart, LineStyle, Series};
-use serde_json::json;
 
 /// The strobe of `rotordyn poincare`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -128,13 +127,14 @@ impl Run for PoincareArgs {
             other => anyhow::anyhow!("{other}"),
         })?;
         let stem = format!("poincare_{:.4}", self.omega_bar);
-        let csv = write_points(s, &sec, &g.out, &stem)?;
+        let csv = rotordyn_io::artefacts::poincare::table(s, &sec).to_csv()?;
+        write_atomic(&g.out.join(format!("{stem}.csv")), csv.as_bytes())?;
         write_plot(s, &sec, self.plotted()?, &g.out, &stem)?;
         let files: Vec<String> = [".csv", ".json", ".svg", ".png"]
             .iter()
             .map(|e| format!("{stem}{e}"))
             .collect();
-        let summary = summary(s, &sec, &files);
+        let summary = rotordyn_io::artefacts::poincare::meta(s, &sec, &files);
         write_atomic(
             &g.out.join(format!("{stem}.json")),
             serde_json::to_string_pretty(&summary)?.as_bytes(),
@@ -151,64 +151,6 @@ impl Run for PoincareArgs {
         }
         Ok(())
     }
-}
-
-/// Writes `<stem>.csv`: one row per point, displacements in z0, velocities in m/s; returns it.
-fn write_points(
-    s: &RotorBearingSystem,
-    sec: &PoincareSection,
-    out: &std::path::Path,
-    stem: &str,
-) -> Result<String> {
-    let z0 = s.reference_length_m();
-    let mut header = vec!["index", "t_s"];
-    header.extend(NAMES[..5].iter());
-    let velocity: Vec<String> = NAMES[5..].iter().map(|n| format!("{n}_m_s")).collect();
-    header.extend(velocity.iter().map(String::as_str));
-    let rows: Vec<Vec<String>> = sec
-        .t
-        .iter()
-        .zip(&sec.states)
-        .enumerate()
-        .map(|(k, (t, y))| {
-            let mut r = vec![k.to_string(), num(*t)];
-            r.extend((0..5).map(|i| num(y[i] / z0)));
-            r.extend((5..10).map(|i| num(y[i])));
-            r
-        })
-        .collect();
-    let csv = csv_string(&header, &rows)?;
-    write_atomic(&out.join(format!("{stem}.csv")), csv.as_bytes())?;
-    Ok(csv)
-}
-
-/// The summary (`<stem>.json`).
-fn summary(s: &RotorBearingSystem, sec: &PoincareSection, files: &[String]) -> serde_json::Value {
-    let z0 = s.reference_length_m();
-    json!({
-        "omega_bar": sec.omega_bar,
-        "spin_bar": s.spin() / s.omega1(),
-        "strobe": sec.strobe.as_str(),
-        "period_s": sec.period_s,
-        "points": sec.t.len(),
-        "transient": {
-            "outcome": sec.steady.outcome.as_str(),
-            "simulated_s": sec.steady.simulated_s,
-        },
-        "shape": {
-            "kind": sec.shape.kind.as_str(),
-            "distinct_points": sec.shape.distinct,
-            "correlation_dimension": sec.shape.dimension,
-        },
-        "scale_z0": sec.scale_m / z0,
-        // the balls' contact over the points' span, per bearing (openings per strobe period)
-        "contact": sec.contact.as_ref().map(|c| json!({
-            "A": serde_json::to_value(c[0]).unwrap_or_default(),
-            "B": serde_json::to_value(c[1]).unwrap_or_default(),
-        })),
-        "z0_m": z0,
-        "files": files,
-    })
 }
 
 /// A scatter plot of the pair `(a, b)` of coordinates.

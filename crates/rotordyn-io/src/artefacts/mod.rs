@@ -6,6 +6,7 @@
 pub mod campbell;
 pub mod frc;
 pub mod orbit;
+pub mod poincare;
 pub mod resonances;
 pub mod stream;
 pub mod sweep;

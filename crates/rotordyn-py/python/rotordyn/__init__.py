@@ -12,8 +12,8 @@ Example::
 ``System(config=None, overrides=None)`` loads and validates a configuration (a TOML file laid
 over the embedded default, the seed paper's case, then ``overrides`` with the semantics of
 ``rotordyn --set``). Its methods return what the command-line tool writes: ``check()`` and
-``modes()`` the objects of ``check/modes --format json``; ``sweep()``, ``frc()`` and
-``orbit()`` a ``Result``: a dict of NumPy arrays keyed by the CSV column names (so
+``modes()`` the objects of ``check/modes --format json``; ``sweep()``, ``frc()``,
+``orbit()`` and ``poincare()`` a ``Result``: a dict of NumPy arrays keyed by the CSV column names (so
 ``pandas.DataFrame(result)`` is the CSV) with the JSON summary as ``result.meta``, also
 ``result["meta"]``; ``resonances()`` the object of ``resonances --format json``.
 

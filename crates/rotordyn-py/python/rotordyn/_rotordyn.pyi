@@ -67,6 +67,13 @@ class System:
         samples: int = 65536,
         plot_periods: int = 4,
     ) -> Result: ...
+    def poincare(
+        self,
+        omega_bar: float,
+        strobe: str = "support",
+        points: int = 400,
+        discard: int = 50,
+    ) -> Result: ...
     def resonances(
         self,
         omega_bars: Optional[Sequence[float]] = None,

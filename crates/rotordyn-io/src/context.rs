@@ -4,6 +4,7 @@
 use crate::config;
 use crate::error::ConfigError;
 use anyhow::Result;
+use rotordyn::analysis::steady::SteadyOptions;
 use rotordyn::model::system::RotorBearingSystem;
 use std::path::Path;
 
@@ -22,16 +23,26 @@ pub fn setup(config: Option<&Path>, set: &[String], quiet: bool) -> Result<Conte
     let loaded = config::load(config, set)?;
     let system = RotorBearingSystem::new(&loaded.config.spec).map_err(ConfigError::from)?;
     derived_checks(&system)?;
-    loaded
-        .config
-        .sweep
-        .steady_options(system.reference_length_m())?;
+    let ctx = Context { system, loaded };
+    ctx.steady_options()?;
     if !quiet {
-        for w in regime_warnings(&system) {
+        for w in regime_warnings(&ctx.system) {
             eprintln!("warning: {w}");
         }
     }
-    Ok(Context { system, loaded })
+    Ok(ctx)
+}
+
+impl Context {
+    /// The engine's steady-state options of `[sweep]`, with the displacement bound in units
+    /// of this system's z0 ([`config::SweepConfig::steady_options`]); [`setup`] has checked
+    /// them, so an error here names the same key it would have.
+    pub fn steady_options(&self) -> Result<SteadyOptions, ConfigError> {
+        self.loaded
+            .config
+            .sweep
+            .steady_options(self.system.reference_length_m())
+    }
 }
 
 /// Derived quantities must be finite and of a sane magnitude: the total mass, the linearised

@@ -31,7 +31,7 @@ pub type Name<'a> = &'a dyn Fn(&str) -> String;
 pub fn sweep(ctx: &Context, req: &SweepRequest, name: Name<'_>) -> Result<SweepOptions> {
     let cfg = &ctx.loaded.config.sweep;
     let s = &ctx.system;
-    let opts = cfg.steady_options(s.reference_length_m())?;
+    let opts = ctx.steady_options()?;
     let given = |f: &str| match f {
         "omega_from" => req.omega_from.is_some(),
         "omega_to" => req.omega_to.is_some(),

@@ -731,13 +731,7 @@ impl System {
         req.validate().map_err(|e| request_err(&e))?;
         let (approach, samples, plot_periods) = (req.approach(), req.samples, req.plot_periods);
         let s = &self.ctx.system;
-        let opts = self
-            .ctx
-            .loaded
-            .config
-            .sweep
-            .steady_options(s.reference_length_m())
-            .map_err(|e| to_py_err(e.into()))?;
+        let opts = self.ctx.steady_options().map_err(|e| to_py_err(e.into()))?;
         let mut interrupt = Interrupt::default();
         // a `&mut` crosses into the detached closure (an `Interrupt` is `Send`, not `Sync`)
         let it = &mut interrupt;
@@ -801,13 +795,7 @@ impl System {
                 .map_err(|_| config_err(format!("{name}: must not be negative, got {v}")))
         };
         let s = &self.ctx.system;
-        let steady = self
-            .ctx
-            .loaded
-            .config
-            .sweep
-            .steady_options(s.reference_length_m())
-            .map_err(|e| to_py_err(e.into()))?;
+        let steady = self.ctx.steady_options().map_err(|e| to_py_err(e.into()))?;
         let opts = PoincareOptions {
             steady,
             strobe,

@@ -76,11 +76,7 @@ impl Run for OrbitArgs {
 fn run(cli: &Global, args: &OrbitArgs) -> Result<()> {
     let ctx = cli.setup()?;
     let s = &ctx.system;
-    let opts = ctx
-        .loaded
-        .config
-        .sweep
-        .steady_options(s.reference_length_m())?;
+    let opts = ctx.steady_options()?;
     let (journal, approach) = orbit_flags(args)?;
     let orbit_opts = OrbitOptions {
         steady: opts,

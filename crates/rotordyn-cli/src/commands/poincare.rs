@@ -99,26 +99,15 @@ impl Run for PoincareArgs {
 
     fn check(&self) -> Result<(), ConfigError> {
         self.options(Default::default())
-            .validate()
+            .validate_at(self.omega_bar)
             .map_err(|e| invalid(&e))?;
-        if !(self.omega_bar.is_finite() && self.omega_bar > 0.0) {
-            return Err(ConfigError(format!(
-                "--omega-bar: must be a positive number, got {}",
-                self.omega_bar
-            )));
-        }
         self.plotted().map(|_| ())
     }
 
     fn run(&self, g: &Global, _: &App) -> Result<()> {
         let ctx = g.setup()?;
         let s = &ctx.system;
-        let steady = ctx
-            .loaded
-            .config
-            .sweep
-            .steady_options(s.reference_length_m())?;
-        let opts = self.options(steady);
+        let opts = self.options(ctx.steady_options()?);
         let sec = section(s, self.omega_bar, &RunState::rest(s), &opts).map_err(|e| match e {
             PoincareError::Invalid(e) => invalid(&e).into(),
             PoincareError::NoSpin => anyhow::Error::from(ConfigError(

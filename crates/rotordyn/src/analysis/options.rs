@@ -36,6 +36,19 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<(), InvalidOpt
     }
 }
 
+/// `value` must be a finite number above zero (an ω̄, a start of an approach): "must be a
+/// positive number".
+pub(crate) fn positive_number(field: &'static str, value: f64) -> Result<(), InvalidOption> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(InvalidOption::new(
+            field,
+            format!("must be a positive number, got {value}"),
+        ))
+    }
+}
+
 /// `value` must be finite and not negative.
 pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<(), InvalidOption> {
     if value.is_finite() && value >= 0.0 {

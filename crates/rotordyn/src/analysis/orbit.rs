@@ -6,7 +6,7 @@
 //! fine spectrum, the labelled lines and the loops of both journals.
 
 use super::observe::{Observer, Progress, Pulse, Quiet};
-use super::options::InvalidOption;
+use super::options::{positive_number, InvalidOption};
 use super::steady::{
     window_length, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner,
 };
@@ -503,14 +503,8 @@ pub fn compute_pulsed(
     let w1 = system.omega1();
     let start = match approach {
         None => RunState::rest(system),
-        Some((from, _)) if !(from.is_finite() && from > 0.0) => {
-            return Err(InvalidOption::new(
-                "approach_from",
-                format!("must be a positive number, got {from}"),
-            )
-            .into())
-        }
         Some((from, steps)) => {
+            positive_number("approach_from", from)?;
             let steps = steps.max(1);
             let grid: Vec<f64> = (0..steps)
                 .map(|i| (from + (omega_bar - from) * i as f64 / steps as f64) * w1)
@@ -561,13 +555,7 @@ fn compute_from_pulsed(
     pulse: &mut dyn Pulse,
 ) -> Result<OrbitData, OrbitError> {
     opts.validate()?;
-    if !(omega_bar.is_finite() && omega_bar > 0.0) {
-        return Err(InvalidOption::new(
-            "omega_bar",
-            format!("must be a positive number, got {omega_bar}"),
-        )
-        .into());
-    }
+    positive_number("omega_bar", omega_bar)?;
     let w1 = system.omega1();
     let omega = omega_bar * w1;
     let tw = window_length(

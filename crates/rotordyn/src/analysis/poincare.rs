@@ -21,9 +21,9 @@
 //! divided by the strobe's angular frequency, all divided by the largest peak-to-peak
 //! displacement of the motion.
 
-use super::contact::{ContactAccumulator, ContactMetrics, ContactSampling};
+use super::contact::{split_state, ContactAccumulator, ContactMetrics, ContactSampling};
 use super::observe::{Pulse, Quiet};
-use super::options::InvalidOption;
+use super::options::{positive_number, InvalidOption};
 use super::steady::{Failure, Outcome, RunState, SteadyOptions, SteadyResult, SteadyStateRunner};
 use crate::model::system::RotorBearingSystem;
 use std::f64::consts::PI;
@@ -102,6 +102,12 @@ impl PoincareOptions {
             ));
         }
         Ok(())
+    }
+
+    /// [`PoincareOptions::validate`], and `omega_bar` (ω/ω₁ of the section) a positive number.
+    pub fn validate_at(&self, omega_bar: f64) -> Result<(), InvalidOption> {
+        self.validate()?;
+        positive_number("omega_bar", omega_bar)
     }
 }
 
@@ -226,14 +232,7 @@ pub fn section_pulsed(
     opts: &PoincareOptions,
     pulse: &mut dyn Pulse,
 ) -> Result<PoincareSection, PoincareError> {
-    opts.validate()?;
-    if !(omega_bar.is_finite() && omega_bar > 0.0) {
-        return Err(InvalidOption::new(
-            "omega_bar",
-            format!("must be a positive number, got {omega_bar}"),
-        )
-        .into());
-    }
+    opts.validate_at(omega_bar)?;
     let omega = omega_bar * system.omega1();
     let strobe_w = match opts.strobe {
         Strobe::Support => omega,
@@ -303,7 +302,7 @@ fn strobe(
                         break;
                     }
                     step.eval(ts, &mut cbuf);
-                    let (q, v) = split(&cbuf);
+                    let (q, v) = split_state(&cbuf);
                     acc.sample(ts, &q, &v);
                     next_contact += 1;
                 }
@@ -321,14 +320,6 @@ fn strobe(
         pulse,
     )?;
     Ok((times, states))
-}
-
-/// A state `[q, q̇]` as its displacements and velocities.
-fn split(y: &[f64; 10]) -> ([f64; 5], [f64; 5]) {
-    (
-        std::array::from_fn(|i| y[i]),
-        std::array::from_fn(|i| y[5 + i]),
-    )
 }
 
 /// The size of the motion (m): the largest peak-to-peak displacement of the steady-state

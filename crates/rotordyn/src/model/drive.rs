@@ -83,7 +83,7 @@ impl DrivenRotor {
     }
     /// Whether the unbalance excites the rotor (non-zero eccentricity and spin).
     pub fn unbalance_active(&self) -> bool {
-        self.system.spec().unbalance_eccentricity_m > 0.0 && self.drive.spin_rad_s != 0.0
+        self.system.unbalance_active_at(self.drive.spin_rad_s)
     }
     /// The velocity matrix `D = Ω G₁ + C I` (N·s/m) at the drive's spin.
     pub fn velocity_matrix5(&self) -> Mat5 {

@@ -296,7 +296,12 @@ impl RotorBearingSystem {
     /// Whether the unbalance excites the rotor at the configured spin (non-zero eccentricity and
     /// spin).
     pub fn unbalance_active(&self) -> bool {
-        self.spec.unbalance_eccentricity_m > 0.0 && self.spin != 0.0
+        self.unbalance_active_at(self.spin)
+    }
+    /// Whether the unbalance excites the rotor at spin `spin_rad_s` (rad/s): a non-zero
+    /// eccentricity and spin.
+    pub fn unbalance_active_at(&self, spin_rad_s: f64) -> bool {
+        self.spec.unbalance_eccentricity_m > 0.0 && spin_rad_s != 0.0
     }
     /// Whether the supports vibrate (a non-zero support acceleration amplitude).
     pub fn support_vibration_active(&self) -> bool {

@@ -456,6 +456,14 @@ pub fn contact_metrics(
     Some(acc.finish(period_s))
 }
 
+/// A state `[q, q̇]` (m, m/s) as its displacements and velocities.
+pub(crate) fn split_state(y: &[f64]) -> (Vec5, Vec5) {
+    (
+        std::array::from_fn(|i| y[i]),
+        std::array::from_fn(|i| y[5 + i]),
+    )
+}
+
 /// The contact figures of a time-domain steady point (a sweep point, or the steady part of an
 /// orbit, [`crate::analysis::orbit::Orbit::steady`]) of `system` at spin `spin_rad_s` (rad/s):
 /// one period of a periodic point ([`steady_period`]), or the steady window `result.window_s`
@@ -476,7 +484,7 @@ pub fn contact_metrics_of_steady(
         return Ok(None);
     };
     let period = 2.0 * PI / result.omega_rad_s;
-    let unbalance = system.spec().unbalance_eccentricity_m > 0.0 && spin_rad_s != 0.0;
+    let unbalance = system.unbalance_active_at(spin_rad_s);
     let support = system.support_vibration_active();
     let duration = steady_period(result.omega_rad_s, spin_rad_s, unbalance, support, &opts)
         .unwrap_or(result.window_s);
@@ -485,13 +493,7 @@ pub fn contact_metrics_of_steady(
     let start: RunState = result.end;
     runner.resume_at(&start);
     let (t0, mut t, mut y) = (start.t, start.t, start.y);
-    let split = |y: &[f64]| -> (Vec5, Vec5) {
-        (
-            std::array::from_fn(|i| y[i]),
-            std::array::from_fn(|i| y[5 + i]),
-        )
-    };
-    let (q, v) = split(&y);
+    let (q, v) = split_state(&y);
     acc.sample(t0, &q, &v);
     let mut next = 1usize;
     let mut buf = [0.0; 10];
@@ -506,14 +508,14 @@ pub fn contact_metrics_of_steady(
                     break;
                 }
                 step.eval(ts, &mut buf);
-                let (q, v) = split(&buf);
+                let (q, v) = split_state(&buf);
                 acc.sample(ts, &q, &v);
                 next += 1;
             }
         },
         &mut crate::analysis::observe::Quiet,
     )?;
-    let (q, v) = split(&y);
+    let (q, v) = split_state(&y);
     acc.sample(t0 + duration, &q, &v);
     Ok(Some(acc.finish(period)))
 }

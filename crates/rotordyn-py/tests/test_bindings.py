@@ -618,16 +618,16 @@ def test_ctrl_c_interrupts_the_torus_stability_promptly(system):
     """SIGINT during the stability pass of a list of torus points (the points are solved in
     well under the delay, their Lyapunov exponents take many seconds) raises
     KeyboardInterrupt within a second: the pass reports every evaluation."""
-    # 150 points: enough stability work to interrupt since the exponents got cheaper (60
-    # points left under 2 s of it)
-    bars = [0.3 + 0.004 * i for i in range(150)]
+    # 200 points: enough stability work to interrupt since the exponents got cheaper (about
+    # as long as solving the points now); the signal goes 20 % after the points' solve time
+    bars = [0.3 + 0.003 * i for i in range(200)]
     start = time.monotonic()
     system.frc(method="qp", omega_bars=bars, stability=False)
     solve = time.monotonic() - start
     start = time.monotonic()
-    system.frc(method="qp", omega_bars=bars[:30])
-    stability = 5 * (time.monotonic() - start) - solve  # about, for the 150 points
-    delay = 1.5 * solve + 0.3
+    system.frc(method="qp", omega_bars=bars[:40])
+    stability = 5 * (time.monotonic() - start) - solve  # about, for the 200 points
+    delay = 1.2 * solve + 0.3
     assert delay + 1.0 < solve + stability, f"points {solve:.1f} s, stability {stability:.1f} s: too short to tell"
     latency = interrupt_after(delay, lambda: system.frc(method="qp", omega_bars=bars))
     print(f"torus stability: KeyboardInterrupt {latency:.3f} s after SIGINT at {delay:.2f} s (points solved in {solve:.2f} s)")
